@@ -1,0 +1,2 @@
+//! Rigid-body dynamics (to come).
+#![warn(missing_docs)]

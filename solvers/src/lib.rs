@@ -1,0 +1,2 @@
+//! Solvers (to come).
+#![warn(missing_docs)]
