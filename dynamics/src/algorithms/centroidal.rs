@@ -1,0 +1,230 @@
+//! Centroidal momentum: the matrix A_G (Orin et al. 2013, thesis Fig. 4.2), the thesis's O(N)
+//! algorithm for A_G together with b_G = Ȧ_G q̇ (Fig. 4.3, annex A.4) with exact motion subspaces,
+//! and an independent reference for both from CRBA and RNEA (Wensing & Orin 2016).
+//!
+//! Convention (DESIGN.md): rows of A_G are [angular; linear] momentum about the centre of mass,
+//! in world axes; `h_G = A_G q̇` (4.9) and `ḣ_G = A_G q̈ + b_G` (4.10).
+//!
+//! # How the O(N) algorithm here differs from the thesis's Fig. 4.3 / annex A.4
+//!
+//! The derivation of Fig. 4.3 drops two terms, which makes it exact only for trees of depth one
+//! with a fixed root; this implementation keeps them:
+//!
+//! 1. In (4.14) the composite-inertia rate of the child, `ᵏX_j* İ_j^c ʲX_λ(j)`, is not carried to
+//!    the parent. Here the backward pass is
+//!    `İ_λ(j)^c += ᵏX_j* [İ_j^c + (S_j q̇_j)×* I_j^c − I_j^c (S_j q̇_j)×] ʲX_λ(j)`,
+//!    so `İ_j^c` is the rate of the whole subtree's inertia seen from body j.
+//! 2. In (4.13) the rate of the transform `ᴳX_j*` is taken as `ᴳX_j* (S_j q̇_j ×*)`; the frame
+//!    j moves with its full velocity `v_j`, not only with its own joint's. Here
+//!    `Ȧ_G,j q̇_j = ᴳX_j* (İ_j^c S_j q̇_j + v_j ×* I_j^c S_j q̇_j)`, summed over the joints. (The
+//!    motion of the COM frame G itself contributes `−ċ × m ċ = 0` to the sum and is dropped.)
+//!
+//! The 2-DoF "x then z" joints are two revolute joints through a massless body (exact motion
+//! subspaces) rather than annex A.4's constant 6×2 subspace.
+
+use super::crba::{composite_inertias, crba};
+use super::kinematics::joint_placement;
+use super::rnea::rnea_impl;
+use crate::configuration::{check_len, check_q};
+use crate::data::Data;
+use crate::error::ModelError;
+use crate::model::Model;
+use crate::spatial::{Force, Inertia, SE3};
+use nalgebra::{DMatrix, Vector3, Vector6};
+
+/// World poses from `data.li_m_i` (already filled).
+fn world_poses(model: &Model, data: &mut Data) {
+    for (i, b) in model.bodies().iter().enumerate() {
+        data.o_m_i[i] = match b.parent {
+            Some(p) => &data.o_m_i[p] * &data.li_m_i[i],
+            None => data.li_m_i[i],
+        };
+    }
+}
+
+/// The COM in world coordinates from the root's composite inertia.
+fn com_from_root_composite(model: &Model, data: &Data) -> Result<Vector3<f64>, ModelError> {
+    let ic0 = &data.ic[0];
+    if !(model.mass() > 0.0) {
+        return Err(ModelError::InvalidModel("the model has no mass".into()));
+    }
+    Ok(data.o_m_i[0].act_point(&(ic0.h / ic0.mass)))
+}
+
+/// Writes the A_G columns of joint `i`: `ᴳX_i* I_i^c S_i` (Fig. 4.2), G at `com`, world axes.
+#[inline]
+fn write_columns(model: &Model, data: &mut Data, i: usize, com: &Vector3<f64>) {
+    let b = &model.bodies()[i];
+    let x = &data.o_m_i[i];
+    let xg = SE3::new(x.rotation, x.translation - com);
+    for k in 0..b.joint.nv() {
+        let f = xg.act_force(&data.ic[i].mul_motion(&b.joint.subspace_column(k)));
+        let col = b.idx_v + k;
+        for r in 0..3 {
+            data.ag[(r, col)] = f.angular[r];
+            data.ag[(r + 3, col)] = f.linear[r];
+        }
+    }
+}
+
+/// The centroidal momentum matrix A_G(q) by Orin et al. (2013), thesis Fig. 4.2: composite
+/// inertias (4.11a) then `A_G,j = ᴳX_j* I_j^c S_j`. O(N).
+///
+/// Fills `data.li_m_i`, `data.o_m_i`, `data.ic`, `data.com` and `data.ag` (6 × nv).
+pub fn centroidal_momentum_matrix<'a>(
+    model: &Model,
+    data: &'a mut Data,
+    q: &(impl AsRef<[f64]> + ?Sized),
+) -> Result<&'a DMatrix<f64>, ModelError> {
+    let q = q.as_ref();
+    data.check(model)?;
+    check_q(model, q)?;
+    composite_inertias(model, data, q);
+    world_poses(model, data);
+    let com = com_from_root_composite(model, data)?;
+    data.com = com;
+    for i in 0..model.nbodies() {
+        write_columns(model, data, i, &com);
+    }
+    Ok(&data.ag)
+}
+
+/// The centroidal momentum `h_G = A_G(q) q̇` (4.9), by [`centroidal_momentum_matrix`].
+/// Fills what that function fills, and `data.hg`.
+pub fn centroidal_momentum<'a>(
+    model: &Model,
+    data: &'a mut Data,
+    q: &(impl AsRef<[f64]> + ?Sized),
+    v: &(impl AsRef<[f64]> + ?Sized),
+) -> Result<&'a Vector6<f64>, ModelError> {
+    let v = v.as_ref();
+    check_len("v", v.len(), model.nv())?;
+    centroidal_momentum_matrix(model, data, q)?;
+    let mut hg = Vector6::zeros();
+    for (k, vk) in v.iter().enumerate() {
+        hg += data.ag.column(k) * *vk;
+    }
+    data.hg = hg;
+    Ok(&data.hg)
+}
+
+/// The thesis's O(N) algorithm (Fig. 4.3, annex A.4), with the corrections listed in the module
+/// documentation: A_G(q), h_G = A_G q̇ and b_G = Ȧ_G q̇ jointly, in two passes over the tree.
+///
+/// Fills `data.li_m_i`, `data.o_m_i`, `data.v`, `data.ic`, `data.ic_dot`, `data.com`,
+/// `data.ag` (6 × nv), `data.hg` and `data.bg`.
+pub fn centroidal_dynamics<'a>(
+    model: &Model,
+    data: &'a mut Data,
+    q: &(impl AsRef<[f64]> + ?Sized),
+    v: &(impl AsRef<[f64]> + ?Sized),
+) -> Result<(&'a DMatrix<f64>, &'a Vector6<f64>), ModelError> {
+    let (q, v) = (q.as_ref(), v.as_ref());
+    data.check(model)?;
+    check_q(model, q)?;
+    check_len("v", v.len(), model.nv())?;
+    let bodies = model.bodies();
+
+    // Forward pass: placements, world poses, body velocities.
+    for (i, b) in bodies.iter().enumerate() {
+        let li = joint_placement(model, i, b, q);
+        let vj = b.joint.joint_velocity(&v[b.idx_v..b.idx_v + b.joint.nv()]);
+        data.li_m_i[i] = li;
+        match b.parent {
+            Some(p) => {
+                data.o_m_i[i] = &data.o_m_i[p] * &li;
+                data.v[i] = li.inv_act_motion(&data.v[p]) + vj;
+            }
+            None => {
+                data.o_m_i[i] = li;
+                data.v[i] = vj;
+            }
+        }
+        data.ic[i] = b.inertia;
+        data.ic_dot[i] = Inertia::zero();
+    }
+
+    // Backward pass: composite inertias (4.11a) and their rates (4.15b, with the child's rate).
+    for (i, b) in bodies.iter().enumerate().rev() {
+        if let Some(p) = b.parent {
+            let vj = b.joint.joint_velocity(&v[b.idx_v..b.idx_v + b.joint.nv()]);
+            let x = data.li_m_i[i];
+            let mut rate = data.ic_dot[i];
+            rate += data.ic[i].variation(&vj);
+            let moved = x.act_inertia(&data.ic[i]);
+            let moved_rate = x.act_inertia(&rate);
+            data.ic[p] += moved;
+            data.ic_dot[p] += moved_rate;
+        }
+    }
+
+    let com = com_from_root_composite(model, data)?;
+    data.com = com;
+
+    // Columns of A_G and the sums h_G = Σ A_G,j q̇_j, b_G = Σ Ȧ_G,j q̇_j (4.11b, 4.12, 4.13).
+    let mut hg = Force::zero();
+    let mut bg = Force::zero();
+    for (i, b) in bodies.iter().enumerate() {
+        if b.joint.nv() == 0 {
+            continue;
+        }
+        write_columns(model, data, i, &com);
+        let vj = b.joint.joint_velocity(&v[b.idx_v..b.idx_v + b.joint.nv()]);
+        let ic = &data.ic[i];
+        let momentum = ic.mul_motion(&vj);
+        let rate = data.ic_dot[i].mul_motion(&vj) + data.v[i].cross_force(&momentum);
+        let x = &data.o_m_i[i];
+        hg += x.act_force(&momentum);
+        bg += x.act_force(&rate);
+    }
+    data.hg = hg.shifted_to(&com).to_vector();
+    data.bg = bg.shifted_to(&com).to_vector();
+    Ok((&data.ag, &data.bg))
+}
+
+/// The reference computation of A_G and b_G (Wensing & Orin 2016), independent of the
+/// centroidal recursions: with a free-flyer root, the first six rows of the mass matrix are the
+/// base-frame momentum per unit velocity, so `A_G = ᴳX_1* U_1 M(q)` (M by [`crba`]), and the
+/// root force of RNEA with q̈ = 0 and no gravity is the rate of change of the total momentum, so
+/// `b_G = ᴳX_1* f_1(q, q̇, 0)`. Because it forms the whole of M it costs O(N·d) (O(N²) for a
+/// chain), against O(N) for [`centroidal_dynamics`].
+///
+/// Fills `data.m`, `data.ic`, `data.li_m_i`, `data.v`, `data.a_gf`, `data.f`, `data.tau` (the
+/// velocity-product torques without gravity), `data.com`, `data.ag_ref` and `data.bg_ref`.
+/// Errors with `NotFloatingBase` unless the root is a free flyer.
+pub fn centroidal_bias_reference<'a>(
+    model: &Model,
+    data: &'a mut Data,
+    q: &(impl AsRef<[f64]> + ?Sized),
+    v: &(impl AsRef<[f64]> + ?Sized),
+) -> Result<(&'a DMatrix<f64>, &'a Vector6<f64>), ModelError> {
+    let (q, v) = (q.as_ref(), v.as_ref());
+    if !model.is_floating_base() {
+        return Err(ModelError::NotFloatingBase);
+    }
+    crba(model, data, q)?;
+    let root = data.li_m_i[0];
+    let ic0 = data.ic[0];
+    if !(ic0.mass > 0.0) {
+        return Err(ModelError::InvalidModel("the model has no mass".into()));
+    }
+    let com_local = ic0.h / ic0.mass;
+    let com = root.act_point(&com_local);
+    data.com = com;
+    // ᴳX_1*: base frame to the COM frame with world axes.
+    let xg = SE3::new(root.rotation, root.translation - com);
+    for col in 0..model.nv() {
+        let f = Force::new(
+            Vector3::new(data.m[(0, col)], data.m[(1, col)], data.m[(2, col)]),
+            Vector3::new(data.m[(3, col)], data.m[(4, col)], data.m[(5, col)]),
+        );
+        let g = xg.act_force(&f);
+        for r in 0..3 {
+            data.ag_ref[(r, col)] = g.angular[r];
+            data.ag_ref[(r + 3, col)] = g.linear[r];
+        }
+    }
+    rnea_impl(model, data, q, v, None, None, Vector3::zeros())?;
+    data.bg_ref = xg.act_force(&data.f[0]).to_vector();
+    Ok((&data.ag_ref, &data.bg_ref))
+}
