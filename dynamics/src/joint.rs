@@ -1,7 +1,7 @@
 //! Joint models: free flyer, revolute about a unit axis, fixed. Each gives the joint transform
 //! `e^{S q}` (2.51) and its motion subspace S in the child body's coordinates.
 
-use crate::spatial::{quat_to_matrix, rot_x, rot_y, rot_z, axis_angle, Motion, SE3};
+use crate::spatial::{axis_angle, quat_to_matrix, rot_x, rot_y, rot_z, Motion, SE3};
 use nalgebra::{Matrix3, Vector3};
 
 /// The axis of a revolute joint, in the joint (child body) frame.

@@ -425,7 +425,9 @@ impl ModelBuilder {
     /// configuration the neutral one is used (zero angles, identity quaternion, origin).
     pub fn build(&self) -> Result<Model, ModelError> {
         if self.bodies.is_empty() {
-            return Err(ModelError::InvalidModel("a model needs at least one body".into()));
+            return Err(ModelError::InvalidModel(
+                "a model needs at least one body".into(),
+            ));
         }
         let mut bodies = self.bodies.clone();
         let (mut nq, mut nv) = (0, 0);

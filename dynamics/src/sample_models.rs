@@ -134,12 +134,20 @@ fn build_thesis(name: &str, arms: bool, feet: bool) -> Model {
             q0.extend_from_slice(&[THESIS_HIP_ANGLE, 0.0]);
             let corners = [(0.1, 0.1), (0.1, -0.1), (-0.1, 0.1), (-0.1, -0.1)];
             for (k, (cx, cz)) in corners.iter().enumerate() {
-                b.add_contact_point(&format!("foot{leg}_p{k}"), foot, Vector3::new(*cx, 0.0, *cz))
-                    .expect("the sample model is well formed");
+                b.add_contact_point(
+                    &format!("foot{leg}_p{k}"),
+                    foot,
+                    Vector3::new(*cx, 0.0, *cz),
+                )
+                .expect("the sample model is well formed");
             }
         } else {
-            b.add_contact_point(&format!("foot{leg}_p0"), shank, Vector3::new(0.0, -0.5, 0.0))
-                .expect("the sample model is well formed");
+            b.add_contact_point(
+                &format!("foot{leg}_p0"),
+                shank,
+                Vector3::new(0.0, -0.5, 0.0),
+            )
+            .expect("the sample model is well formed");
         }
     }
     let torso = add_xz(
@@ -208,8 +216,15 @@ fn link(mass: f64) -> Inertia {
 pub fn chain(n: usize) -> Model {
     let n = n.max(1);
     let mut b = ModelBuilder::new(&format!("chain-{n}"));
-    b.add_body(None, JointType::FreeFlyer, SE3::identity(), link(2.0), "body0", "root_joint")
-        .expect("the sample model is well formed");
+    b.add_body(
+        None,
+        JointType::FreeFlyer,
+        SE3::identity(),
+        link(2.0),
+        "body0",
+        "root_joint",
+    )
+    .expect("the sample model is well formed");
     let axes = [Axis::X, Axis::Y, Axis::Z];
     for i in 1..n {
         b.add_body(
@@ -231,8 +246,15 @@ pub fn chain(n: usize) -> Model {
 pub fn branching_tree(n: usize) -> Model {
     let n = n.max(1);
     let mut b = ModelBuilder::new(&format!("tree-{n}"));
-    b.add_body(None, JointType::FreeFlyer, SE3::identity(), link(2.0), "body0", "root_joint")
-        .expect("the sample model is well formed");
+    b.add_body(
+        None,
+        JointType::FreeFlyer,
+        SE3::identity(),
+        link(2.0),
+        "body0",
+        "root_joint",
+    )
+    .expect("the sample model is well formed");
     let oblique = Vector3::new(1.0, 2.0, 2.0) / 3.0;
     let axes = [Axis::X, Axis::Y, Axis::Z, Axis::Unit(oblique)];
     for i in 1..n {
@@ -248,6 +270,16 @@ pub fn branching_tree(n: usize) -> Model {
         .expect("the sample model is well formed");
     }
     b.build().expect("the sample model is well formed")
+}
+
+/// The `simple_humanoid.urdf` of example-robot-data (BSD-2-Clause, LAAS-CNRS et al.; copy in
+/// `dynamics/data/urdf/` with its licence; the suite's test file), embedded in the crate.
+pub const SIMPLE_HUMANOID_URDF: &str = include_str!("../data/urdf/simple_humanoid.urdf");
+
+/// The URDF humanoid: [`SIMPLE_HUMANOID_URDF`] through [`crate::urdf::load_from_str`]
+/// (130.8 kg, 29 revolute joints, one fixed joint merged, 30 bodies, nv = 35, no contact points).
+pub fn simple_humanoid() -> Model {
+    crate::urdf::load_from_str(SIMPLE_HUMANOID_URDF).expect("the embedded URDF is well formed")
 }
 
 /// The base orientation that stands a URDF robot (z up, x forward) in the thesis's world (y up,

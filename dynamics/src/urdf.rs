@@ -64,9 +64,15 @@ fn link_inertia(link: &urdf_rs::Link) -> Result<Inertia, ModelError> {
         )));
     }
     let frame = pose(&i.origin)?;
-    let ic = Matrix3::new(t.ixx, t.ixy, t.ixz, t.ixy, t.iyy, t.iyz, t.ixz, t.iyz, t.izz);
+    let ic = Matrix3::new(
+        t.ixx, t.ixy, t.ixz, t.ixy, t.iyy, t.iyz, t.ixz, t.iyz, t.izz,
+    );
     let r = frame.rotation;
-    Ok(Inertia::from_mass_com_inertia(m, frame.translation, r * ic * r.transpose()))
+    Ok(Inertia::from_mass_com_inertia(
+        m,
+        frame.translation,
+        r * ic * r.transpose(),
+    ))
 }
 
 fn load_from_str_named(xml: &str, name: &str) -> Result<Model, ModelError> {
@@ -111,7 +117,11 @@ fn load_from_str_named(xml: &str, name: &str) -> Result<Model, ModelError> {
         .collect();
     let root = match roots.as_slice() {
         [r] => *r,
-        [] => return Err(ModelError::Urdf("no root link (the joints form a cycle)".into())),
+        [] => {
+            return Err(ModelError::Urdf(
+                "no root link (the joints form a cycle)".into(),
+            ))
+        }
         _ => {
             return Err(ModelError::Urdf(format!(
                 "several root links: {}",

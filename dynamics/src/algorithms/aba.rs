@@ -115,14 +115,12 @@ pub fn aba<'a>(
             JointType::FreeFlyer => {
                 let t = Vector6::from_column_slice(&tau[b.idx_v..b.idx_v + 6]);
                 let rhs = t - data.pa[i].to_vector();
-                let chol = data.ia[i]
-                    .cholesky()
-                    .ok_or(ModelError::Singular("articulated inertia of the base (ABA)"))?;
+                let chol = data.ia[i].cholesky().ok_or(ModelError::Singular(
+                    "articulated inertia of the base (ABA)",
+                ))?;
                 let a_full = Motion::from_vector(&chol.solve(&rhs));
                 let qdd = a_full - a_par;
-                data.ddq
-                    .rows_mut(b.idx_v, 6)
-                    .copy_from(&qdd.to_vector());
+                data.ddq.rows_mut(b.idx_v, 6).copy_from(&qdd.to_vector());
                 a_full
             }
             JointType::Revolute(axis) => {

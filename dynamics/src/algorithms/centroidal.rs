@@ -36,7 +36,7 @@ use nalgebra::{DMatrix, Vector3, Vector6};
 fn world_poses(model: &Model, data: &mut Data) {
     for (i, b) in model.bodies().iter().enumerate() {
         data.o_m_i[i] = match b.parent {
-            Some(p) => &data.o_m_i[p] * &data.li_m_i[i],
+            Some(p) => data.o_m_i[p] * data.li_m_i[i],
             None => data.li_m_i[i],
         };
     }
@@ -45,7 +45,7 @@ fn world_poses(model: &Model, data: &mut Data) {
 /// The COM in world coordinates from the root's composite inertia.
 fn com_from_root_composite(model: &Model, data: &Data) -> Result<Vector3<f64>, ModelError> {
     let ic0 = &data.ic[0];
-    if !(model.mass() > 0.0) {
+    if model.mass().is_nan() || model.mass() <= 0.0 {
         return Err(ModelError::InvalidModel("the model has no mass".into()));
     }
     Ok(data.o_m_i[0].act_point(&(ic0.h / ic0.mass)))
@@ -132,7 +132,7 @@ pub fn centroidal_dynamics<'a>(
         data.li_m_i[i] = li;
         match b.parent {
             Some(p) => {
-                data.o_m_i[i] = &data.o_m_i[p] * &li;
+                data.o_m_i[i] = data.o_m_i[p] * li;
                 data.v[i] = li.inv_act_motion(&data.v[p]) + vj;
             }
             None => {
@@ -205,7 +205,7 @@ pub fn centroidal_bias_reference<'a>(
     crba(model, data, q)?;
     let root = data.li_m_i[0];
     let ic0 = data.ic[0];
-    if !(ic0.mass > 0.0) {
+    if ic0.mass.is_nan() || ic0.mass <= 0.0 {
         return Err(ModelError::InvalidModel("the model has no mass".into()));
     }
     let com_local = ic0.h / ic0.mass;

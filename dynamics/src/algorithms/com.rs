@@ -8,7 +8,7 @@ use crate::model::Model;
 use nalgebra::{DMatrix, Vector3};
 
 fn check_mass(model: &Model) -> Result<(), ModelError> {
-    if !(model.mass() > 0.0) {
+    if model.mass().is_nan() || model.mass() <= 0.0 {
         return Err(ModelError::InvalidModel("the model has no mass".into()));
     }
     Ok(())

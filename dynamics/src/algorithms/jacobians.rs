@@ -55,7 +55,12 @@ fn check_out<S: StorageMut<f64, Dyn, Dyn>>(
 /// Calls `f(column index, world spatial motion ⁰X_j S_jk)` for every degree of freedom k of every
 /// joint j on the path from the root to `body`.
 #[inline]
-fn for_each_support_column(model: &Model, data: &Data, body: usize, mut f: impl FnMut(usize, Motion)) {
+fn for_each_support_column(
+    model: &Model,
+    data: &Data,
+    body: usize,
+    mut f: impl FnMut(usize, Motion),
+) {
     let mut j = Some(body);
     while let Some(jj) = j {
         let b = &model.bodies()[jj];

@@ -26,7 +26,7 @@ pub(crate) fn joint_placement(model: &Model, i: usize, body: &Body, q: &[f64]) -
             if model.placement_rot_identity[i] && p.translation.norm_squared() == 0.0 {
                 x
             } else {
-                p * &x
+                *p * x
             }
         }
     }
@@ -46,7 +46,7 @@ pub fn forward_kinematics(
         let li = joint_placement(model, i, b, q);
         data.li_m_i[i] = li;
         data.o_m_i[i] = match b.parent {
-            Some(p) => &data.o_m_i[p] * &li,
+            Some(p) => data.o_m_i[p] * li,
             None => li,
         };
     }
@@ -102,7 +102,7 @@ fn fk_second_order(
         data.li_m_i[i] = li;
         match b.parent {
             Some(p) => {
-                data.o_m_i[i] = &data.o_m_i[p] * &li;
+                data.o_m_i[i] = data.o_m_i[p] * li;
                 let vi = li.inv_act_motion(&data.v[p]) + vj;
                 data.a[i] = li.inv_act_motion(&data.a[p]) + aj + vi.cross(&vj);
                 data.v[i] = vi;

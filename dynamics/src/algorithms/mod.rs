@@ -11,8 +11,7 @@ pub(crate) mod rnea;
 
 pub use aba::aba;
 pub use centroidal::{
-    centroidal_bias_reference, centroidal_dynamics, centroidal_momentum,
-    centroidal_momentum_matrix,
+    centroidal_bias_reference, centroidal_dynamics, centroidal_momentum, centroidal_momentum_matrix,
 };
 pub use com::{com, com_jacobian, com_velocity};
 pub use crba::crba;

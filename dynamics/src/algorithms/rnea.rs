@@ -27,7 +27,15 @@ pub fn rnea<'a>(
     a: &(impl AsRef<[f64]> + ?Sized),
     fext: Option<&[Force]>,
 ) -> Result<&'a DVector<f64>, ModelError> {
-    rnea_impl(model, data, q.as_ref(), v.as_ref(), Some(a.as_ref()), fext, model.gravity())
+    rnea_impl(
+        model,
+        data,
+        q.as_ref(),
+        v.as_ref(),
+        Some(a.as_ref()),
+        fext,
+        model.gravity(),
+    )
 }
 
 /// [`rnea`] with an explicit gravity vector instead of the model's (for example zero).
@@ -40,7 +48,15 @@ pub fn rnea_with_gravity<'a>(
     fext: Option<&[Force]>,
     gravity: Vector3<f64>,
 ) -> Result<&'a DVector<f64>, ModelError> {
-    rnea_impl(model, data, q.as_ref(), v.as_ref(), Some(a.as_ref()), fext, gravity)
+    rnea_impl(
+        model,
+        data,
+        q.as_ref(),
+        v.as_ref(),
+        Some(a.as_ref()),
+        fext,
+        gravity,
+    )
 }
 
 /// The nonlinear effects `h(q, q̇)` (Coriolis, centrifugal and gravity terms): [`rnea`] with
@@ -51,7 +67,15 @@ pub fn nonlinear_effects<'a>(
     q: &(impl AsRef<[f64]> + ?Sized),
     v: &(impl AsRef<[f64]> + ?Sized),
 ) -> Result<&'a DVector<f64>, ModelError> {
-    rnea_impl(model, data, q.as_ref(), v.as_ref(), None, None, model.gravity())
+    rnea_impl(
+        model,
+        data,
+        q.as_ref(),
+        v.as_ref(),
+        None,
+        None,
+        model.gravity(),
+    )
 }
 
 pub(crate) fn rnea_impl<'a>(

@@ -56,7 +56,11 @@ impl Inertia {
     pub fn cylinder_y(mass: f64, radius: f64, height: f64, com: Vector3<f64>) -> Self {
         let ixx = mass * (3.0 * radius * radius + height * height) / 12.0;
         let iyy = 0.5 * mass * radius * radius;
-        Self::from_mass_com_inertia(mass, com, Matrix3::from_diagonal(&Vector3::new(ixx, iyy, ixx)))
+        Self::from_mass_com_inertia(
+            mass,
+            com,
+            Matrix3::from_diagonal(&Vector3::new(ixx, iyy, ixx)),
+        )
     }
 
     /// The centre of mass `h/m`, or the origin for a massless body.

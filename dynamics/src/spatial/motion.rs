@@ -118,7 +118,10 @@ impl Motion {
 
     /// True when every component is finite.
     pub fn is_finite(&self) -> bool {
-        self.angular.iter().chain(self.linear.iter()).all(|x| x.is_finite())
+        self.angular
+            .iter()
+            .chain(self.linear.iter())
+            .all(|x| x.is_finite())
     }
 }
 

@@ -203,7 +203,9 @@ mod tests {
         // Small-angle branch agrees with the closed form.
         let tiny = Vector3::new(1e-8, -2e-8, 3e-8);
         assert!((so3_exp(&tiny) - axis_angle(&tiny.normalize(), tiny.norm())).norm() < 1e-15);
-        assert!((rpy_to_matrix(0.1, 0.2, 0.3) - rot_z(0.3) * rot_y(0.2) * rot_x(0.1)).norm() < 1e-15);
+        assert!(
+            (rpy_to_matrix(0.1, 0.2, 0.3) - rot_z(0.3) * rot_y(0.2) * rot_x(0.1)).norm() < 1e-15
+        );
         let a = Vector3::new(1.0, 2.0, 3.0);
         let b = Vector3::new(-0.5, 0.1, 4.0);
         assert!((skew(&a) * b - a.cross(&b)).norm() < 1e-15);

@@ -104,7 +104,10 @@ impl SE3 {
     #[inline]
     pub fn act_force(&self, f: &Force) -> Force {
         let lin = self.rotation * f.linear;
-        Force::new(self.rotation * f.angular + self.translation.cross(&lin), lin)
+        Force::new(
+            self.rotation * f.angular + self.translation.cross(&lin),
+            lin,
+        )
     }
 
     /// Force from A to B coordinates, `ᴮX_A* f = Ad*_T f` (2.24–2.26, 2.45): `[Rᵀ (n − p × f); Rᵀ f]`.
@@ -227,7 +230,12 @@ impl SE3 {
 /// `h = m c` from O); the result is the rotational inertia about the point O − p, in the same
 /// axes: `rot − h×p× − p×h× − m p×p×` (from `x' = x + p` for every mass element).
 #[inline]
-fn shift_rotational(rot: &Matrix3<f64>, h: &Vector3<f64>, m: f64, p: &Vector3<f64>) -> Matrix3<f64> {
+fn shift_rotational(
+    rot: &Matrix3<f64>,
+    h: &Vector3<f64>,
+    m: f64,
+    p: &Vector3<f64>,
+) -> Matrix3<f64> {
     // −(h×p× + p×h×) = (h·p) 2I − h pᵀ − p hᵀ … expanded with a×b× = b aᵀ − (a·b) I.
     let hp = h.dot(p);
     let pp = p.dot(p);
@@ -251,17 +259,6 @@ impl Mul for SE3 {
     /// Composition `aMb * bMc = aMc`.
     #[inline]
     fn mul(self, o: SE3) -> SE3 {
-        SE3::new(
-            self.rotation * o.rotation,
-            self.rotation * o.translation + self.translation,
-        )
-    }
-}
-
-impl Mul<&SE3> for &SE3 {
-    type Output = SE3;
-    #[inline]
-    fn mul(self, o: &SE3) -> SE3 {
         SE3::new(
             self.rotation * o.rotation,
             self.rotation * o.translation + self.translation,
