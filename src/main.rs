@@ -1,6 +1,10 @@
 //! `hqpbench`: the command-line program of the benchmark suite.
 
+mod bench_cmd;
 mod model_cmd;
+mod report;
+mod results;
+mod solve_cmd;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -15,6 +19,10 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
+    /// Solve one problem file with one solver and print the status, times and metrics.
+    Solve(solve_cmd::SolveArgs),
+    /// Benchmark solvers on a test set, writing results.csv and REPORT.md.
+    Bench(bench_cmd::BenchArgs),
     /// Robot models: inspect kinematics and dynamics quantities.
     Model(model_cmd::ModelArgs),
 }
@@ -22,6 +30,8 @@ enum Command {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
+        Command::Solve(args) => solve_cmd::run(args),
+        Command::Bench(args) => bench_cmd::run(args),
         Command::Model(args) => model_cmd::run(args),
     };
     match result {

@@ -1,6 +1,7 @@
 //! The workspace of the algorithms: every buffer they fill, sized once from a [`Model`].
 
 use crate::error::ModelError;
+use crate::joint_transform::RotKind;
 use crate::model::Model;
 use crate::spatial::{Force, Inertia, Motion, SE3};
 use nalgebra::{DMatrix, DVector, Matrix6, Vector3, Vector6};
@@ -20,6 +21,8 @@ pub struct Data {
 
     /// Pose of each body in its parent's frame (the world for the root).
     pub li_m_i: Vec<SE3>,
+    /// The structure of each `li_m_i` rotation (axis-aligned or general), for the fast actions.
+    pub(crate) li_rot: Vec<RotKind>,
     /// Pose of each body in the world frame.
     pub o_m_i: Vec<SE3>,
     /// Spatial velocity of each body, body coordinates.
@@ -100,6 +103,7 @@ impl Data {
             nv,
             ncontacts: nc,
             li_m_i: vec![SE3::identity(); nb],
+            li_rot: vec![RotKind::General; nb],
             o_m_i: vec![SE3::identity(); nb],
             v: vec![Motion::zero(); nb],
             a: vec![Motion::zero(); nb],

@@ -43,10 +43,15 @@ mod configuration;
 mod data;
 mod error;
 mod joint;
+mod joint_transform;
 mod model;
 pub mod sample_models;
 pub mod spatial;
 pub mod urdf;
+
+/// The linear-algebra crate of the public API (`DVector`, `DMatrix`, `Vector3`, …), re-exported so
+/// that dependants use the same version.
+pub use nalgebra;
 
 pub use algorithms::*;
 pub use configuration::{

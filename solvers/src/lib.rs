@@ -1,2 +1,56 @@
-//! Solvers (to come).
+//! QP solvers behind one interface, judged by one metrics function.
+//!
+//! Problems are convex QPs in the qpsolvers standard form
+//!
+//! ```text
+//! minimise ½ xᵀPx + qᵀx   subject to   G x ≤ h,   A x = b,   lb ≤ x ≤ ub
+//! ```
+//!
+//! with `P` symmetric positive semidefinite and every matrix sparse ([`CscMatrix`]). A solver
+//! implements [`Solver`] (set up once for a structure, solve many times); the [`Runner`] times
+//! its calls with the suite's clock and judges the result with [`MetricsWork::evaluate`], the
+//! qpbenchmark metrics, against the [`ToleranceProfile`]s.
+//!
+//! Solvers: [`DrIpm`] (the thesis's dual-regularised interior point), and adapters to
+//! Clarabel ([`ClarabelSolver`]) and OSQP ([`OsqpSolver`]).
 #![warn(missing_docs)]
+
+mod clarabel_adapter;
+mod csc;
+mod ipm;
+pub mod ldl;
+pub mod maros;
+mod matfile;
+mod metrics;
+mod osqp_adapter;
+mod qp;
+mod scaling;
+mod settings;
+mod solution;
+mod solver;
+mod stacking;
+
+pub use clarabel_adapter::ClarabelSolver;
+pub use csc::CscMatrix;
+pub use ipm::{DrIpm, IpmSettings, IpmStart};
+pub use matfile::{MatArray, MatError, MatFile};
+pub use metrics::{compute_metrics, Metrics, MetricsWork, ToleranceProfile};
+pub use osqp_adapter::OsqpSolver;
+pub use qp::{Qp, QpBuilder, QpError};
+pub use scaling::Scaling;
+pub use settings::Settings;
+pub use solution::{Solution, SolverOutput, Status};
+pub use solver::{solve_once, Runner, Solver, SolverError, WarmStart};
+
+/// Names of the solvers [`solver_by_name`] knows, in report order.
+pub const SOLVER_NAMES: &[&str] = &["dr-ipm", "clarabel", "osqp"];
+
+/// A solver with its default settings, by name.
+pub fn solver_by_name(name: &str) -> Result<Box<dyn Solver>, SolverError> {
+    match name {
+        "dr-ipm" => Ok(Box::new(DrIpm::default())),
+        "clarabel" => Ok(Box::new(ClarabelSolver::default())),
+        "osqp" => Ok(Box::new(OsqpSolver::default())),
+        other => Err(SolverError::UnknownSolver(other.to_string())),
+    }
+}

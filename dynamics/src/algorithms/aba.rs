@@ -5,6 +5,7 @@ use crate::configuration::{check_len, check_q};
 use crate::data::Data;
 use crate::error::ModelError;
 use crate::joint::JointType;
+use crate::joint_transform::{act_force, inv_act_motion};
 use crate::model::Model;
 use crate::spatial::{Force, Motion};
 use nalgebra::{DVector, Vector3, Vector6};
@@ -41,16 +42,17 @@ pub fn aba<'a>(
 
     // Pass 1: velocities, velocity-product accelerations, rigid-body inertias and bias forces.
     for (i, b) in bodies.iter().enumerate() {
-        let li = joint_placement(model, i, b, q);
+        let (li, k) = joint_placement(model, i, b, q);
         let vj = b.joint.joint_velocity(&v[b.idx_v..b.idx_v + b.joint.nv()]);
         let (vi, ci) = match b.parent {
             Some(p) => {
-                let vi = li.inv_act_motion(&data.v[p]) + vj;
+                let vi = inv_act_motion(&li, k, &data.v[p]) + vj;
                 (vi, vi.cross(&vj))
             }
             None => (vj, Motion::zero()),
         };
         data.li_m_i[i] = li;
+        data.li_rot[i] = k;
         data.v[i] = vi;
         data.c[i] = ci;
         data.ia[i] = b.inertia.to_matrix();
@@ -98,7 +100,7 @@ pub fn aba<'a>(
             let xf = x.dual_action_matrix();
             let moved = xf * ia_a * xf.transpose();
             data.ia[p] += moved;
-            let fp = x.act_force(&pa_a);
+            let fp = act_force(x, data.li_rot[i], &pa_a);
             data.pa[p] += fp;
         }
     }
@@ -106,10 +108,10 @@ pub fn aba<'a>(
     // Pass 3: accelerations, root to leaves.
     let a_world = Motion::new(Vector3::zeros(), -model.gravity());
     for (i, b) in bodies.iter().enumerate() {
-        let li = &data.li_m_i[i];
+        let (li, k) = (&data.li_m_i[i], data.li_rot[i]);
         let a_par = match b.parent {
-            Some(p) => li.inv_act_motion(&data.a_gf[p]),
-            None => li.inv_act_motion(&a_world),
+            Some(p) => inv_act_motion(li, k, &data.a_gf[p]),
+            None => inv_act_motion(li, k, &a_world),
         } + data.c[i];
         let ai = match b.joint {
             JointType::FreeFlyer => {

@@ -28,6 +28,7 @@ use super::rnea::rnea_impl;
 use crate::configuration::{check_len, check_q};
 use crate::data::Data;
 use crate::error::ModelError;
+use crate::joint_transform::{act_inertia, compose, inv_act_motion};
 use crate::model::Model;
 use crate::spatial::{Force, Inertia, SE3};
 use nalgebra::{DMatrix, Vector3, Vector6};
@@ -36,7 +37,7 @@ use nalgebra::{DMatrix, Vector3, Vector6};
 fn world_poses(model: &Model, data: &mut Data) {
     for (i, b) in model.bodies().iter().enumerate() {
         data.o_m_i[i] = match b.parent {
-            Some(p) => data.o_m_i[p] * data.li_m_i[i],
+            Some(p) => compose(&data.o_m_i[p], &data.li_m_i[i], data.li_rot[i]),
             None => data.li_m_i[i],
         };
     }
@@ -59,11 +60,7 @@ fn write_columns(model: &Model, data: &mut Data, i: usize, com: &Vector3<f64>) {
     let xg = SE3::new(x.rotation, x.translation - com);
     for k in 0..b.joint.nv() {
         let f = xg.act_force(&data.ic[i].mul_motion(&b.joint.subspace_column(k)));
-        let col = b.idx_v + k;
-        for r in 0..3 {
-            data.ag[(r, col)] = f.angular[r];
-            data.ag[(r + 3, col)] = f.linear[r];
-        }
+        data.ag.column_mut(b.idx_v + k).copy_from(&f.to_vector());
     }
 }
 
@@ -127,13 +124,14 @@ pub fn centroidal_dynamics<'a>(
 
     // Forward pass: placements, world poses, body velocities.
     for (i, b) in bodies.iter().enumerate() {
-        let li = joint_placement(model, i, b, q);
+        let (li, k) = joint_placement(model, i, b, q);
         let vj = b.joint.joint_velocity(&v[b.idx_v..b.idx_v + b.joint.nv()]);
         data.li_m_i[i] = li;
+        data.li_rot[i] = k;
         match b.parent {
             Some(p) => {
-                data.o_m_i[i] = data.o_m_i[p] * li;
-                data.v[i] = li.inv_act_motion(&data.v[p]) + vj;
+                data.o_m_i[i] = compose(&data.o_m_i[p], &li, k);
+                data.v[i] = inv_act_motion(&li, k, &data.v[p]) + vj;
             }
             None => {
                 data.o_m_i[i] = li;
@@ -148,11 +146,11 @@ pub fn centroidal_dynamics<'a>(
     for (i, b) in bodies.iter().enumerate().rev() {
         if let Some(p) = b.parent {
             let vj = b.joint.joint_velocity(&v[b.idx_v..b.idx_v + b.joint.nv()]);
-            let x = data.li_m_i[i];
+            let (x, k) = (data.li_m_i[i], data.li_rot[i]);
             let mut rate = data.ic_dot[i];
             rate += data.ic[i].variation(&vj);
-            let moved = x.act_inertia(&data.ic[i]);
-            let moved_rate = x.act_inertia(&rate);
+            let moved = act_inertia(&x, k, &data.ic[i]);
+            let moved_rate = act_inertia(&x, k, &rate);
             data.ic[p] += moved;
             data.ic_dot[p] += moved_rate;
         }

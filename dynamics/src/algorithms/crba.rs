@@ -4,6 +4,7 @@ use super::kinematics::joint_placement;
 use crate::configuration::check_q;
 use crate::data::Data;
 use crate::error::ModelError;
+use crate::joint_transform::{act_force, act_inertia};
 use crate::model::Model;
 use nalgebra::DMatrix;
 
@@ -11,12 +12,14 @@ use nalgebra::DMatrix;
 /// `I_λ(i)^c += ᵏX_i* I_i^c ⁱX_λ(i)`. Fills `data.li_m_i` and `data.ic`.
 pub(crate) fn composite_inertias(model: &Model, data: &mut Data, q: &[f64]) {
     for (i, b) in model.bodies().iter().enumerate() {
-        data.li_m_i[i] = joint_placement(model, i, b, q);
+        let (li, k) = joint_placement(model, i, b, q);
+        data.li_m_i[i] = li;
+        data.li_rot[i] = k;
         data.ic[i] = b.inertia;
     }
     for (i, b) in model.bodies().iter().enumerate().rev() {
         if let Some(p) = b.parent {
-            let moved = data.li_m_i[i].act_inertia(&data.ic[i]);
+            let moved = act_inertia(&data.li_m_i[i], data.li_rot[i], &data.ic[i]);
             data.ic[p] += moved;
         }
     }
@@ -47,7 +50,7 @@ pub fn crba<'a>(
             }
             let mut j = i;
             while let Some(p) = bodies[j].parent {
-                f = data.li_m_i[j].act_force(&f);
+                f = act_force(&data.li_m_i[j], data.li_rot[j], &f);
                 j = p;
                 let bj = &bodies[j];
                 for kk in 0..bj.joint.nv() {

@@ -3,30 +3,44 @@
 use crate::configuration::{check_len, check_q};
 use crate::data::Data;
 use crate::error::ModelError;
-use crate::joint::JointType;
+use crate::joint::{Axis, JointType};
+use crate::joint_transform::{compose, inv_act_motion, RotKind};
 use crate::model::{Body, Model};
 use crate::spatial::{Motion, SE3};
 
-/// Pose of body `i` in its parent frame, `placement · e^{S q}` (2.51).
-#[inline]
-pub(crate) fn joint_placement(model: &Model, i: usize, body: &Body, q: &[f64]) -> SE3 {
+/// Pose of body `i` in its parent frame, `placement · e^{S q}` (2.51), with the structure of its
+/// rotation (about a coordinate axis for an axis-aligned revolute joint whose placement does not
+/// rotate).
+#[inline(always)]
+pub(crate) fn joint_placement(model: &Model, i: usize, body: &Body, q: &[f64]) -> (SE3, RotKind) {
     let p = &body.placement;
     match body.joint {
         JointType::Revolute(axis) => {
-            let r = axis.rotation(q[body.idx_q]);
+            let angle = q[body.idx_q];
             if model.placement_rot_identity[i] {
-                SE3::new(r, p.translation)
+                let coordinate = match axis {
+                    Axis::X => Some(0),
+                    Axis::Y => Some(1),
+                    Axis::Z => Some(2),
+                    Axis::Unit(_) => None,
+                };
+                if let Some(a) = coordinate {
+                    let (s, c) = angle.sin_cos();
+                    let k = RotKind::axis(a, c, s);
+                    return (SE3::new(k.matrix(), p.translation), k);
+                }
+                (SE3::new(axis.rotation(angle), p.translation), RotKind::General)
             } else {
-                SE3::new(p.rotation * r, p.translation)
+                (SE3::new(p.rotation * axis.rotation(angle), p.translation), RotKind::General)
             }
         }
-        JointType::Fixed => *p,
+        JointType::Fixed => (*p, RotKind::General),
         JointType::FreeFlyer => {
             let x = body.joint.transform(&q[body.idx_q..body.idx_q + 7]);
             if model.placement_rot_identity[i] && p.translation.norm_squared() == 0.0 {
-                x
+                (x, RotKind::General)
             } else {
-                *p * x
+                (*p * x, RotKind::General)
             }
         }
     }
@@ -43,10 +57,11 @@ pub fn forward_kinematics(
     data.check(model)?;
     check_q(model, q)?;
     for (i, b) in model.bodies().iter().enumerate() {
-        let li = joint_placement(model, i, b, q);
+        let (li, k) = joint_placement(model, i, b, q);
         data.li_m_i[i] = li;
+        data.li_rot[i] = k;
         data.o_m_i[i] = match b.parent {
-            Some(p) => data.o_m_i[p] * li,
+            Some(p) => compose(&data.o_m_i[p], &li, k),
             None => li,
         };
     }
@@ -92,7 +107,7 @@ fn fk_second_order(
         check_len("a", a.len(), model.nv())?;
     }
     for (i, b) in model.bodies().iter().enumerate() {
-        let li = joint_placement(model, i, b, q);
+        let (li, k) = joint_placement(model, i, b, q);
         let nvj = b.joint.nv();
         let vj = b.joint.joint_velocity(&v[b.idx_v..b.idx_v + nvj]);
         let aj = match a {
@@ -100,11 +115,12 @@ fn fk_second_order(
             None => Motion::zero(),
         };
         data.li_m_i[i] = li;
+        data.li_rot[i] = k;
         match b.parent {
             Some(p) => {
-                data.o_m_i[i] = data.o_m_i[p] * li;
-                let vi = li.inv_act_motion(&data.v[p]) + vj;
-                data.a[i] = li.inv_act_motion(&data.a[p]) + aj + vi.cross(&vj);
+                data.o_m_i[i] = compose(&data.o_m_i[p], &li, k);
+                let vi = inv_act_motion(&li, k, &data.v[p]) + vj;
+                data.a[i] = inv_act_motion(&li, k, &data.a[p]) + aj + vi.cross(&vj);
                 data.v[i] = vi;
             }
             None => {

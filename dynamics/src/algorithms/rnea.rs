@@ -4,6 +4,7 @@ use super::kinematics::joint_placement;
 use crate::configuration::{check_len, check_q};
 use crate::data::Data;
 use crate::error::ModelError;
+use crate::joint_transform::{act_force, inv_act_motion};
 use crate::model::Model;
 use crate::spatial::{Force, Motion};
 use nalgebra::{DVector, Vector3};
@@ -99,7 +100,7 @@ pub(crate) fn rnea_impl<'a>(
     let a_world = Motion::new(Vector3::zeros(), -gravity);
     let bodies = model.bodies();
     for (i, b) in bodies.iter().enumerate() {
-        let li = joint_placement(model, i, b, q);
+        let (li, k) = joint_placement(model, i, b, q);
         let nvj = b.joint.nv();
         let vj = b.joint.joint_velocity(&v[b.idx_v..b.idx_v + nvj]);
         let aj = match a {
@@ -108,14 +109,15 @@ pub(crate) fn rnea_impl<'a>(
         };
         let (vi, ai) = match b.parent {
             Some(p) => {
-                let vi = li.inv_act_motion(&data.v[p]) + vj;
-                let ai = li.inv_act_motion(&data.a_gf[p]) + aj + vi.cross(&vj);
+                let vi = inv_act_motion(&li, k, &data.v[p]) + vj;
+                let ai = inv_act_motion(&li, k, &data.a_gf[p]) + aj + vi.cross(&vj);
                 (vi, ai)
             }
             // The root's own velocity is vj, so v × vj vanishes.
-            None => (vj, li.inv_act_motion(&a_world) + aj),
+            None => (vj, inv_act_motion(&li, k, &a_world) + aj),
         };
         data.li_m_i[i] = li;
+        data.li_rot[i] = k;
         data.v[i] = vi;
         data.a_gf[i] = ai;
         let mut f = if model.massless[i] {
@@ -135,7 +137,7 @@ pub(crate) fn rnea_impl<'a>(
             data.tau[b.idx_v + k] = b.joint.project_force(k, &f);
         }
         if let Some(p) = b.parent {
-            let fp = data.li_m_i[i].act_force(&f);
+            let fp = act_force(&data.li_m_i[i], data.li_rot[i], &f);
             data.f[p] += fp;
         }
     }

@@ -103,17 +103,22 @@ impl Inertia {
         let wi = wx * self.rotational;
         // ω×Ī − Īω× = wi + wiᵀ (Ī symmetric, ω× skew).
         let mut rot = wi + wi.transpose();
-        // −(u×h× + h×u×) = 2 (u·h) I − h uᵀ − u hᵀ.
-        let uh = u.dot(&self.h);
-        for i in 0..3 {
-            for j in 0..3 {
-                rot[(i, j)] -= self.h[i] * u[j] + u[i] * self.h[j];
+        let mut h = w.cross(&self.h);
+        // The linear terms vanish for a pure rotation (every revolute joint velocity).
+        if *u != Vector3::zeros() {
+            // −(u×h× + h×u×) = 2 (u·h) I − h uᵀ − u hᵀ.
+            let uh = u.dot(&self.h);
+            for i in 0..3 {
+                for j in 0..3 {
+                    rot[(i, j)] -= self.h[i] * u[j] + u[i] * self.h[j];
+                }
+                rot[(i, i)] += 2.0 * uh;
             }
-            rot[(i, i)] += 2.0 * uh;
+            h += u * self.mass;
         }
         Inertia {
             mass: 0.0,
-            h: w.cross(&self.h) + u * self.mass,
+            h,
             rotational: rot,
         }
     }

@@ -1,0 +1,348 @@
+//! `dr-ipm`: the thesis's primal-dual interior point method with dual regularisation
+//! ((3.2)–(3.12), Fig. 3.2, annex D.1).
+//!
+//! Mehrotra predictor–corrector with σ = (μ_aff/μ)³, one step length α̂ for all variables with
+//! Andrei's fraction to the boundary τ = max(0.995, 1 − μ), and annex D.1's starting point.
+//! The Newton systems are solved in reduced quasi-definite form ([`kkt`]) by LDLᵀ with the
+//! regularisation δ, and refined against the unregularised matrix. The iteration stops on
+//! the suite's own optimality metrics (DESIGN.md) of the unscaled iterate, and recognises
+//! primal and dual infeasibility from certificates built from the iterates.
+
+mod data;
+mod kkt;
+mod settings;
+mod variables;
+
+pub use settings::{IpmSettings, IpmStart};
+
+use std::time::Instant;
+
+use crate::ldl::PivotRegularization;
+use crate::{Metrics, MetricsWork, Qp, Settings, Solver, SolverError, SolverOutput, Status, WarmStart};
+
+use data::IpmData;
+use kkt::Kkt;
+use variables::Iterate;
+
+/// KKT dimension up to which the dense factorisation is used by default. Chosen from the
+/// `kkt_backend` Criterion benchmark (benches/solvers.rs): see the solver README.
+pub const DENSE_LIMIT: usize = 60;
+
+/// The dual-regularised interior point solver.
+pub struct DrIpm {
+    settings: IpmSettings,
+    common: Settings,
+    state: Option<State>,
+    warm: Option<WarmStart>,
+}
+
+struct State {
+    qp: Qp,
+    data: IpmData,
+    kkt: Kkt,
+    it: Iterate,
+    metrics: MetricsWork,
+    out: SolverOutput,
+    best: BestPoint,
+}
+
+/// A copy of the best unscaled point met during a solve (buffers sized once).
+struct BestPoint {
+    x: Vec<f64>,
+    y: Vec<f64>,
+    z: Vec<f64>,
+    z_box: Vec<f64>,
+    iteration: u32,
+}
+
+impl BestPoint {
+    fn new(out: &SolverOutput) -> Self {
+        Self {
+            x: out.x.clone(),
+            y: out.y.clone(),
+            z: out.z.clone(),
+            z_box: out.z_box.clone(),
+            iteration: 0,
+        }
+    }
+
+    fn copy_point(&mut self, out: &SolverOutput, iteration: u32) {
+        self.x.copy_from_slice(&out.x);
+        self.y.copy_from_slice(&out.y);
+        self.z.copy_from_slice(&out.z);
+        self.z_box.copy_from_slice(&out.z_box);
+        self.iteration = iteration;
+    }
+
+    fn restore_into(&self, out: &mut SolverOutput) {
+        out.x.copy_from_slice(&self.x);
+        out.y.copy_from_slice(&self.y);
+        out.z.copy_from_slice(&self.z);
+        out.z_box.copy_from_slice(&self.z_box);
+    }
+}
+
+impl Default for DrIpm {
+    fn default() -> Self {
+        Self::new(IpmSettings::default())
+    }
+}
+
+impl DrIpm {
+    /// A solver with the given options.
+    pub fn new(settings: IpmSettings) -> Self {
+        Self {
+            settings,
+            common: Settings::default(),
+            state: None,
+            warm: None,
+        }
+    }
+
+    /// The options.
+    pub fn settings(&self) -> &IpmSettings {
+        &self.settings
+    }
+
+    /// Whether the last setup chose the dense factorisation.
+    pub fn uses_dense(&self) -> Option<bool> {
+        self.state.as_ref().map(|s| s.kkt.is_dense())
+    }
+}
+
+impl Solver for DrIpm {
+    fn name(&self) -> &'static str {
+        "dr-ipm"
+    }
+
+    fn setup(&mut self, qp: &Qp, settings: &Settings) -> Result<(), SolverError> {
+        settings.validate()?;
+        self.settings.validate()?;
+        self.common = settings.clone();
+        self.warm = None;
+        let data = IpmData::new(qp, self.settings.scaling_iterations);
+        let kkt = Kkt::new(
+            &data,
+            self.settings.backend,
+            self.settings.delta,
+            PivotRegularization {
+                epsilon: self.settings.dynamic_eps,
+                delta: self.settings.dynamic_delta,
+            },
+        )
+        .map_err(SolverError::SetupFailed)?;
+        let it = Iterate::new(&data, kkt.dim);
+        let out = SolverOutput {
+            x: vec![0.0; qp.n()],
+            y: vec![0.0; qp.n_eq()],
+            z: vec![0.0; qp.n_ineq()],
+            z_box: vec![0.0; qp.n()],
+            ..SolverOutput::default()
+        };
+        self.state = Some(State {
+            qp: qp.clone(),
+            metrics: MetricsWork::new(qp),
+            data,
+            kkt,
+            it,
+            best: BestPoint::new(&out),
+            out,
+        });
+        Ok(())
+    }
+
+    fn update(&mut self, qp: &Qp) -> Result<(), SolverError> {
+        let state = self.state.as_mut().ok_or(SolverError::NotSetUp)?;
+        if !state.qp.same_structure(qp) {
+            return Err(SolverError::PatternMismatch);
+        }
+        state.data = IpmData::new(qp, self.settings.scaling_iterations);
+        state.kkt.reload(&state.data);
+        state.qp = qp.clone();
+        Ok(())
+    }
+
+    fn warm_start(&mut self, start: &WarmStart) -> bool {
+        if self.settings.start == IpmStart::Warm {
+            self.warm = Some(start.clone());
+            true
+        } else {
+            false
+        }
+    }
+
+    fn solve(&mut self) -> SolverOutput {
+        let Some(state) = self.state.as_mut() else {
+            return SolverOutput {
+                status: Some(Status::NumericalError),
+                message: Some("solve called before setup".into()),
+                ..SolverOutput::default()
+            };
+        };
+        let warm = self.warm.take();
+        run(state, &self.settings, &self.common, warm.as_ref());
+        state.out.clone()
+    }
+}
+
+/// Tolerances the iteration stops on.
+struct Tolerances {
+    abs: f64,
+    rel: f64,
+}
+
+impl Tolerances {
+    fn accept(&self, m: &crate::Metrics, scale: f64) -> bool {
+        m.within(self.abs + self.rel * scale)
+    }
+}
+
+/// Unscales the iterate into `out`, evaluates the metrics on the original problem and builds
+/// the scaled residuals from the same vectors.
+fn evaluate(qp: &Qp, data: &IpmData, it: &mut Iterate, metrics: &mut MetricsWork, out: &mut SolverOutput) -> Metrics {
+    it.unscale(data, out);
+    let m = metrics.evaluate(qp, &out.x, &out.y, &out.z, &out.z_box);
+    it.residuals(data, qp, metrics, out);
+    m
+}
+
+/// Iterations without a 1 % improvement of the best residual after which the solve stops.
+const STALL_ITERATIONS: u32 = 10;
+
+/// The interior point loop (Fig. 3.2).
+fn run(state: &mut State, opts: &IpmSettings, common: &Settings, warm: Option<&WarmStart>) {
+    let start = Instant::now();
+    let tol = Tolerances {
+        abs: common.eps_abs.unwrap_or(opts.default_eps_abs),
+        rel: common.eps_rel.unwrap_or(0.0),
+    };
+    let max_iter = common.max_iterations.unwrap_or(opts.default_max_iterations);
+    let State {
+        qp,
+        data,
+        kkt,
+        it,
+        metrics,
+        out,
+        best,
+    } = state;
+    let rel_scale = rel_scale(qp);
+    let target = tol.abs + tol.rel * rel_scale;
+    out.message = None;
+    out.factorizations = 0;
+    kkt.delta = opts.delta;
+
+    let started = match (opts.start, warm) {
+        (IpmStart::Warm, Some(w)) => it.warm_start(data, w, opts.warm_margin),
+        _ => false,
+    };
+    if !started {
+        it.thesis_start();
+        if data.m > 0 {
+            // Annex D.1: one affine step from x = 0, y = 0, s = z = 1, then s, z ← max(1, |·|).
+            evaluate(qp, data, it, metrics, out);
+            if !factorize(data, kkt, it, out) {
+                return finish(out, Status::NumericalError, 0, "factorisation failed at the start");
+            }
+            it.newton(data, kkt, opts, false, 0.0);
+            it.thesis_finish_start();
+        }
+    }
+
+    // The best iterate so far (largest of the three residuals), returned when the method stops
+    // without meeting the tolerance.
+    let mut best_score = f64::INFINITY;
+    let mut since_best = 0;
+    let mut stalled_steps = 0;
+    let mut k = 0;
+    let (status, message) = loop {
+        let m = evaluate(qp, data, it, metrics, out);
+        if common.verbose {
+            eprintln!(
+                "dr-ipm {k:4} primal {:9.3e} dual {:9.3e} gap {:9.3e} mu {:9.3e} delta {:8.1e}",
+                m.primal_residual,
+                m.dual_residual,
+                m.duality_gap,
+                it.mu(),
+                kkt.delta
+            );
+        }
+        let score = m.primal_residual.max(m.dual_residual).max(m.duality_gap);
+        if !score.is_finite() {
+            break (Status::NumericalError, "the iterate is not finite");
+        }
+        if tol.accept(&m, rel_scale) {
+            best.copy_point(out, k);
+            break (Status::Solved, "");
+        }
+        if score < 0.99 * best_score {
+            best_score = score;
+            since_best = 0;
+            best.copy_point(out, k);
+        } else {
+            since_best += 1;
+        }
+        if m.primal_residual > target && it.primal_infeasible(data, opts.infeasibility_tol) {
+            it.certificate_primal(data, out);
+            best.copy_point(out, k);
+            break (Status::PrimalInfeasible, "");
+        }
+        if it.dual_infeasible(data, opts.infeasibility_tol) {
+            it.certificate_dual(data, out);
+            best.copy_point(out, k);
+            break (Status::DualInfeasible, "");
+        }
+        if k == max_iter {
+            break (Status::MaxIterations, "");
+        }
+        if common.time_limit.is_some_and(|limit| start.elapsed() >= limit) {
+            break (Status::TimeLimit, "");
+        }
+        if since_best >= STALL_ITERATIONS && it.mu() < target {
+            break (Status::NumericalError, "stalled: the residuals stopped decreasing");
+        }
+        if !factorize(data, kkt, it, out) {
+            break (Status::NumericalError, "the KKT factorisation failed");
+        }
+        let alpha = it.mehrotra_step(data, kkt, opts);
+        if !alpha.is_finite() {
+            break (Status::NumericalError, "the Newton direction is not finite");
+        }
+        stalled_steps = if alpha < 1e-10 { stalled_steps + 1 } else { 0 };
+        k += 1;
+        if stalled_steps >= 5 {
+            break (Status::NumericalError, "no progress: step lengths vanish");
+        }
+    };
+    // Hand back the best point met (the last one when the method succeeded).
+    best.restore_into(out);
+    let its = k;
+    finish(out, status, its, message);
+}
+
+/// Scale of the relative tolerance: the largest data norm.
+fn rel_scale(qp: &Qp) -> f64 {
+    let inf = |v: &[f64]| v.iter().filter(|x| x.is_finite()).fold(0.0f64, |m, x| m.max(x.abs()));
+    1.0_f64.max(inf(qp.q())).max(inf(qp.b())).max(inf(qp.h()))
+}
+
+/// Factors the KKT matrix for the current iterate, raising δ if a pivot breaks down.
+fn factorize(data: &IpmData, kkt: &mut Kkt, it: &mut Iterate, out: &mut SolverOutput) -> bool {
+    it.prepare(data, kkt);
+    for _ in 0..4 {
+        out.factorizations += 1;
+        if kkt.factorize() {
+            return true;
+        }
+        kkt.delta *= 100.0;
+    }
+    false
+}
+
+fn finish(out: &mut SolverOutput, status: Status, iterations: u32, message: &str) {
+    out.status = Some(status);
+    out.iterations = iterations;
+    if !message.is_empty() {
+        out.message = Some(message.to_string());
+    }
+}

@@ -1,0 +1,88 @@
+//! Settings of the dual-regularised interior point method.
+
+use serde::{Deserialize, Serialize};
+
+use crate::ldl::LdlBackend;
+use crate::SolverError;
+
+/// How the interior point starts.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum IpmStart {
+    /// Annex D.1: x = 0, y = 0, s = z = 1, one affine step, then s, z ← max(1, |·|).
+    Thesis,
+    /// From a warm start when one is given (x, y kept; s and z pushed away from zero by
+    /// [`IpmSettings::warm_margin`]), otherwise as [`IpmStart::Thesis`].
+    Warm,
+}
+
+/// Options of [`crate::DrIpm`] beyond the common [`crate::Settings`].
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct IpmSettings {
+    /// Absolute tolerance when the common settings leave it to the solver.
+    pub default_eps_abs: f64,
+    /// Iteration limit when the common settings leave it to the solver.
+    pub default_max_iterations: u32,
+    /// Dual regularisation δ of the Newton matrix (thesis (3.2)–(3.5)): +δ on the primal
+    /// block, −δ on the dual blocks, so that the matrix is quasi-definite.
+    pub delta: f64,
+    /// Pivots below this magnitude (or of the wrong sign) are replaced during factorisation.
+    pub dynamic_eps: f64,
+    /// Value given to a replaced pivot.
+    pub dynamic_delta: f64,
+    /// Iterative-refinement steps against the unregularised Newton matrix (at most).
+    pub refinement_max: u32,
+    /// Refinement stops when the residual falls below this relative tolerance.
+    pub refinement_tol: f64,
+    /// Ruiz equilibration passes (0: no scaling).
+    pub scaling_iterations: usize,
+    /// Factorisation backend (dense below a size, sparse above).
+    pub backend: LdlBackend,
+    /// Starting point.
+    pub start: IpmStart,
+    /// Lower limit on s and z when starting from a warm start.
+    pub warm_margin: f64,
+    /// Relative tolerance of the infeasibility certificates.
+    pub infeasibility_tol: f64,
+}
+
+impl Default for IpmSettings {
+    fn default() -> Self {
+        Self {
+            default_eps_abs: 1e-8,
+            default_max_iterations: 200,
+            delta: 1e-8,
+            dynamic_eps: 1e-13,
+            dynamic_delta: 2e-7,
+            refinement_max: 10,
+            refinement_tol: 1e-14,
+            scaling_iterations: 10,
+            backend: LdlBackend::Auto(crate::ipm::DENSE_LIMIT),
+            start: IpmStart::Thesis,
+            warm_margin: 1e-2,
+            infeasibility_tol: 1e-9,
+        }
+    }
+}
+
+impl IpmSettings {
+    /// Checks the values.
+    pub fn validate(&self) -> Result<(), SolverError> {
+        let bad = |why: &str| Err(SolverError::InvalidSettings(why.to_string()));
+        if !(self.delta > 0.0 && self.delta < 1.0) {
+            return bad("delta must lie in (0, 1)");
+        }
+        if !(self.default_eps_abs > 0.0) {
+            return bad("default_eps_abs must be positive");
+        }
+        if !(self.dynamic_eps >= 0.0 && self.dynamic_delta >= 0.0) {
+            return bad("dynamic regularisation values must be non-negative");
+        }
+        if !(self.warm_margin > 0.0) {
+            return bad("warm_margin must be positive");
+        }
+        if !(self.infeasibility_tol > 0.0) {
+            return bad("infeasibility_tol must be positive");
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,252 @@
+//! Optimality metrics, exactly as qpbenchmark and qpsolvers define them, and the tolerance
+//! profiles that judge them. Every solver of the suite is judged by [`MetricsWork::evaluate`].
+
+use serde::{Deserialize, Serialize};
+
+use crate::qp::dot;
+use crate::{Qp, Status};
+
+/// Primal residual, dual residual, duality gap and objective of a candidate solution.
+///
+/// - primal residual = max(‖Ax−b‖∞, max(Gx−h)⁺, max(lb−x)⁺, max(x−ub)⁺)
+/// - dual residual = ‖Px + q + Aᵀy + Gᵀz + z_box‖∞
+/// - duality gap = |xᵀPx + qᵀx + bᵀy + hᵀz + lbᵀz_box⁻ + ubᵀz_box⁺| over finite bounds
+///
+/// Rows of `G` whose `h` is `+∞` never bind; they are left out of both the primal residual and
+/// the gap (their `z` must be zero, and a non-zero `z` there shows in the dual residual).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Metrics {
+    /// Primal residual.
+    pub primal_residual: f64,
+    /// Dual residual.
+    pub dual_residual: f64,
+    /// Duality gap.
+    pub duality_gap: f64,
+    /// Objective ½ xᵀPx + qᵀx.
+    pub objective: f64,
+}
+
+impl Metrics {
+    /// Metrics of "no solution": every residual infinite.
+    pub const NONE: Metrics = Metrics {
+        primal_residual: f64::INFINITY,
+        dual_residual: f64::INFINITY,
+        duality_gap: f64::INFINITY,
+        objective: f64::NAN,
+    };
+
+    /// Whether all three residuals are within `tol`.
+    pub fn within(&self, tol: f64) -> bool {
+        self.primal_residual <= tol && self.dual_residual <= tol && self.duality_gap <= tol
+    }
+}
+
+/// qpbenchmark's tolerance profiles.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub enum ToleranceProfile {
+    /// 1e-9 on the three residuals; solvers asked for eps_abs = 1e-9, eps_rel = 0.
+    High,
+    /// 1e-6.
+    Mid,
+    /// 1e-3.
+    Low,
+    /// Each solver's own settings; judged at 1 (qpbenchmark's default profile).
+    Default,
+}
+
+impl ToleranceProfile {
+    /// All four, in report order.
+    pub const ALL: [ToleranceProfile; 4] = [Self::High, Self::Mid, Self::Low, Self::Default];
+
+    /// The tolerance at which results are judged.
+    pub fn tolerance(self) -> f64 {
+        match self {
+            Self::High => 1e-9,
+            Self::Mid => 1e-6,
+            Self::Low => 1e-3,
+            Self::Default => 1.0,
+        }
+    }
+
+    /// The absolute tolerance solvers are asked for (`None`: their own default).
+    pub fn solver_tolerance(self) -> Option<f64> {
+        match self {
+            Self::Default => None,
+            p => Some(p.tolerance()),
+        }
+    }
+
+    /// Name used on the command line and in reports.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::High => "high",
+            Self::Mid => "mid",
+            Self::Low => "low",
+            Self::Default => "default",
+        }
+    }
+
+    /// Parses a name of [`ToleranceProfile::name`].
+    pub fn from_name(s: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|p| p.name() == s)
+    }
+
+    /// qpbenchmark's success: the solver reports solved and all three residuals are within
+    /// the profile's tolerance.
+    pub fn success(self, status: Status, metrics: &Metrics) -> bool {
+        status == Status::Solved && metrics.within(self.tolerance())
+    }
+}
+
+/// Buffers for computing [`Metrics`] without allocating (a solver can call it every iteration).
+#[derive(Clone, Debug, Default)]
+pub struct MetricsWork {
+    /// After [`MetricsWork::evaluate`]: the dual residual vector Px + q + Aᵀy + Gᵀz + z_box.
+    dual: Vec<f64>,
+    /// After evaluate: A x − b.
+    eq: Vec<f64>,
+    /// After evaluate: G x − h (rows with h = +∞ hold −∞).
+    ineq: Vec<f64>,
+}
+
+impl MetricsWork {
+    /// Buffers sized for `qp`.
+    pub fn new(qp: &Qp) -> Self {
+        Self {
+            dual: vec![0.0; qp.n()],
+            eq: vec![0.0; qp.n_eq()],
+            ineq: vec![0.0; qp.n_ineq()],
+        }
+    }
+
+    /// The dual residual vector of the last evaluation.
+    pub fn dual_vector(&self) -> &[f64] {
+        &self.dual
+    }
+
+    /// The equality residual A x − b of the last evaluation.
+    pub fn eq_vector(&self) -> &[f64] {
+        &self.eq
+    }
+
+    /// The inequality values G x − h of the last evaluation.
+    pub fn ineq_vector(&self) -> &[f64] {
+        &self.ineq
+    }
+
+    /// Computes the metrics of `(x, y, z, z_box)` on `qp`. Vectors of the wrong length give
+    /// [`Metrics::NONE`].
+    pub fn evaluate(&mut self, qp: &Qp, x: &[f64], y: &[f64], z: &[f64], z_box: &[f64]) -> Metrics {
+        let n = qp.n();
+        if x.len() != n || y.len() != qp.n_eq() || z.len() != qp.n_ineq() || z_box.len() != n {
+            return Metrics::NONE;
+        }
+        if self.dual.len() != n || self.eq.len() != qp.n_eq() || self.ineq.len() != qp.n_ineq() {
+            *self = Self::new(qp);
+        }
+        let mut primal: f64 = 0.0;
+        // Equalities.
+        self.eq.iter_mut().zip(qp.b()).for_each(|(ri, bi)| *ri = -bi);
+        qp.a().mul_add(1.0, x, &mut self.eq);
+        primal = self.eq.iter().fold(primal, |m, v| m.max(v.abs()));
+        // Inequalities.
+        self.ineq.iter_mut().zip(qp.h()).for_each(|(ri, hi)| *ri = -hi);
+        qp.g().mul_add(1.0, x, &mut self.ineq);
+        for (r, &h) in self.ineq.iter().zip(qp.h()) {
+            if h.is_finite() {
+                primal = primal.max(*r);
+            }
+        }
+        // Bounds.
+        for i in 0..n {
+            primal = primal.max(qp.lb()[i] - x[i]).max(x[i] - qp.ub()[i]);
+        }
+        // Dual residual.
+        let d = &mut self.dual;
+        d.iter_mut().for_each(|v| *v = 0.0);
+        qp.p().mul_add(1.0, x, d);
+        let xpx = dot(x, d);
+        let qx = dot(qp.q(), x);
+        for i in 0..n {
+            d[i] += qp.q()[i] + z_box[i];
+        }
+        qp.a().tmul_add(1.0, y, d);
+        qp.g().tmul_add(1.0, z, d);
+        let dual = d.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        // Duality gap.
+        let mut gap = xpx + qx + dot(qp.b(), y);
+        for (&h, &zi) in qp.h().iter().zip(z) {
+            if h.is_finite() {
+                gap += h * zi;
+            }
+        }
+        for i in 0..n {
+            let zb = z_box[i];
+            if zb < 0.0 && qp.lb()[i].is_finite() {
+                gap += qp.lb()[i] * zb;
+            }
+            if zb > 0.0 && qp.ub()[i].is_finite() {
+                gap += qp.ub()[i] * zb;
+            }
+        }
+        let nan_to_inf = |v: f64| if v.is_nan() { f64::INFINITY } else { v };
+        Metrics {
+            primal_residual: nan_to_inf(primal),
+            dual_residual: nan_to_inf(dual),
+            duality_gap: nan_to_inf(gap.abs()),
+            objective: 0.5 * xpx + qx,
+        }
+    }
+}
+
+/// Computes the metrics of a candidate solution (allocates its buffers; solvers that evaluate
+/// every iteration keep a [`MetricsWork`]).
+pub fn compute_metrics(qp: &Qp, x: &[f64], y: &[f64], z: &[f64], z_box: &[f64]) -> Metrics {
+    MetricsWork::new(qp).evaluate(qp, x, y, z, z_box)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::CscMatrix;
+
+    #[test]
+    fn metrics_of_known_solution() {
+        // min ½(x0² + x1²) - x0  s.t. x0 + x1 = 1, x1 ≤ 0.2, x0 ≤ 0.7 (bound).
+        // Optimum: x = (0.7, 0.3)? x1 ≤ 0.2 binds first: x = (0.8, 0.2) violates ub 0.7.
+        // Take x = (0.7, 0.3) infeasible for G; use metrics to see the primal residual.
+        let qp = Qp::builder(CscMatrix::identity(2), vec![-1.0, 0.0])
+            .equalities(CscMatrix::from_dense(1, 2, &[1.0, 1.0]).unwrap(), vec![1.0])
+            .inequalities(CscMatrix::from_dense(1, 2, &[0.0, 1.0]).unwrap(), vec![0.2])
+            .bounds(vec![f64::NEG_INFINITY; 2], vec![0.7, f64::INFINITY])
+            .build()
+            .unwrap();
+        let m = compute_metrics(&qp, &[0.7, 0.3], &[0.0], &[0.0], &[0.0, 0.0]);
+        assert!((m.primal_residual - 0.1).abs() < 1e-15);
+        // Dual residual of zero multipliers: ‖Px + q‖ = ‖(-0.3, 0.3)‖ = 0.3.
+        assert!((m.dual_residual - 0.3).abs() < 1e-15);
+        // A true KKT point does not exist here (infeasible: x0 ≤ 0.7, x1 ≤ 0.2, x0 + x1 = 1).
+        // Check the gap formula on multipliers: y = 1, z = 2, z_box = (3, 0).
+        let m = compute_metrics(&qp, &[0.7, 0.3], &[1.0], &[2.0], &[3.0, 0.0]);
+        let expected = (0.49 + 0.09) - 0.7 + 1.0 + 0.2 * 2.0 + 0.7 * 3.0;
+        assert!((m.duality_gap - expected).abs() < 1e-14);
+        assert!((m.objective - (0.29 - 0.7)).abs() < 1e-15);
+    }
+
+    #[test]
+    fn kkt_point_has_zero_metrics() {
+        // min ½ x² - 2x  s.t. x ≤ 1 (bound): x = 1, z_box = 1 (upper bound active).
+        let qp = Qp::builder(CscMatrix::identity(1), vec![-2.0])
+            .bounds(vec![f64::NEG_INFINITY], vec![1.0])
+            .build()
+            .unwrap();
+        let m = compute_metrics(&qp, &[1.0], &[], &[], &[1.0]);
+        assert_eq!(m.primal_residual, 0.0);
+        assert_eq!(m.dual_residual, 0.0);
+        assert_eq!(m.duality_gap, 0.0);
+        assert!(ToleranceProfile::High.success(Status::Solved, &m));
+        assert!(!ToleranceProfile::High.success(Status::MaxIterations, &m));
+        // Wrong lengths: no metrics.
+        assert_eq!(compute_metrics(&qp, &[1.0, 2.0], &[], &[], &[1.0]).primal_residual, f64::INFINITY);
+    }
+}
