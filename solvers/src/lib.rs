@@ -24,6 +24,7 @@ mod matfile;
 mod metrics;
 mod osqp_adapter;
 mod qp;
+pub mod random;
 mod scaling;
 mod settings;
 mod solution;

@@ -53,6 +53,9 @@ pub struct MarosProblem {
     pub name: String,
     /// The problem in standard form.
     pub qp: Qp,
+    /// The constant `r` of the objective ½xᵀPx + qᵀx + r (not part of [`Qp`]; the published
+    /// optimal values include it).
+    pub offset: f64,
 }
 
 /// Which problems of the folder a benchmark uses.
@@ -104,6 +107,13 @@ pub fn load(path: &Path) -> Result<MarosProblem, MarosError> {
     let a = mat.sparse("A")?;
     let l: Vec<f64> = mat.vector("l")?.into_iter().map(to_inf).collect();
     let u: Vec<f64> = mat.vector("u")?.into_iter().map(to_inf).collect();
+    let offset = match mat.get("r") {
+        Some(_) => mat.scalar("r")?,
+        None => 0.0,
+    };
+    if !offset.is_finite() {
+        return Err(invalid(format!("the objective constant r = {offset} is not finite")));
+    }
     let n = mat.scalar("n")?;
     let m = mat.scalar("m")?;
     if n.fract() != 0.0 || m.fract() != 0.0 || n < 0.0 || m < 0.0 {
@@ -177,11 +187,10 @@ pub fn load(path: &Path) -> Result<MarosProblem, MarosError> {
             name: name.clone(),
             source,
         })?;
-    Ok(MarosProblem { name, qp })
+    Ok(MarosProblem { name, qp, offset })
 }
 
-/// The `.mat` problem files of `dir`, sorted by name (`VALUES.mat`, which holds reference
-/// objectives and not a problem, is left out).
+/// The `.mat` problem files of `dir`, sorted by name.
 pub fn problem_files(dir: &Path) -> Result<Vec<PathBuf>, MarosError> {
     let entries = std::fs::read_dir(dir).map_err(|source| MarosError::Io {
         path: dir.display().to_string(),
@@ -190,7 +199,6 @@ pub fn problem_files(dir: &Path) -> Result<Vec<PathBuf>, MarosError> {
     let mut files: Vec<PathBuf> = entries
         .filter_map(|e| e.ok().map(|e| e.path()))
         .filter(|p| p.extension().is_some_and(|e| e == "mat"))
-        .filter(|p| p.file_stem().is_some_and(|s| s != "VALUES"))
         .collect();
     files.sort();
     Ok(files)

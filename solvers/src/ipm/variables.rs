@@ -8,6 +8,9 @@ use super::data::IpmData;
 use super::kkt::Kkt;
 use super::IpmSettings;
 
+/// Smallest fraction-to-the-boundary margin 1 − τ (see [`Iterate::mehrotra_step`]).
+const MIN_MARGIN: f64 = 1e-14;
+
 /// Iterate, directions, residuals and scratch; every buffer sized once.
 pub(crate) struct Iterate {
     pub x: Vec<f64>,
@@ -257,8 +260,11 @@ impl Iterate {
         let sigma = (mu_aff / mu).clamp(0.0, 1.0).powi(3);
         // Corrector (3.9).
         self.newton(data, kkt, opts, true, sigma * mu);
-        // Andrei's fraction to the boundary and (3.7).
-        let tau = 0.995f64.max(1.0 - mu);
+        // Andrei's fraction to the boundary and (3.7): τ = max(0.995, 1 − μ), i.e. a margin
+        // 1 − τ = min(0.005, μ). Below 1e-14 the margin is held there: 1 − μ rounds to 1 in
+        // floating point, which would let s or z land exactly on zero.
+        let margin = 0.005f64.min(mu).max(MIN_MARGIN);
+        let tau = 1.0 - margin;
         let alpha = step_to_boundary(&self.s, &self.ds, tau).min(step_to_boundary(&self.z, &self.dz, tau));
         self.take_step(alpha);
         alpha
@@ -271,48 +277,81 @@ impl Iterate {
         axpy(alpha, &self.dz, &mut self.z);
     }
 
-    /// Whether (y, z) certifies primal infeasibility: Aᵀy + Ĝᵀz ≈ 0 with bᵀy + ĥᵀz < 0,
-    /// both relative to ‖(y, z)‖∞.
+    /// Whether the iterate (y, z), or the last dual step (Δy, Δz), certifies primal
+    /// infeasibility: Aᵀy + Ĝᵀz ≈ 0 with bᵀy + ĥᵀz < 0 and z ≥ 0, relative to ‖(y, z)‖∞
+    /// (Farkas: a feasible problem has no such vector).
     pub fn primal_infeasible(&mut self, data: &IpmData, eps: f64) -> bool {
-        let ny = norm_inf(&self.y).max(norm_inf(&self.z));
-        if ny == 0.0 {
-            return false;
+        let (y, z) = (std::mem::take(&mut self.y), std::mem::take(&mut self.z));
+        let on_iterate = self.farkas(data, &y, &z, eps);
+        self.y = y;
+        self.z = z;
+        let (dy, dz) = (std::mem::take(&mut self.dy), std::mem::take(&mut self.dz));
+        let on_step = !on_iterate && self.farkas(data, &dy, &dz, eps);
+        if on_step {
+            // The step is the certificate: it replaces the (abandoned) iterate.
+            self.y.copy_from_slice(&dy);
+            self.z.copy_from_slice(&dz);
         }
-        self.tmp_n.iter_mut().for_each(|v| *v = 0.0);
-        data.a.tmul_add(1.0, &self.y, &mut self.tmp_n);
-        data.ghat_tmul_add(&self.z, &mut self.tmp_n);
-        let r = norm_inf(&self.tmp_n);
-        let v = dot(&data.b, &self.y) + dot(&data.h_hat, &self.z);
-        r <= eps * ny && v < -eps.sqrt() * ny
+        self.dy = dy;
+        self.dz = dz;
+        on_iterate || on_step
     }
 
-    /// Whether x certifies dual infeasibility (an unbounded ray): Px ≈ 0, Ax ≈ 0, Ĝx ≤ ≈ 0 and
-    /// qᵀx < 0, relative to ‖x‖∞.
-    pub fn dual_infeasible(&mut self, data: &IpmData, eps: f64) -> bool {
-        let nx = norm_inf(&self.x);
-        if nx == 0.0 {
+    fn farkas(&mut self, data: &IpmData, y: &[f64], z: &[f64], eps: f64) -> bool {
+        let ny = norm_inf(y).max(norm_inf(z));
+        if ny == 0.0 || !ny.is_finite() || z.iter().any(|&v| v < -eps * ny) {
             return false;
         }
-        let qx = dot(&data.q, &self.x);
-        if qx >= -eps.sqrt() * nx {
+        let v = dot(&data.b, y) + dot(&data.h_hat, z);
+        if v >= -eps.sqrt() * ny {
             return false;
         }
         self.tmp_n.iter_mut().for_each(|v| *v = 0.0);
-        data.p.mul_add(1.0, &self.x, &mut self.tmp_n);
+        data.a.tmul_add(1.0, y, &mut self.tmp_n);
+        data.ghat_tmul_add(z, &mut self.tmp_n);
+        norm_inf(&self.tmp_n) <= eps * ny
+    }
+
+    /// Whether the iterate x, or the last primal step Δx, is an unbounded ray: Px ≈ 0, Ax ≈ 0,
+    /// Ĝx ≤ ≈ 0 and qᵀx < 0, relative to ‖x‖∞.
+    pub fn dual_infeasible(&mut self, data: &IpmData, eps: f64) -> bool {
+        let x = std::mem::take(&mut self.x);
+        let on_iterate = self.ray(data, &x, eps);
+        self.x = x;
+        let dx = std::mem::take(&mut self.dx);
+        let on_step = !on_iterate && self.ray(data, &dx, eps);
+        if on_step {
+            self.x.copy_from_slice(&dx);
+        }
+        self.dx = dx;
+        on_iterate || on_step
+    }
+
+    fn ray(&mut self, data: &IpmData, x: &[f64], eps: f64) -> bool {
+        let nx = norm_inf(x);
+        if nx == 0.0 || !nx.is_finite() {
+            return false;
+        }
+        if dot(&data.q, x) >= -eps.sqrt() * nx {
+            return false;
+        }
+        self.tmp_n.iter_mut().for_each(|v| *v = 0.0);
+        data.p.mul_add(1.0, x, &mut self.tmp_n);
         if norm_inf(&self.tmp_n) > eps * nx {
             return false;
         }
         self.tmp_e.iter_mut().for_each(|v| *v = 0.0);
-        data.a.mul_add(1.0, &self.x, &mut self.tmp_e);
+        data.a.mul_add(1.0, x, &mut self.tmp_e);
         if norm_inf(&self.tmp_e) > eps * nx {
             return false;
         }
         self.tmp_m.iter_mut().for_each(|v| *v = 0.0);
-        data.ghat_mul_add(&self.x, &mut self.tmp_m);
+        data.ghat_mul_add(x, &mut self.tmp_m);
         self.tmp_m.iter().all(|&v| v <= eps * nx)
     }
 
-    /// Writes the normalised primal-infeasibility certificate (y, z) into `out`.
+    /// Writes the normalised primal-infeasibility certificate (y, z) into `out` (after
+    /// [`Iterate::primal_infeasible`] returned true).
     pub fn certificate_primal(&mut self, data: &IpmData, out: &mut SolverOutput) {
         let ny = norm_inf(&self.y).max(norm_inf(&self.z));
         self.y.iter_mut().for_each(|v| *v /= ny);

@@ -1,0 +1,87 @@
+//! The Maros–Meszaros reader: dimensions after conversion and optimal objectives.
+//!
+//! Reference objectives: the optimal values published with the test set (Maros & Meszaros,
+//! "A repository of convex quadratic programming problems", Optimization Methods and Software
+//! 11–12, 1999, Table 1; the same values head the CUTEst SIF files). They include the
+//! objective constant r stored in each file. Each is also re-derived here by a Clarabel solve at
+//! the high profile.
+
+use std::path::PathBuf;
+
+use solvers::maros::{self, Subset};
+use solvers::{solve_once, solver_by_name, Settings, ToleranceProfile};
+
+fn data(name: &str) -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../data/maros_meszaros").join(format!("{name}.mat"))
+}
+
+#[test]
+fn converted_dimensions_match_the_files() {
+    // (name, n, equalities, inequality rows of G after splitting and dropping infinite sides)
+    for (name, n, me, mg) in [("HS21", 2, 0, 1), ("HS35", 3, 0, 1), ("QAFIRO", 32, 8, 19), ("DUALC1", 9, 1, 214)] {
+        let p = maros::load(&data(name)).unwrap();
+        assert_eq!((p.qp.n(), p.qp.n_eq(), p.qp.n_ineq()), (n, me, mg), "{name}");
+        assert!(Subset::Dense.contains(&p.qp));
+    }
+    // HS21: l = (10, 2, −50), u = (∞, 50, 50) on A = [10 −1; I]: one inequality 10x0 − x1 ≥ 10.
+    let hs21 = maros::load(&data("HS21")).unwrap();
+    assert_eq!(hs21.qp.g().to_rows(), vec![vec![-10.0, 1.0]]);
+    assert_eq!(hs21.qp.h(), &[-10.0]);
+    assert_eq!(hs21.qp.lb(), &[2.0, -50.0]);
+    assert_eq!(hs21.qp.ub(), &[50.0, 50.0]);
+    assert_eq!(hs21.offset, -100.0);
+}
+
+#[test]
+fn optimal_objectives_match_the_published_values() {
+    for (name, published) in [
+        ("HS21", -9.99599999e1),
+        ("HS35", 1.11111111e-1),
+        ("QAFIRO", -1.59078179e0),
+        ("DUALC1", 6.15525083e3),
+    ] {
+        let p = maros::load(&data(name)).unwrap();
+        for solver in ["dr-ipm", "clarabel"] {
+            let s = solve_once(solver_by_name(solver).unwrap(), &p.qp, &Settings::for_profile(ToleranceProfile::High));
+            assert_eq!(s.status, solvers::Status::Solved, "{solver} on {name}");
+            let f = s.metrics.objective + p.offset;
+            assert!(
+                (f - published).abs() <= 1e-8 * (1.0 + published.abs()) + 5e-9 * published.abs().max(1.0) * 10.0,
+                "{solver} on {name}: {f} vs published {published}"
+            );
+        }
+    }
+}
+
+#[test]
+fn bad_files_are_errors() {
+    let dir = std::env::temp_dir().join(format!("hqpbench-maros-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let bytes = std::fs::read(data("HS21")).unwrap();
+    for (i, cut) in [0usize, 50, 128, 140, bytes.len() - 3].into_iter().enumerate() {
+        let f = dir.join(format!("cut{i}.mat"));
+        std::fs::write(&f, &bytes[..cut]).unwrap();
+        assert!(maros::load(&f).is_err(), "truncated at {cut}");
+    }
+    let mut flipped = bytes.clone();
+    for b in flipped.iter_mut().skip(200).take(40) {
+        *b ^= 0x5a;
+    }
+    let f = dir.join("flipped.mat");
+    std::fs::write(&f, &flipped).unwrap();
+    assert!(maros::load(&f).is_err());
+    assert!(maros::load(&dir.join("missing.mat")).is_err());
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn the_dense_subset_has_the_qpbenchmark_size() {
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../data/maros_meszaros");
+    let files = maros::problem_files(&dir).unwrap();
+    assert_eq!(files.len(), 137);
+    let dense = files
+        .iter()
+        .filter(|f| maros::load(f).map(|p| Subset::Dense.contains(&p.qp)).unwrap_or(false))
+        .count();
+    assert_eq!(dense, 62);
+}
