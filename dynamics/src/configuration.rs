@@ -220,15 +220,14 @@ pub(crate) fn check_len(what: &'static str, got: usize, expected: usize) -> Resu
 /// finite) quaternion for each free flyer.
 pub(crate) fn check_q(model: &Model, q: &[f64]) -> Result<(), ModelError> {
     check_len("q", q.len(), model.nq())?;
-    for b in model.bodies() {
-        if let JointType::FreeFlyer = b.joint {
-            let n2: f64 = q[b.idx_q + 3..b.idx_q + 7].iter().map(|x| x * x).sum();
-            if !(n2 > 1e-12 && n2.is_finite()) {
-                return Err(ModelError::InvalidState(format!(
-                    "the quaternion of joint '{}' is zero or not finite",
-                    b.joint_name
-                )));
-            }
+    // A free flyer can only be the root (ModelBuilder::add_body), so its quaternion is q[3..7].
+    if model.is_floating_base() {
+        let n2 = q[3] * q[3] + q[4] * q[4] + q[5] * q[5] + q[6] * q[6];
+        if !(n2 > 1e-12 && n2.is_finite()) {
+            return Err(ModelError::InvalidState(format!(
+                "the quaternion of joint '{}' is zero or not finite",
+                model.bodies()[0].joint_name
+            )));
         }
     }
     Ok(())

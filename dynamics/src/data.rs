@@ -48,6 +48,9 @@ pub struct Data {
     /// O(N) algorithm), body coordinates.
     pub ic_dot: Vec<Inertia>,
 
+    /// Per body, the sum over the joints of its subtree of `Ȧ_G,j q̇_j` before the transform to
+    /// the COM frame, in body coordinates (thesis's O(N) algorithm).
+    pub bg_sub: Vec<Force>,
     /// Centroidal momentum matrix A_G, 6 × nv, rows [angular; linear] about the COM, world axes.
     pub ag: DMatrix<f64>,
     /// Centroidal momentum h_G = A_G v, [angular; linear].
@@ -114,6 +117,7 @@ impl Data {
             ddq: DVector::zeros(nv),
             ic: vec![Inertia::zero(); nb],
             ic_dot: vec![Inertia::zero(); nb],
+            bg_sub: vec![Force::zero(); nb],
             ag: DMatrix::zeros(6, nv),
             hg: Vector6::zeros(),
             bg: Vector6::zeros(),

@@ -5,7 +5,7 @@ use crate::configuration::{check_len, check_q};
 use crate::data::Data;
 use crate::error::ModelError;
 use crate::joint::JointType;
-use crate::joint_transform::{act_force, inv_act_motion};
+use crate::joint_transform::{act_articulated, act_force, inv_act_motion};
 use crate::model::Model;
 use crate::spatial::{Force, Motion};
 use nalgebra::{DVector, Vector3, Vector6};
@@ -97,8 +97,7 @@ pub fn aba<'a>(
         };
         if let Some(p) = b.parent {
             let x = &data.li_m_i[i];
-            let xf = x.dual_action_matrix();
-            let moved = xf * ia_a * xf.transpose();
+            let moved = act_articulated(x, data.li_rot[i], &ia_a);
             data.ia[p] += moved;
             let fp = act_force(x, data.li_rot[i], &pa_a);
             data.pa[p] += fp;

@@ -28,7 +28,10 @@ use super::rnea::rnea_impl;
 use crate::configuration::{check_len, check_q};
 use crate::data::Data;
 use crate::error::ModelError;
-use crate::joint_transform::{act_inertia, compose, inv_act_motion};
+use crate::joint::JointType;
+use crate::joint_transform::{
+    act_force, act_inertia, compose, inv_act_motion, joint_momentum, joint_variation,
+};
 use crate::model::Model;
 use crate::spatial::{Force, Inertia, SE3};
 use nalgebra::{DMatrix, Vector3, Vector6};
@@ -52,16 +55,33 @@ fn com_from_root_composite(model: &Model, data: &Data) -> Result<Vector3<f64>, M
     Ok(data.o_m_i[0].act_point(&(ic0.h / ic0.mass)))
 }
 
-/// Writes the A_G columns of joint `i`: `ᴳX_i* I_i^c S_i` (Fig. 4.2), G at `com`, world axes.
+/// Writes the A_G columns of joint `i`: `ᴳX_i* I_i^c S_i` (Fig. 4.2), G at `com`, world axes;
+/// returns their combination `Σ_k A_G,ik v_ik` with the joint's velocity coordinates `qd` (the
+/// joint's share of h_G, 4.11b).
 #[inline]
-fn write_columns(model: &Model, data: &mut Data, i: usize, com: &Vector3<f64>) {
+fn write_columns(
+    model: &Model,
+    data: &mut Data,
+    i: usize,
+    com: &Vector3<f64>,
+    qd: &[f64],
+) -> Force {
     let b = &model.bodies()[i];
     let x = &data.o_m_i[i];
     let xg = SE3::new(x.rotation, x.translation - com);
+    let mut h = Force::zero();
     for k in 0..b.joint.nv() {
-        let f = xg.act_force(&data.ic[i].mul_motion(&b.joint.subspace_column(k)));
+        let local = match b.joint {
+            JointType::Revolute(_) => joint_momentum(&b.joint, &data.ic[i], &[1.0]),
+            _ => data.ic[i].mul_motion(&b.joint.subspace_column(k)),
+        };
+        let f = xg.act_force(&local);
         data.ag.column_mut(b.idx_v + k).copy_from(&f.to_vector());
+        if let Some(vk) = qd.get(k) {
+            h += f * *vk;
+        }
     }
+    h
 }
 
 /// The centroidal momentum matrix A_G(q) by Orin et al. (2013), thesis Fig. 4.2: composite
@@ -81,7 +101,7 @@ pub fn centroidal_momentum_matrix<'a>(
     let com = com_from_root_composite(model, data)?;
     data.com = com;
     for i in 0..model.nbodies() {
-        write_columns(model, data, i, &com);
+        write_columns(model, data, i, &com, &[]);
     }
     Ok(&data.ag)
 }
@@ -99,17 +119,24 @@ pub fn centroidal_momentum<'a>(
     centroidal_momentum_matrix(model, data, q)?;
     let mut hg = Vector6::zeros();
     for (k, vk) in v.iter().enumerate() {
-        hg += data.ag.column(k) * *vk;
+        hg += data.ag.fixed_view::<6, 1>(0, k) * *vk;
     }
     data.hg = hg;
     Ok(&data.hg)
 }
 
 /// The thesis's O(N) algorithm (Fig. 4.3, annex A.4), with the corrections listed in the module
-/// documentation: A_G(q), h_G = A_G q̇ and b_G = Ȧ_G q̇ jointly, in two passes over the tree.
+/// documentation: A_G(q), h_G = A_G q̇ and b_G = Ȧ_G q̇ jointly, in three passes over the tree.
 ///
-/// Fills `data.li_m_i`, `data.o_m_i`, `data.v`, `data.ic`, `data.ic_dot`, `data.com`,
-/// `data.ag` (6 × nv), `data.hg` and `data.bg`.
+/// 1. Forward: placements, world poses, body velocities v_j.
+/// 2. Backward: composite inertias `I_j^c` (4.11a) and their rates `İ_j^c` (4.15b, with the
+///    child's rate); at the same time the terms `İ_j^c S_j q̇_j + v_j ×* I_j^c S_j q̇_j` of
+///    (4.13), summed up the tree in body coordinates (`data.bg_sub`), so that the root holds
+///    `Σ_j ʳᵒᵒᵗX_j* (…)` and a single transform gives `b_G = Σ_j Ȧ_G,j q̇_j` (4.12).
+/// 3. Columns `A_G,j = ᴳX_j* I_j^c S_j` (Fig. 4.2) and `h_G = Σ_j A_G,j q̇_j` (4.11b).
+///
+/// Fills `data.li_m_i`, `data.o_m_i`, `data.v`, `data.ic`, `data.ic_dot`, `data.bg_sub`,
+/// `data.com`, `data.ag` (6 × nv), `data.hg` and `data.bg`.
 pub fn centroidal_dynamics<'a>(
     model: &Model,
     data: &'a mut Data,
@@ -122,7 +149,7 @@ pub fn centroidal_dynamics<'a>(
     check_len("v", v.len(), model.nv())?;
     let bodies = model.bodies();
 
-    // Forward pass: placements, world poses, body velocities.
+    // 1. Forward pass: placements, world poses, body velocities.
     for (i, b) in bodies.iter().enumerate() {
         let (li, k) = joint_placement(model, i, b, q);
         let vj = b.joint.joint_velocity(&v[b.idx_v..b.idx_v + b.joint.nv()]);
@@ -140,43 +167,51 @@ pub fn centroidal_dynamics<'a>(
         }
         data.ic[i] = b.inertia;
         data.ic_dot[i] = Inertia::zero();
+        data.bg_sub[i] = Force::zero();
     }
 
-    // Backward pass: composite inertias (4.11a) and their rates (4.15b, with the child's rate).
+    // 2. Backward pass: composite inertias (4.11a), their rates (4.15b with the child's rate),
+    //    and the subtree sums of the b_G terms of (4.13).
     for (i, b) in bodies.iter().enumerate().rev() {
+        let qd = &v[b.idx_v..b.idx_v + b.joint.nv()];
+        if !qd.is_empty() {
+            let (ic, icd) = (&data.ic[i], &data.ic_dot[i]);
+            let mut term = data.v[i].cross_force(&joint_momentum(&b.joint, ic, qd));
+            // A leaf's composite inertia does not change in its own frame.
+            if !model.children(i).is_empty() {
+                term += joint_momentum(&b.joint, icd, qd);
+            }
+            data.bg_sub[i] += term;
+        }
         if let Some(p) = b.parent {
-            let vj = b.joint.joint_velocity(&v[b.idx_v..b.idx_v + b.joint.nv()]);
             let (x, k) = (data.li_m_i[i], data.li_rot[i]);
             let mut rate = data.ic_dot[i];
-            rate += data.ic[i].variation(&vj);
+            rate += joint_variation(&b.joint, &data.ic[i], qd);
             let moved = act_inertia(&x, k, &data.ic[i]);
             let moved_rate = act_inertia(&x, k, &rate);
+            let moved_bg = act_force(&x, k, &data.bg_sub[i]);
             data.ic[p] += moved;
             data.ic_dot[p] += moved_rate;
+            data.bg_sub[p] += moved_bg;
         }
     }
 
     let com = com_from_root_composite(model, data)?;
     data.com = com;
+    // The motion of G itself adds −ċ × m ċ = 0 and is left out (module documentation).
+    data.bg = data.o_m_i[0]
+        .act_force(&data.bg_sub[0])
+        .shifted_to(&com)
+        .to_vector();
 
-    // Columns of A_G and the sums h_G = Σ A_G,j q̇_j, b_G = Σ Ȧ_G,j q̇_j (4.11b, 4.12, 4.13).
+    // 3. Columns of A_G (Fig. 4.2) and h_G = Σ A_G,j q̇_j (4.11b).
     let mut hg = Force::zero();
-    let mut bg = Force::zero();
     for (i, b) in bodies.iter().enumerate() {
-        if b.joint.nv() == 0 {
-            continue;
+        if b.joint.nv() > 0 {
+            hg += write_columns(model, data, i, &com, &v[b.idx_v..b.idx_v + b.joint.nv()]);
         }
-        write_columns(model, data, i, &com);
-        let vj = b.joint.joint_velocity(&v[b.idx_v..b.idx_v + b.joint.nv()]);
-        let ic = &data.ic[i];
-        let momentum = ic.mul_motion(&vj);
-        let rate = data.ic_dot[i].mul_motion(&vj) + data.v[i].cross_force(&momentum);
-        let x = &data.o_m_i[i];
-        hg += x.act_force(&momentum);
-        bg += x.act_force(&rate);
     }
-    data.hg = hg.shifted_to(&com).to_vector();
-    data.bg = bg.shifted_to(&com).to_vector();
+    data.hg = hg.to_vector();
     Ok((&data.ag, &data.bg))
 }
 

@@ -29,9 +29,15 @@ pub(crate) fn joint_placement(model: &Model, i: usize, body: &Body, q: &[f64]) -
                     let k = RotKind::axis(a, c, s);
                     return (SE3::new(k.matrix(), p.translation), k);
                 }
-                (SE3::new(axis.rotation(angle), p.translation), RotKind::General)
+                (
+                    SE3::new(axis.rotation(angle), p.translation),
+                    RotKind::General,
+                )
             } else {
-                (SE3::new(p.rotation * axis.rotation(angle), p.translation), RotKind::General)
+                (
+                    SE3::new(p.rotation * axis.rotation(angle), p.translation),
+                    RotKind::General,
+                )
             }
         }
         JointType::Fixed => (*p, RotKind::General),

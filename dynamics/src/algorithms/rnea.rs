@@ -4,7 +4,7 @@ use super::kinematics::joint_placement;
 use crate::configuration::{check_len, check_q};
 use crate::data::Data;
 use crate::error::ModelError;
-use crate::joint_transform::{act_force, inv_act_motion};
+use crate::joint_transform::{act_force, cross_joint, inv_act_motion};
 use crate::model::Model;
 use crate::spatial::{Force, Motion};
 use nalgebra::{DVector, Vector3};
@@ -102,7 +102,8 @@ pub(crate) fn rnea_impl<'a>(
     for (i, b) in bodies.iter().enumerate() {
         let (li, k) = joint_placement(model, i, b, q);
         let nvj = b.joint.nv();
-        let vj = b.joint.joint_velocity(&v[b.idx_v..b.idx_v + nvj]);
+        let qd = &v[b.idx_v..b.idx_v + nvj];
+        let vj = b.joint.joint_velocity(qd);
         let aj = match a {
             Some(a) => b.joint.joint_velocity(&a[b.idx_v..b.idx_v + nvj]),
             None => Motion::zero(),
@@ -110,7 +111,8 @@ pub(crate) fn rnea_impl<'a>(
         let (vi, ai) = match b.parent {
             Some(p) => {
                 let vi = inv_act_motion(&li, k, &data.v[p]) + vj;
-                let ai = inv_act_motion(&li, k, &data.a_gf[p]) + aj + vi.cross(&vj);
+                let ai =
+                    inv_act_motion(&li, k, &data.a_gf[p]) + aj + cross_joint(&b.joint, &vi, qd);
                 (vi, ai)
             }
             // The root's own velocity is vj, so v × vj vanishes.

@@ -92,6 +92,13 @@ impl Inertia {
         )
     }
 
+    /// Momentum of a pure rotation `[ω; 0]`: `[Ī_O ω; −h × ω]` (cheaper than
+    /// [`Inertia::mul_motion`]).
+    #[inline]
+    pub fn mul_angular(&self, w: &Vector3<f64>) -> Force {
+        Force::new(self.rotational * w, w.cross(&self.h))
+    }
+
     /// The rate of change `v×* I − I v×` (4.15b) of this inertia's coordinates in a frame relative
     /// to which the body moves with spatial velocity `v` (expressed in that same frame). Zero mass;
     /// first moment `ω × h + m v_lin`; rotational part `ω×Ī − Īω× − v_lin×h× − h×v_lin×`.

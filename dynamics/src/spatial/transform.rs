@@ -236,21 +236,15 @@ fn shift_rotational(
     m: f64,
     p: &Vector3<f64>,
 ) -> Matrix3<f64> {
-    // −(h×p× + p×h×) = (h·p) 2I − h pᵀ − p hᵀ … expanded with a×b× = b aᵀ − (a·b) I.
-    let hp = h.dot(p);
-    let pp = p.dot(p);
-    let mut out = *rot;
-    // −(h×p×) − (p×h×) = −(p hᵀ − hp I) − (h pᵀ − hp I) = 2 hp I − p hᵀ − h pᵀ
-    // −m p×p× = −m (p pᵀ − pp I) = m pp I − m p pᵀ
-    for i in 0..3 {
-        for j in 0..3 {
-            let mut v = -p[i] * h[j] - h[i] * p[j] - m * p[i] * p[j];
-            if i == j {
-                v += 2.0 * hp + m * pp;
-            }
-            out[(i, j)] += v;
-        }
-    }
+    // −h×p× − p×h× − m p×p× = 2 (p·g) I − p gᵀ − g pᵀ with g = h + m p / 2
+    // (from a×b× = b aᵀ − (a·b) I).
+    let g = h + p * (0.5 * m);
+    let pg = p * g.transpose();
+    let mut out = rot - pg - pg.transpose();
+    let d = 2.0 * p.dot(&g);
+    out[(0, 0)] += d;
+    out[(1, 1)] += d;
+    out[(2, 2)] += d;
     out
 }
 
