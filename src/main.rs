@@ -23,6 +23,12 @@ enum Command {
     Solve(solve_cmd::SolveArgs),
     /// Benchmark solvers on a test set, writing results.csv and REPORT.md.
     Bench(bench_cmd::BenchArgs),
+    /// List the available solvers.
+    Solvers {
+        /// Print the names comma-separated on one line (for scripts).
+        #[arg(long)]
+        list: bool,
+    },
     /// Robot models: inspect kinematics and dynamics quantities.
     Model(model_cmd::ModelArgs),
 }
@@ -32,6 +38,16 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Solve(args) => solve_cmd::run(args),
         Command::Bench(args) => bench_cmd::run(args),
+        Command::Solvers { list } => {
+            if list {
+                println!("{}", solvers::SOLVER_NAMES.join(","));
+            } else {
+                for name in solvers::SOLVER_NAMES {
+                    println!("{name}");
+                }
+            }
+            Ok(())
+        }
         Command::Model(args) => model_cmd::run(args),
     };
     match result {

@@ -25,9 +25,17 @@ pub enum LdlBackend {
     Sparse,
     /// faer's dense in-place LDLᵀ.
     Dense,
-    /// Dense when the matrix dimension is at most the given size, sparse above.
+    /// Dense when the matrix dimension is at most the given size; above it, dense when the
+    /// sparse factor would be dense anyway (fill above [`DENSE_FILL`] of the triangle, up to
+    /// [`DENSE_MAX_DIM`]), sparse otherwise.
     Auto(usize),
 }
+
+/// Fill ratio nnz(L) / (n(n+1)/2) above which [`LdlBackend::Auto`] prefers the dense backend.
+pub const DENSE_FILL: f64 = 0.5;
+
+/// Largest dimension [`LdlBackend::Auto`] ever factors densely.
+pub const DENSE_MAX_DIM: usize = 1500;
 
 /// The factorisation failed: a pivot was zero even after dynamic regularisation.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -68,15 +76,19 @@ impl Ldl {
                 signs.len()
             ));
         }
-        let dense = match backend {
-            LdlBackend::Sparse => false,
-            LdlBackend::Dense => true,
-            LdlBackend::Auto(limit) => n <= limit,
-        };
-        let inner = if dense {
-            Inner::Dense(DenseLdl::new(upper, signs))
-        } else {
-            Inner::Sparse(Box::new(SparseLdl::new(upper, signs)?))
+        let inner = match backend {
+            LdlBackend::Dense => Inner::Dense(DenseLdl::new(upper, signs)),
+            LdlBackend::Auto(limit) if n <= limit => Inner::Dense(DenseLdl::new(upper, signs)),
+            LdlBackend::Sparse => Inner::Sparse(Box::new(SparseLdl::new(upper, signs)?)),
+            LdlBackend::Auto(_) => {
+                let sparse = SparseLdl::new(upper, signs)?;
+                let triangle = n as f64 * (n as f64 + 1.0) / 2.0;
+                if n <= DENSE_MAX_DIM && sparse.l_values.len() as f64 >= DENSE_FILL * triangle {
+                    Inner::Dense(DenseLdl::new(upper, signs))
+                } else {
+                    Inner::Sparse(Box::new(sparse))
+                }
+            }
         };
         Ok(Self { inner })
     }

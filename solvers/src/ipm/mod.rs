@@ -24,9 +24,13 @@ use data::IpmData;
 use kkt::Kkt;
 use variables::Iterate;
 
-/// KKT dimension up to which the dense factorisation is used by default. Chosen from the
-/// `kkt_backend` Criterion benchmark (benches/solvers.rs): see the solver README.
-pub const DENSE_LIMIT: usize = 60;
+/// KKT dimension up to which the dense factorisation is always used. Measured with the
+/// `dr-ipm/kkt_backend` Criterion group (benches/solvers.rs) on random problems with dense P:
+/// dense was 1.0–1.9× faster at every size up to 225 (e.g. 27 µs vs 40 µs at 15, 4.3 ms vs
+/// 8.0 ms at 225). Above this size [`crate::ldl::LdlBackend::Auto`] also goes dense when the
+/// sparse factor would be more than half full, which keeps sparse KKTs (robots, large
+/// test-set problems) on the sparse factorisation.
+pub const DENSE_LIMIT: usize = 64;
 
 /// The dual-regularised interior point solver.
 pub struct DrIpm {
