@@ -17,6 +17,7 @@
 
 mod clarabel_adapter;
 mod csc;
+pub mod hqp;
 mod ipm;
 pub mod ldl;
 pub mod maros;

@@ -1,0 +1,13 @@
+//! Hierarchical QPs: an ordered list of levels of soft tasks, solved lexicographically by a
+//! cascade of QPs over any [`crate::Solver`] ((4.21); DESIGN.md "Solver interface"), or as one
+//! weighted QP (the chapter 3 alternative), and checked against a tight reference cascade.
+
+mod cascade;
+mod lexicographic;
+mod problem;
+mod weighted;
+
+pub use cascade::{HqpCascade, HqpLevelResult, HqpSolution};
+pub use lexicographic::{check_lexicographic, LexicographicReport};
+pub use problem::{Hqp, HqpError, HqpLevel};
+pub use weighted::weighted_qp;
