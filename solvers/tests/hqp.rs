@@ -172,3 +172,19 @@ fn a_repeated_structure_reuses_the_level_setups() {
         assert!((a - b).abs() < 1e-9);
     }
 }
+
+#[test]
+fn hard_inequalities_hold_at_every_level() {
+    // Hard x0 + x1 ≤ 1; level 0 wants x = (1, 1): the best is (0.5, 0.5) on the hard line.
+    let hqp = Hqp::new(2, vec![HqpLevel::equalities("target", CscMatrix::identity(2), vec![1.0, 1.0])])
+        .unwrap()
+        .with_hard_inequalities(m(1, 2, &[1.0, 1.0]), vec![1.0])
+        .unwrap();
+    for &solver in SOLVER_NAMES {
+        let sol = HqpCascade::new(solver, settings_for(solver)).unwrap().solve(&hqp);
+        assert_eq!(sol.status, Status::Solved, "{solver}");
+        assert!((sol.x[0] - 0.5).abs() < 1e-4 && (sol.x[1] - 0.5).abs() < 1e-4, "{solver}: {:?}", sol.x);
+        assert!(hqp.hard_violation(&sol.x) < 1e-6);
+    }
+    assert!(Hqp::new(2, vec![]).unwrap().with_hard_inequalities(m(1, 3, &[1.0, 1.0, 1.0]), vec![1.0]).is_err());
+}

@@ -195,7 +195,7 @@ impl Held {
     }
 }
 
-/// The QP of level k over (x, u, v).
+/// The QP of level k over (x, u, v); the hard constraints come last among the inequalities.
 fn level_qp(hqp: &Hqp, k: usize, held: &Held) -> Qp {
     let n = hqp.n();
     let level: &HqpLevel = &hqp.levels()[k];
@@ -238,6 +238,9 @@ fn level_qp(hqp: &Hqp, k: usize, held: &Held) -> Qp {
         h.extend(l.h.iter().zip(&held.v[j]).map(|(hi, vi)| hi + vi));
         row += l.n_ineq();
     }
+    tri.block(hqp.hard_g(), row, 0);
+    h.extend_from_slice(hqp.hard_h());
+    row += hqp.hard_h().len();
     let g = tri.matrix(row, nv);
     let mut lb = hqp.lb().to_vec();
     let mut ub = hqp.ub().to_vec();

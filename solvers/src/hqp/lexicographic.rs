@@ -12,7 +12,7 @@ pub struct LexicographicReport {
     pub candidate: Vec<f64>,
     /// The same at the reference.
     pub reference: Vec<f64>,
-    /// Largest violation of the hard bounds at the candidate.
+    /// Largest violation of the hard constraints (bounds, inequalities) at the candidate.
     pub bound_violation: f64,
     /// The first level where the candidate is worse than the reference beyond the tolerance
     /// (it is then not lexicographically optimal).
@@ -32,15 +32,11 @@ impl LexicographicReport {
 
 /// Compares `candidate` with `reference` level by level: level k matches when the violations
 /// differ by at most `tol · (1 + reference violation)`; the first level that does not decides
-/// the lexicographic order. A hard-bound violation beyond `tol` counts as worse at level 0.
+/// the lexicographic order. A hard-constraint violation beyond `tol` counts as worse at level 0.
 pub fn check_lexicographic(hqp: &Hqp, candidate: &[f64], reference: &[f64], tol: f64) -> LexicographicReport {
     let cand = hqp.violations(candidate);
     let refv = hqp.violations(reference);
-    let bound_violation = candidate
-        .iter()
-        .zip(hqp.lb().iter().zip(hqp.ub()))
-        .map(|(x, (l, u))| (l - x).max(x - u).max(0.0))
-        .fold(0.0, f64::max);
+    let bound_violation = hqp.hard_violation(candidate).max(0.0);
     let mut worse_at = (bound_violation > tol).then_some(0);
     let mut better_at = None;
     if worse_at.is_none() {

@@ -23,6 +23,9 @@ pub enum HqpError {
     /// The hard bounds are inconsistent.
     #[error("bounds: {0}")]
     Bounds(QpError),
+    /// The hard inequalities are inconsistent.
+    #[error("hard inequalities: {0}")]
+    Hard(QpError),
 }
 
 /// One priority level: equality tasks A x = b and inequality tasks G x ≤ h, all soft.
@@ -93,14 +96,17 @@ impl HqpLevel {
     }
 }
 
-/// A hierarchical QP over `n` variables: levels in priority order (0 first) and optional hard
-/// bounds lb ≤ x ≤ ub that hold at every level.
+/// A hierarchical QP over `n` variables: levels in priority order (0 first), and hard
+/// constraints that hold at every level: bounds lb ≤ x ≤ ub and inequalities G x ≤ h (a
+/// friction pyramid, say).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Hqp {
     n: usize,
     levels: Vec<HqpLevel>,
     lb: Vec<f64>,
     ub: Vec<f64>,
+    hard_g: CscMatrix,
+    hard_h: Vec<f64>,
 }
 
 impl Hqp {
@@ -164,7 +170,58 @@ impl Hqp {
                 }));
             }
         }
-        Ok(Self { n, levels, lb, ub })
+        Ok(Self {
+            n,
+            levels,
+            lb,
+            ub,
+            hard_g: CscMatrix::zeros(0, n),
+            hard_h: Vec::new(),
+        })
+    }
+
+    /// Adds hard inequalities G x ≤ h, held at every level.
+    pub fn with_hard_inequalities(mut self, g: CscMatrix, h: Vec<f64>) -> Result<Self, HqpError> {
+        let bad = |e| Err(HqpError::Hard(e));
+        if g.ncols() != self.n || g.nrows() != h.len() {
+            return bad(QpError::DimensionMismatch(format!(
+                "hard inequalities are {} × {} with {} bounds, expected {} columns",
+                g.nrows(),
+                g.ncols(),
+                h.len(),
+                self.n
+            )));
+        }
+        if let Some((i, _)) = g.first_non_finite() {
+            return bad(QpError::NonFinite { what: "G", index: i });
+        }
+        if let Some(i) = h.iter().position(|v| v.is_nan() || *v == f64::NEG_INFINITY) {
+            return bad(QpError::NonFinite { what: "h", index: i });
+        }
+        self.hard_g = g;
+        self.hard_h = h;
+        Ok(self)
+    }
+
+    /// Hard inequality matrix.
+    pub fn hard_g(&self) -> &CscMatrix {
+        &self.hard_g
+    }
+
+    /// Hard inequality bounds.
+    pub fn hard_h(&self) -> &[f64] {
+        &self.hard_h
+    }
+
+    /// Largest violation of the hard constraints (bounds and inequalities) at x.
+    pub fn hard_violation(&self, x: &[f64]) -> f64 {
+        let mut gx = vec![0.0; self.hard_h.len()];
+        self.hard_g.mul_add(1.0, x, &mut gx);
+        let ineq = gx.iter().zip(&self.hard_h).map(|(g, h)| g - h).fold(0.0, f64::max);
+        x.iter()
+            .zip(self.lb.iter().zip(&self.ub))
+            .map(|(x, (l, u))| (l - x).max(x - u))
+            .fold(ineq, f64::max)
     }
 
     /// Number of variables.

@@ -6,7 +6,7 @@ use crate::{CscMatrix, Qp, QpError};
 use super::Hqp;
 
 /// One QP over (x, u₀, v₀, u₁, v₁, …): minimise Σ_k w_k · ½(‖u_k‖² + ‖v_k‖²) subject to
-/// A_k x − u_k = b_k, G_k x − v_k ≤ h_k and the hard bounds. Its first n variables are x.
+/// A_k x − u_k = b_k, G_k x − v_k ≤ h_k and the hard constraints. Its first n variables are x.
 pub fn weighted_qp(hqp: &Hqp, weights: &[f64]) -> Result<Qp, QpError> {
     let levels = hqp.levels();
     if weights.len() != levels.len() {
@@ -58,6 +58,13 @@ pub fn weighted_qp(hqp: &Hqp, weights: &[f64]) -> Result<Qp, QpError> {
         }
         h.extend_from_slice(&l.h);
     }
+    let row0 = h.len();
+    for (i, j, v) in hqp.hard_g().iter() {
+        gr.push(row0 + i);
+        gc.push(j);
+        gv.push(v);
+    }
+    h.extend_from_slice(hqp.hard_h());
     let p = CscMatrix::from_triplets(nv, nv, &pr, &pr, &pv)?;
     let a = CscMatrix::from_triplets(b.len(), nv, &ar, &ac, &av)?;
     let g = CscMatrix::from_triplets(h.len(), nv, &gr, &gc, &gv)?;
