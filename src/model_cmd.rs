@@ -64,8 +64,12 @@ struct ScalingArgs {
         default_value = "10,20,50,100,200,500,1000"
     )]
     bodies: Vec<usize>,
-    /// Timed batches per measurement (the median is reported).
-    #[arg(long, default_value_t = 41)]
+    /// Rounds over all sizes and algorithms; the measurements of one point are spread over the
+    /// rounds so that a burst of load on the machine does not bias one point.
+    #[arg(long, default_value_t = 7)]
+    rounds: usize,
+    /// Timed batches per point and round (the median over all rounds is reported).
+    #[arg(long, default_value_t = 7)]
     samples: usize,
     /// Smallest duration of one batch, in microseconds (the number of calls per batch is chosen
     /// to reach it).
@@ -293,37 +297,26 @@ impl Xorshift {
     }
 }
 
-/// Median and minimum time per call (ns) over `samples` batches of `reps` calls, `reps` chosen so
-/// one batch lasts at least `batch_us`.
-fn time_call(mut f: impl FnMut(), samples: usize, batch_us: f64) -> (f64, f64, usize) {
+/// Time per call (ns) of one batch of `reps` calls.
+fn batch_ns(f: &mut dyn FnMut(), reps: usize) -> f64 {
+    let s = Instant::now();
+    for _ in 0..reps {
+        f();
+    }
+    s.elapsed().as_secs_f64() * 1e9 / reps as f64
+}
+
+/// The number of calls that makes one batch last at least `batch_us`.
+fn calibrate(f: &mut dyn FnMut(), batch_us: f64) -> usize {
     let mut reps = 1usize;
     loop {
-        let t = Instant::now();
-        for _ in 0..reps {
-            f();
-        }
-        let us = t.elapsed().as_secs_f64() * 1e6;
+        let us = batch_ns(f, reps) * reps as f64 / 1e3;
         if us >= batch_us || reps >= 1 << 24 {
-            break;
+            return reps;
         }
-        reps = if us > 0.0 {
-            ((reps as f64) * (batch_us / us) * 1.1).ceil() as usize
-        } else {
-            reps * 10
-        }
-        .max(reps + 1);
+        let grow = if us > 0.0 { batch_us / us * 1.1 } else { 10.0 };
+        reps = ((reps as f64 * grow).ceil() as usize).max(reps + 1);
     }
-    let mut t: Vec<f64> = (0..samples.max(1))
-        .map(|_| {
-            let s = Instant::now();
-            for _ in 0..reps {
-                f();
-            }
-            s.elapsed().as_secs_f64() * 1e9 / reps as f64
-        })
-        .collect();
-    t.sort_by(|a, b| a.total_cmp(b));
-    (t[t.len() / 2], t[0], reps)
 }
 
 struct Row {
@@ -370,7 +363,16 @@ fn scaling(args: ScalingArgs) -> Result<(), String> {
     }
     std::fs::create_dir_all(&args.out)
         .map_err(|e| format!("cannot create '{}': {e}", args.out.display()))?;
-    let mut table: Vec<Row> = Vec::new();
+    struct Case {
+        structure: &'static str,
+        model: Model,
+        data: Data,
+        q: DVector<f64>,
+        v: DVector<f64>,
+        reps: [usize; 3],
+        times: [Vec<f64>; 3],
+    }
+    let mut cases: Vec<Case> = Vec::new();
     let mut worst_diff: f64 = 0.0;
     for (structure, make) in [
         ("chain", sample_models::chain as fn(usize) -> Model),
@@ -382,7 +384,7 @@ fn scaling(args: ScalingArgs) -> Result<(), String> {
             let mut rng = Xorshift(0x9e37_79b9_7f4a_7c15 ^ n as u64);
             let q = random_configuration(&model, &mut || rng.next());
             let v = random_velocity(&model, 1.0, &mut || rng.next());
-            // The two b_G must agree before their times mean anything.
+            // The two computations must agree before their times mean anything.
             let (ag, bg) =
                 centroidal_dynamics(&model, &mut data, &q, &v).map_err(|e| e.to_string())?;
             let (ag, bg) = (ag.clone(), *bg);
@@ -391,61 +393,75 @@ fn scaling(args: ScalingArgs) -> Result<(), String> {
             let diff = ((bg - bgr).amax() / bgr.amax().max(1.0))
                 .max((&ag - agr).amax() / agr.amax().max(1.0));
             worst_diff = worst_diff.max(diff);
-            let timed = [
-                time_call(
-                    || {
-                        black_box(
-                            centroidal_dynamics(&model, &mut data, black_box(&q), black_box(&v))
-                                .map(|r| r.1[0])
-                                .ok(),
-                        );
-                    },
-                    args.samples,
-                    args.batch_us,
-                ),
-                time_call(
-                    || {
-                        black_box(
-                            centroidal_bias_reference(
-                                &model,
-                                &mut data,
-                                black_box(&q),
-                                black_box(&v),
-                            )
-                            .map(|r| r.1[0])
-                            .ok(),
-                        );
-                    },
-                    args.samples,
-                    args.batch_us,
-                ),
-                time_call(
-                    || {
-                        black_box(
-                            centroidal_momentum_matrix(&model, &mut data, black_box(&q))
-                                .map(|r| r[(0, 0)])
-                                .ok(),
-                        );
-                    },
-                    args.samples,
-                    args.batch_us,
-                ),
-            ];
-            for (k, (median_ns, min_ns, reps)) in timed.into_iter().enumerate() {
-                eprintln!(
-                    "{structure:5} {n:5} bodies  {:34} median {:12.1} ns",
-                    ALGORITHMS[k], median_ns
+            cases.push(Case {
+                structure,
+                model,
+                data,
+                q,
+                v,
+                reps: [0; 3],
+                times: [Vec::new(), Vec::new(), Vec::new()],
+            });
+        }
+    }
+    // One timed call of algorithm `k` on a case.
+    fn call(k: usize, c: &mut Case) {
+        let (m, d, q, v) = (&c.model, &mut c.data, &c.q, &c.v);
+        match k {
+            0 => {
+                black_box(
+                    centroidal_dynamics(m, d, black_box(q), black_box(v))
+                        .map(|r| r.1[0])
+                        .ok(),
                 );
-                table.push(Row {
-                    structure,
-                    bodies: n,
-                    nv: model.nv(),
-                    algorithm: ALGORITHMS[k],
-                    median_ns,
-                    min_ns,
-                    reps,
-                });
             }
+            1 => {
+                black_box(
+                    centroidal_bias_reference(m, d, black_box(q), black_box(v))
+                        .map(|r| r.1[0])
+                        .ok(),
+                );
+            }
+            _ => {
+                black_box(
+                    centroidal_momentum_matrix(m, d, black_box(q))
+                        .map(|r| r[(0, 0)])
+                        .ok(),
+                );
+            }
+        }
+    }
+    for c in cases.iter_mut() {
+        for k in 0..3 {
+            c.reps[k] = calibrate(&mut || call(k, c), args.batch_us);
+        }
+    }
+    for round in 0..args.rounds.max(1) {
+        for c in cases.iter_mut() {
+            for k in 0..3 {
+                let reps = c.reps[k];
+                let t: Vec<f64> = (0..args.samples.max(1))
+                    .map(|_| batch_ns(&mut || call(k, c), reps))
+                    .collect();
+                c.times[k].extend(t);
+            }
+        }
+        eprintln!("round {} of {} done", round + 1, args.rounds.max(1));
+    }
+    let mut table: Vec<Row> = Vec::new();
+    for c in cases.iter_mut() {
+        for k in 0..3 {
+            let t = &mut c.times[k];
+            t.sort_by(|a, b| a.total_cmp(b));
+            table.push(Row {
+                structure: c.structure,
+                bodies: c.model.nbodies(),
+                nv: c.model.nv(),
+                algorithm: ALGORITHMS[k],
+                median_ns: t[t.len() / 2],
+                min_ns: t[0],
+                reps: c.reps[k],
+            });
         }
     }
     if worst_diff > 1e-8 {
@@ -454,12 +470,13 @@ fn scaling(args: ScalingArgs) -> Result<(), String> {
         ));
     }
 
+    let batches = args.rounds.max(1) * args.samples.max(1);
     let mut csv =
         String::from("structure,bodies,nv,algorithm,median_ns,min_ns,calls_per_batch,batches\n");
     for r in &table {
         csv.push_str(&format!(
             "{},{},{},{},{:.1},{:.1},{},{}\n",
-            r.structure, r.bodies, r.nv, r.algorithm, r.median_ns, r.min_ns, r.reps, args.samples
+            r.structure, r.bodies, r.nv, r.algorithm, r.median_ns, r.min_ns, r.reps, batches
         ));
     }
     let csv_path = args.out.join("scaling.csv");
@@ -558,23 +575,57 @@ fn plot(table: &[Row], path: &Path) -> Result<(), Box<dyn std::error::Error>> {
         .x_desc("number of bodies N")
         .y_desc("time per call (µs)")
         .draw()?;
-    let mut k = 0;
+    let colors = [
+        RGBColor(200, 30, 30),
+        RGBColor(30, 70, 200),
+        RGBColor(20, 140, 60),
+    ];
     for structure in ["chain", "tree"] {
-        for alg in ALGORITHMS {
+        for (k, alg) in ALGORITHMS.iter().enumerate() {
             let pts: Vec<(f64, f64)> = table
                 .iter()
-                .filter(|r| r.structure == structure && r.algorithm == alg)
+                .filter(|r| r.structure == structure && r.algorithm == *alg)
                 .map(|r| (r.bodies as f64, r.median_ns / 1e3))
                 .collect();
-            let color = Palette99::pick(k).to_rgba();
-            let dashed = structure == "tree";
-            let style = color.stroke_width(if dashed { 1 } else { 2 });
+            let color = colors[k].to_rgba();
+            let chain = structure == "chain";
+            let style = color.stroke_width(if chain { 2 } else { 1 });
             chart
                 .draw_series(LineSeries::new(pts.clone(), style))?
                 .label(format!("{structure}: {alg}"))
                 .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], style));
-            chart.draw_series(pts.iter().map(|p| Circle::new(*p, 3, color.filled())))?;
-            k += 1;
+            if chain {
+                chart.draw_series(pts.iter().map(|p| Circle::new(*p, 3, color.filled())))?;
+            } else {
+                chart.draw_series(
+                    pts.iter()
+                        .map(|p| Circle::new(*p, 3, color.stroke_width(1))),
+                )?;
+            }
+        }
+    }
+    // Guide lines ∝ N and ∝ N² through the largest chain points (the asymptotic regime).
+    let last = |alg: &str| {
+        table
+            .iter()
+            .filter(|r| r.structure == "chain" && r.algorithm == alg)
+            .max_by_key(|r| r.bodies)
+            .map(|r| (r.bodies as f64, r.median_ns / 1e3))
+    };
+    let grey = RGBColor(150, 150, 150).to_rgba();
+    for (alg, power, label) in [(ALGORITHMS[0], 1.0, "∝ N"), (ALGORITHMS[1], 2.0, "∝ N²")] {
+        if let Some((n1, t1)) = last(alg) {
+            let pts: Vec<(f64, f64)> = (0..=20)
+                .map(|i| {
+                    let n = xmin * (n1 / xmin).powf(i as f64 / 20.0);
+                    (n, t1 * (n / n1).powf(power))
+                })
+                .filter(|p| p.1 >= ymin * 0.6)
+                .collect();
+            chart
+                .draw_series(LineSeries::new(pts, grey.stroke_width(1)))?
+                .label(label)
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], grey));
         }
     }
     chart
