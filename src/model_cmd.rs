@@ -450,14 +450,14 @@ fn scaling(args: ScalingArgs) -> Result<(), String> {
     }
     let mut table: Vec<Row> = Vec::new();
     for c in cases.iter_mut() {
-        for k in 0..3 {
+        for (k, algorithm) in ALGORITHMS.iter().enumerate() {
             let t = &mut c.times[k];
             t.sort_by(|a, b| a.total_cmp(b));
             table.push(Row {
                 structure: c.structure,
                 bodies: c.model.nbodies(),
                 nv: c.model.nv(),
-                algorithm: ALGORITHMS[k],
+                algorithm,
                 median_ns: t[t.len() / 2],
                 min_ns: t[0],
                 reps: c.reps[k],
