@@ -15,6 +15,7 @@
 //! Clarabel ([`ClarabelSolver`]) and OSQP ([`OsqpSolver`]).
 #![warn(missing_docs)]
 
+mod active_set;
 mod clarabel_adapter;
 mod csc;
 pub mod hqp;
@@ -32,6 +33,7 @@ mod solution;
 mod solver;
 mod stacking;
 
+pub use active_set::{ActiveConstraint, ActiveSetSettings, ActiveSetSolver, AntiCycling, KktUpdate};
 pub use clarabel_adapter::ClarabelSolver;
 pub use csc::CscMatrix;
 pub use ipm::{DrIpm, IpmSettings, IpmStart};
@@ -45,12 +47,13 @@ pub use solution::{Solution, SolverOutput, Status};
 pub use solver::{solve_once, Runner, Solver, SolverError, WarmStart};
 
 /// Names of the solvers [`solver_by_name`] knows, in report order.
-pub const SOLVER_NAMES: &[&str] = &["dr-ipm", "clarabel", "osqp"];
+pub const SOLVER_NAMES: &[&str] = &["dr-ipm", "active-set", "clarabel", "osqp"];
 
 /// A solver with its default settings, by name.
 pub fn solver_by_name(name: &str) -> Result<Box<dyn Solver>, SolverError> {
     match name {
         "dr-ipm" => Ok(Box::new(DrIpm::default())),
+        "active-set" => Ok(Box::new(ActiveSetSolver::default())),
         "clarabel" => Ok(Box::new(ClarabelSolver::default())),
         "osqp" => Ok(Box::new(OsqpSolver::default())),
         other => Err(SolverError::UnknownSolver(other.to_string())),

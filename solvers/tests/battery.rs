@@ -106,6 +106,7 @@ fn hand_made_problems_are_solved_by_every_solver() {
         for (solver, profile, tol) in [
             ("dr-ipm", ToleranceProfile::High, 1e-7),
             ("clarabel", ToleranceProfile::High, 1e-7),
+            ("active-set", ToleranceProfile::High, 1e-7),
             ("osqp", ToleranceProfile::Mid, 1e-4),
         ] {
             let s = run(solver, &case.qp, profile);
@@ -128,14 +129,14 @@ fn hand_made_problems_are_solved_by_every_solver() {
 fn multipliers_follow_the_qpsolvers_signs() {
     // Box case: upper bound active on x0 (z_box > 0), lower on x1 (z_box < 0).
     let case = &cases()[1];
-    for solver in ["dr-ipm", "clarabel", "osqp"] {
+    for solver in ["dr-ipm", "active-set", "clarabel", "osqp"] {
         let s = run(solver, &case.qp, ToleranceProfile::Mid);
         assert!((s.z_box[0] - 1.0).abs() < 1e-4, "{solver}: {:?}", s.z_box);
         assert!((s.z_box[1] + 2.0).abs() < 1e-4, "{solver}: {:?}", s.z_box);
     }
     // Equality-only: y = −1.
     let case = &cases()[0];
-    for solver in ["dr-ipm", "clarabel", "osqp"] {
+    for solver in ["dr-ipm", "active-set", "clarabel", "osqp"] {
         let s = run(solver, &case.qp, ToleranceProfile::Mid);
         assert!((s.y[0] + 1.0).abs() < 1e-4, "{solver}: {:?}", s.y);
     }
@@ -219,7 +220,7 @@ fn infeasible_and_unbounded_problems_are_recognised() {
         (&contradictory, Status::PrimalInfeasible),
         (&unbounded, Status::DualInfeasible),
     ] {
-        for solver in ["dr-ipm", "clarabel"] {
+        for solver in ["dr-ipm", "active-set", "clarabel"] {
             let s = run(solver, qp, ToleranceProfile::Mid);
             assert_eq!(s.status, expected, "{solver}: {:?}", s.message);
             assert!(!ToleranceProfile::Low.success(s.status, &s.metrics));

@@ -1,0 +1,728 @@
+//! `active-set`: a primal active-set method for convex QPs (thesis 2.1.1 and Fig. 2.1;
+//! Nocedal & Wright 2006, ch. 16).
+//!
+//! - **Scaling**: Ruiz equilibration ([`Scaling`]), judged on the unscaled problem.
+//! - **Semidefinite P**: a proximal term ε/2‖x − x_k‖² makes every subproblem strictly convex;
+//!   outer proximal iterations (x_k ← x_{k+1}, the working set kept) remove its bias (Maes 2011;
+//!   qpOASES's regularisation steps), each usually one equality-constrained step.
+//! - **KKT solves**: the factors J = L⁻ᵀQ and R of Goldfarb & Idnani, updated by Givens
+//!   rotations on every change of the working set ([`kkt`]), or rebuilt for comparison.
+//! - **Dependent rows**: a row whose normal lies in the span of the working set (Hessian
+//!   metric) never enters it: redundant equalities are skipped, and a blocking constraint is
+//!   independent by construction.
+//! - **Degeneracy**: Bland's least-index rule while steps have zero length ([`working_set`]).
+//! - **Phase 1** ([`phase1`]): the largest violation is minimised from the start point, which
+//!   yields a feasible point near it or a Farkas certificate of infeasibility.
+//! - **Warm start**: a point and a working set (given, or read from the multipliers of a
+//!   previous solution); the point is projected on the working set and the phases continue.
+//! - **Stopping**: on the suite's metrics ([`MetricsWork::evaluate`]) of the unscaled point.
+
+mod data;
+mod kkt;
+mod phase1;
+mod settings;
+mod working_set;
+
+pub use settings::{ActiveSetSettings, AntiCycling, KktUpdate};
+
+use std::time::Instant;
+
+use crate::qp::norm_inf;
+use crate::{MetricsWork, Qp, Settings, Solver, SolverError, SolverOutput, Status, WarmStart};
+
+use data::{AsData, DataError, Kind, Row};
+use kkt::Factor;
+use phase1::PhaseOne;
+use working_set::{iterate, Budget, Inner, Phase, Work};
+
+/// A constraint of the original problem that can be in a working set.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
+pub enum ActiveConstraint {
+    /// Row `i` of `G x ≤ h` active.
+    Inequality(usize),
+    /// The lower bound of variable `i` active.
+    Lower(usize),
+    /// The upper bound of variable `i` active.
+    Upper(usize),
+}
+
+/// The primal active-set solver.
+pub struct ActiveSetSolver {
+    settings: ActiveSetSettings,
+    common: Settings,
+    state: Option<State>,
+    warm: Option<(Vec<f64>, Vec<ActiveConstraint>)>,
+}
+
+struct State {
+    qp: Qp,
+    data: AsData,
+    factor: Factor,
+    work: Work,
+    phase1: PhaseOne,
+    /// Phase-2 row of each constraint: rows of G (original index), lower and upper bounds.
+    row_of_ineq: Vec<usize>,
+    row_of_lower: Vec<usize>,
+    row_of_upper: Vec<usize>,
+    metrics: MetricsWork,
+    out: SolverOutput,
+    /// Working set at the end of the last solve.
+    last_set: Vec<ActiveConstraint>,
+    /// Scratch of length n.
+    tmp: Vec<f64>,
+    dlambda: Vec<f64>,
+}
+
+impl Default for ActiveSetSolver {
+    fn default() -> Self {
+        Self::new(ActiveSetSettings::default())
+    }
+}
+
+impl ActiveSetSolver {
+    /// A solver with the given options.
+    pub fn new(settings: ActiveSetSettings) -> Self {
+        Self {
+            settings,
+            common: Settings::default(),
+            state: None,
+            warm: None,
+        }
+    }
+
+    /// The options.
+    pub fn settings(&self) -> &ActiveSetSettings {
+        &self.settings
+    }
+
+    /// The working set at the end of the last solve (active inequalities and bounds; the
+    /// equalities are always in it).
+    pub fn working_set(&self) -> &[ActiveConstraint] {
+        self.state.as_ref().map_or(&[], |s| &s.last_set)
+    }
+
+    /// Starts the next solve from the point `x` with the working set `set` (after setup).
+    /// Returns false when the sizes do not fit the problem set up.
+    pub fn warm_start_from(&mut self, x: &[f64], set: &[ActiveConstraint]) -> bool {
+        let Some(state) = self.state.as_ref() else {
+            return false;
+        };
+        if x.len() != state.qp.n() {
+            return false;
+        }
+        self.warm = Some((x.to_vec(), set.to_vec()));
+        true
+    }
+}
+
+fn lookups(data: &AsData) -> (Vec<usize>, Vec<usize>, Vec<usize>) {
+    let mut ineq = vec![usize::MAX; data.mg_orig];
+    let mut lower = vec![usize::MAX; data.n];
+    let mut upper = vec![usize::MAX; data.n];
+    for (k, row) in data.rows.iter().enumerate() {
+        match row.kind {
+            Kind::Ineq(i) => ineq[data.g_rows[i]] = k,
+            Kind::Lower(i) => lower[i] = k,
+            Kind::Upper(i) => upper[i] = k,
+            _ => {}
+        }
+    }
+    (ineq, lower, upper)
+}
+
+impl State {
+    fn new(qp: &Qp, opts: &ActiveSetSettings) -> Result<Self, SolverError> {
+        let data = AsData::new(qp, opts.scaling_iterations, opts.proximal_weight, None)
+            .map_err(not_convex)?;
+        Ok(Self::from_data(qp, data, opts))
+    }
+
+    fn from_data(qp: &Qp, data: AsData, opts: &ActiveSetSettings) -> Self {
+        let (row_of_ineq, row_of_lower, row_of_upper) = lookups(&data);
+        let rows = 2 * data.rows.len() + 1;
+        Self {
+            factor: Factor::new(data.n, opts.kkt_update),
+            work: Work::new(data.n, data.a.nrows(), data.g.nrows(), rows),
+            phase1: PhaseOne::new(&data),
+            row_of_ineq,
+            row_of_lower,
+            row_of_upper,
+            metrics: MetricsWork::new(qp),
+            out: SolverOutput {
+                x: vec![0.0; qp.n()],
+                y: vec![0.0; qp.n_eq()],
+                z: vec![0.0; qp.n_ineq()],
+                z_box: vec![0.0; qp.n()],
+                ..SolverOutput::default()
+            },
+            last_set: Vec::new(),
+            tmp: vec![0.0; data.n],
+            dlambda: vec![0.0; data.n + 1],
+            qp: qp.clone(),
+            data,
+        }
+    }
+}
+
+fn not_convex(_: DataError) -> SolverError {
+    SolverError::SetupFailed(
+        "P + εI is not positive definite: P is not positive semidefinite".into(),
+    )
+}
+
+impl Solver for ActiveSetSolver {
+    fn name(&self) -> &'static str {
+        "active-set"
+    }
+
+    fn setup(&mut self, qp: &Qp, settings: &Settings) -> Result<(), SolverError> {
+        settings.validate()?;
+        self.settings.validate()?;
+        self.common = settings.clone();
+        self.warm = None;
+        self.state = None;
+        self.state = Some(State::new(qp, &self.settings)?);
+        Ok(())
+    }
+
+    fn update(&mut self, qp: &Qp) -> Result<(), SolverError> {
+        let state = self.state.as_mut().ok_or(SolverError::NotSetUp)?;
+        if !state.qp.same_structure(qp) {
+            return Err(SolverError::PatternMismatch);
+        }
+        // Same matrices: keep the scaling and the factor of P + εI (a sequence in which only
+        // q, b, h and the bounds move costs no refactorisation).
+        let same_matrices = state.qp.p().values() == qp.p().values()
+            && state.qp.a().values() == qp.a().values()
+            && state.qp.g().values() == qp.g().values();
+        let keep = same_matrices.then(|| {
+            (
+                state.data.scaling.clone(),
+                state.data.eps,
+                std::mem::take(&mut state.data.j0),
+            )
+        });
+        let data = AsData::new(
+            qp,
+            self.settings.scaling_iterations,
+            self.settings.proximal_weight,
+            keep,
+        )
+        .map_err(not_convex)?;
+        let last_set = std::mem::take(&mut state.last_set);
+        *state = State::from_data(qp, data, &self.settings);
+        state.last_set = last_set;
+        Ok(())
+    }
+
+    fn warm_start(&mut self, start: &WarmStart) -> bool {
+        let Some(state) = self.state.as_ref() else {
+            return false;
+        };
+        let qp = &state.qp;
+        let Some(x) = start.x.as_ref().filter(|x| x.len() == qp.n()) else {
+            return false;
+        };
+        // The working set is read from the multipliers: active where they are non-zero.
+        let mut set = Vec::new();
+        if let Some(z) = start.z.as_ref().filter(|z| z.len() == qp.n_ineq()) {
+            let scale = norm_inf(z).max(1.0);
+            for (i, &v) in z.iter().enumerate() {
+                if v > 1e-10 * scale && qp.h()[i].is_finite() {
+                    set.push(ActiveConstraint::Inequality(i));
+                }
+            }
+        }
+        if let Some(zb) = start.z_box.as_ref().filter(|z| z.len() == qp.n()) {
+            let scale = norm_inf(zb).max(1.0);
+            for (i, &v) in zb.iter().enumerate() {
+                if qp.lb()[i] == qp.ub()[i] {
+                    continue;
+                }
+                if v < -1e-10 * scale && qp.lb()[i].is_finite() {
+                    set.push(ActiveConstraint::Lower(i));
+                } else if v > 1e-10 * scale && qp.ub()[i].is_finite() {
+                    set.push(ActiveConstraint::Upper(i));
+                }
+            }
+        }
+        self.warm = Some((x.clone(), set));
+        true
+    }
+
+    fn solve(&mut self) -> SolverOutput {
+        let Some(state) = self.state.as_mut() else {
+            return SolverOutput {
+                status: Some(Status::NumericalError),
+                message: Some("solve called before setup".into()),
+                ..SolverOutput::default()
+            };
+        };
+        let warm = self.warm.take();
+        run(state, &self.settings, &self.common, warm);
+        state.out.clone()
+    }
+}
+
+/// Tolerance and scale of the stopping test.
+struct Target {
+    abs: f64,
+    rel: f64,
+    scale: f64,
+}
+
+impl Target {
+    fn met(&self, m: &crate::Metrics) -> bool {
+        m.within(self.abs + self.rel * self.scale)
+    }
+}
+
+/// One solve: start point, phase 1, phase 2 with proximal outer iterations.
+fn run(
+    state: &mut State,
+    opts: &ActiveSetSettings,
+    common: &Settings,
+    warm: Option<(Vec<f64>, Vec<ActiveConstraint>)>,
+) {
+    let start = Instant::now();
+    let mut budget = Budget {
+        iterations: 0,
+        max_iterations: common.max_iterations.unwrap_or(opts.default_max_iterations),
+        deadline: common.time_limit.map(|t| start + t),
+        changes: 0,
+    };
+    let target = Target {
+        abs: common.eps_abs.unwrap_or(opts.default_eps_abs),
+        rel: common.eps_rel.unwrap_or(0.0),
+        scale: rel_scale(&state.qp),
+    };
+    state.out.message = None;
+    state.out.factorizations = 1;
+    let n = state.data.n;
+
+    // Start point (scaled) and working set.
+    let warm_set = {
+        let State {
+            data,
+            work,
+            row_of_ineq,
+            row_of_lower,
+            row_of_upper,
+            ..
+        } = &mut *state;
+        work.clear(data.rows.len());
+        work.v.iter_mut().for_each(|v| *v = 0.0);
+        let mut set = Vec::new();
+        match &warm {
+            Some((x, s)) => {
+                for i in 0..n {
+                    work.v[i] = x[i] / data.scaling.d[i];
+                }
+                for c in s {
+                    let k = match *c {
+                        ActiveConstraint::Inequality(i) => row_of_ineq.get(i),
+                        ActiveConstraint::Lower(i) => row_of_lower.get(i),
+                        ActiveConstraint::Upper(i) => row_of_upper.get(i),
+                    };
+                    if let Some(&k) = k.filter(|&&k| k != usize::MAX) {
+                        set.push(k);
+                    }
+                }
+            }
+            None => {
+                for i in 0..n {
+                    work.v[i] = 0.0f64.max(data.lb[i]).min(data.ub[i]);
+                }
+            }
+        }
+        set.sort_unstable();
+        set.dedup();
+        set
+    };
+    {
+        let State {
+            data, factor, work, ..
+        } = &mut *state;
+        factor.reset(data, None);
+        for k in 0..data.n_equalities {
+            work.add(data, factor, &data.rows, k, opts.dependence_tol);
+        }
+        for &k in &warm_set {
+            work.add(data, factor, &data.rows, k, opts.dependence_tol);
+        }
+        // Project the start point on the working set (in the metric of P + εI).
+        project(data, factor, work);
+    }
+
+    // Phase 1 when the projected point is infeasible.
+    let t0 = {
+        let State {
+            data, work, phase1, ..
+        } = &mut *state;
+        work.products(data);
+        phase1.build(data, work, opts.feasibility_tol)
+    };
+    if state.phase1.any_relaxed() {
+        match phase_one(state, opts, &mut budget, t0) {
+            Ok(()) => {}
+            Err((status, message)) => {
+                finish(state, status, budget.iterations, message);
+                return;
+            }
+        }
+    }
+
+    // Phase 2: proximal outer iterations.
+    let (status, message) = phase_two(state, opts, common, &target, &mut budget);
+    finish(state, status, budget.iterations, message);
+    if opts.kkt_update == KktUpdate::Updated {
+        state.out.factorizations = 1;
+    } else {
+        state.out.factorizations = 1 + budget.changes;
+    }
+}
+
+/// Moves `work.v` onto the working rows: v ← v + J₁R⁻ᵀe, the step with zero gradient (the
+/// nearest point of the working set's affine set in the metric of P + εI).
+fn project(data: &AsData, factor: &mut Factor, work: &mut Work) {
+    if work.w.is_empty() {
+        return;
+    }
+    work.products(data);
+    work.step_with_zero_gradient(data, factor, &data.rows);
+    for k in 0..factor.dim {
+        work.v[k] += work.p[k];
+    }
+}
+
+/// Phase 1 from the point in `work` (phase-1 rows already built): on success `work` holds a
+/// feasible point and the phase-2 working set.
+fn phase_one(
+    state: &mut State,
+    opts: &ActiveSetSettings,
+    budget: &mut Budget,
+    t0: f64,
+) -> Result<(), (Status, &'static str)> {
+    let State {
+        data,
+        factor,
+        work,
+        phase1,
+        qp,
+        out,
+        tmp,
+        ..
+    } = &mut *state;
+    let n = data.n;
+    let t_weight = data.eps;
+    let phase = Phase::One { t_weight };
+    // Working set: the kept copies of the current working rows.
+    let current: Vec<usize> = work.w.clone();
+    work.clear(phase1.rows.len());
+    factor.reset(data, Some(t_weight));
+    work.v[n] = t0;
+    for &k in &current {
+        let i = phase1.kept[k];
+        if i != usize::MAX {
+            work.add(data, factor, &phase1.rows, i, opts.dependence_tol);
+        }
+    }
+    work.center.copy_from_slice(&work.v);
+    let mut outcome = Err((Status::NumericalError, "phase 1 did not converge"));
+    for _ in 0..opts.max_proximal_iterations {
+        match iterate(data, factor, &phase1.rows, work, phase, opts, budget) {
+            Inner::Feasible => {
+                outcome = Ok(());
+                break;
+            }
+            Inner::Optimal => {
+                if work.v[n] <= opts.feasibility_tol {
+                    outcome = Ok(());
+                    break;
+                }
+                if farkas(data, qp, phase1, work, out, tmp, opts.infeasibility_tol) {
+                    return Err((Status::PrimalInfeasible, ""));
+                }
+                work.center.copy_from_slice(&work.v);
+                budget.iterations += 1;
+            }
+            Inner::MaxIterations => return Err((Status::MaxIterations, "")),
+            Inner::TimeLimit => return Err((Status::TimeLimit, "")),
+            Inner::Failed => return Err((Status::NumericalError, "phase 1 step is not finite")),
+        }
+    }
+    outcome?;
+    // Phase 2's working set: the equalities, then the phase-1 working inequalities.
+    let current: Vec<usize> = work.w.iter().map(|&i| phase1.source[i]).collect();
+    work.clear(data.rows.len());
+    factor.reset(data, None);
+    for k in 0..data.n_equalities {
+        work.add(data, factor, &data.rows, k, opts.dependence_tol);
+    }
+    for k in current {
+        if k != usize::MAX && !data.rows[k].equality && !work.in_w[k] {
+            work.add(data, factor, &data.rows, k, opts.dependence_tol);
+        }
+    }
+    Ok(())
+}
+
+/// Checks the phase-1 multipliers as a Farkas certificate on the original problem; when it
+/// holds, writes it (normalised) into `out.y`, `out.z`, `out.z_box` and returns true.
+fn farkas(
+    data: &AsData,
+    qp: &Qp,
+    phase1: &PhaseOne,
+    work: &Work,
+    out: &mut SolverOutput,
+    r: &mut [f64],
+    tol: f64,
+) -> bool {
+    out.y.iter_mut().for_each(|v| *v = 0.0);
+    out.z.iter_mut().for_each(|v| *v = 0.0);
+    out.z_box.iter_mut().for_each(|v| *v = 0.0);
+    for (pos, &i) in work.w.iter().enumerate() {
+        let row = &phase1.rows[i];
+        if row.kind == Kind::TBound {
+            continue;
+        }
+        scatter(data, row, row.sign * work.lambda[pos], out);
+    }
+    let norm = norm_inf(&out.y)
+        .max(norm_inf(&out.z))
+        .max(norm_inf(&out.z_box));
+    if !(norm > 0.0 && norm.is_finite()) {
+        return false;
+    }
+    for v in out
+        .y
+        .iter_mut()
+        .chain(out.z.iter_mut())
+        .chain(out.z_box.iter_mut())
+    {
+        *v /= norm;
+    }
+    r.iter_mut().for_each(|v| *v = 0.0);
+    qp.a().tmul_add(1.0, &out.y, r);
+    qp.g().tmul_add(1.0, &out.z, r);
+    let mut value = crate::qp::dot(qp.b(), &out.y);
+    for (k, &zk) in out.z.iter().enumerate() {
+        if zk != 0.0 {
+            value += qp.h()[k] * zk;
+        }
+    }
+    for i in 0..qp.n() {
+        let zb = out.z_box[i];
+        r[i] += zb;
+        if zb < 0.0 {
+            value += qp.lb()[i] * zb;
+        } else if zb > 0.0 {
+            value += qp.ub()[i] * zb;
+        }
+    }
+    let data_scale = 1.0f64
+        .max(norm_inf(qp.a().values()))
+        .max(norm_inf(qp.g().values()));
+    norm_inf(r) <= tol * data_scale && value < -tol.sqrt() * data_scale && value.is_finite()
+}
+
+/// Adds the multiplier `mult` of the phase-2 row `row` (scaled) to the unscaled y, z, z_box.
+fn scatter(data: &AsData, row: &Row, mult: f64, out: &mut SolverOutput) {
+    let s = &data.scaling;
+    let ic = 1.0 / s.c;
+    match row.kind {
+        Kind::Eq(r) => out.y[r] += s.e[r] * mult * ic,
+        Kind::Fixed(i) | Kind::Upper(i) => out.z_box[i] += mult * ic / s.d[i],
+        Kind::Lower(i) => out.z_box[i] -= mult * ic / s.d[i],
+        Kind::Ineq(k) => out.z[data.g_rows[k]] += s.f[k] * mult * ic,
+        Kind::TBound => {}
+    }
+}
+
+/// Phase 2 with outer proximal iterations, from the feasible point and working set in `work`.
+fn phase_two(
+    state: &mut State,
+    opts: &ActiveSetSettings,
+    common: &Settings,
+    target: &Target,
+    budget: &mut Budget,
+) -> (Status, &'static str) {
+    let State {
+        data,
+        factor,
+        work,
+        qp,
+        metrics,
+        out,
+        tmp,
+        dlambda,
+        ..
+    } = &mut *state;
+    let n = data.n;
+    work.center[..n].copy_from_slice(&work.v[..n]);
+    for outer in 0..opts.max_proximal_iterations {
+        let inner = iterate(data, factor, &data.rows, work, Phase::Two, opts, budget);
+        // Multipliers of the point reached, refined against the unregularised problem.
+        refine_multipliers(data, factor, work, tmp, dlambda);
+        write_point(data, work, out);
+        let m = metrics.evaluate(qp, &out.x, &out.y, &out.z, &out.z_box);
+        if common.verbose {
+            eprintln!(
+                "active-set outer {outer:3} it {:6} |W| {:4} primal {:9.3e} dual {:9.3e} gap {:9.3e}",
+                budget.iterations,
+                work.w.len(),
+                m.primal_residual,
+                m.dual_residual,
+                m.duality_gap
+            );
+        }
+        match inner {
+            Inner::Optimal | Inner::Feasible => {}
+            Inner::MaxIterations => return (Status::MaxIterations, ""),
+            Inner::TimeLimit => return (Status::TimeLimit, ""),
+            Inner::Failed => return (Status::NumericalError, "the step is not finite"),
+        }
+        if target.met(&m) {
+            return (Status::Solved, "");
+        }
+        if unbounded_ray(data, work, tmp, opts.infeasibility_tol) {
+            // x − x_c is the ray: report it, normalised, with zero multipliers.
+            let nd = (0..n).fold(0.0f64, |m, i| m.max((work.v[i] - work.center[i]).abs()));
+            for i in 0..n {
+                out.x[i] = data.scaling.d[i] * (work.v[i] - work.center[i]) / nd;
+            }
+            out.y.iter_mut().for_each(|v| *v = 0.0);
+            out.z.iter_mut().for_each(|v| *v = 0.0);
+            out.z_box.iter_mut().for_each(|v| *v = 0.0);
+            return (Status::DualInfeasible, "");
+        }
+        work.center[..n].copy_from_slice(&work.v[..n]);
+        budget.iterations += 1;
+        if budget.iterations >= budget.max_iterations {
+            return (Status::MaxIterations, "");
+        }
+        if budget.deadline.is_some_and(|d| Instant::now() >= d) {
+            return (Status::TimeLimit, "");
+        }
+    }
+    (
+        Status::NumericalError,
+        "the proximal iterations did not converge",
+    )
+}
+
+/// One step of iterative refinement of the working multipliers against the unregularised
+/// stationarity P x + q + C_Wᵀλ = 0 (scaled).
+fn refine_multipliers(
+    data: &AsData,
+    factor: &mut Factor,
+    work: &mut Work,
+    rd: &mut [f64],
+    dlambda: &mut [f64],
+) {
+    let n = data.n;
+    if work.w.is_empty() {
+        return;
+    }
+    rd.copy_from_slice(&data.q);
+    data.p.mul_add(1.0, &work.v[..n], rd);
+    for (pos, &i) in work.w.iter().enumerate() {
+        let l = work.lambda[pos];
+        data.for_each_entry(&data.rows[i], |j, c| {
+            if j < n {
+                rd[j] += l * c;
+            }
+        });
+    }
+    factor.multiplier_correction(rd, dlambda);
+    for pos in 0..work.w.len() {
+        work.lambda[pos] += dlambda[pos];
+    }
+}
+
+/// Writes the unscaled x and multipliers of the working set into `out`.
+fn write_point(data: &AsData, work: &Work, out: &mut SolverOutput) {
+    for i in 0..data.n {
+        out.x[i] = data.scaling.d[i] * work.v[i];
+    }
+    out.y.iter_mut().for_each(|v| *v = 0.0);
+    out.z.iter_mut().for_each(|v| *v = 0.0);
+    out.z_box.iter_mut().for_each(|v| *v = 0.0);
+    for (pos, &i) in work.w.iter().enumerate() {
+        let row = &data.rows[i];
+        let mut l = work.lambda[pos];
+        if !row.equality {
+            l = l.max(0.0);
+        }
+        scatter(data, row, l, out);
+    }
+}
+
+/// Whether the last proximal move d = x − x_c is a ray of unboundedness of the scaled
+/// problem: P d ≈ 0, A d ≈ 0, G d ≤ 0, d within the bounds' recession cone, qᵀd < 0.
+fn unbounded_ray(data: &AsData, work: &mut Work, tmp: &mut [f64], tol: f64) -> bool {
+    let n = data.n;
+    for i in 0..n {
+        tmp[i] = work.v[i] - work.center[i];
+    }
+    let d = &*tmp;
+    let nd = norm_inf(d);
+    if !(nd > 0.0 && nd.is_finite()) {
+        return false;
+    }
+    if crate::qp::dot(&data.q, d) >= -tol.sqrt() * nd {
+        return false;
+    }
+    let pd = &mut work.g[..n];
+    pd.iter_mut().for_each(|v| *v = 0.0);
+    data.p.mul_add(1.0, d, pd);
+    if norm_inf(pd) > tol * nd {
+        return false;
+    }
+    work.ap.iter_mut().for_each(|v| *v = 0.0);
+    data.a.mul_add(1.0, d, &mut work.ap);
+    if norm_inf(&work.ap) > tol * nd {
+        return false;
+    }
+    work.gp.iter_mut().for_each(|v| *v = 0.0);
+    data.g.mul_add(1.0, d, &mut work.gp);
+    if work.gp.iter().any(|&v| v > tol * nd) {
+        return false;
+    }
+    (0..n).all(|i| {
+        (!data.lb[i].is_finite() || d[i] >= -tol * nd)
+            && (!data.ub[i].is_finite() || d[i] <= tol * nd)
+    })
+}
+
+fn finish(state: &mut State, status: Status, iterations: u32, message: &str) {
+    let out = &mut state.out;
+    out.status = Some(status);
+    out.iterations = iterations;
+    if !message.is_empty() {
+        out.message = Some(message.to_string());
+    }
+    state.last_set.clear();
+    if status == Status::Solved {
+        for &i in &state.work.w {
+            match state.data.rows[i].kind {
+                Kind::Ineq(k) => state
+                    .last_set
+                    .push(ActiveConstraint::Inequality(state.data.g_rows[k])),
+                Kind::Lower(j) => state.last_set.push(ActiveConstraint::Lower(j)),
+                Kind::Upper(j) => state.last_set.push(ActiveConstraint::Upper(j)),
+                _ => {}
+            }
+        }
+    }
+}
+
+/// Scale of the relative tolerance: the largest data norm.
+fn rel_scale(qp: &Qp) -> f64 {
+    let inf = |v: &[f64]| {
+        v.iter()
+            .filter(|x| x.is_finite())
+            .fold(0.0f64, |m, x| m.max(x.abs()))
+    };
+    1.0_f64.max(inf(qp.q())).max(inf(qp.b())).max(inf(qp.h()))
+}
