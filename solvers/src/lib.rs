@@ -16,6 +16,7 @@
 #![warn(missing_docs)]
 
 mod active_set;
+mod admm;
 mod clarabel_adapter;
 mod csc;
 pub mod hqp;
@@ -34,6 +35,7 @@ mod solver;
 mod stacking;
 
 pub use active_set::{ActiveConstraint, ActiveSetSettings, ActiveSetSolver, AntiCycling, KktUpdate};
+pub use admm::{AdmmSettings, AdmmSolver};
 pub use clarabel_adapter::ClarabelSolver;
 pub use csc::CscMatrix;
 pub use ipm::{DrIpm, IpmSettings, IpmStart};
@@ -47,13 +49,14 @@ pub use solution::{Solution, SolverOutput, Status};
 pub use solver::{solve_once, Runner, Solver, SolverError, WarmStart};
 
 /// Names of the solvers [`solver_by_name`] knows, in report order.
-pub const SOLVER_NAMES: &[&str] = &["dr-ipm", "active-set", "clarabel", "osqp"];
+pub const SOLVER_NAMES: &[&str] = &["dr-ipm", "active-set", "admm", "clarabel", "osqp"];
 
 /// A solver with its default settings, by name.
 pub fn solver_by_name(name: &str) -> Result<Box<dyn Solver>, SolverError> {
     match name {
         "dr-ipm" => Ok(Box::new(DrIpm::default())),
         "active-set" => Ok(Box::new(ActiveSetSolver::default())),
+        "admm" => Ok(Box::new(AdmmSolver::default())),
         "clarabel" => Ok(Box::new(ClarabelSolver::default())),
         "osqp" => Ok(Box::new(OsqpSolver::default())),
         other => Err(SolverError::UnknownSolver(other.to_string())),

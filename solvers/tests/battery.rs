@@ -11,7 +11,7 @@ const INF: f64 = f64::INFINITY;
 
 fn run(name: &str, qp: &Qp, profile: ToleranceProfile) -> Solution {
     let mut settings = Settings::for_profile(profile);
-    if name == "osqp" {
+    if name == "osqp" || name == "admm" {
         // First-order: give it room to reach tight tolerances.
         settings.max_iterations = Some(200_000);
     }
@@ -108,6 +108,7 @@ fn hand_made_problems_are_solved_by_every_solver() {
             ("clarabel", ToleranceProfile::High, 1e-7),
             ("active-set", ToleranceProfile::High, 1e-7),
             ("osqp", ToleranceProfile::Mid, 1e-4),
+            ("admm", ToleranceProfile::Mid, 1e-4),
         ] {
             let s = run(solver, &case.qp, profile);
             assert!(
@@ -129,14 +130,14 @@ fn hand_made_problems_are_solved_by_every_solver() {
 fn multipliers_follow_the_qpsolvers_signs() {
     // Box case: upper bound active on x0 (z_box > 0), lower on x1 (z_box < 0).
     let case = &cases()[1];
-    for solver in ["dr-ipm", "active-set", "clarabel", "osqp"] {
+    for solver in ["dr-ipm", "active-set", "admm", "clarabel", "osqp"] {
         let s = run(solver, &case.qp, ToleranceProfile::Mid);
         assert!((s.z_box[0] - 1.0).abs() < 1e-4, "{solver}: {:?}", s.z_box);
         assert!((s.z_box[1] + 2.0).abs() < 1e-4, "{solver}: {:?}", s.z_box);
     }
     // Equality-only: y = −1.
     let case = &cases()[0];
-    for solver in ["dr-ipm", "active-set", "clarabel", "osqp"] {
+    for solver in ["dr-ipm", "active-set", "admm", "clarabel", "osqp"] {
         let s = run(solver, &case.qp, ToleranceProfile::Mid);
         assert!((s.y[0] + 1.0).abs() < 1e-4, "{solver}: {:?}", s.y);
     }
@@ -220,7 +221,7 @@ fn infeasible_and_unbounded_problems_are_recognised() {
         (&contradictory, Status::PrimalInfeasible),
         (&unbounded, Status::DualInfeasible),
     ] {
-        for solver in ["dr-ipm", "active-set", "clarabel"] {
+        for solver in ["dr-ipm", "active-set", "admm", "clarabel"] {
             let s = run(solver, qp, ToleranceProfile::Mid);
             assert_eq!(s.status, expected, "{solver}: {:?}", s.message);
             assert!(!ToleranceProfile::Low.success(s.status, &s.metrics));

@@ -1,0 +1,424 @@
+//! `admm`: an operator-splitting solver written here, the algorithm of OSQP (Stellato et al.
+//! 2020) — the thesis's ADMM (2.1.3, Fig. 2.4) with over-relaxation α = 1.6.
+//!
+//! - **Form**: l ≤ Cx ≤ u with C = [A; G (finite h); I (bounded variables)] ([`data`]).
+//! - **Scaling**: Ruiz equilibration ([`Scaling`]); residuals and tests are unscaled.
+//! - **Linear algebra**: the quasi-definite KKT matrix is factorised by the crate's
+//!   [`crate::ldl::Ldl`] (faer's sparse LDLᵀ, ordering once) and refactorised only when ρ changes
+//!   ([`kkt`]).
+//! - **Adaptive ρ**: every `adaptive_rho_interval` iterations ρ ← ρ √(r̂_prim / r̂_dual)
+//!   (normalised residuals), applied when it moves by more than `adaptive_rho_tolerance`.
+//! - **Certificates**: primal infeasibility from δy, dual infeasibility from δx
+//!   ([`infeasibility`]).
+//! - **Stopping**: OSQP's test on the unscaled residuals, confirmed by the suite's metrics
+//!   ([`MetricsWork::evaluate`], which also judges the duality gap); when the confirmation
+//!   fails the internal tolerance is tightened tenfold and the iteration goes on.
+//! - **Polishing** ([`polish`]), tried when the residuals first reach each decade.
+//! - **Warm start**: x, y, z (and z = Cx), in the scaled problem's units; ρ persists across a
+//!   sequence of problems of one structure, as in OSQP.
+
+mod data;
+mod infeasibility;
+mod kkt;
+mod polish;
+mod residuals;
+mod settings;
+mod variables;
+
+pub use settings::AdmmSettings;
+
+use std::time::Instant;
+
+use crate::{
+    Metrics, MetricsWork, Qp, Settings, Solver, SolverError, SolverOutput, Status, WarmStart,
+};
+
+use data::{AdmmData, RowKind};
+use kkt::AdmmKkt;
+use residuals::{residuals, ResidualWork};
+use variables::Iterate;
+
+/// The operator-splitting (ADMM) solver.
+pub struct AdmmSolver {
+    settings: AdmmSettings,
+    common: Settings,
+    state: Option<State>,
+    warm: Option<WarmStart>,
+}
+
+struct State {
+    qp: Qp,
+    data: AdmmData,
+    kkt: AdmmKkt,
+    it: Iterate,
+    rho: f64,
+    res_work: ResidualWork,
+    metrics: MetricsWork,
+    out: SolverOutput,
+    /// Scratch (n and m).
+    tmp_n: Vec<f64>,
+    tmp_m: Vec<f64>,
+}
+
+impl Default for AdmmSolver {
+    fn default() -> Self {
+        Self::new(AdmmSettings::default())
+    }
+}
+
+impl AdmmSolver {
+    /// A solver with the given options.
+    pub fn new(settings: AdmmSettings) -> Self {
+        Self {
+            settings,
+            common: Settings::default(),
+            state: None,
+            warm: None,
+        }
+    }
+
+    /// The options.
+    pub fn settings(&self) -> &AdmmSettings {
+        &self.settings
+    }
+
+    /// The step size ρ in use (after a solve: the adapted one).
+    pub fn rho(&self) -> Option<f64> {
+        self.state.as_ref().map(|s| s.rho)
+    }
+}
+
+impl State {
+    fn new(qp: &Qp, opts: &AdmmSettings) -> Result<Self, SolverError> {
+        let rho = opts.rho;
+        let data = AdmmData::new(qp, opts.scaling_iterations, None);
+        let kkt =
+            AdmmKkt::new(&data, opts.sigma, opts.backend).map_err(SolverError::SetupFailed)?;
+        let mut it = Iterate::new(&data);
+        it.set_rho(&data, rho, opts.rho_eq_scale);
+        Ok(Self {
+            res_work: ResidualWork::new(&data),
+            metrics: MetricsWork::new(qp),
+            out: SolverOutput {
+                x: vec![0.0; qp.n()],
+                y: vec![0.0; qp.n_eq()],
+                z: vec![0.0; qp.n_ineq()],
+                z_box: vec![0.0; qp.n()],
+                ..SolverOutput::default()
+            },
+            tmp_n: vec![0.0; data.n],
+            tmp_m: vec![0.0; data.m],
+            qp: qp.clone(),
+            data,
+            kkt,
+            it,
+            rho,
+        })
+    }
+}
+
+impl Solver for AdmmSolver {
+    fn name(&self) -> &'static str {
+        "admm"
+    }
+
+    fn setup(&mut self, qp: &Qp, settings: &Settings) -> Result<(), SolverError> {
+        settings.validate()?;
+        self.settings.validate()?;
+        self.common = settings.clone();
+        self.warm = None;
+        self.state = None;
+        self.state = Some(State::new(qp, &self.settings)?);
+        Ok(())
+    }
+
+    fn update(&mut self, qp: &Qp) -> Result<(), SolverError> {
+        let state = self.state.as_mut().ok_or(SolverError::NotSetUp)?;
+        if !state.qp.same_structure(qp) {
+            return Err(SolverError::PatternMismatch);
+        }
+        let same_matrices = state.qp.p().values() == qp.p().values()
+            && state.qp.a().values() == qp.a().values()
+            && state.qp.g().values() == qp.g().values();
+        if same_matrices {
+            // Keep the scaling, the factorisation and ρ: only the vectors change.
+            let data = AdmmData::new(
+                qp,
+                self.settings.scaling_iterations,
+                Some(state.data.scaling.clone()),
+            );
+            state.data = data;
+            state.qp = qp.clone();
+            state.metrics = MetricsWork::new(qp);
+        } else {
+            // Same pattern: new scaling and values, the symbolic analysis and ρ kept.
+            state.data = AdmmData::new(qp, self.settings.scaling_iterations, None);
+            state.kkt.reload(&state.data, self.settings.sigma);
+            state.qp = qp.clone();
+            state.metrics = MetricsWork::new(qp);
+        }
+        Ok(())
+    }
+
+    fn warm_start(&mut self, start: &WarmStart) -> bool {
+        let Some(state) = self.state.as_ref() else {
+            return false;
+        };
+        if start.x.as_ref().is_none_or(|x| x.len() != state.qp.n()) {
+            return false;
+        }
+        self.warm = Some(start.clone());
+        true
+    }
+
+    fn solve(&mut self) -> SolverOutput {
+        let Some(state) = self.state.as_mut() else {
+            return SolverOutput {
+                status: Some(Status::NumericalError),
+                message: Some("solve called before setup".into()),
+                ..SolverOutput::default()
+            };
+        };
+        let warm = self.warm.take();
+        run(state, &self.settings, &self.common, warm.as_ref());
+        state.out.clone()
+    }
+}
+
+/// Loads the starting iterate: the warm start in scaled units, or zero.
+fn start_point(state: &mut State, warm: Option<&WarmStart>) {
+    let State { data, it, .. } = state;
+    let s = &data.scaling;
+    it.x.iter_mut().for_each(|v| *v = 0.0);
+    it.y.iter_mut().for_each(|v| *v = 0.0);
+    it.z.iter_mut().for_each(|v| *v = 0.0);
+    let Some(w) = warm else {
+        return;
+    };
+    if let Some(x) = w.x.as_ref().filter(|x| x.len() == data.n) {
+        for j in 0..data.n {
+            it.x[j] = x[j] / s.d[j];
+        }
+    }
+    let pick = |v: &Option<Vec<f64>>, i: usize, len: usize| {
+        v.as_ref().filter(|v| v.len() == len).map_or(0.0, |v| v[i])
+    };
+    for (i, row) in data.rows.iter().enumerate() {
+        let orig = match *row {
+            RowKind::Eq(r) => pick(&w.y, r, data.n_eq),
+            RowKind::Ineq(k) => pick(&w.z, k, data.n_ineq),
+            RowKind::Bound(j) => pick(&w.z_box, j, data.n),
+        };
+        it.y[i] = orig / data.dual_scale[i];
+    }
+    // z = Cx, projected on [l, u].
+    data.c.mul_add(1.0, &it.x, &mut it.z);
+    for i in 0..data.m {
+        it.z[i] = it.z[i].max(data.l[i]).min(data.u[i]);
+    }
+}
+
+/// Writes the unscaled point of the scaled (x, y) into `out`.
+fn write_point(data: &AdmmData, x: &[f64], y: &[f64], out: &mut SolverOutput) {
+    for j in 0..data.n {
+        out.x[j] = data.scaling.d[j] * x[j];
+    }
+    out.z_box.iter_mut().for_each(|v| *v = 0.0);
+    out.z.iter_mut().for_each(|v| *v = 0.0);
+    for (i, row) in data.rows.iter().enumerate() {
+        let v = y[i] * data.dual_scale[i];
+        match *row {
+            RowKind::Eq(r) => out.y[r] = v,
+            RowKind::Ineq(k) => out.z[k] = v,
+            RowKind::Bound(j) => out.z_box[j] = v,
+        }
+    }
+}
+
+/// Scale of the relative tolerance of the metrics: the largest data norm.
+fn rel_scale(qp: &Qp) -> f64 {
+    let inf = |v: &[f64]| {
+        v.iter()
+            .filter(|x| x.is_finite())
+            .fold(0.0f64, |m, x| m.max(x.abs()))
+    };
+    1.0_f64.max(inf(qp.q())).max(inf(qp.b())).max(inf(qp.h()))
+}
+
+/// The ADMM loop.
+fn run(state: &mut State, opts: &AdmmSettings, common: &Settings, warm: Option<&WarmStart>) {
+    let start = Instant::now();
+    let eps_abs = common.eps_abs.unwrap_or(opts.default_eps_abs);
+    let eps_rel = common.eps_rel.unwrap_or(opts.default_eps_rel);
+    let target = eps_abs + eps_rel * rel_scale(&state.qp);
+    let max_iter = common.max_iterations.unwrap_or(opts.default_max_iterations);
+    state.out.message = None;
+    state.kkt.factorizations = 0;
+    start_point(state, warm);
+    let State {
+        qp,
+        data,
+        kkt,
+        it,
+        rho,
+        res_work,
+        metrics,
+        out,
+        tmp_n,
+        tmp_m,
+    } = state;
+    if !kkt.valid && !kkt.factorize(&it.rho) {
+        return finish(
+            out,
+            kkt,
+            Status::NumericalError,
+            0,
+            "the KKT factorisation failed",
+        );
+    }
+    let (mut int_abs, mut int_rel) = (eps_abs, eps_rel);
+    let mut polish_level = 1e-3;
+    let mut k: u32 = 0;
+    let (status, message) = loop {
+        if k >= max_iter {
+            write_point(data, &it.x, &it.y, out);
+            break (Status::MaxIterations, "");
+        }
+        if common
+            .time_limit
+            .is_some_and(|limit| start.elapsed() >= limit)
+        {
+            write_point(data, &it.x, &it.y, out);
+            break (Status::TimeLimit, "");
+        }
+        it.step(data, kkt, opts.sigma, opts.alpha);
+        k += 1;
+        let check = k % opts.check_interval == 0 || k == max_iter;
+        let adapt = opts.adaptive_rho && k % opts.adaptive_rho_interval == 0;
+        if !(check || adapt) {
+            continue;
+        }
+        let r = residuals(data, it, res_work);
+        if !(r.prim.is_finite() && r.dual.is_finite()) {
+            write_point(data, &it.x, &it.y, out);
+            break (Status::NumericalError, "the iterate is not finite");
+        }
+        if check {
+            if common.verbose {
+                eprintln!(
+                    "admm {k:6} prim {:9.3e} dual {:9.3e} rho {:8.2e}",
+                    r.prim, r.dual, *rho
+                );
+            }
+            let converged = r.converged(int_abs, int_rel);
+            if converged {
+                write_point(data, &it.x, &it.y, out);
+                let m = metrics.evaluate(qp, &out.x, &out.y, &out.z, &out.z_box);
+                if m.within(target) {
+                    break (Status::Solved, "");
+                }
+            }
+            if opts.polish && (converged || r.relative() <= polish_level) {
+                polish_level = polish_level.min(r.relative()) / 10.0;
+                if try_polish(data, it, opts, qp, metrics, out, target) {
+                    break (Status::Solved, "");
+                }
+            }
+            if converged {
+                // The metrics (the gap especially) are not met yet: ask ADMM for more.
+                int_abs = (int_abs / 10.0).max(1e-15);
+                int_rel /= 10.0;
+            }
+            if infeasibility::primal_infeasible(data, &it.dy, tmp_n, opts.eps_prim_inf) {
+                certificate_primal(data, it, out);
+                break (Status::PrimalInfeasible, "");
+            }
+            if infeasibility::dual_infeasible(data, &it.dx, tmp_n, tmp_m, opts.eps_dual_inf) {
+                certificate_dual(data, it, out);
+                break (Status::DualInfeasible, "");
+            }
+        }
+        if adapt {
+            let new_rho = r.balanced_rho(*rho).clamp(opts.rho_min, opts.rho_max);
+            if new_rho.is_finite()
+                && (new_rho > *rho * opts.adaptive_rho_tolerance
+                    || new_rho < *rho / opts.adaptive_rho_tolerance)
+            {
+                *rho = new_rho;
+                it.set_rho(data, new_rho, opts.rho_eq_scale);
+                if !kkt.factorize(&it.rho) {
+                    write_point(data, &it.x, &it.y, out);
+                    break (Status::NumericalError, "the KKT factorisation failed");
+                }
+            }
+        }
+    };
+    finish(out, kkt, status, k, message);
+}
+
+/// Polishes the iterate; when the polished point meets `target` on the suite's metrics it is
+/// written into `out` and true is returned (`out` is left as it was otherwise).
+fn try_polish(
+    data: &AdmmData,
+    it: &Iterate,
+    opts: &AdmmSettings,
+    qp: &Qp,
+    metrics: &mut MetricsWork,
+    out: &mut SolverOutput,
+    target: f64,
+) -> bool {
+    let Some(p) = polish::polish(
+        data,
+        it,
+        opts.polish_delta,
+        opts.polish_refine_iterations,
+        opts.backend,
+    ) else {
+        return false;
+    };
+    let saved = out.clone();
+    write_point(data, &p.x, &p.y, out);
+    let m: Metrics = metrics.evaluate(qp, &out.x, &out.y, &out.z, &out.z_box);
+    if m.within(target) {
+        return true;
+    }
+    *out = saved;
+    false
+}
+
+/// The normalised δy as the primal infeasibility certificate (unscaled), x the last iterate.
+fn certificate_primal(data: &AdmmData, it: &Iterate, out: &mut SolverOutput) {
+    write_point(data, &it.x, &it.dy, out);
+    let norm = crate::qp::norm_inf(&out.y)
+        .max(crate::qp::norm_inf(&out.z))
+        .max(crate::qp::norm_inf(&out.z_box));
+    if norm > 0.0 {
+        for v in out
+            .y
+            .iter_mut()
+            .chain(out.z.iter_mut())
+            .chain(out.z_box.iter_mut())
+        {
+            *v /= norm;
+        }
+    }
+}
+
+/// The normalised δx as the unbounded direction (unscaled), multipliers zero.
+fn certificate_dual(data: &AdmmData, it: &Iterate, out: &mut SolverOutput) {
+    let zeros = vec![0.0; data.m];
+    write_point(data, &it.dx, &zeros, out);
+    let norm = crate::qp::norm_inf(&out.x);
+    if norm > 0.0 {
+        out.x.iter_mut().for_each(|v| *v /= norm);
+    }
+}
+
+fn finish(out: &mut SolverOutput, kkt: &AdmmKkt, status: Status, iterations: u32, message: &str) {
+    out.status = Some(status);
+    out.iterations = iterations;
+    out.factorizations = kkt.factorizations;
+    if !message.is_empty() {
+        out.message = Some(message.to_string());
+    }
+}
