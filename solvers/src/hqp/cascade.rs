@@ -6,7 +6,7 @@ use std::time::{Duration, Instant};
 
 use serde::{Deserialize, Serialize};
 
-use crate::{solver_by_name, CscMatrix, Metrics, Qp, Runner, Settings, Solver, SolverError, Status};
+use crate::{solver_by_name, CscMatrix, Metrics, Qp, QpError, Runner, Settings, Solver, SolverError, Status};
 
 use super::{Hqp, HqpLevel};
 
@@ -41,6 +41,26 @@ pub struct HqpLevelResult {
     pub message: Option<String>,
 }
 
+impl HqpLevelResult {
+    fn failed(name: &str, message: String) -> Self {
+        Self {
+            name: name.to_string(),
+            status: Status::NumericalError,
+            iterations: 0,
+            setup_time: Duration::ZERO,
+            solve_time: Duration::ZERO,
+            eq_slack_norm: f64::NAN,
+            ineq_slack_norm: f64::NAN,
+            violation: f64::NAN,
+            metrics: Metrics::NONE,
+            n_variables: 0,
+            n_eq: 0,
+            n_ineq: 0,
+            message: Some(message),
+        }
+    }
+}
+
 /// The cascade's result.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct HqpSolution {
@@ -64,6 +84,9 @@ impl HqpSolution {
     }
 }
 
+/// Default Tikhonov term of the level QPs.
+pub const DEFAULT_REGULARIZATION: f64 = 1e-8;
+
 /// A cascade over one solver. It keeps one [`Runner`] per level, so a sequence of HQPs with
 /// the same structure (a controller's ticks) reuses each level's setup.
 pub struct HqpCascade {
@@ -71,6 +94,7 @@ pub struct HqpCascade {
     factory: Box<dyn Fn() -> Box<dyn Solver>>,
     settings: Settings,
     runners: Vec<Runner>,
+    regularization: f64,
 }
 
 impl HqpCascade {
@@ -92,7 +116,22 @@ impl HqpCascade {
             factory,
             settings,
             runners: Vec::new(),
+            regularization: DEFAULT_REGULARIZATION,
         }
+    }
+
+    /// Sets the Tikhonov term ε/2 ‖x‖² added to every level's cost (thesis (5.14)); 0 solves
+    /// (4.21) exactly as written. Without it a level whose optimal x is not unique (a held
+    /// rank-deficient level and no cost on most of x) has an unbounded optimal face, on which
+    /// interior points diverge; with it each level's violation is biased by O(ε).
+    pub fn with_regularization(mut self, epsilon: f64) -> Self {
+        self.regularization = epsilon.max(0.0);
+        self
+    }
+
+    /// The Tikhonov term in use.
+    pub fn regularization(&self) -> f64 {
+        self.regularization
     }
 
     /// The reference cascade: Clarabel asked for 1e-10 (absolute, no relative term).
@@ -113,7 +152,6 @@ impl HqpCascade {
         let start = Instant::now();
         let n = hqp.n();
         let mut x = vec![0.0; n];
-        let mut held = Held::new(hqp);
         let mut levels = Vec::new();
         let mut status = Status::Solved;
         let mut solver_time = Duration::ZERO;
@@ -121,7 +159,14 @@ impl HqpCascade {
             self.runners.push(Runner::new((self.factory)(), self.settings.clone()));
         }
         for (k, level) in hqp.levels().iter().enumerate() {
-            let qp = level_qp(hqp, k, &held);
+            let qp = match level_problem(hqp, k, &x, self.regularization) {
+                Ok(qp) => qp,
+                Err(e) => {
+                    status = Status::NumericalError;
+                    levels.push(HqpLevelResult::failed(&level.name, e.to_string()));
+                    break;
+                }
+            };
             let sol = self.runners[k].solve(&qp, None);
             solver_time += sol.setup_time + sol.solve_time;
             let ok = sol.status == Status::Solved && sol.x.len() == qp.n();
@@ -147,7 +192,6 @@ impl HqpCascade {
                 break;
             }
             x.copy_from_slice(&sol.x[..n]);
-            held.absorb(hqp, k, &x);
         }
         HqpSolution {
             x,
@@ -159,51 +203,31 @@ impl HqpCascade {
     }
 }
 
-/// The targets at which earlier levels are held: A_j x = b_j + u_j, G_j x ≤ h_j + v_j.
-struct Held {
-    u: Vec<Vec<f64>>,
-    v: Vec<Vec<f64>>,
-}
-
-impl Held {
-    fn new(hqp: &Hqp) -> Self {
-        Self {
-            u: hqp.levels().iter().map(|l| vec![0.0; l.n_eq()]).collect(),
-            v: hqp.levels().iter().map(|l| vec![0.0; l.n_ineq()]).collect(),
-        }
+/// The QP (4.21) of level k over (x, u, v), with every earlier level j < k held at the slack it
+/// has at `previous` (the point the cascade reached after level k − 1): A_j x = A_j x̄ and
+/// G_j x ≤ h_j + (G_j x̄ − h_j)⁺. `previous` is therefore feasible for it, extended by its own
+/// slacks. The hard constraints come last among the inequalities. `epsilon` adds ε/2 ‖x‖² to the
+/// cost (see [`HqpCascade::with_regularization`]).
+///
+/// An error when `k` is not a level, `previous` has the wrong length or is not finite.
+pub fn level_problem(hqp: &Hqp, k: usize, previous: &[f64], epsilon: f64) -> Result<Qp, QpError> {
+    if k >= hqp.levels().len() || previous.len() != hqp.n() {
+        return Err(QpError::DimensionMismatch(format!(
+            "level {k} of {} with a point of {} entries (expected {})",
+            hqp.levels().len(),
+            previous.len(),
+            hqp.n()
+        )));
     }
-
-    /// After level k is solved at x: its achieved slacks become held targets, and the targets
-    /// of earlier levels are refreshed at x (equalities take the value at x; inequality slacks
-    /// only grow, by the solver's tolerance at most), so that x is feasible for every later
-    /// level's QP.
-    fn absorb(&mut self, hqp: &Hqp, k: usize, x: &[f64]) {
-        for j in 0..=k {
-            let l = &hqp.levels()[j];
-            let u = &mut self.u[j];
-            u.iter_mut().zip(&l.b).for_each(|(ui, bi)| *ui = -bi);
-            l.a.mul_add(1.0, x, u);
-            let mut gx = vec![0.0; l.n_ineq()];
-            l.g.mul_add(1.0, x, &mut gx);
-            for (i, vi) in self.v[j].iter_mut().enumerate() {
-                let viol = gx[i] - l.h[i];
-                if viol.is_finite() {
-                    *vi = if j == k { viol.max(0.0) } else { vi.max(viol) };
-                }
-            }
-        }
-    }
-}
-
-/// The QP of level k over (x, u, v); the hard constraints come last among the inequalities.
-fn level_qp(hqp: &Hqp, k: usize, held: &Held) -> Qp {
     let n = hqp.n();
     let level: &HqpLevel = &hqp.levels()[k];
     let (me, mg) = (level.n_eq(), level.n_ineq());
     let nv = n + me + mg;
-    // Cost ½(‖u‖² + ‖v‖²).
-    let diag: Vec<usize> = (n..nv).collect();
-    let p = CscMatrix::from_triplets(nv, nv, &diag, &diag, &vec![1.0; me + mg]).expect("in range");
+    // Cost ½(‖u‖² + ‖v‖²) + ε/2 ‖x‖².
+    let first = if epsilon > 0.0 { 0 } else { n };
+    let diag: Vec<usize> = (first..nv).collect();
+    let vals: Vec<f64> = diag.iter().map(|&i| if i < n { epsilon } else { 1.0 }).collect();
+    let p = CscMatrix::from_triplets(nv, nv, &diag, &diag, &vals).expect("in range");
     let q = vec![0.0; nv];
     // Equalities: [A_k −I 0] = b_k, then A_j x = b_j + u_j (j < k).
     let mut tri = Triplets::default();
@@ -215,10 +239,11 @@ fn level_qp(hqp: &Hqp, k: usize, held: &Held) -> Qp {
     }
     b.extend_from_slice(&level.b);
     row += me;
-    for j in 0..k {
-        let l = &hqp.levels()[j];
+    for l in &hqp.levels()[..k] {
         tri.block(&l.a, row, 0);
-        b.extend(l.b.iter().zip(&held.u[j]).map(|(bi, ui)| bi + ui));
+        let mut ax = vec![0.0; l.n_eq()];
+        l.a.mul_add(1.0, previous, &mut ax);
+        b.extend_from_slice(&ax);
         row += l.n_eq();
     }
     let a = tri.matrix(row, nv);
@@ -232,10 +257,11 @@ fn level_qp(hqp: &Hqp, k: usize, held: &Held) -> Qp {
     }
     h.extend_from_slice(&level.h);
     row += mg;
-    for j in 0..k {
-        let l = &hqp.levels()[j];
+    for l in &hqp.levels()[..k] {
         tri.block(&l.g, row, 0);
-        h.extend(l.h.iter().zip(&held.v[j]).map(|(hi, vi)| hi + vi));
+        let mut gx = vec![0.0; l.n_ineq()];
+        l.g.mul_add(1.0, previous, &mut gx);
+        h.extend(l.h.iter().zip(&gx).map(|(&hi, &gi)| if hi.is_finite() { hi.max(gi) } else { hi }));
         row += l.n_ineq();
     }
     tri.block(hqp.hard_g(), row, 0);
@@ -251,7 +277,6 @@ fn level_qp(hqp: &Hqp, k: usize, held: &Held) -> Qp {
         .inequalities(g, h)
         .bounds(lb, ub)
         .build()
-        .expect("a level QP of a valid HQP is valid")
 }
 
 #[derive(Default)]
