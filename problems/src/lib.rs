@@ -14,6 +14,8 @@ mod analysis;
 mod assembly;
 pub mod contacts;
 mod error;
+pub mod plan_hqp;
+pub mod plan_qp;
 pub mod state;
 pub mod wbc_hqp;
 pub mod wbc_qp;
