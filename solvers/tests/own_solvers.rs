@@ -93,3 +93,307 @@ fn active_set_matches_clarabel_on_random_problems() {
         }
     }
 }
+
+/// ADMM on the same kind of problems, at the mid profile.
+#[test]
+fn admm_matches_clarabel_on_random_problems() {
+    let mut rng = Rng::new(78);
+    for &n in &[5usize, 12, 30, 60] {
+        for spec in [
+            RandomQpSpec::strictly_convex(n),
+            RandomQpSpec::semidefinite(n),
+        ] {
+            let (qp, _) = spec.generate(&mut rng);
+            let r = reference(&qp);
+            let s = solve_once(solver_by_name("admm").unwrap(), &qp, &admm_settings());
+            assert_matches(
+                &format!("admm n = {n} rank {}", spec.rank),
+                &s,
+                &r,
+                ToleranceProfile::Mid,
+                1e-5,
+            );
+        }
+    }
+}
+
+/// Beale's (1955) linear program, the classic example on which the simplex method with
+/// Dantzig's rule cycles at the degenerate vertex x = 0:
+/// min −¾x₄ + 20x₅ − ½x₆ + 6x₇ s.t. ¼x₄ − 8x₅ − x₆ + 9x₇ ≤ 0, ½x₄ − 12x₅ − ½x₆ + 3x₇ ≤ 0,
+/// x₆ ≤ 1, x ≥ 0; optimum −5/4 at x = (1, 0, 1, 0).
+fn beale() -> Qp {
+    Qp::builder(CscMatrix::zeros(4, 4), vec![-0.75, 20.0, -0.5, 6.0])
+        .inequalities(
+            dense(2, 4, &[0.25, -8.0, -1.0, 9.0, 0.5, -12.0, -0.5, 3.0]),
+            vec![0.0, 0.0],
+        )
+        .bounds(vec![0.0; 4], vec![INF, INF, 1.0, INF])
+        .build()
+        .unwrap()
+}
+
+/// min ½‖x − (0.3, −0.2, 3)‖² over the pyramid below the apex (0, 0, 1) cut by eight planes
+/// through the apex (and a ninth, x₃ ≤ 1, also through it): nine constraints active at the
+/// optimum, the apex, in three dimensions.
+fn pyramid() -> Qp {
+    let mut rows = Vec::new();
+    let mut h = Vec::new();
+    for k in 0..8 {
+        let t = k as f64 * std::f64::consts::PI / 4.0;
+        // a·(x₁, x₂) + x₃ ≤ 1 passes through (0, 0, 1).
+        rows.push(vec![t.cos(), t.sin(), 1.0]);
+        h.push(1.0);
+    }
+    rows.push(vec![0.0, 0.0, 1.0]);
+    h.push(1.0);
+    Qp::builder(CscMatrix::identity(3), vec![-0.3, 0.2, -3.0])
+        .inequalities(CscMatrix::from_rows(3, &rows).unwrap(), h)
+        .build()
+        .unwrap()
+}
+
+/// Four contact points on a rigid foot: 12 acceleration rows [I, −[pᵢ]×] on the foot's 6
+/// coordinates, of rank 6, inside a 20-variable problem with friction-like inequalities.
+fn contact_problem(rng: &mut Rng) -> Qp {
+    let n = 20;
+    let mut rows = Vec::new();
+    for &(px, pz) in &[(0.1, 0.1), (0.1, -0.1), (-0.1, 0.1), (-0.1, -0.1)] {
+        let p = [px, 0.0, pz];
+        // Linear acceleration of point p: a + ω̇ × p = a − [p]× ω̇, coordinates (ω̇, a) at 0..6.
+        let skew = [[0.0, -p[2], p[1]], [p[2], 0.0, -p[0]], [-p[1], p[0], 0.0]];
+        for r in 0..3 {
+            let mut row = vec![0.0; n];
+            for c in 0..3 {
+                row[c] = -skew[r][c];
+            }
+            row[3 + r] = 1.0;
+            // The same rows also touch the joint accelerations through a shared Jacobian.
+            row[6 + r] = 0.5;
+            rows.push(row);
+        }
+    }
+    let x0: Vec<f64> = (0..n).map(|_| rng.normal()).collect();
+    let b: Vec<f64> = rows
+        .iter()
+        .map(|r| r.iter().zip(&x0).map(|(a, x)| a * x).sum())
+        .collect();
+    let g_rows: Vec<Vec<f64>> = (0..10)
+        .map(|_| {
+            (0..n)
+                .map(|_| {
+                    if rng.uniform() < 0.3 {
+                        rng.normal()
+                    } else {
+                        0.0
+                    }
+                })
+                .collect()
+        })
+        .collect();
+    let h: Vec<f64> = g_rows
+        .iter()
+        .map(|r| r.iter().zip(&x0).map(|(a, x)| a * x).sum::<f64>() + rng.range(0.0, 0.5))
+        .collect();
+    // Semidefinite cost: only the last 14 variables are penalised.
+    let mut p = vec![0.0; n * n];
+    for i in 6..n {
+        p[i * n + i] = 1.0;
+    }
+    let q: Vec<f64> = (0..n).map(|_| rng.normal()).collect();
+    Qp::builder(CscMatrix::from_dense(n, n, &p).unwrap(), q)
+        .equalities(CscMatrix::from_rows(n, &rows).unwrap(), b)
+        .inequalities(CscMatrix::from_rows(n, &g_rows).unwrap(), h)
+        .bounds(vec![-5.0; n], vec![5.0; n])
+        .build()
+        .unwrap()
+}
+
+#[test]
+fn degenerate_and_rank_deficient_problems_are_solved() {
+    let mut rng = Rng::new(4);
+    let contact = contact_problem(&mut rng);
+    for (name, qp, objective) in [
+        ("beale", beale(), Some(-1.25)),
+        (
+            "pyramid",
+            pyramid(),
+            Some(0.5 * (0.09 + 0.04 + 4.0) - 0.5 * (0.09 + 0.04 + 9.0)),
+        ),
+        ("contact", contact, None),
+    ] {
+        // Clarabel misses 1e-9 on Beale's degenerate vertex: the known optimum is the
+        // reference there.
+        let mut r = solve_once(solver_by_name("clarabel").unwrap(), &qp, &high());
+        match objective {
+            Some(f) => {
+                assert!(
+                    (r.metrics.objective - f).abs() < 1e-7,
+                    "{name}: reference {}",
+                    r.metrics.objective
+                );
+                r.metrics.objective = f;
+            }
+            None => assert!(
+                ToleranceProfile::High.success(r.status, &r.metrics),
+                "{name} reference"
+            ),
+        }
+        let s = solve_once(solver_by_name("active-set").unwrap(), &qp, &high());
+        assert_matches(
+            &format!("active-set on {name}"),
+            &s,
+            &r,
+            ToleranceProfile::High,
+            1e-8,
+        );
+        let s = solve_once(solver_by_name("admm").unwrap(), &qp, &admm_settings());
+        assert_matches(
+            &format!("admm on {name}"),
+            &s,
+            &r,
+            ToleranceProfile::Mid,
+            1e-5,
+        );
+    }
+}
+
+/// Two cones of six planes through the origin of R³ (all active at the apex, gradients
+/// dependent), min ½‖x‖² + qᵀx s.t. G x ≤ 0, found by a seeded search on which the literal
+/// loop of Fig. 2.1 cycles (see [`naive_loop`]).
+fn cones() -> Vec<(Vec<Vec<f64>>, Vec<f64>)> {
+    vec![
+        (
+            vec![
+                vec![0.2, -1.0, -1.4],
+                vec![1.4, -0.1, 0.8],
+                vec![-0.7, -0.5, -0.2],
+                vec![-1.8, -0.4, -0.1],
+                vec![1.1, -0.6, 0.4],
+                vec![2.1, -0.7, -0.5],
+            ],
+            vec![-2.1, -5.0, -2.9],
+        ),
+        (
+            vec![
+                vec![-1.8, 0.4, 0.3],
+                vec![0.1, -1.1, 0.0],
+                vec![-1.3, 0.2, 0.6],
+                vec![2.2, -0.7, 1.2],
+                vec![0.9, 0.9, 0.6],
+                vec![1.1, 0.0, 0.4],
+            ],
+            vec![2.5, -2.5, 4.0],
+        ),
+    ]
+}
+
+/// Solves the small dense system `k x = b` (row-major) by Gaussian elimination with partial
+/// pivoting.
+fn dense_solve(mut k: Vec<f64>, mut b: Vec<f64>) -> Vec<f64> {
+    let n = b.len();
+    for c in 0..n {
+        let piv = (c..n)
+            .max_by(|&i, &j| k[i * n + c].abs().total_cmp(&k[j * n + c].abs()))
+            .unwrap();
+        for j in 0..n {
+            k.swap(c * n + j, piv * n + j);
+        }
+        b.swap(c, piv);
+        for i in c + 1..n {
+            let f = k[i * n + c] / k[c * n + c];
+            for j in c..n {
+                k[i * n + j] -= f * k[c * n + j];
+            }
+            b[i] -= f * b[c];
+        }
+    }
+    for c in (0..n).rev() {
+        let s: f64 = (c + 1..n).map(|j| k[c * n + j] * b[j]).sum();
+        b[c] = (b[c] - s) / k[c * n + c];
+    }
+    b
+}
+
+/// The thesis's Fig. 2.1 as written, with P = I: solve (2.5) on the working set (regularised
+/// by −10⁻¹⁰ I on the multipliers so that dependent rows do not make it singular), add every
+/// violated inequality, drop every negative multiplier, stop when neither happens. Returns
+/// the iteration at which a working set comes back (a cycle), or `None` if it stopped.
+fn naive_loop(g: &[Vec<f64>], q: &[f64], max_iterations: usize) -> Option<usize> {
+    let n = q.len();
+    let mut w: Vec<usize> = Vec::new();
+    let mut seen: Vec<Vec<usize>> = Vec::new();
+    for it in 0..max_iterations {
+        let mut key = w.clone();
+        key.sort_unstable();
+        if seen.contains(&key) {
+            return Some(it);
+        }
+        seen.push(key);
+        let dim = n + w.len();
+        let mut k = vec![0.0; dim * dim];
+        let mut b = vec![0.0; dim];
+        for i in 0..n {
+            k[i * dim + i] = 1.0;
+            b[i] = -q[i];
+        }
+        for (r, &row) in w.iter().enumerate() {
+            for j in 0..n {
+                k[(n + r) * dim + j] = g[row][j];
+                k[j * dim + n + r] = g[row][j];
+            }
+            k[(n + r) * dim + n + r] = -1e-10;
+        }
+        let sol = dense_solve(k, b);
+        let add: Vec<usize> = (0..g.len())
+            .filter(|&j| {
+                !w.contains(&j) && g[j].iter().zip(&sol).map(|(a, x)| a * x).sum::<f64>() > 1e-9
+            })
+            .collect();
+        let drop: Vec<usize> = w
+            .iter()
+            .enumerate()
+            .filter(|&(r, _)| sol[n + r] < -1e-9)
+            .map(|(_, &j)| j)
+            .collect();
+        if add.is_empty() && drop.is_empty() {
+            return None;
+        }
+        w.retain(|j| !drop.contains(j));
+        w.extend(add);
+    }
+    None
+}
+
+/// The degenerate cones make the literal Fig. 2.1 loop cycle; the active-set solver, with
+/// either drop rule, terminates on them with Clarabel's optimum at the high profile.
+#[test]
+fn degenerate_cones_cycle_the_naive_loop_but_not_the_solver() {
+    for (g, q) in cones() {
+        assert!(
+            naive_loop(&g, &q, 50).is_some(),
+            "the naive loop did not cycle on {g:?}"
+        );
+        let qp = Qp::builder(CscMatrix::identity(3), q.clone())
+            .inequalities(CscMatrix::from_rows(3, &g).unwrap(), vec![0.0; g.len()])
+            .build()
+            .unwrap();
+        let r = reference(&qp);
+        for rule in [AntiCycling::Bland, AntiCycling::None] {
+            let opts = ActiveSetSettings {
+                anti_cycling: rule,
+                ..ActiveSetSettings::default()
+            };
+            let s = solve_once(active_set(opts), &qp, &high());
+            assert_matches(
+                &format!("active-set {rule:?}"),
+                &s,
+                &r,
+                ToleranceProfile::High,
+                1e-8,
+            );
+            assert!(s.iterations < 50, "{rule:?}: {} iterations", s.iterations);
+        }
+        let s = solve_once(solver_by_name("admm").unwrap(), &qp, &admm_settings());
+        assert_matches("admm", &s, &r, ToleranceProfile::Mid, 1e-5);
+    }
+}

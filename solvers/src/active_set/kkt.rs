@@ -40,7 +40,7 @@ pub(crate) struct Factor {
     d: Vec<f64>,
     wg: Vec<f64>,
     v: Vec<f64>,
-    /// Phase 1: 1/√ε_t, the t entry of J₀.
+    /// Phase 1: 1/√ε, the diagonal of J₀.
     t_entry: f64,
 }
 
@@ -62,27 +62,25 @@ impl Factor {
         }
     }
 
-    /// Empties the working set: J = J₀ (phase 2, `t_weight = None`) or blockdiag(J₀, 1/√ε_t).
-    pub fn reset(&mut self, data: &AsData, t_weight: Option<f64>) {
+    /// Empties the working set: J = J₀ for phase 2 (`phase_one_weight = None`), or
+    /// J = I/√ε of dimension n + 1 for phase 1, whose Hessian is εI.
+    pub fn reset(&mut self, data: &AsData, phase_one_weight: Option<f64>) {
         let n = data.n;
-        self.dim = if t_weight.is_some() { n + 1 } else { n };
-        self.t_entry = t_weight.map_or(0.0, |w| 1.0 / w.sqrt());
+        self.dim = if phase_one_weight.is_some() { n + 1 } else { n };
+        self.t_entry = phase_one_weight.map_or(0.0, |w| 1.0 / w.sqrt());
         self.load_j0(data);
         self.nact = 0;
     }
 
     fn load_j0(&mut self, data: &AsData) {
-        let (n, cap) = (data.n, self.cap);
-        for c in 0..self.dim {
-            let col = &mut self.j[c * cap..c * cap + self.dim];
-            if c < n {
-                col[..n].copy_from_slice(&data.j0[c * n..(c + 1) * n]);
-                if self.dim > n {
-                    col[n] = 0.0;
-                }
+        let (n, cap, dim) = (data.n, self.cap, self.dim);
+        for c in 0..dim {
+            let col = &mut self.j[c * cap..c * cap + dim];
+            if dim == n {
+                col.copy_from_slice(&data.j0[c * n..(c + 1) * n]);
             } else {
                 col.iter_mut().for_each(|v| *v = 0.0);
-                col[n] = self.t_entry;
+                col[c] = self.t_entry;
             }
         }
     }

@@ -414,12 +414,14 @@ fn phase_one(
         ..
     } = &mut *state;
     let n = data.n;
-    let t_weight = data.eps;
-    let phase = Phase::One { t_weight };
+    // Phase 1's Hessian is εI (ε the scaled proximal weight): long steps, few outer
+    // iterations, and a displacement proportional to the violation.
+    let weight = opts.proximal_weight;
+    let phase = Phase::One { weight };
     // Working set: the kept copies of the current working rows.
     let current: Vec<usize> = work.w.clone();
     work.clear(phase1.rows.len());
-    factor.reset(data, Some(t_weight));
+    factor.reset(data, Some(weight));
     work.v[n] = t0;
     for &k in &current {
         let i = phase1.kept[k];
@@ -561,14 +563,16 @@ fn phase_two(
     let n = data.n;
     work.center[..n].copy_from_slice(&work.v[..n]);
     for outer in 0..opts.max_proximal_iterations {
+        let changes = budget.changes;
         let inner = iterate(data, factor, &data.rows, work, Phase::Two, opts, budget);
         // Multipliers of the point reached, refined against the unregularised problem.
         refine_multipliers(data, factor, work, tmp, dlambda);
         write_point(data, work, out);
         let m = metrics.evaluate(qp, &out.x, &out.y, &out.z, &out.z_box);
         if common.verbose {
+            let moved = (0..n).fold(0.0f64, |a, i| a.max((work.v[i] - work.center[i]).abs()));
             eprintln!(
-                "active-set outer {outer:3} it {:6} |W| {:4} primal {:9.3e} dual {:9.3e} gap {:9.3e}",
+                "active-set outer {outer:3} it {:6} |W| {:4} primal {:9.3e} dual {:9.3e} gap {:9.3e} move {moved:9.3e}",
                 budget.iterations,
                 work.w.len(),
                 m.primal_residual,
@@ -596,6 +600,12 @@ fn phase_two(
             out.z_box.iter_mut().for_each(|v| *v = 0.0);
             return (Status::DualInfeasible, "");
         }
+        if budget.changes == changes {
+            // The working set held: x_c → x is the proximal iteration on one face, slow
+            // along directions of small curvature. Go on along it with an exact line search
+            // on the true objective, as far as the first blocking constraint.
+            extrapolate(data, factor, work, opts);
+        }
         work.center[..n].copy_from_slice(&work.v[..n]);
         budget.iterations += 1;
         if budget.iterations >= budget.max_iterations {
@@ -609,6 +619,69 @@ fn phase_two(
         Status::NumericalError,
         "the proximal iterations did not converge",
     )
+}
+
+/// Exact line search on the unregularised objective along d = x − x_c from x, limited by
+/// the ratio test over the rows outside W (d lies on the working rows' face); a blocking row
+/// joins the working set.
+fn extrapolate(data: &AsData, factor: &mut Factor, work: &mut Work, opts: &ActiveSetSettings) {
+    let n = data.n;
+    for i in 0..n {
+        work.p[i] = work.v[i] - work.center[i];
+    }
+    let dnorm = norm_inf(&work.p[..n]);
+    if !(dnorm > 0.0 && dnorm.is_finite()) {
+        return;
+    }
+    // slope = (P x + q)ᵀd, curvature = dᵀP d.
+    work.g[..n].iter_mut().for_each(|v| *v = 0.0);
+    data.p.mul_add(1.0, &work.p[..n], &mut work.g[..n]);
+    let curvature = crate::qp::dot(&work.g[..n], &work.p[..n]);
+    let mut slope = crate::qp::dot(&data.q, &work.p[..n]);
+    let mut px = 0.0;
+    for i in 0..n {
+        // (P x)ᵀd = xᵀ(P d).
+        px += work.v[i] * work.g[i];
+    }
+    slope += px;
+    if slope >= 0.0 {
+        return;
+    }
+    let mut beta = if curvature > 0.0 {
+        -slope / curvature
+    } else {
+        f64::INFINITY
+    };
+    work.products(data);
+    work.ap.iter_mut().for_each(|v| *v = 0.0);
+    data.a.mul_add(1.0, &work.p[..n], &mut work.ap);
+    work.gp.iter_mut().for_each(|v| *v = 0.0);
+    data.g.mul_add(1.0, &work.p[..n], &mut work.gp);
+    let rows = &data.rows;
+    let mut block = None;
+    for (i, row) in rows.iter().enumerate() {
+        if work.in_w[i] || row.equality {
+            continue;
+        }
+        let rate = data.value(row, &work.p, &work.ap, &work.gp);
+        if rate <= 1e-12 * dnorm {
+            continue;
+        }
+        let slack = (data.rhs(row) - data.value(row, &work.v, &work.ax, &work.gx)).max(0.0);
+        if slack / rate < beta {
+            beta = slack / rate;
+            block = Some(i);
+        }
+    }
+    if !beta.is_finite() || beta <= 0.0 {
+        return;
+    }
+    for i in 0..n {
+        work.v[i] += beta * work.p[i];
+    }
+    if let Some(i) = block {
+        work.add(data, factor, rows, i, opts.dependence_tol);
+    }
 }
 
 /// One step of iterative refinement of the working multipliers against the unregularised

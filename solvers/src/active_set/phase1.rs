@@ -8,7 +8,8 @@
 //! ```
 //!
 //! a violated equality being split into its violated side (relaxed) and the other (kept).
-//! (x₀, t₀ = largest violation) is feasible, so the active-set iteration applies; it stops as
+//! (x₀, t₀ = largest violation) is feasible, so the active-set iteration applies (with the
+//! proximal term ε/2‖(x, t) − (x_k, t_k)‖² and outer proximal iterations); it stops as
 //! soon as t reaches zero. If instead the minimum t* is positive, the multipliers μ of the
 //! optimum satisfy Σ μᵢ cᵢ = 0 and Σ μᵢ rᵢ = −t* < 0 with μ ≥ 0 on the inequalities: Farkas's
 //! certificate that the original constraints are inconsistent. Kept rows preserve a warm

@@ -21,10 +21,10 @@ use super::settings::{ActiveSetSettings, AntiCycling};
 pub(crate) enum Phase {
     /// min ½xᵀPx + qᵀx + ε/2‖x − x_c‖².
     Two,
-    /// min t + ½(x − x_c)ᵀ(P + εI)(x − x_c) + ε_t/2 (t − t_c)², v = (x, t).
+    /// min t + ε/2 ‖v − v_c‖², v = (x, t).
     One {
-        /// ε_t.
-        t_weight: f64,
+        /// ε of phase 1.
+        weight: f64,
     },
 }
 
@@ -79,6 +79,11 @@ pub(crate) struct Work {
     pub gx: Vec<f64>,
     pub ap: Vec<f64>,
     pub gp: Vec<f64>,
+    /// Refinement buffers: H p, correction of p, of λ, and the residual of the rows.
+    hp: Vec<f64>,
+    dp: Vec<f64>,
+    dl: Vec<f64>,
+    e2: Vec<f64>,
     /// Working rows (indices into the phase's row list), in factorisation order.
     pub w: Vec<usize>,
     /// Copies of the working rows (for a rebuild of the factorisation).
@@ -108,6 +113,10 @@ impl Work {
             gx: vec![0.0; mg],
             ap: vec![0.0; me],
             gp: vec![0.0; mg],
+            hp: vec![0.0; cap],
+            dp: vec![0.0; cap],
+            dl: vec![0.0; cap],
+            e2: vec![0.0; cap],
             w: Vec::with_capacity(cap),
             w_rows: Vec::with_capacity(cap),
             in_w: Vec::with_capacity(rows),
@@ -178,15 +187,11 @@ impl Work {
                     g[i] += eps * (v[i] - c[i]);
                 }
             }
-            Phase::One { t_weight } => {
-                // (P + εI)(x − x_c) via P x − P x_c.
-                g[..n].iter_mut().for_each(|x| *x = 0.0);
-                data.p.mul_add(1.0, &v[..n], &mut g[..n]);
-                data.p.mul_add(-1.0, &c[..n], &mut g[..n]);
-                for i in 0..n {
-                    g[i] += eps * (v[i] - c[i]);
+            Phase::One { weight } => {
+                for i in 0..=n {
+                    g[i] = weight * (v[i] - c[i]);
                 }
-                g[n] = 1.0 + t_weight * (v[n] - c[n]);
+                g[n] += 1.0;
             }
         }
     }
@@ -199,6 +204,49 @@ impl Work {
             self.e[k] = data.rhs(row) - data.value(row, &self.v, &self.ax, &self.gx);
         }
         f.solve(&self.g, &self.e, &mut self.p, &mut self.lambda);
+    }
+
+    /// One step of iterative refinement of (p, λ) against [H C_Wᵀ; C_W 0] [p; λ] = [−g; e],
+    /// the residual computed from the sparse data: the solve through J squares the
+    /// condition number of L, the refined step does not.
+    pub fn refine(&mut self, data: &AsData, f: &mut Factor, rows: &[Row], phase: Phase) {
+        let n = data.n;
+        let dim = f.dim;
+        // hp = H p.
+        match phase {
+            Phase::Two => {
+                self.hp[..n].iter_mut().for_each(|v| *v = 0.0);
+                data.p.mul_add(1.0, &self.p[..n], &mut self.hp[..n]);
+                for i in 0..n {
+                    self.hp[i] += data.eps * self.p[i];
+                }
+            }
+            Phase::One { weight } => {
+                for i in 0..dim {
+                    self.hp[i] = weight * self.p[i];
+                }
+            }
+        }
+        // r1 = −g − H p − C_Wᵀλ (stored negated in hp, as the "gradient" of the correction).
+        for i in 0..dim {
+            self.hp[i] += self.g[i];
+        }
+        for (k, &i) in self.w.iter().enumerate() {
+            let l = self.lambda[k];
+            let hp = &mut self.hp;
+            data.for_each_entry(&rows[i], |j, c| hp[j] += l * c);
+            // r2 = e − C_W p.
+            let mut cp = 0.0;
+            data.for_each_entry(&rows[i], |j, c| cp += c * self.p[j]);
+            self.e2[k] = self.e[k] - cp;
+        }
+        f.solve(&self.hp, &self.e2, &mut self.dp, &mut self.dl);
+        for i in 0..dim {
+            self.p[i] += self.dp[i];
+        }
+        for k in 0..self.w.len() {
+            self.lambda[k] += self.dl[k];
+        }
     }
 
     /// The step onto the working rows with a zero gradient (after [`Work::products`]).
@@ -297,6 +345,7 @@ pub(crate) fn iterate(
             continue;
         }
         // Full step: v + p minimises the proximal problem on W, and λ are its multipliers.
+        work.refine(data, f, rows, phase);
         for k in 0..dim {
             work.v[k] += work.p[k];
         }
