@@ -128,6 +128,33 @@ impl ContactSet {
         Ok(Self { contacts })
     }
 
+    /// The contact points called `names`, on a surface with the given orientation (see
+    /// [`ContactSet::feet`]).
+    pub fn named(model: &Model, names: &[&str], mu: f64, surface: &Matrix3<f64>) -> Result<Self, ProblemError> {
+        if !(mu.is_finite() && mu > 0.0) {
+            return Err(ProblemError::invalid(format!("friction coefficient {mu} must be positive")));
+        }
+        let contacts = names
+            .iter()
+            .map(|name| {
+                let point = model
+                    .contact_points()
+                    .iter()
+                    .position(|cp| cp.name == *name)
+                    .ok_or_else(|| ProblemError::invalid(format!("model {} has no contact point {name}", model.name())))?;
+                Ok(Contact {
+                    point,
+                    name: name.to_string(),
+                    normal: surface * Vector3::y(),
+                    tangent1: surface * Vector3::x(),
+                    tangent2: surface * Vector3::z(),
+                    mu,
+                })
+            })
+            .collect::<Result<_, ProblemError>>()?;
+        Ok(Self { contacts })
+    }
+
     /// Flat ground.
     pub fn flat(model: &Model, feet: Feet, mu: f64) -> Result<Self, ProblemError> {
         Self::feet(model, feet, mu, &Matrix3::identity())

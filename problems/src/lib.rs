@@ -13,9 +13,12 @@
 mod analysis;
 mod assembly;
 pub mod contacts;
+pub mod corpus;
 mod error;
+pub mod npz;
 pub mod plan_hqp;
 pub mod plan_qp;
+pub mod singular;
 pub mod state;
 pub mod wbc_hqp;
 pub mod wbc_qp;

@@ -111,7 +111,7 @@ pub fn build_wbc_hqp(
     // 2. Contact acceleration.
     let mut t2 = Triplets::default();
     t2.dense(0, 0, &t.j, 1.0, |r, k| structure.moves(body_of_contact[r / 3], k));
-    let level2 = HqpLevel::equalities(WBC_HQP_LEVELS[1], t2.build(3 * nc, n), t.jdot_v.iter().map(|v| -v).collect());
+    let level2 = HqpLevel::equalities(WBC_HQP_LEVELS[1], t2.build(3 * nc, n), refs.contact_rhs(&t.jdot_v)?);
 
     // 3. Momentum.
     let mut t3 = Triplets::default();

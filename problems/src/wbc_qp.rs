@@ -76,6 +76,10 @@ pub struct BalanceReferences {
     pub com: Vector3<f64>,
     /// Desired joint angles q_d (n_J).
     pub posture: Vec<f64>,
+    /// Desired accelerations of the contact points (3 per contact, world), the right-hand side
+    /// J q̈ + J̇q̇ = a_d of the contact task; empty means zero (feet at rest, (3.20)).
+    #[serde(default)]
+    pub contact_accelerations: Vec<f64>,
 }
 
 impl BalanceReferences {
@@ -88,7 +92,24 @@ impl BalanceReferences {
         Ok(Self {
             com,
             posture: q.as_slice()[7..].to_vec(),
+            contact_accelerations: Vec::new(),
         })
+    }
+
+    /// The contact task's right-hand side a_d − J̇q̇ (3 per contact).
+    pub(crate) fn contact_rhs(&self, jdot_v: &DVector<f64>) -> Result<Vec<f64>, ProblemError> {
+        let a = &self.contact_accelerations;
+        if !a.is_empty() && a.len() != jdot_v.len() {
+            return Err(ProblemError::invalid(format!(
+                "{} desired contact accelerations for {} contact rows",
+                a.len(),
+                jdot_v.len()
+            )));
+        }
+        if let Some(i) = a.iter().position(|v| !v.is_finite()) {
+            return Err(ProblemError::invalid(format!("desired contact acceleration [{i}] is not finite")));
+        }
+        Ok(jdot_v.iter().enumerate().map(|(i, v)| a.get(i).copied().unwrap_or(0.0) - v).collect())
     }
 }
 
@@ -310,7 +331,7 @@ pub fn build_wbc_qp(
     let mut b = Vec::with_capacity(ra);
     b.extend(t.h.iter().map(|v| -w1 * v));
     b.extend(std::iter::repeat_n(0.0, 3 * nc));
-    b.extend(t.jdot_v.iter().map(|v| -w2 * v));
+    b.extend(refs.contact_rhs(&t.jdot_v)?.iter().map(|v| w2 * v));
     let hdes = t.momentum_rate_reference(model.mass(), &refs.com, params.kp_com, params.kv_com, params.k_momentum);
     b.extend((0..6).map(|i| w3 * (hdes[i] - t.bg[i])));
     let qdd_des = posture_reference(state, &refs.posture, params.kp_posture, params.kv_posture)?;

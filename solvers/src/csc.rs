@@ -11,12 +11,30 @@ use crate::QpError;
 /// and smaller than `nrows`; `row_idx` and `values` both have `nnz` entries. Explicit zeros
 /// are allowed and kept, so that a sequence of instances can share one sparsity pattern.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(try_from = "CscRaw")]
 pub struct CscMatrix {
     nrows: usize,
     ncols: usize,
     col_ptr: Vec<usize>,
     row_idx: Vec<usize>,
     values: Vec<f64>,
+}
+
+/// The serialised form of a [`CscMatrix`], checked by [`CscMatrix::new`] when read back.
+#[derive(Deserialize)]
+struct CscRaw {
+    nrows: usize,
+    ncols: usize,
+    col_ptr: Vec<usize>,
+    row_idx: Vec<usize>,
+    values: Vec<f64>,
+}
+
+impl TryFrom<CscRaw> for CscMatrix {
+    type Error = QpError;
+    fn try_from(r: CscRaw) -> Result<Self, QpError> {
+        CscMatrix::new(r.nrows, r.ncols, r.col_ptr, r.row_idx, r.values)
+    }
 }
 
 impl CscMatrix {

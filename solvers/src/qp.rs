@@ -55,6 +55,7 @@ pub enum QpError {
 /// never binds), `lb` may hold `−∞` and `ub` `+∞`. Every other number must be finite. A `Qp`
 /// can only be built through [`QpBuilder::build`], which checks all of this.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(try_from = "QpRaw", into = "QpRaw")]
 pub struct Qp {
     p: CscMatrix,
     q: Vec<f64>,
@@ -64,6 +65,63 @@ pub struct Qp {
     b: Vec<f64>,
     lb: Vec<f64>,
     ub: Vec<f64>,
+}
+
+/// The serialised form of a [`Qp`]: infinite entries of h, lb and ub (which JSON cannot hold) are
+/// written as `null`; reading validates the problem again.
+#[derive(Clone, Serialize, Deserialize)]
+struct QpRaw {
+    p: CscMatrix,
+    q: Vec<f64>,
+    g: CscMatrix,
+    h: Vec<Option<f64>>,
+    a: CscMatrix,
+    b: Vec<f64>,
+    lb: Vec<Option<f64>>,
+    ub: Vec<Option<f64>>,
+}
+
+/// `None` for an infinite value.
+pub(crate) fn finite_or_none(v: &[f64]) -> Vec<Option<f64>> {
+    v.iter().map(|x| x.is_finite().then_some(*x)).collect()
+}
+
+/// `None` becomes `inf`.
+pub(crate) fn none_to(v: &[Option<f64>], inf: f64) -> Vec<f64> {
+    v.iter().map(|x| x.unwrap_or(inf)).collect()
+}
+
+impl From<Qp> for QpRaw {
+    fn from(qp: Qp) -> Self {
+        Self {
+            h: finite_or_none(&qp.h),
+            lb: finite_or_none(&qp.lb),
+            ub: finite_or_none(&qp.ub),
+            p: qp.p,
+            q: qp.q,
+            g: qp.g,
+            a: qp.a,
+            b: qp.b,
+        }
+    }
+}
+
+impl TryFrom<QpRaw> for Qp {
+    type Error = QpError;
+    fn try_from(r: QpRaw) -> Result<Self, QpError> {
+        let qp = Qp {
+            h: none_to(&r.h, f64::INFINITY),
+            lb: none_to(&r.lb, f64::NEG_INFINITY),
+            ub: none_to(&r.ub, f64::INFINITY),
+            p: r.p,
+            q: r.q,
+            g: r.g,
+            a: r.a,
+            b: r.b,
+        };
+        qp.validate()?;
+        Ok(qp)
+    }
 }
 
 /// Builds a [`Qp`] piece by piece; [`QpBuilder::build`] validates.
@@ -396,6 +454,26 @@ mod tests {
         assert_eq!(qp.n(), 2);
         assert_eq!(qp.n_ineq(), 1);
         assert!(qp.has_bounds());
+    }
+
+    #[test]
+    fn json_round_trip_is_exact_and_validated() {
+        let qp = Qp::builder(p2(), vec![0.1, 1.0 / 3.0])
+            .inequalities(CscMatrix::from_dense(2, 2, &[1.0, 1.0, 0.0, 1.0]).unwrap(), vec![f64::INFINITY, 2.5])
+            .bounds(vec![0.0, f64::NEG_INFINITY], vec![1.0, f64::INFINITY])
+            .build()
+            .unwrap();
+        let text = serde_json::to_string(&qp).unwrap();
+        let back: Qp = serde_json::from_str(&text).unwrap();
+        assert_eq!(back, qp);
+        assert_eq!(serde_json::to_string(&back).unwrap(), text);
+        // An asymmetric P, or a broken sparse matrix, is refused on reading.
+        let bad = text.replacen("\"values\":[2.0,1.0,1.0,2.0]", "\"values\":[2.0,1.0,0.5,2.0]", 1);
+        assert_ne!(bad, text);
+        assert!(serde_json::from_str::<Qp>(&bad).is_err());
+        let broken = text.replacen("\"row_idx\":[0,1,0,1]", "\"row_idx\":[1,0,0,1]", 1);
+        assert_ne!(broken, text);
+        assert!(serde_json::from_str::<Qp>(&broken).is_err());
     }
 
     #[test]

@@ -3,7 +3,7 @@
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
-use crate::qp::dot;
+use crate::qp::{dot, finite_or_none, none_to};
 use crate::{CscMatrix, QpError};
 
 /// Why an HQP was rejected.
@@ -30,6 +30,7 @@ pub enum HqpError {
 
 /// One priority level: equality tasks A x = b and inequality tasks G x ≤ h, all soft.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(try_from = "HqpLevelRaw", into = "HqpLevelRaw")]
 pub struct HqpLevel {
     /// A name for reports (`dynamics`, `contacts`, `posture`, …).
     pub name: String,
@@ -41,6 +42,41 @@ pub struct HqpLevel {
     pub g: CscMatrix,
     /// Inequality task bound.
     pub h: Vec<f64>,
+}
+
+/// Serialised level: infinite h as `null`.
+#[derive(Clone, Serialize, Deserialize)]
+struct HqpLevelRaw {
+    name: String,
+    a: CscMatrix,
+    b: Vec<f64>,
+    g: CscMatrix,
+    h: Vec<Option<f64>>,
+}
+
+impl From<HqpLevel> for HqpLevelRaw {
+    fn from(l: HqpLevel) -> Self {
+        Self {
+            h: finite_or_none(&l.h),
+            name: l.name,
+            a: l.a,
+            b: l.b,
+            g: l.g,
+        }
+    }
+}
+
+impl TryFrom<HqpLevelRaw> for HqpLevel {
+    type Error = QpError;
+    fn try_from(r: HqpLevelRaw) -> Result<Self, QpError> {
+        Ok(Self {
+            h: none_to(&r.h, f64::INFINITY),
+            name: r.name,
+            a: r.a,
+            b: r.b,
+            g: r.g,
+        })
+    }
 }
 
 impl HqpLevel {
@@ -100,6 +136,7 @@ impl HqpLevel {
 /// constraints that hold at every level: bounds lb ≤ x ≤ ub and inequalities G x ≤ h (a
 /// friction pyramid, say).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(try_from = "HqpRaw", into = "HqpRaw")]
 pub struct Hqp {
     n: usize,
     levels: Vec<HqpLevel>,
@@ -107,6 +144,38 @@ pub struct Hqp {
     ub: Vec<f64>,
     hard_g: CscMatrix,
     hard_h: Vec<f64>,
+}
+
+/// Serialised HQP: infinite bounds as `null`; reading validates again.
+#[derive(Clone, Serialize, Deserialize)]
+struct HqpRaw {
+    n: usize,
+    levels: Vec<HqpLevel>,
+    lb: Vec<Option<f64>>,
+    ub: Vec<Option<f64>>,
+    hard_g: CscMatrix,
+    hard_h: Vec<Option<f64>>,
+}
+
+impl From<Hqp> for HqpRaw {
+    fn from(h: Hqp) -> Self {
+        Self {
+            n: h.n,
+            lb: finite_or_none(&h.lb),
+            ub: finite_or_none(&h.ub),
+            hard_h: finite_or_none(&h.hard_h),
+            levels: h.levels,
+            hard_g: h.hard_g,
+        }
+    }
+}
+
+impl TryFrom<HqpRaw> for Hqp {
+    type Error = HqpError;
+    fn try_from(r: HqpRaw) -> Result<Self, HqpError> {
+        Hqp::with_bounds(r.n, r.levels, none_to(&r.lb, f64::NEG_INFINITY), none_to(&r.ub, f64::INFINITY))?
+            .with_hard_inequalities(r.hard_g, none_to(&r.hard_h, f64::INFINITY))
+    }
 }
 
 impl Hqp {
