@@ -4,8 +4,12 @@
 use std::path::{Path, PathBuf};
 
 use indicatif::{ProgressBar, ProgressStyle};
+use problems::corpus::{self, Instance, Problem};
+use solvers::hqp::HqpCascade;
 use solvers::maros::{self, Subset};
-use solvers::{solver_by_name, Qp, Runner, Settings, ToleranceProfile, SOLVER_NAMES};
+use solvers::{solver_by_name, ToleranceProfile, SOLVER_NAMES};
+
+use crate::problem_run::{item_of, run_item, settings as run_settings, Item};
 
 use crate::report::{write_report, ReportContext};
 use crate::results::{done_keys, read_rows, ResultRow, ResultsWriter};
@@ -15,8 +19,12 @@ use crate::solve_cmd::{parse_profile, parse_time_limit};
 #[derive(clap::Args)]
 pub struct BenchArgs {
     /// Test set: maros-meszaros or maros-meszaros-dense.
-    #[arg(long, default_value = "maros-meszaros-dense")]
+    #[arg(long, default_value = "maros-meszaros-dense", conflicts_with = "corpus")]
     set: String,
+    /// A corpus folder (from `hqpbench corpus generate`) instead of a test set; HQP instances run
+    /// through the cascade over each solver.
+    #[arg(long)]
+    corpus: Option<PathBuf>,
     /// Comma-separated solver names.
     #[arg(long, default_value = "dr-ipm,clarabel,osqp")]
     solvers: String,
@@ -49,6 +57,51 @@ fn split_list(s: &str) -> Vec<String> {
     s.split(',').map(|x| x.trim().to_string()).filter(|x| !x.is_empty()).collect()
 }
 
+/// Loads the items of a Maros–Meszaros subset.
+fn test_set_items(data: &Path, subset: Subset, only: Option<&Vec<String>>) -> Result<(Vec<Item>, usize), String> {
+    let files = maros::problem_files(data).map_err(|e| e.to_string())?;
+    if files.is_empty() {
+        return Err(format!("no .mat files in {}", data.display()));
+    }
+    let loading = ProgressBar::new(files.len() as u64)
+        .with_style(ProgressStyle::with_template("loading  {bar:40} {pos}/{len} {msg}").expect("valid template"));
+    let mut items = Vec::new();
+    for f in &files {
+        let stem = f.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
+        loading.set_message(stem.clone());
+        loading.inc(1);
+        if only.is_some_and(|o| !o.contains(&stem)) {
+            continue;
+        }
+        match maros::load(f) {
+            Ok(p) if subset.contains(&p.qp) => items.push(Item {
+                name: p.name,
+                family: "maros-meszaros".into(),
+                class: String::new(),
+                problem: Problem::Qp(p.qp),
+            }),
+            Ok(_) => {}
+            Err(e) => loading.println(format!("warning: skipping {}: {e}", f.display())),
+        }
+    }
+    loading.finish_and_clear();
+    Ok((items, files.len()))
+}
+
+/// Loads the items of a corpus folder (a damaged instance is reported and skipped).
+fn corpus_items(dir: &Path, only: Option<&Vec<String>>) -> Result<(Vec<Item>, usize), String> {
+    let paths = corpus::instance_paths(dir).map_err(|e| e.to_string())?;
+    let mut items = Vec::new();
+    for p in &paths {
+        match Instance::load(p) {
+            Ok(inst) if only.is_none_or(|o| o.contains(&inst.id)) => items.push(item_of(inst)),
+            Ok(_) => {}
+            Err(e) => eprintln!("warning: skipping {e}"),
+        }
+    }
+    Ok((items, paths.len()))
+}
+
 /// Runs `hqpbench bench`.
 pub fn run(args: BenchArgs) -> Result<(), String> {
     let (subset, title) = match args.set.as_str() {
@@ -69,7 +122,20 @@ pub fn run(args: BenchArgs) -> Result<(), String> {
         .collect::<Result<_, _>>()?;
     let time_limit = parse_time_limit(args.time_limit)?;
     let only: Option<Vec<String>> = args.problems.as_deref().map(split_list);
-    let data = args.data.clone().unwrap_or_else(default_maros_dir);
+    let (items, available, source) = match &args.corpus {
+        Some(dir) => {
+            let (items, n) = corpus_items(dir, only.as_ref())?;
+            (items, n, format!("corpus `{}`", dir.display()))
+        }
+        None => {
+            let data = args.data.clone().unwrap_or_else(default_maros_dir);
+            let (items, n) = test_set_items(&data, subset, only.as_ref())?;
+            (items, n, format!("{} of `{}`", args.set, data.display()))
+        }
+    };
+    if items.is_empty() {
+        return Err("no problem was selected".into());
+    }
     std::fs::create_dir_all(&args.out).map_err(|e| format!("{}: {e}", args.out.display()))?;
     let csv_path = args.out.join("results.csv");
     if args.fresh && csv_path.exists() {
@@ -81,52 +147,28 @@ pub fn run(args: BenchArgs) -> Result<(), String> {
     }
     let done = done_keys(&previous);
 
-    // Load the problems of the set.
-    let files = maros::problem_files(&data).map_err(|e| e.to_string())?;
-    if files.is_empty() {
-        return Err(format!("no .mat files in {}", data.display()));
-    }
-    let loading = ProgressBar::new(files.len() as u64).with_style(
-        ProgressStyle::with_template("loading  {bar:40} {pos}/{len} {msg}").expect("valid template"),
-    );
-    let mut problems: Vec<(String, Qp)> = Vec::new();
-    for f in &files {
-        let stem = f.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
-        loading.set_message(stem.clone());
-        loading.inc(1);
-        if only.as_ref().is_some_and(|o| !o.contains(&stem)) {
-            continue;
-        }
-        match maros::load(f) {
-            Ok(p) if subset.contains(&p.qp) => problems.push((p.name, p.qp)),
-            Ok(_) => {}
-            Err(e) => loading.println(format!("warning: skipping {}: {e}", f.display())),
-        }
-    }
-    loading.finish_and_clear();
-    if problems.is_empty() {
-        return Err("no problem of the set was selected".into());
-    }
-
-    let total = problems.len() * solvers.len() * profiles.len();
+    let total = items.len() * solvers.len() * profiles.len();
     let bar = ProgressBar::new(total as u64).with_style(
         ProgressStyle::with_template("{elapsed_precise} {bar:40} {pos}/{len} {msg}").expect("valid template"),
     );
     let mut writer = ResultsWriter::open(&csv_path)?;
     let mut rows = previous;
-    for (name, qp) in &problems {
+    for item in &items {
+        // The reference cascade of an HQP, once per instance and outside every solver's timing.
+        let mut reference = None;
         for s in &solvers {
             for &profile in &profiles {
-                bar.set_message(format!("{name} {s} {}", profile.name()));
-                let key = (name.clone(), s.clone(), profile.name().to_string());
+                bar.set_message(format!("{} {s} {}", item.name, profile.name()));
+                let key = (item.name.clone(), s.clone(), profile.name().to_string());
                 if done.contains(&key) {
                     bar.inc(1);
                     continue;
                 }
-                let solver = solver_by_name(s).map_err(|e| e.to_string())?;
-                let settings = Settings::for_profile(profile).with_time_limit(time_limit);
-                let sol = Runner::new(solver, settings).solve(qp, None);
-                let row = ResultRow::new(name, s, profile, (qp.n(), qp.n_eq(), qp.n_ineq()), &sol);
+                if let (Problem::Hqp(h), None) = (&item.problem, &reference) {
+                    reference = Some(HqpCascade::reference().solve(h));
+                }
+                let outcome = run_item(item, s, profile, run_settings(profile, Some(time_limit)), reference.as_ref())?;
+                let row = ResultRow::new(item, s, profile, &outcome);
                 writer.write(&row)?;
                 rows.push(row);
                 bar.inc(1);
@@ -135,22 +177,29 @@ pub fn run(args: BenchArgs) -> Result<(), String> {
     }
     bar.finish_and_clear();
     let notes = vec![
-        format!("Problems: {} ({} of {} files in `{}`)", problems.len(), args.set, files.len(), data.display()),
+        format!("Problems: {} ({source}, {available} available)", items.len()),
         format!("Solvers: {}; profiles: {}", solvers.join(", "), profiles.iter().map(|p| p.name()).collect::<Vec<_>>().join(", ")),
         format!(
-            "Command: `hqpbench bench --set {} --solvers {} --tol {} --time-limit {} --out {}`",
-            args.set, args.solvers, args.tol, args.time_limit, args.out.display()
+            "Command: `hqpbench bench {} --solvers {} --tol {} --time-limit {} --out {}`",
+            match &args.corpus {
+                Some(d) => format!("--corpus {}", d.display()),
+                None => format!("--set {}", args.set),
+            },
+            args.solvers,
+            args.tol,
+            args.time_limit,
+            args.out.display()
         ),
         format!("Machine: {} logical CPUs; release build; solvers run one at a time.", std::thread::available_parallelism().map_or(0, |n| n.get())),
     ];
     // The report covers the problems of this run only (the CSV may hold more).
-    let names: std::collections::HashSet<&str> = problems.iter().map(|(n, _)| n.as_str()).collect();
+    let names: std::collections::HashSet<&str> = items.iter().map(|i| i.name.as_str()).collect();
     let selected: Vec<ResultRow> = rows.into_iter().filter(|r| names.contains(r.problem.as_str())).collect();
     write_report(
         &args.out,
         &selected,
         &ReportContext {
-            title,
+            title: if args.corpus.is_some() { "hqpbench corpus" } else { title },
             time_limit_s: args.time_limit,
             solvers: &solvers,
             profiles: &profiles,

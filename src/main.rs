@@ -1,7 +1,9 @@
 //! `hqpbench`: the command-line program of the benchmark suite.
 
 mod bench_cmd;
+mod corpus_cmd;
 mod model_cmd;
+mod problem_run;
 mod report;
 mod results;
 mod solve_cmd;
@@ -23,6 +25,8 @@ enum Command {
     Solve(solve_cmd::SolveArgs),
     /// Benchmark solvers on a test set, writing results.csv and REPORT.md.
     Bench(bench_cmd::BenchArgs),
+    /// Corpora of labelled QP and HQP instances: generate, export, list.
+    Corpus(corpus_cmd::CorpusArgs),
     /// List the available solvers.
     Solvers {
         /// Print the names comma-separated on one line (for scripts).
@@ -38,6 +42,7 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Solve(args) => solve_cmd::run(args),
         Command::Bench(args) => bench_cmd::run(args),
+        Command::Corpus(args) => corpus_cmd::run(args),
         Command::Solvers { list } => {
             if list {
                 println!("{}", solvers::SOLVER_NAMES.join(","));

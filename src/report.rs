@@ -173,6 +173,38 @@ pub fn write_report(dir: &Path, rows: &[ResultRow], ctx: &ReportContext) -> Resu
             .map(|(s, x)| format!("{s} {:.3e}", x.runtime))
             .collect::<Vec<_>>()
             .join(", "));
+        // Per family and class (corpus runs).
+        let groups: BTreeSet<(String, String)> = rows
+            .iter()
+            .filter(|r| r.profile == pname && problems.contains(&r.problem) && !r.class.is_empty())
+            .map(|r| (r.family.clone(), r.class.clone()))
+            .collect();
+        if !groups.is_empty() {
+            let _ = writeln!(md, "By family and class ({pname} profile):\n");
+            let _ = writeln!(md, "| family | class | solver | instances | success rate (%) | runtime (shm, s) | median iterations (solved) |");
+            let _ = writeln!(md, "|:--|:--|:--|--:|--:|--:|--:|");
+            for (family, class) in &groups {
+                for s in ctx.solvers {
+                    let rs: Vec<&ResultRow> = rows
+                        .iter()
+                        .filter(|r| r.profile == pname && &r.solver == s && &r.family == family && &r.class == class && problems.contains(&r.problem))
+                        .collect();
+                    if rs.is_empty() {
+                        continue;
+                    }
+                    let x = summarise(&rs, tol, ctx.time_limit_s);
+                    let _ = writeln!(
+                        md,
+                        "| {family} | {class} | {s} | {} | {:.1} | {:.3e} | {} |",
+                        rs.len(),
+                        x.success,
+                        x.runtime,
+                        x.median_iterations.map_or("–".into(), |m| format!("{m:.0}"))
+                    );
+                }
+            }
+            let _ = writeln!(md);
+        }
         let svg = format!("performance_{pname}.svg");
         if performance_profile(&dir.join(&svg), rows, ctx.solvers, pname, &problems).is_ok() {
             let _ = writeln!(md, "![performance profile, {pname}]({svg})\n");

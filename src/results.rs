@@ -7,13 +7,19 @@ use std::io::Write;
 use std::path::Path;
 
 use serde::{Deserialize, Serialize};
-use solvers::{Solution, ToleranceProfile};
+use solvers::ToleranceProfile;
+
+use crate::problem_run::{Item, Outcome};
 
 /// One result row.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct ResultRow {
     /// Problem name.
     pub problem: String,
+    /// Problem family (`maros-meszaros`, `wbc-qp`, …).
+    pub family: String,
+    /// Singular-stack class (empty for the test set).
+    pub class: String,
     /// Solver name.
     pub solver: String,
     /// Tolerance profile name.
@@ -49,33 +55,30 @@ pub struct ResultRow {
 }
 
 impl ResultRow {
-    /// The row of a solve.
-    pub fn new(
-        problem: &str,
-        solver: &str,
-        profile: ToleranceProfile,
-        dims: (usize, usize, usize),
-        s: &Solution,
-    ) -> Self {
+    /// The row of a run.
+    pub fn new(item: &Item, solver: &str, profile: ToleranceProfile, o: &Outcome) -> Self {
         let finite = |v: f64| v.is_finite().then_some(v);
+        let (n, n_eq, n_ineq) = item.problem.dimensions();
         Self {
-            problem: problem.to_string(),
+            problem: item.name.clone(),
+            family: item.family.clone(),
+            class: item.class.clone(),
             solver: solver.to_string(),
             profile: profile.name().to_string(),
-            status: s.status.name().to_string(),
-            success: profile.success(s.status, &s.metrics),
-            iterations: s.iterations,
-            setup_time_s: s.setup_time.as_secs_f64(),
-            solve_time_s: s.solve_time.as_secs_f64(),
-            runtime_s: (s.setup_time + s.solve_time).as_secs_f64(),
-            primal_residual: finite(s.metrics.primal_residual),
-            dual_residual: finite(s.metrics.dual_residual),
-            duality_gap: finite(s.metrics.duality_gap),
-            objective: finite(s.metrics.objective),
-            n: dims.0,
-            n_eq: dims.1,
-            n_ineq: dims.2,
-            message: s.message.clone().unwrap_or_default(),
+            status: o.status.name().to_string(),
+            success: o.success,
+            iterations: o.iterations,
+            setup_time_s: o.setup_time.as_secs_f64(),
+            solve_time_s: o.solve_time.as_secs_f64(),
+            runtime_s: (o.setup_time + o.solve_time).as_secs_f64(),
+            primal_residual: finite(o.metrics.primal_residual),
+            dual_residual: finite(o.metrics.dual_residual),
+            duality_gap: finite(o.metrics.duality_gap),
+            objective: finite(o.metrics.objective),
+            n,
+            n_eq,
+            n_ineq,
+            message: o.message.clone().unwrap_or_default(),
         }
     }
 

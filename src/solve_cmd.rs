@@ -1,10 +1,12 @@
 //! `hqpbench solve`: one problem, one solver, one tolerance profile.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::time::Duration;
 
 use serde_json::json;
-use solvers::{maros, solver_by_name, Qp, Runner, Settings, Solution, ToleranceProfile};
+use solvers::{solver_by_name, Settings, ToleranceProfile};
+
+use crate::problem_run::{load_item, run_item, Item, Outcome};
 
 /// Arguments of `hqpbench solve`.
 #[derive(clap::Args)]
@@ -24,7 +26,8 @@ pub struct SolveArgs {
     /// Let the solver print its iterations (to stderr).
     #[arg(long)]
     verbose: bool,
-    /// Problem file: a Maros–Meszaros `.mat` file.
+    /// Problem file: a Maros–Meszaros `.mat` file or a corpus instance `.json` (HQPs run
+    /// through the cascade over the solver and are checked against the reference cascade).
     file: PathBuf,
 }
 
@@ -44,69 +47,104 @@ pub fn parse_time_limit(t: f64) -> Result<Duration, String> {
     }
 }
 
-/// Loads a problem file by its extension.
-pub fn load_problem(path: &Path) -> Result<(String, Qp), String> {
-    match path.extension().and_then(|e| e.to_str()) {
-        Some("mat") => maros::load(path)
-            .map(|p| (p.name, p.qp))
-            .map_err(|e| e.to_string()),
-        _ => Err(format!(
-            "{}: unknown problem format (expected a .mat file)",
-            path.display()
-        )),
-    }
-}
-
-/// The JSON record of a solve.
-pub fn solution_json(name: &str, solver: &str, profile: ToleranceProfile, qp: &Qp, s: &Solution) -> serde_json::Value {
+/// The JSON record of a run.
+pub fn outcome_json(item: &Item, solver: &str, profile: ToleranceProfile, o: &Outcome) -> serde_json::Value {
     let finite = |v: f64| if v.is_finite() { json!(v) } else { json!(null) };
-    json!({
-        "problem": name,
+    let (n, n_eq, n_ineq) = item.problem.dimensions();
+    let mut record = json!({
+        "problem": item.name,
+        "family": item.family,
+        "class": item.class,
         "solver": solver,
         "profile": profile.name(),
-        "n": qp.n(),
-        "n_eq": qp.n_eq(),
-        "n_ineq": qp.n_ineq(),
-        "status": s.status.name(),
-        "success": profile.success(s.status, &s.metrics),
-        "iterations": s.iterations,
-        "setup_time_us": s.setup_time.as_secs_f64() * 1e6,
-        "solve_time_us": s.solve_time.as_secs_f64() * 1e6,
-        "primal_residual": finite(s.metrics.primal_residual),
-        "dual_residual": finite(s.metrics.dual_residual),
-        "duality_gap": finite(s.metrics.duality_gap),
-        "objective": finite(s.metrics.objective),
-        "message": s.message,
-    })
+        "n": n,
+        "n_eq": n_eq,
+        "n_ineq": n_ineq,
+        "status": o.status.name(),
+        "success": o.success,
+        "iterations": o.iterations,
+        "setup_time_us": o.setup_time.as_secs_f64() * 1e6,
+        "solve_time_us": o.solve_time.as_secs_f64() * 1e6,
+        "primal_residual": finite(o.metrics.primal_residual),
+        "dual_residual": finite(o.metrics.dual_residual),
+        "duality_gap": finite(o.metrics.duality_gap),
+        "objective": finite(o.metrics.objective),
+        "message": o.message,
+    });
+    if let Some(levels) = &o.levels {
+        record["levels"] = json!(levels
+            .iter()
+            .map(|l| json!({
+                "name": l.name,
+                "status": l.status.name(),
+                "iterations": l.iterations,
+                "setup_time_us": l.setup_time.as_secs_f64() * 1e6,
+                "solve_time_us": l.solve_time.as_secs_f64() * 1e6,
+                "eq_slack_norm": finite(l.eq_slack_norm),
+                "ineq_slack_norm": finite(l.ineq_slack_norm),
+                "violation": finite(l.violation),
+                "primal_residual": finite(l.metrics.primal_residual),
+                "dual_residual": finite(l.metrics.dual_residual),
+                "duality_gap": finite(l.metrics.duality_gap),
+            }))
+            .collect::<Vec<_>>());
+    }
+    if let Some(lex) = &o.lexicographic {
+        record["lexicographically_optimal"] = json!(lex.is_optimal());
+        record["lexicographic"] = json!({
+            "candidate": lex.candidate.iter().map(|v| finite(*v)).collect::<Vec<_>>(),
+            "reference": lex.reference.iter().map(|v| finite(*v)).collect::<Vec<_>>(),
+            "worse_at": lex.worse_at,
+            "better_at": lex.better_at,
+        });
+    }
+    record
 }
 
 /// Runs `hqpbench solve`.
 pub fn run(args: SolveArgs) -> Result<(), String> {
     let profile = parse_profile(&args.tol)?;
-    let solver = solver_by_name(&args.solver).map_err(|e| e.to_string())?;
+    solver_by_name(&args.solver).map_err(|e| e.to_string())?;
     let mut settings = Settings::for_profile(profile);
     settings.verbose = args.verbose;
     if let Some(t) = args.time_limit {
         settings.time_limit = Some(parse_time_limit(t)?);
     }
-    let (name, qp) = load_problem(&args.file)?;
-    let solution = Runner::new(solver, settings).solve(&qp, None);
-    let record = solution_json(&name, &args.solver, profile, &qp, &solution);
+    let item = load_item(&args.file)?;
+    let outcome = run_item(&item, &args.solver, profile, settings, None)?;
+    let record = outcome_json(&item, &args.solver, profile, &outcome);
     if args.json {
         println!("{record}");
     } else {
-        println!("problem          {name} (n = {}, {} equalities, {} inequalities)", qp.n(), qp.n_eq(), qp.n_ineq());
+        let (n, n_eq, n_ineq) = item.problem.dimensions();
+        println!("problem          {} ({}, n = {n}, {n_eq} equalities, {n_ineq} inequalities)", item.name, item.family);
         println!("solver           {} at the {} profile", args.solver, profile.name());
-        println!("status           {}", solution.status);
-        println!("success          {}", record["success"]);
-        println!("iterations       {}", solution.iterations);
-        println!("setup time       {:.1} µs", solution.setup_time.as_secs_f64() * 1e6);
-        println!("solve time       {:.1} µs", solution.solve_time.as_secs_f64() * 1e6);
-        println!("primal residual  {:.3e}", solution.metrics.primal_residual);
-        println!("dual residual    {:.3e}", solution.metrics.dual_residual);
-        println!("duality gap      {:.3e}", solution.metrics.duality_gap);
-        println!("objective        {:.12e}", solution.metrics.objective);
-        if let Some(m) = &solution.message {
+        println!("status           {}", outcome.status);
+        println!("success          {}", outcome.success);
+        println!("iterations       {}", outcome.iterations);
+        println!("setup time       {:.1} µs", outcome.setup_time.as_secs_f64() * 1e6);
+        println!("solve time       {:.1} µs", outcome.solve_time.as_secs_f64() * 1e6);
+        println!("primal residual  {:.3e}", outcome.metrics.primal_residual);
+        println!("dual residual    {:.3e}", outcome.metrics.dual_residual);
+        println!("duality gap      {:.3e}", outcome.metrics.duality_gap);
+        println!("objective        {:.12e}", outcome.metrics.objective);
+        if let Some(levels) = &outcome.levels {
+            println!("levels:");
+            for l in levels {
+                println!(
+                    "  {:24} {:16} {:4} it  {:9.1} µs  violation {:.3e}",
+                    l.name,
+                    l.status.name(),
+                    l.iterations,
+                    (l.setup_time + l.solve_time).as_secs_f64() * 1e6,
+                    l.violation
+                );
+            }
+        }
+        if let Some(lex) = &outcome.lexicographic {
+            println!("lexicographically optimal against the reference cascade: {}", lex.is_optimal());
+        }
+        if let Some(m) = &outcome.message {
             println!("message          {m}");
         }
     }

@@ -188,3 +188,20 @@ fn hard_inequalities_hold_at_every_level() {
     }
     assert!(Hqp::new(2, vec![]).unwrap().with_hard_inequalities(m(1, 3, &[1.0, 1.0, 1.0]), vec![1.0]).is_err());
 }
+
+#[test]
+fn compressed_holds_give_the_same_hierarchy() {
+    // A rank-deficient held level: the compressed and plain cascades agree.
+    let (_, hqp, x, _) = stacks().remove(2);
+    let plain = HqpCascade::new("clarabel", settings_for("clarabel")).unwrap().solve(&hqp);
+    let compressed = HqpCascade::new("clarabel", settings_for("clarabel")).unwrap().with_compressed_holds(true).solve(&hqp);
+    assert_eq!(compressed.status, Status::Solved);
+    for ((a, b), e) in plain.x.iter().zip(&compressed.x).zip(&x) {
+        assert!((a - b).abs() < 1e-6 && (b - e).abs() < 1e-6);
+    }
+    // The compressed level 1 holds one row (rank 1), not the level's two.
+    let qp = solvers::hqp::level_problem_with(&hqp, 1, &compressed.x, 0.0, true).unwrap();
+    assert_eq!(qp.n_eq(), 3 + 1);
+    let qp = solvers::hqp::level_problem(&hqp, 1, &compressed.x, 0.0).unwrap();
+    assert_eq!(qp.n_eq(), 3 + 2);
+}

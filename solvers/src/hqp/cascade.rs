@@ -95,6 +95,7 @@ pub struct HqpCascade {
     settings: Settings,
     runners: Vec<Runner>,
     regularization: f64,
+    compress: bool,
 }
 
 impl HqpCascade {
@@ -117,7 +118,18 @@ impl HqpCascade {
             settings,
             runners: Vec::new(),
             regularization: DEFAULT_REGULARIZATION,
+            compress: false,
         }
+    }
+
+    /// Holds the earlier levels' equality rows through an orthonormal basis of their row space
+    /// (from an SVD) instead of the rows themselves: the same feasible set, without the
+    /// redundant rows that make a level's equalities rank-deficient. The plain cascade (4.21)
+    /// keeps them — it is what the benchmark measures solvers on; the reference cascade
+    /// compresses, so that it is a well-posed yardstick.
+    pub fn with_compressed_holds(mut self, compress: bool) -> Self {
+        self.compress = compress;
+        self
     }
 
     /// Sets the Tikhonov term ε/2 ‖x‖² added to every level's cost (thesis (5.14)); 0 solves
@@ -134,12 +146,11 @@ impl HqpCascade {
         self.regularization
     }
 
-    /// The reference cascade: Clarabel asked for 1e-10 (absolute, no relative term).
+    /// The reference cascade: Clarabel at the high profile (1e-9 absolute, no relative term).
     pub fn reference() -> Self {
         let mut settings = Settings::for_profile(crate::ToleranceProfile::High);
-        settings.eps_abs = Some(1e-10);
         settings.max_iterations = Some(500);
-        Self::new("clarabel", settings).expect("clarabel is registered")
+        Self::new("clarabel", settings).expect("clarabel is registered").with_compressed_holds(true)
     }
 
     /// The solver's name.
@@ -159,7 +170,7 @@ impl HqpCascade {
             self.runners.push(Runner::new((self.factory)(), self.settings.clone()));
         }
         for (k, level) in hqp.levels().iter().enumerate() {
-            let qp = match level_problem(hqp, k, &x, self.regularization) {
+            let qp = match level_problem_with(hqp, k, &x, self.regularization, self.compress) {
                 Ok(qp) => qp,
                 Err(e) => {
                     status = Status::NumericalError;
@@ -211,6 +222,12 @@ impl HqpCascade {
 ///
 /// An error when `k` is not a level, `previous` has the wrong length or is not finite.
 pub fn level_problem(hqp: &Hqp, k: usize, previous: &[f64], epsilon: f64) -> Result<Qp, QpError> {
+    level_problem_with(hqp, k, previous, epsilon, false)
+}
+
+/// [`level_problem`], optionally with the held equality rows compressed to an orthonormal
+/// basis of their row space (see [`HqpCascade::with_compressed_holds`]).
+pub fn level_problem_with(hqp: &Hqp, k: usize, previous: &[f64], epsilon: f64, compress: bool) -> Result<Qp, QpError> {
     if k >= hqp.levels().len() || previous.len() != hqp.n() {
         return Err(QpError::DimensionMismatch(format!(
             "level {k} of {} with a point of {} entries (expected {})",
@@ -239,12 +256,26 @@ pub fn level_problem(hqp: &Hqp, k: usize, previous: &[f64], epsilon: f64) -> Res
     }
     b.extend_from_slice(&level.b);
     row += me;
-    for l in &hqp.levels()[..k] {
-        tri.block(&l.a, row, 0);
-        let mut ax = vec![0.0; l.n_eq()];
-        l.a.mul_add(1.0, previous, &mut ax);
-        b.extend_from_slice(&ax);
-        row += l.n_eq();
+    if compress {
+        let held: Vec<&CscMatrix> = hqp.levels()[..k].iter().map(|l| &l.a).collect();
+        let basis = row_space_basis(&held, n)?;
+        for (r, v) in basis.iter().enumerate() {
+            for (j, &val) in v.iter().enumerate() {
+                if val != 0.0 {
+                    tri.push(row + r, j, val);
+                }
+            }
+            b.push(v.iter().zip(previous).map(|(a, x)| a * x).sum());
+        }
+        row += basis.len();
+    } else {
+        for l in &hqp.levels()[..k] {
+            tri.block(&l.a, row, 0);
+            let mut ax = vec![0.0; l.n_eq()];
+            l.a.mul_add(1.0, previous, &mut ax);
+            b.extend_from_slice(&ax);
+            row += l.n_eq();
+        }
     }
     let a = tri.matrix(row, nv);
     // Inequalities: [G_k 0 −I] ≤ h_k, then G_j x ≤ h_j + v_j (j < k).
@@ -302,4 +333,32 @@ impl Triplets {
     fn matrix(&self, nrows: usize, ncols: usize) -> CscMatrix {
         CscMatrix::from_triplets(nrows, ncols, &self.rows, &self.cols, &self.vals).expect("in range")
     }
+}
+
+/// An orthonormal basis (as rows) of the row space of the stacked matrices: the right singular
+/// vectors of the singular values above max(m, n) · ε · σ_max.
+fn row_space_basis(blocks: &[&CscMatrix], n: usize) -> Result<Vec<Vec<f64>>, QpError> {
+    let m: usize = blocks.iter().map(|b| b.nrows()).sum();
+    if m == 0 {
+        return Ok(Vec::new());
+    }
+    let mut dense = faer::Mat::<f64>::zeros(m, n);
+    let mut row = 0;
+    for b in blocks {
+        for (i, j, v) in b.iter() {
+            dense[(row + i, j)] += v;
+        }
+        row += b.nrows();
+    }
+    let svd = dense
+        .thin_svd()
+        .map_err(|e| QpError::InvalidSparse(format!("SVD of the held rows failed: {e:?}")))?;
+    let s = svd.S().column_vector();
+    let smax = (0..s.nrows()).map(|i| s[i]).fold(0.0, f64::max);
+    let tol = m.max(n) as f64 * f64::EPSILON * smax;
+    let v = svd.V();
+    Ok((0..s.nrows())
+        .filter(|&i| s[i] > tol)
+        .map(|i| (0..n).map(|j| v[(j, i)]).collect())
+        .collect())
 }
