@@ -33,6 +33,25 @@
 //! # Ok::<(), dynamics::ModelError>(())
 //! ```
 //!
+//! # The API at a glance
+//!
+//! | need | call | fills / returns |
+//! | --- | --- | --- |
+//! | poses | [`forward_kinematics`] | `data.o_m_i`, `data.li_m_i` |
+//! | + velocities, drift accelerations | [`forward_kinematics_velocity`] | `data.v`, `data.a` |
+//! | point on a body (contact) | [`point_position`], [`point_velocity`], [`point_jacobian`], [`point_bias_acceleration`] | world, 3 rows |
+//! | all contact points stacked | [`contact_kinematics`] | `data.contact_positions`, `data.contact_jacobian`, `data.contact_bias` |
+//! | body frame task (6 rows) | [`frame_jacobian`], [`frame_velocity`], [`frame_bias_acceleration`] | in a [`ReferenceFrame`] |
+//! | centre of mass | [`com`], [`com_velocity`], [`com_jacobian`] | `data.com`, `data.vcom`, `data.j_com` |
+//! | mass matrix M(q) | [`crba`] | `data.m` |
+//! | inverse dynamics τ | [`rnea`], [`rnea_with_gravity`], [`nonlinear_effects`] | `data.tau` |
+//! | forward dynamics q̈ | [`aba`] | `data.ddq` |
+//! | A_G (Orin et al. 2013) | [`centroidal_momentum_matrix`], [`centroidal_momentum`] | `data.ag`, `data.hg` |
+//! | A_G and b_G = Ȧ_G q̇ (thesis, O(N)) | [`centroidal_dynamics`] | `data.ag`, `data.hg`, `data.bg` |
+//! | reference A_G, b_G (CRBA + RNEA) | [`centroidal_bias_reference`] | `data.ag_ref`, `data.bg_ref` |
+//! | configurations | [`integrate`], [`difference`], [`initial_posture`], [`validate_configuration`] | |
+//! | models | [`sample_models`], [`urdf::load`], [`ModelBuilder`] | [`Model`] |
+//!
 //! Vectors are passed as anything that derefs to `[f64]` (`&DVector<f64>`, `&Vec<f64>`,
 //! `&[f64]`). Algorithms check sizes and return [`ModelError`] on mismatch; they do not scan
 //! values (NaN in, NaN out); [`validate_configuration`] and [`validate_velocity`] do.

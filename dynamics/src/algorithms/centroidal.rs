@@ -7,17 +7,22 @@
 //!
 //! # How the O(N) algorithm here differs from the thesis's Fig. 4.3 / annex A.4
 //!
-//! The derivation of Fig. 4.3 drops two terms, which makes it exact only for trees of depth one
-//! with a fixed root; this implementation keeps them:
+//! Write p = λ(j) for the parent of j and `ᵖX_j*` for the force transform from j to p. The
+//! derivation of Fig. 4.3 drops two terms, which makes it exact only for a fixed root whose
+//! children are leaves; this implementation keeps them:
 //!
-//! 1. In (4.14) the composite-inertia rate of the child, `ᵏX_j* İ_j^c ʲX_λ(j)`, is not carried to
-//!    the parent. Here the backward pass is
-//!    `İ_λ(j)^c += ᵏX_j* [İ_j^c + (S_j q̇_j)×* I_j^c − I_j^c (S_j q̇_j)×] ʲX_λ(j)`,
+//! 1. (4.14) differentiates `ᵖX_j* I_j^c ʲX_p` but leaves out `ᵖX_j* İ_j^c ʲX_p`, the child's
+//!    own composite-inertia rate. Here the backward pass is
+//!    `İ_p^c += ᵖX_j* [İ_j^c + (S_j q̇_j)×* I_j^c − I_j^c (S_j q̇_j)×] ʲX_p`,
 //!    so `İ_j^c` is the rate of the whole subtree's inertia seen from body j.
-//! 2. In (4.13) the rate of the transform `ᴳX_j*` is taken as `ᴳX_j* (S_j q̇_j ×*)`; the frame
-//!    j moves with its full velocity `v_j`, not only with its own joint's. Here
+//! 2. (4.13) takes the rate of `ᴳX_j*` as `ᴳX_j* (S_j q̇_j)×*`, but frame j moves with its full
+//!    velocity `v_j`, not only with its own joint's. Here
 //!    `Ȧ_G,j q̇_j = ᴳX_j* (İ_j^c S_j q̇_j + v_j ×* I_j^c S_j q̇_j)`, summed over the joints. (The
-//!    motion of the COM frame G itself contributes `−ċ × m ċ = 0` to the sum and is dropped.)
+//!    motion of the COM frame G itself adds `−ċ × m ċ = 0` to the sum and is dropped.)
+//!
+//! On random states of the humanoids the literal Fig. 4.3 recursion misses b_G by 50–140 %
+//! (test `the_literal_thesis_recursion_is_not_exact`); the corrected one matches the reference
+//! and a finite difference of `A_G(q(t)) q̇`.
 //!
 //! The 2-DoF "x then z" joints are two revolute joints through a massless body (exact motion
 //! subspaces) rather than annex A.4's constant 6×2 subspace.
