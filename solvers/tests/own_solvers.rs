@@ -397,3 +397,214 @@ fn degenerate_cones_cycle_the_naive_loop_but_not_the_solver() {
         assert_matches("admm", &s, &r, ToleranceProfile::Mid, 1e-5);
     }
 }
+
+/// Checks (y, z, z_box) as a Farkas certificate of `qp`: Aᵀy + Gᵀz + z_box ≈ 0 with z ≥ 0,
+/// z_box of the sign of an existing bound, and bᵀy + hᵀz + lbᵀz_box⁻ + ubᵀz_box⁺ < 0.
+fn is_farkas(qp: &Qp, s: &Solution, tol: f64) -> bool {
+    let norm =
+        s.y.iter()
+            .chain(&s.z)
+            .chain(&s.z_box)
+            .fold(0.0f64, |m, v| m.max(v.abs()));
+    if norm == 0.0 {
+        return false;
+    }
+    let mut r = vec![0.0; qp.n()];
+    qp.a().tmul_add(1.0 / norm, &s.y, &mut r);
+    qp.g().tmul_add(1.0 / norm, &s.z, &mut r);
+    let mut value: f64 = qp.b().iter().zip(&s.y).map(|(b, y)| b * y).sum();
+    for (i, &z) in s.z.iter().enumerate() {
+        if z < -tol * norm {
+            return false;
+        }
+        if z != 0.0 {
+            value += qp.h()[i] * z;
+        }
+    }
+    for i in 0..qp.n() {
+        let zb = s.z_box[i];
+        r[i] += zb / norm;
+        if zb < 0.0 {
+            if !qp.lb()[i].is_finite() {
+                return false;
+            }
+            value += qp.lb()[i] * zb;
+        } else if zb > 0.0 {
+            if !qp.ub()[i].is_finite() {
+                return false;
+            }
+            value += qp.ub()[i] * zb;
+        }
+    }
+    r.iter().all(|v| v.abs() < tol) && value / norm < -tol
+}
+
+#[test]
+fn infeasibility_certificates_are_valid() {
+    // Random feasible constraints plus one contradicting row: a·x ≤ −1 − max over the box.
+    let mut rng = Rng::new(21);
+    let (base, _) = RandomQpSpec::strictly_convex(15).generate(&mut rng);
+    let n = base.n();
+    let (p, q, g, mut h, a, b, lb, ub) = base.into_parts();
+    let mut rows = g.to_rows();
+    // x₀ + x₁ ≥ 3 and x₀ + x₁ ≤ 1 together.
+    let mut r1 = vec![0.0; n];
+    r1[0] = 1.0;
+    r1[1] = 1.0;
+    rows.push(r1.clone());
+    h.push(1.0);
+    rows.push(r1.iter().map(|v| -v).collect());
+    h.push(-3.0);
+    let qp = Qp::builder(p, q)
+        .equalities(a, b)
+        .inequalities(CscMatrix::from_rows(n, &rows).unwrap(), h)
+        .bounds(lb, ub)
+        .build()
+        .unwrap();
+    // ADMM's certificate is the last δy, exact to its infeasibility tolerance (1e-4).
+    for (name, settings, tol) in [
+        ("active-set", high(), 1e-8),
+        ("admm", admm_settings(), 1e-4),
+    ] {
+        let s = solve_once(solver_by_name(name).unwrap(), &qp, &settings);
+        assert_eq!(
+            s.status,
+            Status::PrimalInfeasible,
+            "{name}: {:?}",
+            s.message
+        );
+        assert!(
+            is_farkas(&qp, &s, tol),
+            "{name}: not a certificate: y {:?} z {:?} z_box {:?}",
+            s.y,
+            s.z,
+            s.z_box
+        );
+    }
+}
+
+#[test]
+fn unbounded_directions_are_rays() {
+    // min −x₀ + x₁² s.t. x₀ − x₂ ≤ 1, x₂ ≥ 0, x₁ free: unbounded along every d with
+    // 0 < d₀ ≤ d₂, d₁ = 0.
+    let p = dense(3, 3, &[0.0, 0.0, 0.0, 0.0, 2.0, 0.0, 0.0, 0.0, 0.0]);
+    let qp = Qp::builder(p, vec![-1.0, 0.0, 0.0])
+        .inequalities(dense(1, 3, &[1.0, 0.0, -1.0]), vec![1.0])
+        .bounds(vec![-INF, -INF, 0.0], vec![INF, INF, INF])
+        .build()
+        .unwrap();
+    for (name, settings) in [("active-set", high()), ("admm", admm_settings())] {
+        let s = solve_once(solver_by_name(name).unwrap(), &qp, &settings);
+        assert_eq!(s.status, Status::DualInfeasible, "{name}: {:?}", s.message);
+        let d = &s.x;
+        let norm = d.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        assert!(norm > 0.0, "{name}: no ray");
+        let tol = 1e-4 * norm;
+        assert!(
+            d[0] > tol && d[0] - d[2] <= tol && d[2] >= -tol && d[1].abs() <= tol,
+            "{name}: ray {d:?}"
+        );
+    }
+}
+
+#[test]
+fn bad_settings_and_non_convex_costs_are_setup_errors() {
+    let qp = beale();
+    let bad = ActiveSetSettings {
+        proximal_weight: -1.0,
+        ..ActiveSetSettings::default()
+    };
+    let s = solve_once(active_set(bad), &qp, &high());
+    assert_eq!(s.status, Status::NumericalError);
+    assert!(s.message.unwrap().contains("proximal_weight"));
+    let bad = solvers::AdmmSettings {
+        alpha: 2.5,
+        ..solvers::AdmmSettings::default()
+    };
+    let s = solve_once(Box::new(solvers::AdmmSolver::new(bad)), &qp, &high());
+    assert_eq!(s.status, Status::NumericalError);
+    assert!(s.message.unwrap().contains("alpha"));
+    // A concave cost: P = −I.
+    let concave = Qp::builder(dense(2, 2, &[-1.0, 0.0, 0.0, -1.0]), vec![0.0, 0.0])
+        .bounds(vec![-1.0; 2], vec![1.0; 2])
+        .build()
+        .unwrap();
+    let s = solve_once(solver_by_name("active-set").unwrap(), &concave, &high());
+    assert_eq!(s.status, Status::NumericalError);
+    assert!(s.message.unwrap().contains("semidefinite"));
+}
+
+/// A working set and point handed over explicitly: the next problem of a small change is
+/// solved from them in fewer iterations, to the same optimum.
+#[test]
+fn a_given_working_set_warm_starts_the_active_set_solver() {
+    let mut rng = Rng::new(31);
+    let (qp, _) = RandomQpSpec::strictly_convex(40).generate(&mut rng);
+    let mut solver = ActiveSetSolver::default();
+    solver.setup(&qp, &high()).unwrap();
+    let first = solver.solve();
+    assert_eq!(first.status, Some(Status::Solved));
+    let set: Vec<ActiveConstraint> = solver.working_set().to_vec();
+    assert!(!set.is_empty());
+    // Every constraint of the working set is active at the solution.
+    for c in &set {
+        let active = match *c {
+            ActiveConstraint::Inequality(i) => {
+                let mut gx = vec![0.0; qp.n_ineq()];
+                qp.g().mul_add(1.0, &first.x, &mut gx);
+                (gx[i] - qp.h()[i]).abs() < 1e-8
+            }
+            ActiveConstraint::Lower(i) => (first.x[i] - qp.lb()[i]).abs() < 1e-8,
+            ActiveConstraint::Upper(i) => (first.x[i] - qp.ub()[i]).abs() < 1e-8,
+        };
+        assert!(active, "{c:?} is not active");
+    }
+    let mut next = qp.clone();
+    next.set_q(qp.q().iter().map(|v| v + 1e-3).collect())
+        .unwrap();
+    solver.update(&next).unwrap();
+    assert!(solver.warm_start_from(&first.x, &set));
+    let warm = solver.solve();
+    let cold = solve_once(solver_by_name("active-set").unwrap(), &next, &high());
+    assert_eq!(warm.status, Some(Status::Solved));
+    assert!(
+        warm.iterations < cold.iterations / 2,
+        "warm {} cold {}",
+        warm.iterations,
+        cold.iterations
+    );
+    let fw = next.objective(&warm.x);
+    assert!((fw - cold.metrics.objective).abs() < 1e-9 * (1.0 + fw.abs()));
+    // A point of the wrong size is refused.
+    assert!(!solver.warm_start_from(&[0.0], &set));
+}
+
+/// The runner's `update` path keeps the active-set and ADMM solutions right when only the
+/// vectors change, and when the matrices change too.
+#[test]
+fn updates_with_new_vectors_or_new_matrices_stay_right() {
+    let mut rng = Rng::new(41);
+    let (qp, _) = RandomQpSpec::semidefinite(24).generate(&mut rng);
+    let (p, q, g, h, a, b, lb, ub) = qp.clone().into_parts();
+    let mut p2 = p.clone();
+    p2.values_mut().iter_mut().for_each(|v| *v *= 1.5);
+    let scaled = Qp::builder(p2, q.clone())
+        .equalities(a, b)
+        .inequalities(g, h)
+        .bounds(lb, ub)
+        .build()
+        .unwrap();
+    let mut shifted = qp.clone();
+    shifted.set_q(q.iter().map(|v| v - 0.2).collect()).unwrap();
+    for (name, settings, profile, tol) in [
+        ("active-set", high(), ToleranceProfile::High, 1e-8),
+        ("admm", admm_settings(), ToleranceProfile::Mid, 1e-5),
+    ] {
+        let mut runner = Runner::new(solver_by_name(name).unwrap(), settings.clone());
+        for problem in [&qp, &shifted, &scaled, &qp] {
+            let s = runner.solve(problem, None);
+            let r = reference(problem);
+            assert_matches(&format!("{name} via update"), &s, &r, profile, tol);
+        }
+    }
+}

@@ -40,6 +40,8 @@ pub(crate) struct Factor {
     d: Vec<f64>,
     wg: Vec<f64>,
     v: Vec<f64>,
+    /// Nonzeros of the row being added.
+    entries: Vec<(usize, f64)>,
     /// Phase 1: 1/√ε, the diagonal of J₀.
     t_entry: f64,
 }
@@ -58,6 +60,7 @@ impl Factor {
             d: vec![0.0; cap],
             wg: vec![0.0; cap],
             v: vec![0.0; cap],
+            entries: Vec::with_capacity(cap),
             t_entry: 0.0,
         }
     }
@@ -89,15 +92,19 @@ impl Factor {
     fn project(&mut self, data: &AsData, row: &Row) -> f64 {
         let (cap, dim) = (self.cap, self.dim);
         self.d[..dim].iter_mut().for_each(|v| *v = 0.0);
-        let (j, d) = (&self.j, &mut self.d);
+        // The row's entries, then one gather per column of J (contiguous in memory).
+        self.entries.clear();
+        let entries = &mut self.entries;
         data.for_each_entry(row, |i, c| {
             if i < dim {
-                for k in 0..dim {
-                    d[k] += j[k * cap + i] * c;
-                }
+                entries.push((i, c));
             }
         });
-        d[..dim].iter().map(|v| v * v).sum()
+        for (k, dk) in self.d[..dim].iter_mut().enumerate() {
+            let col = &self.j[k * cap..k * cap + dim];
+            *dk = self.entries.iter().map(|&(i, c)| col[i] * c).sum();
+        }
+        self.d[..dim].iter().map(|v| v * v).sum()
     }
 
     /// Adds `row` at the end of the working set unless it is linearly dependent on it (then

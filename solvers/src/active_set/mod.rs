@@ -68,6 +68,8 @@ struct State {
     out: SolverOutput,
     /// Working set at the end of the last solve.
     last_set: Vec<ActiveConstraint>,
+    /// `factor` and `work.w` hold the phase-2 factorisation of the last solve's working set.
+    factor_valid: bool,
     /// Scratch of length n.
     tmp: Vec<f64>,
     dlambda: Vec<f64>,
@@ -156,6 +158,7 @@ impl State {
                 ..SolverOutput::default()
             },
             last_set: Vec::new(),
+            factor_valid: false,
             tmp: vec![0.0; data.n],
             dlambda: vec![0.0; data.n + 1],
             qp: qp.clone(),
@@ -209,9 +212,16 @@ impl Solver for ActiveSetSolver {
             keep,
         )
         .map_err(not_convex)?;
-        let last_set = std::mem::take(&mut state.last_set);
-        *state = State::from_data(qp, data, &self.settings);
-        state.last_set = last_set;
+        if same_matrices {
+            // Same rows (the structure is the same) and the same J₀: the buffers, and the
+            // factorisation of the last working set, stay.
+            state.data = data;
+            state.qp = qp.clone();
+        } else {
+            let last_set = std::mem::take(&mut state.last_set);
+            *state = State::from_data(qp, data, &self.settings);
+            state.last_set = last_set;
+        }
         Ok(())
     }
 
@@ -223,7 +233,12 @@ impl Solver for ActiveSetSolver {
         let Some(x) = start.x.as_ref().filter(|x| x.len() == qp.n()) else {
             return false;
         };
-        // The working set is read from the multipliers: active where they are non-zero.
+        // The previous solution: its working set is known exactly.
+        if state.factor_valid && x == &state.out.x {
+            self.warm = Some((x.clone(), state.last_set.clone()));
+            return true;
+        }
+        // Otherwise the working set is read from the multipliers: active where non-zero.
         let mut set = Vec::new();
         if let Some(z) = start.z.as_ref().filter(|z| z.len() == qp.n_ineq()) {
             let scale = norm_inf(z).max(1.0);
@@ -310,7 +325,6 @@ fn run(
             row_of_upper,
             ..
         } = &mut *state;
-        work.clear(data.rows.len());
         work.v.iter_mut().for_each(|v| *v = 0.0);
         let mut set = Vec::new();
         match &warm {
@@ -341,14 +355,36 @@ fn run(
     };
     {
         let State {
-            data, factor, work, ..
+            data,
+            factor,
+            work,
+            factor_valid,
+            ..
         } = &mut *state;
-        factor.reset(data, None);
-        for k in 0..data.n_equalities {
-            work.add(data, factor, &data.rows, k, opts.dependence_tol);
-        }
-        for &k in &warm_set {
-            work.add(data, factor, &data.rows, k, opts.dependence_tol);
+        // The factors of the last solve's working set are still those of this one when the
+        // Hessian is the same and the warm working set is the last one: keep them.
+        let reuse = *factor_valid && warm.is_some() && {
+            let mut current: Vec<usize> = work
+                .w
+                .iter()
+                .copied()
+                .filter(|&i| !data.rows[i].equality)
+                .collect();
+            current.sort_unstable();
+            current == warm_set
+        };
+        *factor_valid = false;
+        if reuse {
+            work.reset_flags();
+        } else {
+            work.clear(data.rows.len());
+            factor.reset(data, None);
+            for k in 0..data.n_equalities {
+                work.add(data, factor, &data.rows, k, opts.dependence_tol);
+            }
+            for &k in &warm_set {
+                work.add(data, factor, &data.rows, k, opts.dependence_tol);
+            }
         }
         // Project the start point on the working set (in the metric of P + εI).
         project(data, factor, work);
@@ -374,6 +410,7 @@ fn run(
 
     // Phase 2: proximal outer iterations.
     let (status, message) = phase_two(state, opts, common, &target, &mut budget);
+    state.factor_valid = status == Status::Solved;
     finish(state, status, budget.iterations, message);
     if opts.kkt_update == KktUpdate::Updated {
         state.out.factorizations = 1;

@@ -138,6 +138,12 @@ impl Work {
         self.bland = false;
     }
 
+    /// Keeps the working set and clears the per-solve flags.
+    pub fn reset_flags(&mut self) {
+        self.clear_skips();
+        self.bland = false;
+    }
+
     /// Tries to add row `i` of `rows` to the working set; false when it is dependent.
     pub fn add(&mut self, data: &AsData, f: &mut Factor, rows: &[Row], i: usize, tol: f64) -> bool {
         self.w_rows.push(rows[i]);

@@ -56,6 +56,8 @@ struct State {
     metrics: MetricsWork,
     out: SolverOutput,
     /// Scratch (n and m).
+    /// The last polishing factorisation.
+    polish: Option<polish::PolishCache>,
     tmp_n: Vec<f64>,
     tmp_m: Vec<f64>,
 }
@@ -106,6 +108,7 @@ impl State {
                 z_box: vec![0.0; qp.n()],
                 ..SolverOutput::default()
             },
+            polish: None,
             tmp_n: vec![0.0; data.n],
             tmp_m: vec![0.0; data.m],
             qp: qp.clone(),
@@ -154,6 +157,7 @@ impl Solver for AdmmSolver {
             // Same pattern: new scaling and values, the symbolic analysis and ρ kept.
             state.data = AdmmData::new(qp, self.settings.scaling_iterations, None);
             state.kkt.reload(&state.data, self.settings.sigma);
+            state.polish = None;
             state.qp = qp.clone();
             state.metrics = MetricsWork::new(qp);
         }
@@ -264,6 +268,7 @@ fn run(state: &mut State, opts: &AdmmSettings, common: &Settings, warm: Option<&
         res_work,
         metrics,
         out,
+        polish,
         tmp_n,
         tmp_m,
     } = state;
@@ -320,7 +325,7 @@ fn run(state: &mut State, opts: &AdmmSettings, common: &Settings, warm: Option<&
             }
             if opts.polish && (converged || r.relative() <= polish_level) {
                 polish_level = polish_level.min(r.relative()) / 10.0;
-                if try_polish(data, it, opts, qp, metrics, out, target) {
+                if try_polish(data, it, opts, qp, metrics, out, target, polish) {
                     break (Status::Solved, "");
                 }
             }
@@ -366,6 +371,7 @@ fn try_polish(
     metrics: &mut MetricsWork,
     out: &mut SolverOutput,
     target: f64,
+    cache: &mut Option<polish::PolishCache>,
 ) -> bool {
     let Some(p) = polish::polish(
         data,
@@ -373,6 +379,7 @@ fn try_polish(
         opts.polish_delta,
         opts.polish_refine_iterations,
         opts.backend,
+        cache,
     ) else {
         return false;
     };

@@ -3,14 +3,25 @@
 //! it is a better solution.
 //!
 //! Lower-active rows: zᵢ − lᵢ < −yᵢ; upper-active: uᵢ − zᵢ < yᵢ; equality rows always. The
-//! reduced KKT system [P + δI, C_Aᵀ; C_A, −δI] [x; y_A] = [−q; r_A] is factorised once
-//! (a new pattern each time, so a new [`Ldl`]) and refined against δ = 0.
+//! reduced KKT system [P + δI, C_Aᵀ; C_A, −δI] [x; y_A] = [−q; r_A] is factorised (a new
+//! pattern, so a new [`Ldl`]; kept while the guess and the data stay the same) and refined
+//! against δ = 0.
 
 use crate::ldl::{Ldl, LdlBackend, PivotRegularization};
 use crate::CscMatrix;
 
 use super::data::AdmmData;
 use super::variables::Iterate;
+
+/// Active row: (row, side: +1 upper, −1 lower, 0 equality, right-hand side).
+type Active = (usize, f64, f64);
+
+/// The factorisation of the last polishing system, reused while the guessed active set and
+/// the data stay the same (a warm-started sequence polishes the same face again and again).
+pub(crate) struct PolishCache {
+    active: Vec<Active>,
+    ldl: Ldl,
+}
 
 /// A polished point of the scaled problem.
 pub(crate) struct Polished {
@@ -26,10 +37,10 @@ pub(crate) fn polish(
     delta: f64,
     refine: u32,
     backend: LdlBackend,
+    cache: &mut Option<PolishCache>,
 ) -> Option<Polished> {
     let (n, m) = (data.n, data.m);
-    // Active rows, with the side (+1 upper, −1 lower, 0 equality) and right-hand side.
-    let mut active: Vec<(usize, f64, f64)> = Vec::new();
+    let mut active: Vec<Active> = Vec::new();
     for i in 0..m {
         if data.is_equality(i) {
             active.push((i, 0.0, data.l[i]));
@@ -39,46 +50,26 @@ pub(crate) fn polish(
             active.push((i, 1.0, data.u[i]));
         }
     }
-    let na = active.len();
-    let dim = n + na;
-    let mut rows = Vec::new();
-    let mut cols = Vec::new();
-    let mut vals = Vec::new();
-    for (i, j, v) in data.p.iter() {
-        if i <= j {
-            rows.push(i);
-            cols.push(j);
-            vals.push(v);
+    // The matrix depends on the rows and sides only (the right-hand sides may move).
+    let same = |c: &PolishCache| {
+        c.active.len() == active.len()
+            && c.active
+                .iter()
+                .zip(&active)
+                .all(|(a, b)| a.0 == b.0 && a.1 == b.1)
+    };
+    if cache.as_ref().is_some_and(same) {
+        if let Some(c) = cache.as_mut() {
+            c.active.copy_from_slice(&active);
         }
+    } else {
+        *cache = factor(data, &active, delta, backend).map(|ldl| PolishCache { active, ldl });
     }
-    for (k, &(i, _, _)) in active.iter().enumerate() {
-        let ct = &data.ct;
-        for p in ct.col_ptr()[i]..ct.col_ptr()[i + 1] {
-            rows.push(ct.row_idx()[p]);
-            cols.push(n + k);
-            vals.push(ct.values()[p]);
-        }
-    }
-    for d in 0..dim {
-        rows.push(d);
-        cols.push(d);
-        vals.push(if d < n { delta } else { -delta });
-    }
-    let upper = CscMatrix::from_triplets(dim, dim, &rows, &cols, &vals).ok()?;
-    let signs: Vec<i8> = (0..dim).map(|d| if d < n { 1 } else { -1 }).collect();
-    let mut ldl = Ldl::new(&upper, &signs, backend).ok()?;
-    ldl.factorize(
-        upper.values(),
-        PivotRegularization {
-            epsilon: 1e-13,
-            delta: 1e-9,
-        },
-    )
-    .ok()?;
+    let cache = cache.as_mut()?;
+    let (active, ldl) = (&cache.active, &mut cache.ldl);
+    let dim = n + active.len();
     let mut rhs = vec![0.0; dim];
-    for j in 0..n {
-        rhs[j] = -data.q[j];
-    }
+    rhs[..n].iter_mut().zip(&data.q).for_each(|(r, q)| *r = -q);
     for (k, &(_, _, r)) in active.iter().enumerate() {
         rhs[n + k] = r;
     }
@@ -86,12 +77,12 @@ pub(crate) fn polish(
     ldl.solve_in_place(&mut sol);
     // Iterative refinement against K₀ = [P, C_Aᵀ; C_A, 0].
     let mut res = vec![0.0; dim];
+    let ct = &data.ct;
     for _ in 0..refine {
         res.iter_mut().for_each(|v| *v = 0.0);
         let (rx, ry) = res.split_at_mut(n);
         data.p.mul_add(1.0, &sol[..n], rx);
         for (k, &(i, _, _)) in active.iter().enumerate() {
-            let ct = &data.ct;
             let yk = sol[n + k];
             let mut acc = 0.0;
             for p in ct.col_ptr()[i]..ct.col_ptr()[i + 1] {
@@ -129,4 +120,45 @@ pub(crate) fn polish(
         x: sol[..n].to_vec(),
         y,
     })
+}
+
+/// Assembles and factorises [P + δI, C_Aᵀ; C_A, −δI] for the active rows.
+fn factor(data: &AdmmData, active: &[Active], delta: f64, backend: LdlBackend) -> Option<Ldl> {
+    let n = data.n;
+    let dim = n + active.len();
+    let mut rows = Vec::new();
+    let mut cols = Vec::new();
+    let mut vals = Vec::new();
+    for (i, j, v) in data.p.iter() {
+        if i <= j {
+            rows.push(i);
+            cols.push(j);
+            vals.push(v);
+        }
+    }
+    let ct = &data.ct;
+    for (k, &(i, _, _)) in active.iter().enumerate() {
+        for p in ct.col_ptr()[i]..ct.col_ptr()[i + 1] {
+            rows.push(ct.row_idx()[p]);
+            cols.push(n + k);
+            vals.push(ct.values()[p]);
+        }
+    }
+    for d in 0..dim {
+        rows.push(d);
+        cols.push(d);
+        vals.push(if d < n { delta } else { -delta });
+    }
+    let upper = CscMatrix::from_triplets(dim, dim, &rows, &cols, &vals).ok()?;
+    let signs: Vec<i8> = (0..dim).map(|d| if d < n { 1 } else { -1 }).collect();
+    let mut ldl = Ldl::new(&upper, &signs, backend).ok()?;
+    ldl.factorize(
+        upper.values(),
+        PivotRegularization {
+            epsilon: 1e-13,
+            delta: 1e-9,
+        },
+    )
+    .ok()?;
+    Some(ldl)
 }

@@ -1,0 +1,159 @@
+//! Warm starts along a drifting sequence: a seeded random QP whose q and h drift smoothly
+//! (the same construction as `tests/warm_start.rs`), solved step after step by every solver
+//! cold and warm-started from the previous solution; prints iterations and times.
+//!
+//! ```text
+//! cargo run --release -p hqp-solvers --example drift [-- --n 100 --steps 200 --tol mid --seed 11]
+//! ```
+//!
+//! dr-ipm is run warm with several margins (`IpmSettings::warm_margin`, the floor on s and z).
+
+use std::time::Duration;
+
+use solvers::random::{RandomQpSpec, Rng};
+use solvers::{
+    solver_by_name, DrIpm, IpmSettings, IpmStart, Qp, Runner, Settings, Solution, Solver,
+    ToleranceProfile, WarmStart,
+};
+
+/// Step `k` of the sequence: q and h move along slow sinusoids; h only grows, so the base
+/// problem's feasible point stays feasible.
+fn drifted(base: &Qp, phases: &[f64], k: usize) -> Qp {
+    let mut qp = base.clone();
+    let t = k as f64 * 0.05;
+    let q: Vec<f64> = base
+        .q()
+        .iter()
+        .enumerate()
+        .map(|(i, v)| v + 0.3 * (t + phases[i]).sin())
+        .collect();
+    qp.set_q(q).expect("finite q");
+    let h: Vec<f64> = base
+        .h()
+        .iter()
+        .enumerate()
+        .map(|(i, v)| v + 0.05 * (1.0 + (0.7 * t + phases[i + base.n()]).sin()))
+        .collect();
+    qp.set_h(h).expect("valid h");
+    qp
+}
+
+struct Row {
+    label: String,
+    solved: usize,
+    iterations: f64,
+    solve: Duration,
+    total: Duration,
+}
+
+fn run(
+    label: &str,
+    solver: Box<dyn Solver>,
+    settings: &Settings,
+    profile: ToleranceProfile,
+    seq: &[Qp],
+    warm: bool,
+) -> Row {
+    let mut settings = settings.clone();
+    settings.warm_start = warm;
+    let mut runner = Runner::new(solver, settings);
+    let mut previous: Option<WarmStart> = None;
+    let (mut solved, mut its, mut solve, mut total) = (0, 0u64, Duration::ZERO, Duration::ZERO);
+    for qp in seq {
+        let s: Solution = runner.solve(qp, previous.as_ref());
+        if profile.success(s.status, &s.metrics) {
+            solved += 1;
+        }
+        its += u64::from(s.iterations);
+        solve += s.solve_time;
+        total += s.solve_time + s.setup_time;
+        previous = Some(WarmStart::from_solution(&s));
+    }
+    let k = seq.len() as u32;
+    Row {
+        label: format!("{label} {}", if warm { "warm" } else { "cold" }),
+        solved,
+        iterations: its as f64 / seq.len() as f64,
+        solve: solve / k,
+        total: total / k,
+    }
+}
+
+fn arg<T: std::str::FromStr>(args: &[String], name: &str, default: T) -> T {
+    args.iter()
+        .position(|a| a == name)
+        .and_then(|i| args.get(i + 1))
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(default)
+}
+
+fn main() {
+    let args: Vec<String> = std::env::args().collect();
+    let n: usize = arg(&args, "--n", 100);
+    let steps: usize = arg(&args, "--steps", 200);
+    let seed: u64 = arg(&args, "--seed", 11);
+    let tol: String = arg(&args, "--tol", "mid".to_string());
+    let profile = ToleranceProfile::from_name(&tol).unwrap_or(ToleranceProfile::Mid);
+    let mut rng = Rng::new(seed);
+    let (base, _) = RandomQpSpec::strictly_convex(n).generate(&mut rng);
+    let phases: Vec<f64> = (0..base.n() + base.n_ineq())
+        .map(|_| rng.range(0.0, 6.28))
+        .collect();
+    let seq: Vec<Qp> = (0..steps).map(|k| drifted(&base, &phases, k)).collect();
+    let settings = Settings::for_profile(profile);
+    println!(
+        "drifting sequence: n = {n}, {} equalities, {} inequalities, {steps} steps, profile {} (seed {seed})\n",
+        base.n_eq(),
+        base.n_ineq(),
+        profile.name()
+    );
+    println!("| solver | solved | iterations (mean) | solve time (mean, µs) | setup + solve (mean, µs) |");
+    println!("|:--|--:|--:|--:|--:|");
+    let mut rows = Vec::new();
+    for name in solvers::SOLVER_NAMES {
+        rows.push(run(
+            name,
+            solver_by_name(name).expect("known"),
+            &settings,
+            profile,
+            &seq,
+            false,
+        ));
+        if *name == "dr-ipm" {
+            for margin in [1e-1, 1e-2, 1e-3, 1e-4] {
+                let ipm = DrIpm::new(IpmSettings {
+                    start: IpmStart::Warm,
+                    warm_margin: margin,
+                    ..IpmSettings::default()
+                });
+                rows.push(run(
+                    &format!("dr-ipm (margin {margin:.0e})"),
+                    Box::new(ipm),
+                    &settings,
+                    profile,
+                    &seq,
+                    true,
+                ));
+            }
+        } else {
+            rows.push(run(
+                name,
+                solver_by_name(name).expect("known"),
+                &settings,
+                profile,
+                &seq,
+                true,
+            ));
+        }
+    }
+    for r in rows {
+        println!(
+            "| {} | {}/{steps} | {:.1} | {:.1} | {:.1} |",
+            r.label,
+            r.solved,
+            r.iterations,
+            r.solve.as_secs_f64() * 1e6,
+            r.total.as_secs_f64() * 1e6
+        );
+    }
+}
