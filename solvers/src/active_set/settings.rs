@@ -63,7 +63,7 @@ impl Default for ActiveSetSettings {
         Self {
             default_eps_abs: 1e-8,
             default_max_iterations: 100_000,
-            proximal_weight: 1e-7,
+            proximal_weight: 1e-9,
             max_proximal_iterations: 200,
             dependence_tol: 1e-10,
             feasibility_tol: 1e-12,

@@ -11,7 +11,10 @@ pub enum IpmStart {
     /// Annex D.1: x = 0, y = 0, s = z = 1, one affine step, then s, z ← max(1, |·|).
     Thesis,
     /// From a warm start when one is given (x, y kept; s and z pushed away from zero by
-    /// [`IpmSettings::warm_margin`]), otherwise as [`IpmStart::Thesis`].
+    /// [`IpmSettings::warm_margin`]), otherwise as [`IpmStart::Thesis`]. The default: a warm
+    /// start is only handed over when [`crate::Settings::warm_start`] is set. On the drifting
+    /// sequence of `examples/drift.rs` (200 steps, n = 60 to 100) it takes the mean iteration
+    /// count from 8.6 to 3.1–4.7 and the solve time down by half or more (thesis 6.3).
     Warm,
 }
 
@@ -39,7 +42,10 @@ pub struct IpmSettings {
     pub backend: LdlBackend,
     /// Starting point.
     pub start: IpmStart,
-    /// Lower limit on s and z when starting from a warm start.
+    /// Lower limit on s and z when starting from a warm start: small enough to keep the
+    /// previous solution's complementarity (μ of the order of the margin), large enough to
+    /// leave room for a constraint that changes sides. 1e-1 to 1e-4 all pay on the drifting
+    /// sequence (1e-4 slightly best); 1e-2 is kept as the safer middle.
     pub warm_margin: f64,
     /// Relative tolerance of the infeasibility certificates.
     pub infeasibility_tol: f64,
@@ -57,7 +63,7 @@ impl Default for IpmSettings {
             refinement_tol: 1e-14,
             scaling_iterations: 10,
             backend: LdlBackend::Auto(crate::ipm::DENSE_LIMIT),
-            start: IpmStart::Thesis,
+            start: IpmStart::Warm,
             warm_margin: 1e-2,
             infeasibility_tol: 1e-9,
         }
