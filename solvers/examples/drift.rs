@@ -97,7 +97,7 @@ fn main() {
     let mut rng = Rng::new(seed);
     let (base, _) = RandomQpSpec::strictly_convex(n).generate(&mut rng);
     let phases: Vec<f64> = (0..base.n() + base.n_ineq())
-        .map(|_| rng.range(0.0, 6.28))
+        .map(|_| rng.range(0.0, std::f64::consts::TAU))
         .collect();
     let seq: Vec<Qp> = (0..steps).map(|k| drifted(&base, &phases, k)).collect();
     let settings = Settings::for_profile(profile);

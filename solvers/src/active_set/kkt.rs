@@ -113,7 +113,10 @@ impl Factor {
     pub fn add(&mut self, data: &AsData, row: &Row, tol: f64, rebuild: &[Row]) -> bool {
         let total = self.project(data, row);
         let tail: f64 = self.d[self.nact..self.dim].iter().map(|v| v * v).sum();
-        if self.nact >= self.dim || !(tail > tol * tol * total) || total == 0.0 {
+        if self.nact >= self.dim
+            || tail.partial_cmp(&(tol * tol * total)) != Some(std::cmp::Ordering::Greater)
+            || total == 0.0
+        {
             return false;
         }
         if self.mode == KktUpdate::Recomputed {

@@ -17,6 +17,9 @@
 //!   previous solution); the point is projected on the working set and the phases continue.
 //! - **Stopping**: on the suite's metrics ([`MetricsWork::evaluate`]) of the unscaled point.
 
+// Index loops over several parallel arrays read as the formulas they implement.
+#![allow(clippy::needless_range_loop)]
+
 mod data;
 mod kkt;
 mod phase1;

@@ -17,6 +17,9 @@
 //! - **Warm start**: x, y, z (and z = Cx), in the scaled problem's units; ρ persists across a
 //!   sequence of problems of one structure, as in OSQP.
 
+// Index loops over several parallel arrays read as the formulas they implement.
+#![allow(clippy::needless_range_loop)]
+
 mod data;
 mod infeasibility;
 mod kkt;
@@ -298,8 +301,8 @@ fn run(state: &mut State, opts: &AdmmSettings, common: &Settings, warm: Option<&
         }
         it.step(data, kkt, opts.sigma, opts.alpha);
         k += 1;
-        let check = k % opts.check_interval == 0 || k == max_iter;
-        let adapt = opts.adaptive_rho && k % opts.adaptive_rho_interval == 0;
+        let check = k.is_multiple_of(opts.check_interval) || k == max_iter;
+        let adapt = opts.adaptive_rho && k.is_multiple_of(opts.adaptive_rho_interval);
         if !(check || adapt) {
             continue;
         }
@@ -363,6 +366,7 @@ fn run(state: &mut State, opts: &AdmmSettings, common: &Settings, warm: Option<&
 
 /// Polishes the iterate; when the polished point meets `target` on the suite's metrics it is
 /// written into `out` and true is returned (`out` is left as it was otherwise).
+#[allow(clippy::too_many_arguments)]
 fn try_polish(
     data: &AdmmData,
     it: &Iterate,

@@ -87,7 +87,8 @@ impl AdmmSettings {
         let bad = |why: &str| Err(SolverError::InvalidSettings(why.to_string()));
         let pos = |v: f64| v > 0.0 && v.is_finite();
         if !(pos(self.default_eps_abs) || self.default_eps_abs == 0.0)
-            || !(self.default_eps_rel >= 0.0)
+            || self.default_eps_rel.is_nan()
+            || self.default_eps_rel < 0.0
         {
             return bad("default tolerances must be non-negative");
         }
@@ -110,7 +111,7 @@ impl AdmmSettings {
         if self.adaptive_rho_interval == 0 || self.check_interval == 0 {
             return bad("intervals must be positive");
         }
-        if !(self.adaptive_rho_tolerance >= 1.0) {
+        if self.adaptive_rho_tolerance.is_nan() || self.adaptive_rho_tolerance < 1.0 {
             return bad("adaptive_rho_tolerance must be at least 1");
         }
         if !pos(self.eps_prim_inf) || !pos(self.eps_dual_inf) || !pos(self.polish_delta) {

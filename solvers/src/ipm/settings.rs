@@ -77,16 +77,16 @@ impl IpmSettings {
         if !(self.delta > 0.0 && self.delta < 1.0) {
             return bad("delta must lie in (0, 1)");
         }
-        if !(self.default_eps_abs > 0.0) {
+        if self.default_eps_abs.is_nan() || self.default_eps_abs <= 0.0 {
             return bad("default_eps_abs must be positive");
         }
         if !(self.dynamic_eps >= 0.0 && self.dynamic_delta >= 0.0) {
             return bad("dynamic regularisation values must be non-negative");
         }
-        if !(self.warm_margin > 0.0) {
+        if self.warm_margin.is_nan() || self.warm_margin <= 0.0 {
             return bad("warm_margin must be positive");
         }
-        if !(self.infeasibility_tol > 0.0) {
+        if self.infeasibility_tol.is_nan() || self.infeasibility_tol <= 0.0 {
             return bad("infeasibility_tol must be positive");
         }
         Ok(())

@@ -93,13 +93,13 @@ impl Iterate {
             return false;
         };
         let sc = &data.scaling;
-        for i in 0..data.n {
-            self.x[i] = x[i] / sc.d[i];
+        for ((xi, &wi), &di) in self.x.iter_mut().zip(x).zip(&sc.d) {
+            *xi = wi / di;
         }
         self.y.iter_mut().for_each(|v| *v = 0.0);
         if let Some(y) = w.y.as_ref().filter(|y| y.len() == data.me_orig) {
-            for i in 0..data.me_orig {
-                self.y[i] = y[i] * sc.c / sc.e[i];
+            for ((yi, &wi), &ei) in self.y.iter_mut().zip(y).zip(&sc.e) {
+                *yi = wi * sc.c / ei;
             }
         }
         let zb = w.z_box.as_ref().filter(|v| v.len() == data.n);
