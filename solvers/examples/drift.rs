@@ -7,13 +7,17 @@
 //! ```
 //!
 //! dr-ipm is run warm with several margins (`IpmSettings::warm_margin`, the floor on s and z).
+//!
+//! With `--kkt` it prints instead the measurement behind the active-set solver's
+//! `KktUpdate` choice: cold solves of seeded random problems (strictly convex and
+//! semidefinite) of 50 to 400 variables with the factorisation updated or recomputed.
 
 use std::time::Duration;
 
 use solvers::random::{RandomQpSpec, Rng};
 use solvers::{
-    solver_by_name, DrIpm, IpmSettings, IpmStart, Qp, Runner, Settings, Solution, Solver,
-    ToleranceProfile, WarmStart,
+    solve_once, solver_by_name, ActiveSetSettings, ActiveSetSolver, DrIpm, IpmSettings, IpmStart,
+    KktUpdate, Qp, Runner, Settings, Solution, Solver, ToleranceProfile, WarmStart,
 };
 
 /// Step `k` of the sequence: q and h move along slow sinusoids; h only grows, so the base
@@ -87,6 +91,58 @@ fn arg<T: std::str::FromStr>(args: &[String], name: &str, default: T) -> T {
         .unwrap_or(default)
 }
 
+/// Updated against recomputed factorisations on cold solves of random problems.
+fn kkt_measurement(profile: ToleranceProfile) {
+    println!(
+        "active-set, factorisation updated vs recomputed (cold solves, profile {})\n",
+        profile.name()
+    );
+    println!(
+        "| n | P | updated: iterations | updated: time (ms) | recomputed: time (ms) | ratio |"
+    );
+    println!("|--:|:--|--:|--:|--:|--:|");
+    let settings = Settings::for_profile(profile);
+    for n in [50usize, 100, 200, 400] {
+        for (label, spec) in [
+            ("definite", RandomQpSpec::strictly_convex(n)),
+            ("semidefinite", RandomQpSpec::semidefinite(n)),
+        ] {
+            let (qp, _) = spec.generate(&mut Rng::new(n as u64));
+            let mut times = [0.0; 2];
+            let mut iterations = 0;
+            for (k, update) in [KktUpdate::Updated, KktUpdate::Recomputed]
+                .into_iter()
+                .enumerate()
+            {
+                let opts = ActiveSetSettings {
+                    kkt_update: update,
+                    ..ActiveSetSettings::default()
+                };
+                // Best of three, to damp the noise of a shared machine.
+                let mut best = f64::INFINITY;
+                for _ in 0..3 {
+                    let s =
+                        solve_once(Box::new(ActiveSetSolver::new(opts.clone())), &qp, &settings);
+                    assert!(
+                        profile.success(s.status, &s.metrics),
+                        "n = {n}: {:?}",
+                        s.status
+                    );
+                    best = best.min((s.setup_time + s.solve_time).as_secs_f64());
+                    iterations = s.iterations;
+                }
+                times[k] = best;
+            }
+            println!(
+                "| {n} | {label} | {iterations} | {:.2} | {:.2} | {:.1} |",
+                times[0] * 1e3,
+                times[1] * 1e3,
+                times[1] / times[0]
+            );
+        }
+    }
+}
+
 fn main() {
     let args: Vec<String> = std::env::args().collect();
     let n: usize = arg(&args, "--n", 100);
@@ -94,6 +150,10 @@ fn main() {
     let seed: u64 = arg(&args, "--seed", 11);
     let tol: String = arg(&args, "--tol", "mid".to_string());
     let profile = ToleranceProfile::from_name(&tol).unwrap_or(ToleranceProfile::Mid);
+    if args.iter().any(|a| a == "--kkt") {
+        kkt_measurement(profile);
+        return;
+    }
     let mut rng = Rng::new(seed);
     let (base, _) = RandomQpSpec::strictly_convex(n).generate(&mut rng);
     let phases: Vec<f64> = (0..base.n() + base.n_ineq())
