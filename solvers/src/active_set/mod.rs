@@ -737,19 +737,36 @@ fn refine_multipliers(
     if work.w.is_empty() {
         return;
     }
-    rd.copy_from_slice(&data.q);
-    data.p.mul_add(1.0, &work.v[..n], rd);
-    for (pos, &i) in work.w.iter().enumerate() {
-        let l = work.lambda[pos];
-        data.for_each_entry(&data.rows[i], |j, c| {
-            if j < n {
-                rd[j] += l * c;
+    let residual = |work: &Work, rd: &mut [f64]| {
+        rd.copy_from_slice(&data.q);
+        data.p.mul_add(1.0, &work.v[..n], rd);
+        for (pos, &i) in work.w.iter().enumerate() {
+            let l = work.lambda[pos];
+            data.for_each_entry(&data.rows[i], |j, c| {
+                if j < n {
+                    rd[j] += l * c;
+                }
+            });
+        }
+        norm_inf(rd)
+    };
+    // Up to three steps, each kept only when it lowers the residual.
+    let mut norm = residual(work, rd);
+    for _ in 0..3 {
+        factor.multiplier_correction(rd, dlambda);
+        for pos in 0..work.w.len() {
+            work.lambda[pos] += dlambda[pos];
+        }
+        let new = residual(work, rd);
+        if !(new < 0.5 * norm) {
+            if new > norm {
+                for pos in 0..work.w.len() {
+                    work.lambda[pos] -= dlambda[pos];
+                }
             }
-        });
-    }
-    factor.multiplier_correction(rd, dlambda);
-    for pos in 0..work.w.len() {
-        work.lambda[pos] += dlambda[pos];
+            break;
+        }
+        norm = new;
     }
 }
 

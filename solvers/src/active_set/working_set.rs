@@ -16,6 +16,9 @@ use super::data::{AsData, Kind, Row};
 use super::kkt::Factor;
 use super::settings::{ActiveSetSettings, AntiCycling};
 
+/// Relative step length below which a step counts as stalled (Bland's rule takes over).
+const STALL: f64 = 1e-14;
+
 /// Which problem the iteration runs on.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) enum Phase {
@@ -332,9 +335,10 @@ pub(crate) fn iterate(
             for k in 0..dim {
                 work.v[k] += alpha * work.p[k];
             }
-            let moved = alpha * pnorm
-                > 1e-14 * (1.0 + work.v[..dim].iter().fold(0.0f64, |m, v| m.max(v.abs())));
-            work.bland = !moved;
+            let vnorm = work.v[..dim].iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            let moved = alpha * pnorm > 1e-14 * (1.0 + vnorm);
+            // Bland's rule while steps are degenerate.
+            work.bland = alpha * pnorm <= STALL * (1.0 + vnorm);
             if moved {
                 work.clear_skips();
             }
@@ -355,7 +359,7 @@ pub(crate) fn iterate(
         for k in 0..dim {
             work.v[k] += work.p[k];
         }
-        if pnorm > 1e-14 * (1.0 + work.v[..dim].iter().fold(0.0f64, |m, v| m.max(v.abs()))) {
+        if pnorm > STALL * (1.0 + work.v[..dim].iter().fold(0.0f64, |m, v| m.max(v.abs()))) {
             work.bland = false;
         }
         if let Phase::One { .. } = phase {

@@ -290,6 +290,10 @@ fn run(state: &mut State, opts: &AdmmSettings, common: &Settings, warm: Option<&
     let (status, message) = loop {
         if k >= max_iter {
             write_point(data, &it.x, &it.y, out);
+            // A last polish: the active set is often right long before the residuals are.
+            if opts.polish && try_polish(data, it, opts, qp, metrics, out, target, polish) {
+                break (Status::Solved, "");
+            }
             break (Status::MaxIterations, "");
         }
         if common
