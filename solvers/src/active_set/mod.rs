@@ -758,7 +758,7 @@ fn refine_multipliers(
             work.lambda[pos] += dlambda[pos];
         }
         let new = residual(work, rd);
-        if !(new < 0.5 * norm) {
+        if new.is_nan() || new >= 0.5 * norm {
             if new > norm {
                 for pos in 0..work.w.len() {
                     work.lambda[pos] -= dlambda[pos];
