@@ -759,7 +759,7 @@ fn refine_multipliers(
         }
         let new = residual(work, rd);
         if new.is_nan() || new >= 0.5 * norm {
-            if new > norm {
+            if new.is_nan() || new > norm {
                 for pos in 0..work.w.len() {
                     work.lambda[pos] -= dlambda[pos];
                 }
