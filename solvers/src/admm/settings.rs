@@ -19,7 +19,7 @@ pub struct AdmmSettings {
     pub rho: f64,
     /// Factor of ρ on equality rows (l = u).
     pub rho_eq_scale: f64,
-    /// Smallest and largest ρ.
+    /// Smallest ρ.
     pub rho_min: f64,
     /// Largest ρ.
     pub rho_max: f64,
