@@ -3,6 +3,8 @@
 mod bench_cmd;
 mod corpus_cmd;
 mod model_cmd;
+mod plan_cmd;
+mod plots;
 mod problem_run;
 mod report;
 mod results;
@@ -27,6 +29,8 @@ enum Command {
     Bench(bench_cmd::BenchArgs),
     /// Corpora of labelled QP and HQP instances: generate, export, list.
     Corpus(corpus_cmd::CorpusArgs),
+    /// The chapter 5 walking planner (centroidal plan-qp + kinematic plan-hqp) with any solver.
+    Plan(plan_cmd::PlanArgs),
     /// List the available solvers.
     Solvers {
         /// Print the names comma-separated on one line (for scripts).
@@ -43,6 +47,7 @@ fn main() -> ExitCode {
         Command::Solve(args) => solve_cmd::run(args),
         Command::Bench(args) => bench_cmd::run(args),
         Command::Corpus(args) => corpus_cmd::run(args),
+        Command::Plan(args) => plan_cmd::run(args),
         Command::Solvers { list } => {
             if list {
                 println!("{}", solvers::SOLVER_NAMES.join(","));

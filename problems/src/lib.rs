@@ -18,6 +18,7 @@ mod error;
 pub mod npz;
 pub mod plan_hqp;
 pub mod plan_qp;
+pub mod planner;
 pub mod singular;
 pub mod state;
 pub mod wbc_hqp;

@@ -117,7 +117,7 @@ pub struct PlanTargets {
 impl PlanTargets {
     /// The first guess: no angular momentum, the COM interpolated linearly (5.4), footholds by
     /// Raibert's heuristic (5.3) at each touchdown, c_z = r_z + ½ v_z Δt_s, held through the
-    /// stance.
+    /// stance (a foot on the ground at the first point keeps its place under the initial COM).
     pub fn initial(params: &PlanQpParams, gait: &Gait) -> Self {
         let n = gait.len();
         let (ri, vi) = params.com_initial;
@@ -138,7 +138,11 @@ impl PlanTargets {
                     }
                     let stance_time = (k - start) as f64 * params.dt;
                     let r = com[start];
-                    current = Vector3::new(r.x + params.foot_offsets[j], r.y - params.com_height, r.z + 0.5 * vel.z * stance_time);
+                    if start > 0 {
+                        // A touchdown: Raibert's foothold. A foot on the ground at the start
+                        // stays where it stands.
+                        current = Vector3::new(r.x + params.foot_offsets[j], r.y - params.com_height, r.z + 0.5 * vel.z * stance_time);
+                    }
                     for f in footholds.iter_mut().take(k).skip(start) {
                         f[j] = current;
                     }

@@ -1,0 +1,208 @@
+//! `hqpbench plan`: the chapter 5 walking planner with any solver.
+
+use std::fmt::Write as _;
+use std::path::PathBuf;
+
+use problems::corpus::write_corpus;
+use problems::planner::{plan, scenario_names, PlanResult, PlanScenario, PlannerSettings};
+use serde_json::json;
+
+use crate::plots::{line_plot, Series};
+use crate::solve_cmd::parse_profile;
+
+/// Arguments of `hqpbench plan`.
+#[derive(clap::Args)]
+pub struct PlanArgs {
+    /// Scenario: ch5-1, ch5-2, ch5-3 or ch5-4.
+    #[arg(long)]
+    scenario: String,
+    /// Solver for (P1) and for the cascade of every plan-hqp.
+    #[arg(long, default_value = "dr-ipm")]
+    solver: String,
+    /// Tolerance profile of the solves.
+    #[arg(long, default_value = "high")]
+    tol: String,
+    /// Horizon N (the thesis: 80).
+    #[arg(long, default_value_t = 80)]
+    horizon: usize,
+    /// Outer iterations at most.
+    #[arg(long, default_value_t = 20)]
+    max_outer: usize,
+    /// Convergence tolerance of the exchange.
+    #[arg(long, default_value_t = 1e-2)]
+    tolerance: f64,
+    /// Relaxation of the exchange (1: the undamped iteration of Fig. 5.2).
+    #[arg(long, default_value_t = 0.5)]
+    relaxation: f64,
+    /// Output folder (trajectories.csv, summary.json, SVG plots).
+    #[arg(long)]
+    out: PathBuf,
+    /// Also store every plan-qp and plan-hqp instance met, as a corpus in this folder.
+    #[arg(long)]
+    emit: Option<PathBuf>,
+    /// Print the summary as one JSON object.
+    #[arg(long)]
+    json: bool,
+}
+
+/// The summary of a plan as JSON.
+pub fn summary_json(r: &PlanResult) -> serde_json::Value {
+    let finite = |v: f64| if v.is_finite() { json!(v) } else { json!(null) };
+    let times: Vec<f64> = r.outer.iter().map(|o| o.time.as_secs_f64()).collect();
+    json!({
+        "scenario": r.scenario,
+        "solver": r.solver,
+        "horizon": r.points.len(),
+        "outer_iterations": r.outer.len(),
+        "converged": r.converged,
+        "convergence_residual": r.outer.last().map(|o| finite(o.residual)),
+        "residuals": r.outer.iter().map(|o| finite(o.residual)).collect::<Vec<_>>(),
+        "com_changes": r.outer.iter().map(|o| finite(o.com_change)).collect::<Vec<_>>(),
+        "momentum_changes": r.outer.iter().map(|o| finite(o.momentum_change)).collect::<Vec<_>>(),
+        "time_per_outer_iteration_s": if times.is_empty() { json!(null) } else { json!(times.iter().sum::<f64>() / times.len() as f64) },
+        "total_time_s": r.total_time.as_secs_f64(),
+        "final_com_position_error": finite(r.final_com_error),
+        "final_com_velocity_error": finite(r.final_velocity_error),
+        "max_com_tracking_error": finite(r.max_com_tracking_error),
+        "max_contact_error": finite(r.max_contact_error),
+        "level_residuals": {
+            "contact-positions": finite(r.max_level_slacks[0]),
+            "com": finite(r.max_level_slacks[1]),
+            "angular-momentum": finite(r.max_level_slacks[2]),
+            "posture": finite(r.max_level_slacks[3]),
+        },
+        "failed_ik": r.outer.iter().map(|o| o.failed_ik).sum::<usize>(),
+        "plan_qp_status": r.outer.last().map(|o| o.plan_qp_status.name()),
+    })
+}
+
+/// Writes trajectories.csv and the plots.
+fn write_outputs(dir: &std::path::Path, scenario: &PlanScenario, r: &PlanResult) -> Result<(), String> {
+    let joints: Vec<(usize, String)> = scenario
+        .model
+        .bodies()
+        .iter()
+        .filter(|b| b.joint.nv() == 1)
+        .map(|b| (b.idx_q, b.joint_name.clone()))
+        .collect();
+    let mut csv = String::from(
+        "t,com_x,com_y,com_z,com_vx,com_vy,com_vz,momentum_x,momentum_y,momentum_z,kin_com_x,kin_com_y,kin_com_z,kin_momentum_x,kin_momentum_y,kin_momentum_z,f1_x,f1_y,f1_z,f2_x,f2_y,f2_z,stance1,stance2,contact_error,slack_contacts,slack_com,slack_momentum,slack_posture",
+    );
+    for (_, j) in &joints {
+        let _ = write!(csv, ",{j}");
+    }
+    csv.push('\n');
+    for p in &r.points {
+        let mut row: Vec<String> = vec![p.t.to_string()];
+        for vec in [p.com, p.com_velocity, p.momentum, p.kinematic_com, p.kinematic_momentum, p.forces[0], p.forces[1]] {
+            row.extend(vec.iter().map(|x| x.to_string()));
+        }
+        row.push(u8::from(p.stance[0]).to_string());
+        row.push(u8::from(p.stance[1]).to_string());
+        row.push(p.contact_error.to_string());
+        row.extend(p.level_slacks.iter().map(|x| x.to_string()));
+        row.extend(joints.iter().map(|(iq, _)| p.q[*iq].to_string()));
+        csv.push_str(&row.join(","));
+        csv.push('\n');
+    }
+    std::fs::write(dir.join("trajectories.csv"), csv).map_err(|e| e.to_string())?;
+    let t = |f: &dyn Fn(&problems::planner::PlanPoint) -> f64| r.points.iter().map(|p| (p.t, f(p))).collect::<Vec<_>>();
+    line_plot(
+        &dir.join("normal_forces.svg"),
+        &format!("{}: normal forces (normalised by the weight)", r.scenario),
+        "t (s)",
+        "normal force / weight",
+        &[Series::new("foot 1", t(&|p| p.forces[0].y)), Series::new("foot 2", t(&|p| p.forces[1].y))],
+    )?;
+    line_plot(
+        &dir.join("com.svg"),
+        &format!("{}: COM (plan frame)", r.scenario),
+        "t (s)",
+        "m",
+        &[
+            Series::new("x (centroidal)", t(&|p| p.com.x)),
+            Series::new("y (centroidal)", t(&|p| p.com.y)),
+            Series::new("z (centroidal)", t(&|p| p.com.z)),
+            Series::new("z (kinematic)", t(&|p| p.kinematic_com.z)),
+        ],
+    )?;
+    line_plot(
+        &dir.join("angular_momentum.svg"),
+        &format!("{}: angular momentum", r.scenario),
+        "t (s)",
+        "kg m²/s",
+        &[
+            Series::new("x (centroidal)", t(&|p| p.momentum.x)),
+            Series::new("x (kinematic)", t(&|p| p.kinematic_momentum.x)),
+            Series::new("z (centroidal)", t(&|p| p.momentum.z)),
+            Series::new("z (kinematic)", t(&|p| p.kinematic_momentum.z)),
+        ],
+    )?;
+    // Limit cycles of hip and knee (figs 5.9, 5.10, 5.13, 5.14).
+    let angle = |name: &str| joints.iter().find(|(_, j)| j == name).map(|(iq, _)| *iq);
+    let mut cycles = Vec::new();
+    for leg in ["1", "2"] {
+        if let (Some(h), Some(k)) = (angle(&format!("hip{leg}_x")), angle(&format!("knee{leg}"))) {
+            cycles.push(Series::new(format!("leg {leg}"), r.points.iter().map(|p| (p.q[h], p.q[k])).collect()));
+        }
+    }
+    if !cycles.is_empty() {
+        line_plot(&dir.join("limit_cycles.svg"), &format!("{}: hip and knee limit cycles", r.scenario), "hip x angle (rad)", "knee angle (rad)", &cycles)?;
+    }
+    line_plot(
+        &dir.join("convergence.svg"),
+        &format!("{}: exchange residual", r.scenario),
+        "outer iteration",
+        "residual",
+        &[Series::new("residual", r.outer.iter().enumerate().map(|(i, o)| (i as f64 + 1.0, o.residual)).collect())],
+    )?;
+    Ok(())
+}
+
+/// Runs `hqpbench plan`.
+pub fn run(args: PlanArgs) -> Result<(), String> {
+    let profile = parse_profile(&args.tol)?;
+    if !scenario_names().contains(&args.scenario.as_str()) {
+        return Err(format!("unknown scenario {:?} (expected {})", args.scenario, scenario_names().join(", ")));
+    }
+    if !(args.tolerance > 0.0 && args.relaxation > 0.0 && args.relaxation <= 1.0) {
+        return Err("tolerance must be positive and relaxation in (0, 1]".into());
+    }
+    let scenario = PlanScenario::by_name(&args.scenario, args.horizon).map_err(|e| e.to_string())?;
+    let settings = PlannerSettings {
+        solver: args.solver.clone(),
+        profile,
+        max_outer: args.max_outer.max(1),
+        tolerance: args.tolerance,
+        relaxation: args.relaxation,
+        ..PlannerSettings::default()
+    };
+    let mut emitted = Vec::new();
+    let spinner = indicatif::ProgressBar::new_spinner().with_message(format!("planning {} with {}", args.scenario, args.solver));
+    spinner.enable_steady_tick(std::time::Duration::from_millis(120));
+    let result = plan(&scenario, &settings, args.emit.as_ref().map(|_| &mut emitted)).map_err(|e| e.to_string())?;
+    spinner.finish_and_clear();
+    std::fs::create_dir_all(&args.out).map_err(|e| format!("{}: {e}", args.out.display()))?;
+    write_outputs(&args.out, &scenario, &result)?;
+    let summary = summary_json(&result);
+    std::fs::write(args.out.join("summary.json"), serde_json::to_string_pretty(&summary).expect("serialisable") + "\n").map_err(|e| e.to_string())?;
+    if let Some(dir) = &args.emit {
+        let cmd = format!("hqpbench plan --scenario {} --solver {} --horizon {} --emit", args.scenario, args.solver, args.horizon);
+        write_corpus(dir, &emitted, &cmd).map_err(|e| e.to_string())?;
+        eprintln!("stored {} instances in {}", emitted.len(), dir.display());
+    }
+    if args.json {
+        println!("{summary}");
+    } else {
+        println!("scenario          {} (N = {}, solver {})", result.scenario, result.points.len(), result.solver);
+        println!("outer iterations  {} ({})", result.outer.len(), if result.converged { "converged" } else { "not converged" });
+        println!("residual          {:.3e}", result.outer.last().map_or(f64::NAN, |o| o.residual));
+        println!("total time        {:.1} ms", result.total_time.as_secs_f64() * 1e3);
+        println!("final COM error   {:.3e} m, velocity {:.3e} m/s", result.final_com_error, result.final_velocity_error);
+        println!("COM tracking      {:.3e} m (kinematic vs centroidal)", result.max_com_tracking_error);
+        println!("contact error     {:.3e} m", result.max_contact_error);
+        println!("level slacks      {:?}", result.max_level_slacks);
+        println!("wrote {}", args.out.display());
+    }
+    Ok(())
+}
