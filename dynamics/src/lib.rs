@@ -65,6 +65,7 @@ mod joint;
 mod joint_transform;
 mod model;
 pub mod sample_models;
+pub mod sim;
 pub mod spatial;
 pub mod urdf;
 
