@@ -77,14 +77,14 @@ impl Ldl {
             ));
         }
         let inner = match backend {
-            LdlBackend::Dense => Inner::Dense(DenseLdl::new(upper, signs)),
-            LdlBackend::Auto(limit) if n <= limit => Inner::Dense(DenseLdl::new(upper, signs)),
+            LdlBackend::Dense => Inner::Dense(DenseLdl::new(upper, signs)?),
+            LdlBackend::Auto(limit) if n <= limit => Inner::Dense(DenseLdl::new(upper, signs)?),
             LdlBackend::Sparse => Inner::Sparse(Box::new(SparseLdl::new(upper, signs)?)),
             LdlBackend::Auto(_) => {
                 let sparse = SparseLdl::new(upper, signs)?;
                 let triangle = n as f64 * (n as f64 + 1.0) / 2.0;
                 if n <= DENSE_MAX_DIM && sparse.l_values.len() as f64 >= DENSE_FILL * triangle {
-                    Inner::Dense(DenseLdl::new(upper, signs))
+                    Inner::Dense(DenseLdl::new(upper, signs)?)
                 } else {
                     Inner::Sparse(Box::new(sparse))
                 }
@@ -124,6 +124,26 @@ impl Ldl {
     }
 }
 
+/// The AMD ordering of a symmetric pattern (upper triangle): `(perm, perm_inv)` with
+/// `perm[new] = old`.
+fn amd_permutation(upper: &CscMatrix) -> Result<(Vec<usize>, Vec<usize>), String> {
+    let n = upper.ncols();
+    let first = factorize_symbolic_cholesky(
+        SymbolicSparseColMatRef::new_checked(n, n, upper.col_ptr(), None, upper.row_idx()),
+        Side::Upper,
+        SymmetricOrdering::Amd,
+        CholeskySymbolicParams::default(),
+    )
+    .map_err(|e| format!("symbolic analysis failed: {e:?}"))?;
+    Ok(match first.perm() {
+        Some(p) => {
+            let (fwd, inv) = p.arrays();
+            (fwd.to_vec(), inv.to_vec())
+        }
+        None => ((0..n).collect(), (0..n).collect()),
+    })
+}
+
 struct SparseLdl {
     n: usize,
     /// `perm[new] = old`.
@@ -143,21 +163,7 @@ struct SparseLdl {
 impl SparseLdl {
     fn new(upper: &CscMatrix, signs: &[i8]) -> Result<Self, String> {
         let n = upper.ncols();
-        // Fill-reducing ordering, computed once.
-        let first = factorize_symbolic_cholesky(
-            SymbolicSparseColMatRef::new_checked(n, n, upper.col_ptr(), None, upper.row_idx()),
-            Side::Upper,
-            SymmetricOrdering::Amd,
-            CholeskySymbolicParams::default(),
-        )
-        .map_err(|e| format!("symbolic analysis failed: {e:?}"))?;
-        let (perm, perm_inv): (Vec<usize>, Vec<usize>) = match first.perm() {
-            Some(p) => {
-                let (fwd, inv) = p.arrays();
-                (fwd.to_vec(), inv.to_vec())
-            }
-            None => ((0..n).collect(), (0..n).collect()),
-        };
+        let (perm, perm_inv) = amd_permutation(upper)?;
         // Permute the pattern once: entry (i, j) moves to (inv[i], inv[j]), kept upper.
         let nnz = upper.nnz();
         let mut target = Vec::with_capacity(nnz);
@@ -255,30 +261,45 @@ impl SparseLdl {
 
 struct DenseLdl {
     n: usize,
-    /// Column-major `n × n`; the lower triangle holds the matrix, then L and D.
+    /// Column-major `n × n`; the lower triangle holds the permuted matrix, then L and D.
     mat: Vec<f64>,
+    /// `perm[new] = old`: the AMD order of the sparse backend. Without pivoting, the order
+    /// decides the stability of a quasi-definite LDLᵀ: the natural order (every primal pivot
+    /// first) breaks down near the end of interior-point solves of semidefinite problems.
+    perm: Vec<usize>,
     scatter: Vec<usize>,
     signs: Vec<i8>,
+    work: Vec<f64>,
     mem: MemBuffer,
 }
 
 impl DenseLdl {
-    fn new(upper: &CscMatrix, signs: &[i8]) -> Self {
+    fn new(upper: &CscMatrix, signs: &[i8]) -> Result<Self, String> {
         let n = upper.ncols();
-        // Upper entry (i, j), i ≤ j, is stored at lower position (j, i): column i, row j.
-        let scatter = upper.iter().map(|(i, j, _)| i * n + j).collect();
+        let (perm, perm_inv) = amd_permutation(upper)?;
+        // Upper entry (i, j) moves to (inv[i], inv[j]), stored in the lower triangle.
+        let scatter = upper
+            .iter()
+            .map(|(i, j, _)| {
+                let (a, b) = (perm_inv[i], perm_inv[j]);
+                let (r, c) = (a.max(b), a.min(b));
+                c * n + r
+            })
+            .collect();
         let req = faer::linalg::cholesky::ldlt::factor::cholesky_in_place_scratch::<f64>(
             n,
             Par::Seq,
             Spec::<LdltParams, f64>::default(),
         );
-        Self {
+        Ok(Self {
             n,
             mat: vec![0.0; n * n],
+            signs: perm.iter().map(|&old| signs[old]).collect(),
+            perm,
             scatter,
-            signs: signs.to_vec(),
+            work: vec![0.0; n],
             mem: MemBuffer::new(req),
-        }
+        })
     }
 
     fn factorize(&mut self, values: &[f64], reg: PivotRegularization) -> Result<(), LdlError> {
@@ -306,15 +327,21 @@ impl DenseLdl {
     }
 
     fn solve(&mut self, rhs: &mut [f64]) {
+        for (w, &old) in self.work.iter_mut().zip(&self.perm) {
+            *w = rhs[old];
+        }
         let l = MatRef::from_column_major_slice(&self.mat, self.n, self.n);
         faer::linalg::cholesky::ldlt::solve::solve_in_place_with_conj(
             l,
             l.diagonal(),
             Conj::No,
-            MatMut::from_column_major_slice_mut(rhs, self.n, 1),
+            MatMut::from_column_major_slice_mut(&mut self.work, self.n, 1),
             Par::Seq,
             MemStack::new(&mut self.mem),
         );
+        for (w, &old) in self.work.iter().zip(&self.perm) {
+            rhs[old] = *w;
+        }
     }
 }
 

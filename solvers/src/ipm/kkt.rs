@@ -157,6 +157,9 @@ impl Kkt {
         let rhs_norm = rhs.iter().fold(0.0f64, |m, v| m.max(v.abs()));
         self.sol.copy_from_slice(rhs);
         self.ldl.solve_in_place(&mut self.sol);
+        // Whatever happens below, the answer is this solve or a refinement of it (never a
+        // stale buffer): a non-finite solve is handed back as it is, for the caller to see.
+        self.best.copy_from_slice(&self.sol);
         let mut best_norm = f64::INFINITY;
         for step in 0..=max_refine {
             let mut res = std::mem::take(&mut self.res);
