@@ -40,10 +40,16 @@ fn record(inst: &Instance, solver: &str) -> (Status, u32, bool) {
     match &inst.problem {
         Problem::Qp(qp) => {
             let s = solve_once(solver_by_name(solver).expect("registered"), qp, &settings());
-            (s.status, s.iterations, ToleranceProfile::Mid.success(s.status, &s.metrics))
+            (
+                s.status,
+                s.iterations,
+                ToleranceProfile::Mid.success(s.status, &s.metrics),
+            )
         }
         Problem::Hqp(h) => {
-            let sol = HqpCascade::new(solver, settings()).expect("registered").solve(h);
+            let sol = HqpCascade::new(solver, settings())
+                .expect("registered")
+                .solve(h);
             let reference = HqpCascade::reference().solve(h);
             let ok = sol.status == Status::Solved
                 && reference.status == Status::Solved
@@ -60,7 +66,14 @@ fn families(c: &mut Criterion) {
         for &solver in SOLVER_NAMES {
             for inst in &insts {
                 let (status, its, ok) = record(inst, solver);
-                let _ = writeln!(csv, "{},{},{},{solver},{},{its},{ok}", family.name(), inst.class, inst.id, status.name());
+                let _ = writeln!(
+                    csv,
+                    "{},{},{},{solver},{},{its},{ok}",
+                    family.name(),
+                    inst.class,
+                    inst.id,
+                    status.name()
+                );
             }
             let mut group = c.benchmark_group(format!("family/{}/{solver}", family.name()));
             group
@@ -70,20 +83,36 @@ fn families(c: &mut Criterion) {
             for inst in &insts {
                 match &inst.problem {
                     Problem::Qp(qp) => {
-                        group.bench_with_input(BenchmarkId::from_parameter(&inst.class), qp, |b, qp| {
-                            b.iter(|| solve_once(solver_by_name(solver).expect("registered"), qp, &settings()))
-                        });
+                        group.bench_with_input(
+                            BenchmarkId::from_parameter(&inst.class),
+                            qp,
+                            |b, qp| {
+                                b.iter(|| {
+                                    solve_once(
+                                        solver_by_name(solver).expect("registered"),
+                                        qp,
+                                        &settings(),
+                                    )
+                                })
+                            },
+                        );
                     }
                     Problem::Hqp(h) => {
                         let mut cascade = HqpCascade::new(solver, settings()).expect("registered");
-                        group.bench_with_input(BenchmarkId::from_parameter(&inst.class), h, |b, h| b.iter(|| cascade.solve(h)));
+                        group.bench_with_input(
+                            BenchmarkId::from_parameter(&inst.class),
+                            h,
+                            |b, h| b.iter(|| cascade.solve(h)),
+                        );
                     }
                 }
             }
             group.finish();
         }
     }
-    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("target").join("criterion");
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("target")
+        .join("criterion");
     if std::fs::create_dir_all(&dir).is_ok() {
         let _ = std::fs::write(dir.join("hqpbench-families.csv"), csv);
     }

@@ -11,13 +11,19 @@ use std::time::Duration;
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use solvers::ldl::LdlBackend;
 use solvers::random::{RandomQpSpec, Rng};
-use solvers::{maros, solve_once, solver_by_name, DrIpm, IpmSettings, Settings, ToleranceProfile, SOLVER_NAMES};
+use solvers::{
+    maros, solve_once, solver_by_name, DrIpm, IpmSettings, Settings, ToleranceProfile, SOLVER_NAMES,
+};
 
 /// Small and medium problems of the dense subset that every solver of the suite solves.
-const PROBLEMS: &[&str] = &["HS21", "HS35", "HS118", "QAFIRO", "DUALC1", "CVXQP1_S", "QPCBLEND"];
+const PROBLEMS: &[&str] = &[
+    "HS21", "HS35", "HS118", "QAFIRO", "DUALC1", "CVXQP1_S", "QPCBLEND",
+];
 
 fn data_dir() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("data").join("maros_meszaros")
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("data")
+        .join("maros_meszaros")
 }
 
 fn per_solver(c: &mut Criterion) {
@@ -52,7 +58,10 @@ fn kkt_backend(c: &mut Criterion) {
         let (qp, _) = RandomQpSpec::strictly_convex(n).generate(&mut Rng::new(n as u64));
         let dim = qp.n() + qp.n_eq() + qp.n_ineq();
         for (label, backend) in [("dense", LdlBackend::Dense), ("sparse", LdlBackend::Sparse)] {
-            let opts = IpmSettings { backend, ..IpmSettings::default() };
+            let opts = IpmSettings {
+                backend,
+                ..IpmSettings::default()
+            };
             group.bench_with_input(BenchmarkId::new(label, dim), &qp, |b, qp| {
                 b.iter(|| solve_once(Box::new(DrIpm::new(opts.clone())), qp, &settings))
             });

@@ -19,7 +19,11 @@ use crate::solve_cmd::{parse_profile, parse_time_limit};
 #[derive(clap::Args)]
 pub struct BenchArgs {
     /// Test set: maros-meszaros or maros-meszaros-dense.
-    #[arg(long, default_value = "maros-meszaros-dense", conflicts_with = "corpus")]
+    #[arg(
+        long,
+        default_value = "maros-meszaros-dense",
+        conflicts_with = "corpus"
+    )]
     set: String,
     /// A corpus folder (from `hqpbench corpus generate`) instead of a test set; HQP instances run
     /// through the cascade over each solver.
@@ -50,24 +54,38 @@ pub struct BenchArgs {
 
 /// The repository's copy of the test set.
 pub fn default_maros_dir() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("data").join("maros_meszaros")
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("data")
+        .join("maros_meszaros")
 }
 
 fn split_list(s: &str) -> Vec<String> {
-    s.split(',').map(|x| x.trim().to_string()).filter(|x| !x.is_empty()).collect()
+    s.split(',')
+        .map(|x| x.trim().to_string())
+        .filter(|x| !x.is_empty())
+        .collect()
 }
 
 /// Loads the items of a Maros–Meszaros subset.
-fn test_set_items(data: &Path, subset: Subset, only: Option<&Vec<String>>) -> Result<(Vec<Item>, usize), String> {
+fn test_set_items(
+    data: &Path,
+    subset: Subset,
+    only: Option<&Vec<String>>,
+) -> Result<(Vec<Item>, usize), String> {
     let files = maros::problem_files(data).map_err(|e| e.to_string())?;
     if files.is_empty() {
         return Err(format!("no .mat files in {}", data.display()));
     }
-    let loading = ProgressBar::new(files.len() as u64)
-        .with_style(ProgressStyle::with_template("loading  {bar:40} {pos}/{len} {msg}").expect("valid template"));
+    let loading = ProgressBar::new(files.len() as u64).with_style(
+        ProgressStyle::with_template("loading  {bar:40} {pos}/{len} {msg}")
+            .expect("valid template"),
+    );
     let mut items = Vec::new();
     for f in &files {
-        let stem = f.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
+        let stem = f
+            .file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_default();
         loading.set_message(stem.clone());
         loading.inc(1);
         if only.is_some_and(|o| !o.contains(&stem)) {
@@ -107,7 +125,11 @@ pub fn run(args: BenchArgs) -> Result<(), String> {
     let (subset, title) = match args.set.as_str() {
         "maros-meszaros" => (Subset::All, "Maros–Meszaros test set"),
         "maros-meszaros-dense" => (Subset::Dense, "Maros–Meszaros dense subset"),
-        other => return Err(format!("unknown test set {other:?} (expected maros-meszaros or maros-meszaros-dense)")),
+        other => {
+            return Err(format!(
+                "unknown test set {other:?} (expected maros-meszaros or maros-meszaros-dense)"
+            ))
+        }
     };
     let solvers = split_list(&args.solvers);
     if solvers.is_empty() {
@@ -143,13 +165,17 @@ pub fn run(args: BenchArgs) -> Result<(), String> {
     }
     let (previous, bad) = read_rows(&csv_path)?;
     if bad > 0 {
-        eprintln!("warning: {bad} unreadable row(s) in {} were skipped and will be rerun", csv_path.display());
+        eprintln!(
+            "warning: {bad} unreadable row(s) in {} were skipped and will be rerun",
+            csv_path.display()
+        );
     }
     let done = done_keys(&previous);
 
     let total = items.len() * solvers.len() * profiles.len();
     let bar = ProgressBar::new(total as u64).with_style(
-        ProgressStyle::with_template("{elapsed_precise} {bar:40} {pos}/{len} {msg}").expect("valid template"),
+        ProgressStyle::with_template("{elapsed_precise} {bar:40} {pos}/{len} {msg}")
+            .expect("valid template"),
     );
     let mut writer = ResultsWriter::open(&csv_path)?;
     let mut rows = previous;
@@ -167,7 +193,13 @@ pub fn run(args: BenchArgs) -> Result<(), String> {
                 if let (Problem::Hqp(h), None) = (&item.problem, &reference) {
                     reference = Some(HqpCascade::reference().solve(h));
                 }
-                let outcome = run_item(item, s, profile, run_settings(profile, Some(time_limit)), reference.as_ref())?;
+                let outcome = run_item(
+                    item,
+                    s,
+                    profile,
+                    run_settings(profile, Some(time_limit)),
+                    reference.as_ref(),
+                )?;
                 let row = ResultRow::new(item, s, profile, &outcome);
                 writer.write(&row)?;
                 rows.push(row);
@@ -177,8 +209,19 @@ pub fn run(args: BenchArgs) -> Result<(), String> {
     }
     bar.finish_and_clear();
     let notes = vec![
-        format!("Problems: {} ({source}, {available} available)", items.len()),
-        format!("Solvers: {}; profiles: {}", solvers.join(", "), profiles.iter().map(|p| p.name()).collect::<Vec<_>>().join(", ")),
+        format!(
+            "Problems: {} ({source}, {available} available)",
+            items.len()
+        ),
+        format!(
+            "Solvers: {}; profiles: {}",
+            solvers.join(", "),
+            profiles
+                .iter()
+                .map(|p| p.name())
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
         format!(
             "Command: `hqpbench bench {} --solvers {} --tol {} --time-limit {} --out {}`",
             match &args.corpus {
@@ -190,22 +233,36 @@ pub fn run(args: BenchArgs) -> Result<(), String> {
             args.time_limit,
             args.out.display()
         ),
-        format!("Machine: {} logical CPUs; release build; solvers run one at a time.", std::thread::available_parallelism().map_or(0, |n| n.get())),
+        format!(
+            "Machine: {} logical CPUs; release build; solvers run one at a time.",
+            std::thread::available_parallelism().map_or(0, |n| n.get())
+        ),
     ];
     // The report covers the problems of this run only (the CSV may hold more).
     let names: std::collections::HashSet<&str> = items.iter().map(|i| i.name.as_str()).collect();
-    let selected: Vec<ResultRow> = rows.into_iter().filter(|r| names.contains(r.problem.as_str())).collect();
+    let selected: Vec<ResultRow> = rows
+        .into_iter()
+        .filter(|r| names.contains(r.problem.as_str()))
+        .collect();
     write_report(
         &args.out,
         &selected,
         &ReportContext {
-            title: if args.corpus.is_some() { "hqpbench corpus" } else { title },
+            title: if args.corpus.is_some() {
+                "hqpbench corpus"
+            } else {
+                title
+            },
             time_limit_s: args.time_limit,
             solvers: &solvers,
             profiles: &profiles,
             notes: &notes,
         },
     )?;
-    eprintln!("wrote {} and {}", csv_path.display(), args.out.join("REPORT.md").display());
+    eprintln!(
+        "wrote {} and {}",
+        csv_path.display(),
+        args.out.join("REPORT.md").display()
+    );
     Ok(())
 }

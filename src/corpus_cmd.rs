@@ -66,7 +66,11 @@ pub fn run(args: CorpusArgs) -> Result<(), String> {
             let fam = Family::from_name(&family).ok_or_else(|| {
                 format!(
                     "unknown family {family:?} (expected {})",
-                    Family::ALL.iter().map(|f| f.name()).collect::<Vec<_>>().join(", ")
+                    Family::ALL
+                        .iter()
+                        .map(|f| f.name())
+                        .collect::<Vec<_>>()
+                        .join(", ")
                 )
             })?;
             let classes = match classes {
@@ -78,7 +82,8 @@ pub fn run(args: CorpusArgs) -> Result<(), String> {
                     .map(|c| StackClass::from_name(c).ok_or_else(|| format!("unknown class {c:?}")))
                     .collect::<Result<_, _>>()?,
             };
-            let spinner = ProgressBar::new_spinner().with_message(format!("generating {family} instances"));
+            let spinner =
+                ProgressBar::new_spinner().with_message(format!("generating {family} instances"));
             spinner.enable_steady_tick(std::time::Duration::from_millis(120));
             let insts = generate(&GenerateOptions {
                 family: fam,
@@ -93,7 +98,14 @@ pub fn run(args: CorpusArgs) -> Result<(), String> {
                 if classes.is_empty() {
                     String::new()
                 } else {
-                    format!(" --classes {}", classes.iter().map(|c| c.name()).collect::<Vec<_>>().join(","))
+                    format!(
+                        " --classes {}",
+                        classes
+                            .iter()
+                            .map(|c| c.name())
+                            .collect::<Vec<_>>()
+                            .join(",")
+                    )
                 }
             );
             write_corpus(&out, &insts, &cmd).map_err(|e| e.to_string())?;
@@ -106,8 +118,10 @@ pub fn run(args: CorpusArgs) -> Result<(), String> {
             }
             std::fs::create_dir_all(&out).map_err(|e| format!("{}: {e}", out.display()))?;
             let paths = instance_paths(&dir).map_err(|e| e.to_string())?;
-            let bar = ProgressBar::new(paths.len() as u64)
-                .with_style(ProgressStyle::with_template("export {bar:40} {pos}/{len} {msg}").expect("valid template"));
+            let bar = ProgressBar::new(paths.len() as u64).with_style(
+                ProgressStyle::with_template("export {bar:40} {pos}/{len} {msg}")
+                    .expect("valid template"),
+            );
             let mut files = 0;
             let mut index = String::from("file,instance,family,class,level\n");
             for p in &paths {
@@ -124,7 +138,12 @@ pub fn run(args: CorpusArgs) -> Result<(), String> {
                     Problem::Qp(qp) => {
                         let f = format!("{}.npz", inst.id);
                         export_qp(qp, &out.join(&f)).map_err(|e| e.to_string())?;
-                        index.push_str(&format!("{f},{},{},{},\n", inst.id, inst.family.name(), inst.class));
+                        index.push_str(&format!(
+                            "{f},{},{},{},\n",
+                            inst.id,
+                            inst.family.name(),
+                            inst.class
+                        ));
                         files += 1;
                     }
                     Problem::Hqp(hqp) => {
@@ -133,19 +152,30 @@ pub fn run(args: CorpusArgs) -> Result<(), String> {
                         let eps = HqpCascade::reference().regularization();
                         let mut previous = vec![0.0; hqp.n()];
                         for (k, level) in hqp.levels().iter().enumerate() {
-                            let qp = level_problem(hqp, k, &previous, eps).map_err(|e| e.to_string())?;
+                            let qp =
+                                level_problem(hqp, k, &previous, eps).map_err(|e| e.to_string())?;
                             let f = format!("{}.level{k}.npz", inst.id);
                             export_qp(&qp, &out.join(&f)).map_err(|e| e.to_string())?;
-                            index.push_str(&format!("{f},{},{},{},{}\n", inst.id, inst.family.name(), inst.class, level.name));
+                            index.push_str(&format!(
+                                "{f},{},{},{},{}\n",
+                                inst.id,
+                                inst.family.name(),
+                                inst.class,
+                                level.name
+                            ));
                             files += 1;
                             if k + 1 < hqp.levels().len() {
                                 // The reference point comes from the compressed (well-posed)
                                 // form of the same level, as the reference cascade solves it.
-                                let compressed = level_problem_with(hqp, k, &previous, eps, true).map_err(|e| e.to_string())?;
+                                let compressed = level_problem_with(hqp, k, &previous, eps, true)
+                                    .map_err(|e| e.to_string())?;
                                 match reference_solve(&compressed, hqp.n(), k) {
                                     Ok(x) => previous = x,
                                     Err(e) => {
-                                        bar.println(format!("warning: {}: {e}; its later levels are not exported", inst.id));
+                                        bar.println(format!(
+                                            "warning: {}: {e}; its later levels are not exported",
+                                            inst.id
+                                        ));
                                         break;
                                     }
                                 }
@@ -156,14 +186,26 @@ pub fn run(args: CorpusArgs) -> Result<(), String> {
             }
             bar.finish_and_clear();
             std::fs::write(out.join("index.csv"), index).map_err(|e| e.to_string())?;
-            eprintln!("wrote {files} .npz files and index.csv to {}", out.display());
+            eprintln!(
+                "wrote {files} .npz files and index.csv to {}",
+                out.display()
+            );
             Ok(())
         }
         CorpusCmd::List { dir } => {
             let m = read_manifest(&dir).map_err(|e| e.to_string())?;
             println!("{} instances ({})", m.instances.len(), m.generator);
             for e in &m.instances {
-                println!("{:40} {:9} {:22} {:28} n={:5} eq={:5} ineq={:5}", e.id, e.family.name(), e.class, e.scenario, e.n, e.n_eq, e.n_ineq);
+                println!(
+                    "{:40} {:9} {:22} {:28} n={:5} eq={:5} ineq={:5}",
+                    e.id,
+                    e.family.name(),
+                    e.class,
+                    e.scenario,
+                    e.n,
+                    e.n_eq,
+                    e.n_ineq
+                );
             }
             Ok(())
         }
@@ -173,9 +215,16 @@ pub fn run(args: CorpusArgs) -> Result<(), String> {
 /// The reference (Clarabel at the high profile) solution of a level QP, restricted to x.
 fn reference_solve(qp: &solvers::Qp, n: usize, k: usize) -> Result<Vec<f64>, String> {
     let settings = solvers::Settings::for_profile(solvers::ToleranceProfile::High);
-    let s = solvers::solve_once(solvers::solver_by_name("clarabel").map_err(|e| e.to_string())?, qp, &settings);
+    let s = solvers::solve_once(
+        solvers::solver_by_name("clarabel").map_err(|e| e.to_string())?,
+        qp,
+        &settings,
+    );
     if s.status != solvers::Status::Solved {
-        return Err(format!("the reference solve of level {k} failed: {}", s.status));
+        return Err(format!(
+            "the reference solve of level {k} failed: {}",
+            s.status
+        ));
     }
     Ok(s.x[..n].to_vec())
 }

@@ -77,7 +77,11 @@ pub fn summary_json(r: &PlanResult) -> serde_json::Value {
 }
 
 /// Writes trajectories.csv and the plots.
-fn write_outputs(dir: &std::path::Path, scenario: &PlanScenario, r: &PlanResult) -> Result<(), String> {
+fn write_outputs(
+    dir: &std::path::Path,
+    scenario: &PlanScenario,
+    r: &PlanResult,
+) -> Result<(), String> {
     let joints: Vec<(usize, String)> = scenario
         .model
         .bodies()
@@ -94,7 +98,15 @@ fn write_outputs(dir: &std::path::Path, scenario: &PlanScenario, r: &PlanResult)
     csv.push('\n');
     for p in &r.points {
         let mut row: Vec<String> = vec![p.t.to_string()];
-        for vec in [p.com, p.com_velocity, p.momentum, p.kinematic_com, p.kinematic_momentum, p.forces[0], p.forces[1]] {
+        for vec in [
+            p.com,
+            p.com_velocity,
+            p.momentum,
+            p.kinematic_com,
+            p.kinematic_momentum,
+            p.forces[0],
+            p.forces[1],
+        ] {
             row.extend(vec.iter().map(|x| x.to_string()));
         }
         row.push(u8::from(p.stance[0]).to_string());
@@ -106,13 +118,18 @@ fn write_outputs(dir: &std::path::Path, scenario: &PlanScenario, r: &PlanResult)
         csv.push('\n');
     }
     std::fs::write(dir.join("trajectories.csv"), csv).map_err(|e| e.to_string())?;
-    let t = |f: &dyn Fn(&problems::planner::PlanPoint) -> f64| r.points.iter().map(|p| (p.t, f(p))).collect::<Vec<_>>();
+    let t = |f: &dyn Fn(&problems::planner::PlanPoint) -> f64| {
+        r.points.iter().map(|p| (p.t, f(p))).collect::<Vec<_>>()
+    };
     line_plot(
         &dir.join("normal_forces.svg"),
         &format!("{}: normal forces (normalised by the weight)", r.scenario),
         "t (s)",
         "normal force / weight",
-        &[Series::new("foot 1", t(&|p| p.forces[0].y)), Series::new("foot 2", t(&|p| p.forces[1].y))],
+        &[
+            Series::new("foot 1", t(&|p| p.forces[0].y)),
+            Series::new("foot 2", t(&|p| p.forces[1].y)),
+        ],
     )?;
     line_plot(
         &dir.join("com.svg"),
@@ -143,18 +160,34 @@ fn write_outputs(dir: &std::path::Path, scenario: &PlanScenario, r: &PlanResult)
     let mut cycles = Vec::new();
     for leg in ["1", "2"] {
         if let (Some(h), Some(k)) = (angle(&format!("hip{leg}_x")), angle(&format!("knee{leg}"))) {
-            cycles.push(Series::new(format!("leg {leg}"), r.points.iter().map(|p| (p.q[h], p.q[k])).collect()));
+            cycles.push(Series::new(
+                format!("leg {leg}"),
+                r.points.iter().map(|p| (p.q[h], p.q[k])).collect(),
+            ));
         }
     }
     if !cycles.is_empty() {
-        line_plot(&dir.join("limit_cycles.svg"), &format!("{}: hip and knee limit cycles", r.scenario), "hip x angle (rad)", "knee angle (rad)", &cycles)?;
+        line_plot(
+            &dir.join("limit_cycles.svg"),
+            &format!("{}: hip and knee limit cycles", r.scenario),
+            "hip x angle (rad)",
+            "knee angle (rad)",
+            &cycles,
+        )?;
     }
     line_plot(
         &dir.join("convergence.svg"),
         &format!("{}: exchange residual", r.scenario),
         "outer iteration",
         "residual",
-        &[Series::new("residual", r.outer.iter().enumerate().map(|(i, o)| (i as f64 + 1.0, o.residual)).collect())],
+        &[Series::new(
+            "residual",
+            r.outer
+                .iter()
+                .enumerate()
+                .map(|(i, o)| (i as f64 + 1.0, o.residual))
+                .collect(),
+        )],
     )?;
     Ok(())
 }
@@ -163,12 +196,17 @@ fn write_outputs(dir: &std::path::Path, scenario: &PlanScenario, r: &PlanResult)
 pub fn run(args: PlanArgs) -> Result<(), String> {
     let profile = parse_profile(&args.tol)?;
     if !scenario_names().contains(&args.scenario.as_str()) {
-        return Err(format!("unknown scenario {:?} (expected {})", args.scenario, scenario_names().join(", ")));
+        return Err(format!(
+            "unknown scenario {:?} (expected {})",
+            args.scenario,
+            scenario_names().join(", ")
+        ));
     }
     if !(args.tolerance > 0.0 && args.relaxation > 0.0 && args.relaxation <= 1.0) {
         return Err("tolerance must be positive and relaxation in (0, 1]".into());
     }
-    let scenario = PlanScenario::by_name(&args.scenario, args.horizon).map_err(|e| e.to_string())?;
+    let scenario =
+        PlanScenario::by_name(&args.scenario, args.horizon).map_err(|e| e.to_string())?;
     let settings = PlannerSettings {
         solver: args.solver.clone(),
         profile,
@@ -178,28 +216,66 @@ pub fn run(args: PlanArgs) -> Result<(), String> {
         ..PlannerSettings::default()
     };
     let mut emitted = Vec::new();
-    let spinner = indicatif::ProgressBar::new_spinner().with_message(format!("planning {} with {}", args.scenario, args.solver));
+    let spinner = indicatif::ProgressBar::new_spinner()
+        .with_message(format!("planning {} with {}", args.scenario, args.solver));
     spinner.enable_steady_tick(std::time::Duration::from_millis(120));
-    let result = plan(&scenario, &settings, args.emit.as_ref().map(|_| &mut emitted)).map_err(|e| e.to_string())?;
+    let result = plan(
+        &scenario,
+        &settings,
+        args.emit.as_ref().map(|_| &mut emitted),
+    )
+    .map_err(|e| e.to_string())?;
     spinner.finish_and_clear();
     std::fs::create_dir_all(&args.out).map_err(|e| format!("{}: {e}", args.out.display()))?;
     write_outputs(&args.out, &scenario, &result)?;
     let summary = summary_json(&result);
-    std::fs::write(args.out.join("summary.json"), serde_json::to_string_pretty(&summary).expect("serialisable") + "\n").map_err(|e| e.to_string())?;
+    std::fs::write(
+        args.out.join("summary.json"),
+        serde_json::to_string_pretty(&summary).expect("serialisable") + "\n",
+    )
+    .map_err(|e| e.to_string())?;
     if let Some(dir) = &args.emit {
-        let cmd = format!("hqpbench plan --scenario {} --solver {} --horizon {} --emit", args.scenario, args.solver, args.horizon);
+        let cmd = format!(
+            "hqpbench plan --scenario {} --solver {} --horizon {} --emit",
+            args.scenario, args.solver, args.horizon
+        );
         write_corpus(dir, &emitted, &cmd).map_err(|e| e.to_string())?;
         eprintln!("stored {} instances in {}", emitted.len(), dir.display());
     }
     if args.json {
         println!("{summary}");
     } else {
-        println!("scenario          {} (N = {}, solver {})", result.scenario, result.points.len(), result.solver);
-        println!("outer iterations  {} ({})", result.outer.len(), if result.converged { "converged" } else { "not converged" });
-        println!("residual          {:.3e}", result.outer.last().map_or(f64::NAN, |o| o.residual));
-        println!("total time        {:.1} ms", result.total_time.as_secs_f64() * 1e3);
-        println!("final COM error   {:.3e} m, velocity {:.3e} m/s", result.final_com_error, result.final_velocity_error);
-        println!("COM tracking      {:.3e} m (kinematic vs centroidal)", result.max_com_tracking_error);
+        println!(
+            "scenario          {} (N = {}, solver {})",
+            result.scenario,
+            result.points.len(),
+            result.solver
+        );
+        println!(
+            "outer iterations  {} ({})",
+            result.outer.len(),
+            if result.converged {
+                "converged"
+            } else {
+                "not converged"
+            }
+        );
+        println!(
+            "residual          {:.3e}",
+            result.outer.last().map_or(f64::NAN, |o| o.residual)
+        );
+        println!(
+            "total time        {:.1} ms",
+            result.total_time.as_secs_f64() * 1e3
+        );
+        println!(
+            "final COM error   {:.3e} m, velocity {:.3e} m/s",
+            result.final_com_error, result.final_velocity_error
+        );
+        println!(
+            "COM tracking      {:.3e} m (kinematic vs centroidal)",
+            result.max_com_tracking_error
+        );
         println!("contact error     {:.3e} m", result.max_contact_error);
         println!("level slacks      {:?}", result.max_level_slacks);
         println!("wrote {}", args.out.display());

@@ -5,8 +5,12 @@ use std::path::Path;
 use std::time::Duration;
 
 use problems::corpus::{Instance, Problem};
-use solvers::hqp::{check_lexicographic, HqpCascade, HqpLevelResult, HqpSolution, LexicographicReport};
-use solvers::{maros, solver_by_name, Metrics, Runner, Settings, Solution, Status, ToleranceProfile};
+use solvers::hqp::{
+    check_lexicographic, HqpCascade, HqpLevelResult, HqpSolution, LexicographicReport,
+};
+use solvers::{
+    maros, solver_by_name, Metrics, Runner, Settings, Solution, Status, ToleranceProfile,
+};
 
 /// A problem to run, with its labels.
 pub struct Item {
@@ -110,11 +114,14 @@ pub fn run_item(
 ) -> Result<Outcome, String> {
     match &item.problem {
         Problem::Qp(qp) => {
-            let s = Runner::new(solver_by_name(solver).map_err(|e| e.to_string())?, settings).solve(qp, None);
+            let s = Runner::new(solver_by_name(solver).map_err(|e| e.to_string())?, settings)
+                .solve(qp, None);
             Ok(qp_outcome(profile, s))
         }
         Problem::Hqp(hqp) => {
-            let sol = HqpCascade::new(solver, settings).map_err(|e| e.to_string())?.solve(hqp);
+            let sol = HqpCascade::new(solver, settings)
+                .map_err(|e| e.to_string())?
+                .solve(hqp);
             let owned;
             let reference = match reference {
                 Some(r) => r,
@@ -123,17 +130,25 @@ pub fn run_item(
                     &owned
                 }
             };
-            let lex = check_lexicographic(hqp, &sol.x, &reference.x, lexicographic_tolerance(profile));
-            let worst = |f: &dyn Fn(&Metrics) -> f64| sol.levels.iter().map(|l| f(&l.metrics)).fold(0.0, f64::max);
+            let lex =
+                check_lexicographic(hqp, &sol.x, &reference.x, lexicographic_tolerance(profile));
+            let worst = |f: &dyn Fn(&Metrics) -> f64| {
+                sol.levels.iter().map(|l| f(&l.metrics)).fold(0.0, f64::max)
+            };
             let metrics = Metrics {
                 primal_residual: worst(&|m| m.primal_residual),
                 dual_residual: worst(&|m| m.dual_residual),
                 duality_gap: worst(&|m| m.duality_gap),
                 objective: sol.levels.last().map_or(f64::NAN, |l| l.violation),
             };
-            let success = sol.status == Status::Solved && reference.status == Status::Solved && lex.is_optimal();
+            let success = sol.status == Status::Solved
+                && reference.status == Status::Solved
+                && lex.is_optimal();
             let message = if reference.status != Status::Solved {
-                Some(format!("the reference cascade failed ({}): optimality cannot be judged", reference.status))
+                Some(format!(
+                    "the reference cascade failed ({}): optimality cannot be judged",
+                    reference.status
+                ))
             } else {
                 sol.levels.iter().find_map(|l| l.message.clone())
             };

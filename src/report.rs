@@ -54,14 +54,21 @@ fn median(v: &mut [f64]) -> Option<f64> {
     }
     v.sort_by(|a, b| a.total_cmp(b));
     let k = v.len() / 2;
-    Some(if v.len() % 2 == 1 { v[k] } else { 0.5 * (v[k - 1] + v[k]) })
+    Some(if v.len() % 2 == 1 {
+        v[k]
+    } else {
+        0.5 * (v[k - 1] + v[k])
+    })
 }
 
 /// Problems that every solver has a row for, at `profile`.
 fn common_problems(rows: &[ResultRow], solvers: &[String], profile: &str) -> BTreeSet<String> {
     let mut by_solver: BTreeMap<&str, BTreeSet<&str>> = BTreeMap::new();
     for r in rows.iter().filter(|r| r.profile == profile) {
-        by_solver.entry(r.solver.as_str()).or_default().insert(r.problem.as_str());
+        by_solver
+            .entry(r.solver.as_str())
+            .or_default()
+            .insert(r.problem.as_str());
     }
     let mut common: Option<BTreeSet<String>> = None;
     for s in solvers {
@@ -79,12 +86,28 @@ fn common_problems(rows: &[ResultRow], solvers: &[String], profile: &str) -> BTr
 
 fn summarise(rows: &[&ResultRow], tol: f64, time_limit: f64) -> Summary {
     let n = rows.len().max(1) as f64;
-    let pick = |r: &&ResultRow, v: Option<f64>, fail: f64| if r.success { v.unwrap_or(fail) } else { fail };
-    let runtime: Vec<f64> = rows.iter().map(|r| pick(r, Some(r.runtime_s), time_limit)).collect();
-    let primal: Vec<f64> = rows.iter().map(|r| pick(r, r.primal_residual, tol)).collect();
+    let pick = |r: &&ResultRow, v: Option<f64>, fail: f64| {
+        if r.success {
+            v.unwrap_or(fail)
+        } else {
+            fail
+        }
+    };
+    let runtime: Vec<f64> = rows
+        .iter()
+        .map(|r| pick(r, Some(r.runtime_s), time_limit))
+        .collect();
+    let primal: Vec<f64> = rows
+        .iter()
+        .map(|r| pick(r, r.primal_residual, tol))
+        .collect();
     let dual: Vec<f64> = rows.iter().map(|r| pick(r, r.dual_residual, tol)).collect();
     let gap: Vec<f64> = rows.iter().map(|r| pick(r, r.duality_gap, tol)).collect();
-    let mut its: Vec<f64> = rows.iter().filter(|r| r.success).map(|r| r.iterations as f64).collect();
+    let mut its: Vec<f64> = rows
+        .iter()
+        .filter(|r| r.success)
+        .map(|r| r.iterations as f64)
+        .collect();
     let solved = rows.iter().filter(|r| r.success).count();
     Summary {
         success: 100.0 * solved as f64 / n,
@@ -165,14 +188,18 @@ pub fn write_report(dir: &Path, rows: &[ResultRow], ctx: &ReportContext) -> Resu
                 ratio(x.primal, bp),
                 ratio(x.dual, bd),
                 ratio(x.gap, bg),
-                x.median_iterations.map_or("–".into(), |m| format!("{m:.0}"))
+                x.median_iterations
+                    .map_or("–".into(), |m| format!("{m:.0}"))
             );
         }
-        let _ = writeln!(md, "\nAbsolute shm runtime (s, shift {SHIFT}): {}\n", sums
-            .iter()
-            .map(|(s, x)| format!("{s} {:.3e}", x.runtime))
-            .collect::<Vec<_>>()
-            .join(", "));
+        let _ = writeln!(
+            md,
+            "\nAbsolute shm runtime (s, shift {SHIFT}): {}\n",
+            sums.iter()
+                .map(|(s, x)| format!("{s} {:.3e}", x.runtime))
+                .collect::<Vec<_>>()
+                .join(", ")
+        );
         // Per family and class (corpus runs).
         let groups: BTreeSet<(String, String)> = rows
             .iter()
@@ -187,7 +214,13 @@ pub fn write_report(dir: &Path, rows: &[ResultRow], ctx: &ReportContext) -> Resu
                 for s in ctx.solvers {
                     let rs: Vec<&ResultRow> = rows
                         .iter()
-                        .filter(|r| r.profile == pname && &r.solver == s && &r.family == family && &r.class == class && problems.contains(&r.problem))
+                        .filter(|r| {
+                            r.profile == pname
+                                && &r.solver == s
+                                && &r.family == family
+                                && &r.class == class
+                                && problems.contains(&r.problem)
+                        })
                         .collect();
                     if rs.is_empty() {
                         continue;
@@ -199,7 +232,8 @@ pub fn write_report(dir: &Path, rows: &[ResultRow], ctx: &ReportContext) -> Resu
                         rs.len(),
                         x.success,
                         x.runtime,
-                        x.median_iterations.map_or("–".into(), |m| format!("{m:.0}"))
+                        x.median_iterations
+                            .map_or("–".into(), |m| format!("{m:.0}"))
                     );
                 }
             }
@@ -221,18 +255,32 @@ pub fn write_report(dir: &Path, rows: &[ResultRow], ctx: &ReportContext) -> Resu
     let _ = writeln!(md, "|:--|:--|--:|--:|:--|");
     for s in ctx.solvers {
         for &profile in ctx.profiles {
-            let rs: Vec<&ResultRow> = rows.iter().filter(|r| &r.solver == s && r.profile == profile.name()).collect();
+            let rs: Vec<&ResultRow> = rows
+                .iter()
+                .filter(|r| &r.solver == s && r.profile == profile.name())
+                .collect();
             if rs.is_empty() {
                 continue;
             }
             let ok = rs.iter().filter(|r| r.success).count();
-            let loose = rs.iter().filter(|r| !r.success && r.status == "solved").count();
+            let loose = rs
+                .iter()
+                .filter(|r| !r.success && r.status == "solved")
+                .count();
             let mut other: BTreeMap<&str, usize> = BTreeMap::new();
             for r in rs.iter().filter(|r| r.status != "solved") {
                 *other.entry(r.status.as_str()).or_default() += 1;
             }
-            let other = other.iter().map(|(k, v)| format!("{k} {v}")).collect::<Vec<_>>().join(", ");
-            let _ = writeln!(md, "| {s} | {} | {ok} | {loose} | {other} |", profile.name());
+            let other = other
+                .iter()
+                .map(|(k, v)| format!("{k} {v}"))
+                .collect::<Vec<_>>()
+                .join(", ");
+            let _ = writeln!(
+                md,
+                "| {s} | {} | {ok} | {loose} | {other} |",
+                profile.name()
+            );
         }
     }
     std::fs::write(dir.join("REPORT.md"), md).map_err(|e| format!("{}: {e}", dir.display()))
@@ -247,7 +295,10 @@ fn performance_profile(
     problems: &BTreeSet<String>,
 ) -> Result<(), Box<dyn std::error::Error>> {
     let mut best: BTreeMap<&str, f64> = BTreeMap::new();
-    for r in rows.iter().filter(|r| r.profile == profile && r.success && problems.contains(&r.problem)) {
+    for r in rows
+        .iter()
+        .filter(|r| r.profile == profile && r.success && problems.contains(&r.problem))
+    {
         let e = best.entry(r.problem.as_str()).or_insert(f64::INFINITY);
         *e = e.min(r.runtime_s.max(1e-9));
     }
@@ -257,8 +308,13 @@ fn performance_profile(
     for s in solvers {
         let mut ratios: Vec<f64> = rows
             .iter()
-            .filter(|r| r.profile == profile && &r.solver == s && r.success && problems.contains(&r.problem))
-            .filter_map(|r| best.get(r.problem.as_str()).map(|b| r.runtime_s.max(1e-9) / b))
+            .filter(|r| {
+                r.profile == profile && &r.solver == s && r.success && problems.contains(&r.problem)
+            })
+            .filter_map(|r| {
+                best.get(r.problem.as_str())
+                    .map(|b| r.runtime_s.max(1e-9) / b)
+            })
             .collect();
         ratios.sort_by(|a, b| a.total_cmp(b));
         if let Some(&m) = ratios.last() {
@@ -269,7 +325,10 @@ fn performance_profile(
     let root = SVGBackend::new(path, (720, 440)).into_drawing_area();
     root.fill(&WHITE)?;
     let mut chart = ChartBuilder::on(&root)
-        .caption(format!("Performance profile ({profile} profile)"), ("sans-serif", 20))
+        .caption(
+            format!("Performance profile ({profile} profile)"),
+            ("sans-serif", 20),
+        )
         .margin(12)
         .x_label_area_size(40)
         .y_label_area_size(50)
@@ -290,7 +349,9 @@ fn performance_profile(
         chart
             .draw_series(LineSeries::new(pts, color.stroke_width(2)))?
             .label(name.clone())
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2)));
+            .legend(move |(x, y)| {
+                PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
+            });
     }
     chart
         .configure_series_labels()

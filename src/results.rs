@@ -84,7 +84,11 @@ impl ResultRow {
 
     /// The key that identifies a row for resuming.
     pub fn key(&self) -> (String, String, String) {
-        (self.problem.clone(), self.solver.clone(), self.profile.clone())
+        (
+            self.problem.clone(),
+            self.solver.clone(),
+            self.profile.clone(),
+        )
     }
 }
 
@@ -94,7 +98,8 @@ pub fn read_rows(path: &Path) -> Result<(Vec<ResultRow>, usize), String> {
     if !path.exists() {
         return Ok((Vec::new(), 0));
     }
-    let mut reader = csv::Reader::from_path(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let mut reader =
+        csv::Reader::from_path(path).map_err(|e| format!("{}: {e}", path.display()))?;
     let mut rows = Vec::new();
     let mut bad = 0;
     for r in reader.deserialize::<ResultRow>() {
@@ -115,7 +120,10 @@ pub struct ResultsWriter {
 impl ResultsWriter {
     /// Opens `path` for appending.
     pub fn open(path: &Path) -> Result<Self, String> {
-        let fresh = !path.exists() || std::fs::metadata(path).map(|m| m.len() == 0).unwrap_or(true);
+        let fresh = !path.exists()
+            || std::fs::metadata(path)
+                .map(|m| m.len() == 0)
+                .unwrap_or(true);
         let mut file = OpenOptions::new()
             .create(true)
             .append(true)
@@ -128,7 +136,9 @@ impl ResultsWriter {
                 file.write_all(b"\n").map_err(|e| e.to_string())?;
             }
         }
-        let writer = csv::WriterBuilder::new().has_headers(fresh).from_writer(file);
+        let writer = csv::WriterBuilder::new()
+            .has_headers(fresh)
+            .from_writer(file);
         Ok(Self { writer })
     }
 

@@ -43,12 +43,19 @@ pub fn parse_time_limit(t: f64) -> Result<Duration, String> {
     if t.is_finite() && t > 0.0 {
         Ok(Duration::from_secs_f64(t))
     } else {
-        Err(format!("time limit must be a positive number of seconds, got {t}"))
+        Err(format!(
+            "time limit must be a positive number of seconds, got {t}"
+        ))
     }
 }
 
 /// The JSON record of a run.
-pub fn outcome_json(item: &Item, solver: &str, profile: ToleranceProfile, o: &Outcome) -> serde_json::Value {
+pub fn outcome_json(
+    item: &Item,
+    solver: &str,
+    profile: ToleranceProfile,
+    o: &Outcome,
+) -> serde_json::Value {
     let finite = |v: f64| if v.is_finite() { json!(v) } else { json!(null) };
     let (n, n_eq, n_ineq) = item.problem.dimensions();
     let mut record = json!({
@@ -117,13 +124,26 @@ pub fn run(args: SolveArgs) -> Result<(), String> {
         println!("{record}");
     } else {
         let (n, n_eq, n_ineq) = item.problem.dimensions();
-        println!("problem          {} ({}, n = {n}, {n_eq} equalities, {n_ineq} inequalities)", item.name, item.family);
-        println!("solver           {} at the {} profile", args.solver, profile.name());
+        println!(
+            "problem          {} ({}, n = {n}, {n_eq} equalities, {n_ineq} inequalities)",
+            item.name, item.family
+        );
+        println!(
+            "solver           {} at the {} profile",
+            args.solver,
+            profile.name()
+        );
         println!("status           {}", outcome.status);
         println!("success          {}", outcome.success);
         println!("iterations       {}", outcome.iterations);
-        println!("setup time       {:.1} µs", outcome.setup_time.as_secs_f64() * 1e6);
-        println!("solve time       {:.1} µs", outcome.solve_time.as_secs_f64() * 1e6);
+        println!(
+            "setup time       {:.1} µs",
+            outcome.setup_time.as_secs_f64() * 1e6
+        );
+        println!(
+            "solve time       {:.1} µs",
+            outcome.solve_time.as_secs_f64() * 1e6
+        );
         println!("primal residual  {:.3e}", outcome.metrics.primal_residual);
         println!("dual residual    {:.3e}", outcome.metrics.dual_residual);
         println!("duality gap      {:.3e}", outcome.metrics.duality_gap);
@@ -142,7 +162,10 @@ pub fn run(args: SolveArgs) -> Result<(), String> {
             }
         }
         if let Some(lex) = &outcome.lexicographic {
-            println!("lexicographically optimal against the reference cascade: {}", lex.is_optimal());
+            println!(
+                "lexicographically optimal against the reference cascade: {}",
+                lex.is_optimal()
+            );
         }
         if let Some(m) = &outcome.message {
             println!("message          {m}");

@@ -9,7 +9,9 @@ fn bin() -> Command {
 }
 
 fn data(name: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("data/maros_meszaros").join(name)
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("data/maros_meszaros")
+        .join(name)
 }
 
 fn tmp(name: &str) -> PathBuf {
@@ -21,16 +23,32 @@ fn tmp(name: &str) -> PathBuf {
 
 fn run_ok(cmd: &mut Command) -> String {
     let out = cmd.output().unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     String::from_utf8(out.stdout).unwrap()
 }
 
 #[test]
 fn solve_prints_one_json_object_with_the_documented_keys() {
     for solver in ["dr-ipm", "clarabel", "osqp"] {
-        let out = run_ok(bin().args(["solve", "--solver", solver, "--tol", "mid", "--json"]).arg(data("HS21.mat")));
+        let out = run_ok(
+            bin()
+                .args(["solve", "--solver", solver, "--tol", "mid", "--json"])
+                .arg(data("HS21.mat")),
+        );
         let v: serde_json::Value = serde_json::from_str(out.trim()).unwrap();
-        for key in ["status", "iterations", "solve_time_us", "primal_residual", "dual_residual", "duality_gap", "objective"] {
+        for key in [
+            "status",
+            "iterations",
+            "solve_time_us",
+            "primal_residual",
+            "dual_residual",
+            "duality_gap",
+            "objective",
+        ] {
             assert!(v.get(key).is_some(), "{solver}: missing {key}");
         }
         assert_eq!(v["status"], "solved");
@@ -41,12 +59,35 @@ fn solve_prints_one_json_object_with_the_documented_keys() {
 #[test]
 fn bad_input_is_a_clear_error_with_exit_code_2() {
     let cases: Vec<Vec<String>> = vec![
-        vec!["solve".into(), "--solver".into(), "nope".into(), data("HS21.mat").display().to_string()],
-        vec!["solve".into(), "--tol".into(), "extreme".into(), data("HS21.mat").display().to_string()],
+        vec![
+            "solve".into(),
+            "--solver".into(),
+            "nope".into(),
+            data("HS21.mat").display().to_string(),
+        ],
+        vec![
+            "solve".into(),
+            "--tol".into(),
+            "extreme".into(),
+            data("HS21.mat").display().to_string(),
+        ],
         vec!["solve".into(), "/no/such/file.mat".into()],
         vec!["solve".into(), "Cargo.toml".into()],
-        vec!["bench".into(), "--set".into(), "nope".into(), "--out".into(), "/tmp/x".into()],
-        vec!["corpus".into(), "generate".into(), "--family".into(), "nope".into(), "--out".into(), "/tmp/x".into()],
+        vec![
+            "bench".into(),
+            "--set".into(),
+            "nope".into(),
+            "--out".into(),
+            "/tmp/x".into(),
+        ],
+        vec![
+            "corpus".into(),
+            "generate".into(),
+            "--family".into(),
+            "nope".into(),
+            "--out".into(),
+            "/tmp/x".into(),
+        ],
     ];
     for args in cases {
         let out = bin().args(&args).output().unwrap();
@@ -69,7 +110,20 @@ fn bench_writes_rows_as_it_goes_and_resumes() {
     let run = |problems: &str| {
         run_ok(
             bin()
-                .args(["bench", "--set", "maros-meszaros", "--solvers", "dr-ipm,clarabel", "--tol", "mid", "--time-limit", "5", "--problems", problems, "--out"])
+                .args([
+                    "bench",
+                    "--set",
+                    "maros-meszaros",
+                    "--solvers",
+                    "dr-ipm,clarabel",
+                    "--tol",
+                    "mid",
+                    "--time-limit",
+                    "5",
+                    "--problems",
+                    problems,
+                    "--out",
+                ])
                 .arg(&dir),
         )
     };
@@ -77,12 +131,23 @@ fn bench_writes_rows_as_it_goes_and_resumes() {
     let first = std::fs::read_to_string(dir.join("results.csv")).unwrap();
     assert_eq!(first.lines().count(), 1 + 4);
     // An interrupted run leaves a cut line: it is skipped and rerun.
-    std::fs::write(dir.join("results.csv"), format!("{first}HS118,maros-meszaros,,dr-ipm,mi")).unwrap();
+    std::fs::write(
+        dir.join("results.csv"),
+        format!("{first}HS118,maros-meszaros,,dr-ipm,mi"),
+    )
+    .unwrap();
     run("HS21,HS35,HS118");
     let second = std::fs::read_to_string(dir.join("results.csv")).unwrap();
-    let rows: Vec<&str> = second.lines().filter(|l| l.starts_with("HS")).filter(|l| l.split(',').count() > 10).collect();
+    let rows: Vec<&str> = second
+        .lines()
+        .filter(|l| l.starts_with("HS"))
+        .filter(|l| l.split(',').count() > 10)
+        .collect();
     assert_eq!(rows.len(), 6, "{second}");
-    assert!(second.starts_with(&first), "earlier rows are kept as they were");
+    assert!(
+        second.starts_with(&first),
+        "earlier rows are kept as they were"
+    );
     let report = std::fs::read_to_string(dir.join("REPORT.md")).unwrap();
     assert!(report.contains("## mid profile") && report.contains("shift **sh = 10**"));
 }
@@ -92,21 +157,66 @@ fn corpus_generate_is_deterministic_and_exports_and_solves() {
     let a = tmp("corpus-a");
     let b = tmp("corpus-b");
     for d in [&a, &b] {
-        run_ok(bin().args(["corpus", "generate", "--family", "wbc-hqp", "--classes", "redundant-contacts,ill-conditioned", "--count", "2", "--seed", "5", "--out"]).arg(d));
+        run_ok(
+            bin()
+                .args([
+                    "corpus",
+                    "generate",
+                    "--family",
+                    "wbc-hqp",
+                    "--classes",
+                    "redundant-contacts,ill-conditioned",
+                    "--count",
+                    "2",
+                    "--seed",
+                    "5",
+                    "--out",
+                ])
+                .arg(d),
+        );
     }
-    let files: Vec<PathBuf> = std::fs::read_dir(a.join("instances")).unwrap().map(|e| e.unwrap().path()).collect();
+    let files: Vec<PathBuf> = std::fs::read_dir(a.join("instances"))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .collect();
     assert_eq!(files.len(), 4);
     for f in &files {
         let other = b.join("instances").join(f.file_name().unwrap());
-        assert_eq!(std::fs::read(f).unwrap(), std::fs::read(other).unwrap(), "same arguments, same bytes");
+        assert_eq!(
+            std::fs::read(f).unwrap(),
+            std::fs::read(other).unwrap(),
+            "same arguments, same bytes"
+        );
     }
     assert!(run_ok(bin().args(["corpus", "list"]).arg(&a)).contains("wbc-hqp-ill-conditioned-0001"));
     let out = tmp("corpus-npz");
-    run_ok(bin().args(["corpus", "export", "--format", "npz"]).arg(&a).arg(&out));
-    let npz = std::fs::read_dir(&out).unwrap().filter(|e| e.as_ref().unwrap().path().extension().is_some_and(|x| x == "npz")).count();
+    run_ok(
+        bin()
+            .args(["corpus", "export", "--format", "npz"])
+            .arg(&a)
+            .arg(&out),
+    );
+    let npz = std::fs::read_dir(&out)
+        .unwrap()
+        .filter(|e| {
+            e.as_ref()
+                .unwrap()
+                .path()
+                .extension()
+                .is_some_and(|x| x == "npz")
+        })
+        .count();
     assert_eq!(npz, 4 * 4, "four levels per instance");
     let f = a.join("instances/wbc-hqp-redundant-contacts-0000.json");
-    let v: serde_json::Value = serde_json::from_str(run_ok(bin().args(["solve", "--solver", "dr-ipm", "--tol", "mid", "--json"]).arg(&f)).trim()).unwrap();
+    let v: serde_json::Value = serde_json::from_str(
+        run_ok(
+            bin()
+                .args(["solve", "--solver", "dr-ipm", "--tol", "mid", "--json"])
+                .arg(&f),
+        )
+        .trim(),
+    )
+    .unwrap();
     assert_eq!(v["levels"].as_array().unwrap().len(), 4);
     assert_eq!(v["lexicographically_optimal"], true);
 }

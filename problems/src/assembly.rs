@@ -18,7 +18,9 @@ impl TreeStructure {
     pub fn new(model: &Model) -> Self {
         let nb = model.nbodies();
         let nv = model.nv();
-        let body_of: Vec<usize> = (0..nv).map(|k| model.body_of_velocity(k).unwrap_or(0)).collect();
+        let body_of: Vec<usize> = (0..nv)
+            .map(|k| model.body_of_velocity(k).unwrap_or(0))
+            .collect();
         let mut supports = vec![vec![false; nv]; nb];
         for (b, row) in supports.iter_mut().enumerate() {
             let mut cur = Some(b);
@@ -62,7 +64,14 @@ impl Triplets {
 
     /// Adds `scale · m[(i, j)]` at `(row + i, col + j)` for the entries where `keep(i, j)`
     /// holds (structural entries are kept even when zero).
-    pub fn dense(&mut self, row: usize, col: usize, m: &DMatrix<f64>, scale: f64, keep: impl Fn(usize, usize) -> bool) {
+    pub fn dense(
+        &mut self,
+        row: usize,
+        col: usize,
+        m: &DMatrix<f64>,
+        scale: f64,
+        keep: impl Fn(usize, usize) -> bool,
+    ) {
         for j in 0..m.ncols() {
             for i in 0..m.nrows() {
                 if keep(i, j) {
@@ -87,14 +96,17 @@ impl Triplets {
     }
 
     pub fn build(&self, nrows: usize, ncols: usize) -> CscMatrix {
-        CscMatrix::from_triplets(nrows, ncols, &self.rows, &self.cols, &self.vals).expect("entries are in range")
+        CscMatrix::from_triplets(nrows, ncols, &self.rows, &self.cols, &self.vals)
+            .expect("entries are in range")
     }
 }
 
 /// The first non-finite entry of a vector, for error messages.
 pub(crate) fn check_finite(what: &str, v: &DVector<f64>) -> Result<(), crate::ProblemError> {
     match v.iter().position(|x| !x.is_finite()) {
-        Some(i) => Err(crate::ProblemError::invalid(format!("{what}[{i}] is not finite"))),
+        Some(i) => Err(crate::ProblemError::invalid(format!(
+            "{what}[{i}] is not finite"
+        ))),
         None => Ok(()),
     }
 }

@@ -36,13 +36,20 @@ impl Contact {
     pub fn pyramid_rows(&self) -> [RowVector3<f64>; 4] {
         let (n, t1, t2, mu) = (self.normal, self.tangent1, self.tangent2, self.mu);
         let row = |s1: f64, s2: f64| (s1 * t1 + s2 * t2 - mu * n).transpose();
-        [row(1.0, 1.0), row(1.0, -1.0), row(-1.0, 1.0), row(-1.0, -1.0)]
+        [
+            row(1.0, 1.0),
+            row(1.0, -1.0),
+            row(-1.0, 1.0),
+            row(-1.0, -1.0),
+        ]
     }
 
     /// Whether λ lies in the pyramid within `tol` (relative to its norm).
     pub fn in_pyramid(&self, lambda: &Vector3<f64>, tol: f64) -> bool {
         let scale = lambda.norm().max(1.0);
-        self.pyramid_rows().iter().all(|r| (r * lambda)[0] <= tol * scale)
+        self.pyramid_rows()
+            .iter()
+            .all(|r| (r * lambda)[0] <= tol * scale)
     }
 }
 
@@ -90,15 +97,24 @@ pub struct ContactSet {
 impl ContactSet {
     /// No contact.
     pub fn empty() -> Self {
-        Self { contacts: Vec::new() }
+        Self {
+            contacts: Vec::new(),
+        }
     }
 
     /// The contact points of `feet` (points named `foot1_…`, `foot2_…`) on a surface with the
     /// given orientation: the world's y axis is the flat ground's normal, x and z its tangents,
     /// and `surface` rotates that frame (an inclined platform).
-    pub fn feet(model: &Model, feet: Feet, mu: f64, surface: &Matrix3<f64>) -> Result<Self, ProblemError> {
+    pub fn feet(
+        model: &Model,
+        feet: Feet,
+        mu: f64,
+        surface: &Matrix3<f64>,
+    ) -> Result<Self, ProblemError> {
         if !(mu.is_finite() && mu > 0.0) {
-            return Err(ProblemError::invalid(format!("friction coefficient {mu} must be positive")));
+            return Err(ProblemError::invalid(format!(
+                "friction coefficient {mu} must be positive"
+            )));
         }
         let normal = surface * Vector3::y();
         let tangent1 = surface * Vector3::x();
@@ -130,9 +146,16 @@ impl ContactSet {
 
     /// The contact points called `names`, on a surface with the given orientation (see
     /// [`ContactSet::feet`]).
-    pub fn named(model: &Model, names: &[&str], mu: f64, surface: &Matrix3<f64>) -> Result<Self, ProblemError> {
+    pub fn named(
+        model: &Model,
+        names: &[&str],
+        mu: f64,
+        surface: &Matrix3<f64>,
+    ) -> Result<Self, ProblemError> {
         if !(mu.is_finite() && mu > 0.0) {
-            return Err(ProblemError::invalid(format!("friction coefficient {mu} must be positive")));
+            return Err(ProblemError::invalid(format!(
+                "friction coefficient {mu} must be positive"
+            )));
         }
         let contacts = names
             .iter()
@@ -141,7 +164,12 @@ impl ContactSet {
                     .contact_points()
                     .iter()
                     .position(|cp| cp.name == *name)
-                    .ok_or_else(|| ProblemError::invalid(format!("model {} has no contact point {name}", model.name())))?;
+                    .ok_or_else(|| {
+                        ProblemError::invalid(format!(
+                            "model {} has no contact point {name}",
+                            model.name()
+                        ))
+                    })?;
                 Ok(Contact {
                     point,
                     name: name.to_string(),
@@ -194,7 +222,11 @@ mod tests {
             let col: Vector3<f64> = w.column(k).into();
             assert!(c.in_pyramid(&col, 1e-12));
             // On the boundary: two rows are exactly active.
-            let active = c.pyramid_rows().iter().filter(|r| ((*r) * col)[0].abs() < 1e-12).count();
+            let active = c
+                .pyramid_rows()
+                .iter()
+                .filter(|r| ((*r) * col)[0].abs() < 1e-12)
+                .count();
             assert_eq!(active, 2);
             // Inside the friction cone: tangential ≤ μ · normal.
             assert!((col.x.powi(2) + col.z.powi(2)).sqrt() <= 0.8 * col.y + 1e-12);

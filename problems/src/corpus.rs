@@ -50,7 +50,12 @@ pub enum Family {
 
 impl Family {
     /// All families.
-    pub const ALL: [Family; 4] = [Family::WbcQp, Family::WbcHqp, Family::PlanQp, Family::PlanHqp];
+    pub const ALL: [Family; 4] = [
+        Family::WbcQp,
+        Family::WbcHqp,
+        Family::PlanQp,
+        Family::PlanHqp,
+    ];
 
     /// Command-line name.
     pub fn name(self) -> &'static str {
@@ -144,7 +149,8 @@ fn fnv1a64(bytes: &[u8]) -> u64 {
 }
 
 fn checksum(instance: &Instance) -> Result<String, ProblemError> {
-    let text = serde_json::to_string(instance).map_err(|e| ProblemError::invalid(format!("cannot serialise instance: {e}")))?;
+    let text = serde_json::to_string(instance)
+        .map_err(|e| ProblemError::invalid(format!("cannot serialise instance: {e}")))?;
     Ok(format!("fnv1a64:{:016x}", fnv1a64(text.as_bytes())))
 }
 
@@ -171,18 +177,29 @@ impl Instance {
             checksum: checksum(self)?,
             instance: self.clone(),
         };
-        serde_json::to_string(&file).map_err(|e| ProblemError::invalid(format!("cannot serialise instance: {e}")))
+        serde_json::to_string(&file)
+            .map_err(|e| ProblemError::invalid(format!("cannot serialise instance: {e}")))
     }
 
     /// Parses file text (`path` only names the file in errors).
     pub fn from_json(text: &str, path: &Path) -> Result<Self, ProblemError> {
-        let file: InstanceFile = serde_json::from_str(text)
-            .map_err(|e| corrupt(path, format!("not a valid instance file (truncated or damaged?): {e}")))?;
+        let file: InstanceFile = serde_json::from_str(text).map_err(|e| {
+            corrupt(
+                path,
+                format!("not a valid instance file (truncated or damaged?): {e}"),
+            )
+        })?;
         if file.format != INSTANCE_FORMAT {
-            return Err(corrupt(path, format!("format is {:?}, expected {INSTANCE_FORMAT:?}", file.format)));
+            return Err(corrupt(
+                path,
+                format!("format is {:?}, expected {INSTANCE_FORMAT:?}", file.format),
+            ));
         }
         if file.version != FORMAT_VERSION {
-            return Err(corrupt(path, format!("format version {} is not {FORMAT_VERSION}", file.version)));
+            return Err(corrupt(
+                path,
+                format!("format version {} is not {FORMAT_VERSION}", file.version),
+            ));
         }
         let expected = checksum(&file.instance)?;
         if expected != file.checksum {
@@ -239,7 +256,11 @@ pub struct Manifest {
 
 /// Writes `instances` as a corpus in `dir` (created if needed): `manifest.json` and
 /// `instances/<id>.json`.
-pub fn write_corpus(dir: &Path, instances: &[Instance], generator: &str) -> Result<(), ProblemError> {
+pub fn write_corpus(
+    dir: &Path,
+    instances: &[Instance],
+    generator: &str,
+) -> Result<(), ProblemError> {
     let sub = dir.join("instances");
     std::fs::create_dir_all(&sub).map_err(io(&sub))?;
     let mut entries = Vec::new();
@@ -265,7 +286,8 @@ pub fn write_corpus(dir: &Path, instances: &[Instance], generator: &str) -> Resu
         instances: entries,
     };
     let path = dir.join("manifest.json");
-    let text = serde_json::to_string_pretty(&manifest).map_err(|e| ProblemError::invalid(e.to_string()))?;
+    let text = serde_json::to_string_pretty(&manifest)
+        .map_err(|e| ProblemError::invalid(e.to_string()))?;
     std::fs::write(&path, text + "\n").map_err(io(&path))
 }
 
@@ -273,16 +295,27 @@ pub fn write_corpus(dir: &Path, instances: &[Instance], generator: &str) -> Resu
 pub fn read_manifest(dir: &Path) -> Result<Manifest, ProblemError> {
     let path = dir.join("manifest.json");
     let text = std::fs::read_to_string(&path).map_err(io(&path))?;
-    let m: Manifest = serde_json::from_str(&text).map_err(|e| corrupt(&path, format!("not a valid manifest: {e}")))?;
+    let m: Manifest = serde_json::from_str(&text)
+        .map_err(|e| corrupt(&path, format!("not a valid manifest: {e}")))?;
     if m.format != MANIFEST_FORMAT || m.version != FORMAT_VERSION {
-        return Err(corrupt(&path, format!("format {:?} version {} is not {MANIFEST_FORMAT:?} {FORMAT_VERSION}", m.format, m.version)));
+        return Err(corrupt(
+            &path,
+            format!(
+                "format {:?} version {} is not {MANIFEST_FORMAT:?} {FORMAT_VERSION}",
+                m.format, m.version
+            ),
+        ));
     }
     Ok(m)
 }
 
 /// The instance files of a corpus folder, in manifest order.
 pub fn instance_paths(dir: &Path) -> Result<Vec<PathBuf>, ProblemError> {
-    Ok(read_manifest(dir)?.instances.iter().map(|e| dir.join(&e.file)).collect())
+    Ok(read_manifest(dir)?
+        .instances
+        .iter()
+        .map(|e| dir.join(&e.file))
+        .collect())
 }
 
 #[cfg(test)]

@@ -24,7 +24,11 @@ fn crc32_table() -> [u32; 256] {
     for (i, e) in t.iter_mut().enumerate() {
         let mut c = i as u32;
         for _ in 0..8 {
-            c = if c & 1 != 0 { 0xEDB8_8320 ^ (c >> 1) } else { c >> 1 };
+            c = if c & 1 != 0 {
+                0xEDB8_8320 ^ (c >> 1)
+            } else {
+                c >> 1
+            };
         }
         *e = c;
     }
@@ -44,7 +48,14 @@ pub fn crc32(bytes: &[u8]) -> u32 {
 fn npy_bytes(a: &NpyArray) -> Vec<u8> {
     let shape = match a.shape.len() {
         1 => format!("({},)", a.shape[0]),
-        _ => format!("({})", a.shape.iter().map(|d| d.to_string()).collect::<Vec<_>>().join(", ")),
+        _ => format!(
+            "({})",
+            a.shape
+                .iter()
+                .map(|d| d.to_string())
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
     };
     let mut header = format!("{{'descr': '<f8', 'fortran_order': False, 'shape': {shape}, }}");
     // Pad so that magic (6) + version (2) + length (2) + header is a multiple of 64.
@@ -66,7 +77,12 @@ pub fn write_npz(path: &Path, arrays: &[NpyArray]) -> Result<(), ProblemError> {
     let mut central = Vec::new();
     for a in arrays {
         if a.shape.iter().product::<usize>() != a.data.len() {
-            return Err(ProblemError::invalid(format!("array {} has shape {:?} but {} values", a.name, a.shape, a.data.len())));
+            return Err(ProblemError::invalid(format!(
+                "array {} has shape {:?} but {} values",
+                a.name,
+                a.shape,
+                a.data.len()
+            )));
         }
         let name = format!("{}.npy", a.name);
         let data = npy_bytes(a);
@@ -124,8 +140,16 @@ pub fn read_npz(path: &Path) -> Result<Vec<NpyArray>, ProblemError> {
         path: path.display().to_string(),
         reason: why.to_string(),
     };
-    let u16_at = |p: usize| bytes.get(p..p + 2).map(|b| u16::from_le_bytes([b[0], b[1]]) as usize);
-    let u32_at = |p: usize| bytes.get(p..p + 4).map(|b| u32::from_le_bytes([b[0], b[1], b[2], b[3]]) as usize);
+    let u16_at = |p: usize| {
+        bytes
+            .get(p..p + 2)
+            .map(|b| u16::from_le_bytes([b[0], b[1]]) as usize)
+    };
+    let u32_at = |p: usize| {
+        bytes
+            .get(p..p + 4)
+            .map(|b| u32::from_le_bytes([b[0], b[1], b[2], b[3]]) as usize)
+    };
     let mut arrays = Vec::new();
     let mut pos = 0;
     while u32_at(pos) == Some(0x0403_4b50) {
@@ -139,12 +163,18 @@ pub fn read_npz(path: &Path) -> Result<Vec<NpyArray>, ProblemError> {
         }
         let name_start = pos + 30;
         let data_start = name_start + name_len + extra;
-        let name = bytes.get(name_start..name_start + name_len).ok_or_else(|| bad("truncated name"))?;
-        let data = bytes.get(data_start..data_start + size).ok_or_else(|| bad("truncated entry"))?;
+        let name = bytes
+            .get(name_start..name_start + name_len)
+            .ok_or_else(|| bad("truncated name"))?;
+        let data = bytes
+            .get(data_start..data_start + size)
+            .ok_or_else(|| bad("truncated entry"))?;
         if crc32(data) != crc {
             return Err(bad("CRC mismatch"));
         }
-        let name = String::from_utf8_lossy(name).trim_end_matches(".npy").to_string();
+        let name = String::from_utf8_lossy(name)
+            .trim_end_matches(".npy")
+            .to_string();
         arrays.push(parse_npy(&name, data).ok_or_else(|| bad("malformed .npy entry"))?);
         pos = data_start + size;
     }
@@ -164,13 +194,21 @@ fn parse_npy(name: &str, data: &[u8]) -> Option<NpyArray> {
         return None;
     }
     let s = header.split("'shape': (").nth(1)?.split(')').next()?;
-    let shape: Vec<usize> = s.split(',').map(str::trim).filter(|t| !t.is_empty()).map(|t| t.parse().ok()).collect::<Option<_>>()?;
+    let shape: Vec<usize> = s
+        .split(',')
+        .map(str::trim)
+        .filter(|t| !t.is_empty())
+        .map(|t| t.parse().ok())
+        .collect::<Option<_>>()?;
     let body = data.get(10 + hlen..)?;
     let count: usize = shape.iter().product();
     if body.len() != 8 * count {
         return None;
     }
-    let values = body.chunks_exact(8).map(|c| f64::from_le_bytes(c.try_into().expect("8 bytes"))).collect();
+    let values = body
+        .chunks_exact(8)
+        .map(|c| f64::from_le_bytes(c.try_into().expect("8 bytes")))
+        .collect();
     Some(NpyArray {
         name: name.to_string(),
         shape,
@@ -181,7 +219,9 @@ fn parse_npy(name: &str, data: &[u8]) -> Option<NpyArray> {
 /// The eight qpsolvers arrays of a QP. Rows of G whose h is +∞ never bind and are left out.
 pub fn qp_arrays(qp: &Qp) -> Vec<NpyArray> {
     let n = qp.n();
-    let keep: Vec<usize> = (0..qp.n_ineq()).filter(|&i| qp.h()[i].is_finite()).collect();
+    let keep: Vec<usize> = (0..qp.n_ineq())
+        .filter(|&i| qp.h()[i].is_finite())
+        .collect();
     let g = qp.g().select_rows(&keep, &vec![1.0; keep.len()]);
     let arr = |name: &str, shape: Vec<usize>, data: Vec<f64>| NpyArray {
         name: name.into(),
@@ -192,7 +232,11 @@ pub fn qp_arrays(qp: &Qp) -> Vec<NpyArray> {
         arr("P", vec![n, n], qp.p().to_dense()),
         arr("q", vec![n], qp.q().to_vec()),
         arr("G", vec![keep.len(), n], g.to_dense()),
-        arr("h", vec![keep.len()], keep.iter().map(|&i| qp.h()[i]).collect()),
+        arr(
+            "h",
+            vec![keep.len()],
+            keep.iter().map(|&i| qp.h()[i]).collect(),
+        ),
         arr("A", vec![qp.n_eq(), n], qp.a().to_dense()),
         arr("b", vec![qp.n_eq()], qp.b().to_vec()),
         arr("lb", vec![n], qp.lb().to_vec()),
@@ -220,9 +264,21 @@ mod tests {
         std::fs::create_dir_all(&dir).unwrap();
         let path = dir.join("t.npz");
         let arrays = vec![
-            NpyArray { name: "P".into(), shape: vec![2, 2], data: vec![1.0, 2.0, 3.0, 4.0] },
-            NpyArray { name: "h".into(), shape: vec![0], data: vec![] },
-            NpyArray { name: "lb".into(), shape: vec![2], data: vec![f64::NEG_INFINITY, 0.5] },
+            NpyArray {
+                name: "P".into(),
+                shape: vec![2, 2],
+                data: vec![1.0, 2.0, 3.0, 4.0],
+            },
+            NpyArray {
+                name: "h".into(),
+                shape: vec![0],
+                data: vec![],
+            },
+            NpyArray {
+                name: "lb".into(),
+                shape: vec![2],
+                data: vec![f64::NEG_INFINITY, 0.5],
+            },
         ];
         write_npz(&path, &arrays).unwrap();
         let back = read_npz(&path).unwrap();

@@ -10,7 +10,10 @@
 //! The planner integrates q ← q ⊕ q̇* δt; with λ = 1/δt each step aims at the targets exactly.
 
 use dynamics::nalgebra::{DMatrix, DVector, Vector3};
-use dynamics::{centroidal_momentum_matrix, com_jacobian, difference, forward_kinematics, point_jacobian, Data, Model};
+use dynamics::{
+    centroidal_momentum_matrix, com_jacobian, difference, forward_kinematics, point_jacobian, Data,
+    Model,
+};
 use serde::{Deserialize, Serialize};
 use solvers::hqp::{Hqp, HqpLevel};
 
@@ -50,7 +53,10 @@ pub fn build_plan_hqp(
 ) -> Result<Hqp, ProblemError> {
     let nv = model.nv();
     if !(params.gain.is_finite() && params.gain > 0.0) {
-        return Err(ProblemError::invalid(format!("gain {} must be positive", params.gain)));
+        return Err(ProblemError::invalid(format!(
+            "gain {} must be positive",
+            params.gain
+        )));
     }
     if targets.posture.len() != model.nq() {
         return Err(ProblemError::invalid(format!(
@@ -60,7 +66,10 @@ pub fn build_plan_hqp(
         )));
     }
     let finite = |v: &Vector3<f64>| v.iter().all(|x| x.is_finite());
-    if !targets.feet.iter().all(|(_, p)| finite(p)) || !finite(&targets.com) || !finite(&targets.momentum) {
+    if !targets.feet.iter().all(|(_, p)| finite(p))
+        || !finite(&targets.com)
+        || !finite(&targets.momentum)
+    {
         return Err(ProblemError::invalid("a target is not finite"));
     }
     dynamics::validate_configuration(model, &DVector::from_column_slice(q))?;
@@ -89,20 +98,32 @@ pub fn build_plan_hqp(
     let c = data.com;
     let mut t2 = Triplets::default();
     t2.dense(0, 0, &jc, 1.0, |_, _| true);
-    let level2 = HqpLevel::equalities(PLAN_HQP_LEVELS[1], t2.build(3, nv), (0..3).map(|i| -lambda * (c[i] - targets.com[i])).collect());
+    let level2 = HqpLevel::equalities(
+        PLAN_HQP_LEVELS[1],
+        t2.build(3, nv),
+        (0..3).map(|i| -lambda * (c[i] - targets.com[i])).collect(),
+    );
 
     // 3. Angular momentum.
     let ag = centroidal_momentum_matrix(model, data, q)?.clone();
     let mut t3 = Triplets::default();
     t3.dense(0, 0, &ag.rows(0, 3).into_owned(), 1.0, |_, _| true);
-    let level3 = HqpLevel::equalities(PLAN_HQP_LEVELS[2], t3.build(3, nv), targets.momentum.iter().copied().collect());
+    let level3 = HqpLevel::equalities(
+        PLAN_HQP_LEVELS[2],
+        t3.build(3, nv),
+        targets.momentum.iter().copied().collect(),
+    );
 
     // 4. Posture.
     let mut err = DVector::zeros(nv);
     difference(model, &targets.posture, q, &mut err)?;
     let mut t4 = Triplets::default();
     t4.identity(0, 0, nv, 1.0);
-    let level4 = HqpLevel::equalities(PLAN_HQP_LEVELS[3], t4.build(nv, nv), err.iter().map(|e| -lambda * e).collect());
+    let level4 = HqpLevel::equalities(
+        PLAN_HQP_LEVELS[3],
+        t4.build(nv, nv),
+        err.iter().map(|e| -lambda * e).collect(),
+    );
 
     Ok(Hqp::new(nv, vec![level1, level2, level3, level4])?)
 }

@@ -123,13 +123,23 @@ impl PlanTargets {
         let (ri, vi) = params.com_initial;
         let (rf, _vf) = params.com_final;
         let denom = (n.max(2) - 1) as f64;
-        let com: Vec<Vector3<f64>> = (0..n).map(|k| ri + (k as f64 / denom) * (rf - ri)).collect();
-        let vel = if n > 1 { (rf - ri) / (denom * params.dt) } else { vi };
+        let com: Vec<Vector3<f64>> = (0..n)
+            .map(|k| ri + (k as f64 / denom) * (rf - ri))
+            .collect();
+        let vel = if n > 1 {
+            (rf - ri) / (denom * params.dt)
+        } else {
+            vi
+        };
         let mut footholds = vec![[Vector3::zeros(); 2]; n];
         for j in 0..2 {
             // Stance phases of foot j: [start, end).
             let mut k = 0;
-            let mut current = Vector3::new(ri.x + params.foot_offsets[j], ri.y - params.com_height, ri.z);
+            let mut current = Vector3::new(
+                ri.x + params.foot_offsets[j],
+                ri.y - params.com_height,
+                ri.z,
+            );
             while k < n {
                 if gait.stance[k][j] {
                     let start = k;
@@ -141,7 +151,11 @@ impl PlanTargets {
                     if start > 0 {
                         // A touchdown: Raibert's foothold. A foot on the ground at the start
                         // stays where it stands.
-                        current = Vector3::new(r.x + params.foot_offsets[j], r.y - params.com_height, r.z + 0.5 * vel.z * stance_time);
+                        current = Vector3::new(
+                            r.x + params.foot_offsets[j],
+                            r.y - params.com_height,
+                            r.z + 0.5 * vel.z * stance_time,
+                        );
                     }
                     for f in footholds.iter_mut().take(k).skip(start) {
                         f[j] = current;
@@ -194,7 +208,9 @@ impl PlanQp {
 fn check(params: &PlanQpParams, gait: &Gait, targets: &PlanTargets) -> Result<(), ProblemError> {
     let n = gait.len();
     if n < 2 {
-        return Err(ProblemError::invalid("the horizon needs at least two points"));
+        return Err(ProblemError::invalid(
+            "the horizon needs at least two points",
+        ));
     }
     if targets.momentum.len() != n || targets.com.len() != n || targets.footholds.len() != n {
         return Err(ProblemError::invalid(format!(
@@ -208,19 +224,38 @@ fn check(params: &PlanQpParams, gait: &Gait, targets: &PlanTargets) -> Result<()
         return Err(ProblemError::invalid("dt, mass and μ must be positive"));
     }
     if !(params.force_regularization >= 0.0 && params.force_regularization.is_finite()) {
-        return Err(ProblemError::invalid("the force regularisation must be finite and non-negative"));
+        return Err(ProblemError::invalid(
+            "the force regularisation must be finite and non-negative",
+        ));
     }
     let finite = |v: &Vector3<f64>| v.iter().all(|x| x.is_finite());
-    let boundary = [params.com_initial.0, params.com_initial.1, params.com_final.0, params.com_final.1, params.gravity];
-    let mut all = targets.momentum.iter().chain(&targets.com).chain(targets.footholds.iter().flatten()).chain(&boundary);
+    let boundary = [
+        params.com_initial.0,
+        params.com_initial.1,
+        params.com_final.0,
+        params.com_final.1,
+        params.gravity,
+    ];
+    let mut all = targets
+        .momentum
+        .iter()
+        .chain(&targets.com)
+        .chain(targets.footholds.iter().flatten())
+        .chain(&boundary);
     if !all.all(finite) {
-        return Err(ProblemError::invalid("a target or a boundary condition is not finite"));
+        return Err(ProblemError::invalid(
+            "a target or a boundary condition is not finite",
+        ));
     }
     Ok(())
 }
 
 /// Builds (P1).
-pub fn build_plan_qp(params: &PlanQpParams, gait: &Gait, targets: &PlanTargets) -> Result<PlanQp, ProblemError> {
+pub fn build_plan_qp(
+    params: &PlanQpParams,
+    gait: &Gait,
+    targets: &PlanTargets,
+) -> Result<PlanQp, ProblemError> {
     use offsets::*;
     check(params, gait, targets)?;
     let n = gait.len();
@@ -251,11 +286,35 @@ pub fn build_plan_qp(params: &PlanQpParams, gait: &Gait, targets: &PlanTargets) 
     for k in 0..n - 1 {
         for i in 0..3 {
             // ṙ[k+1] − ṙ[k] − Δt r̈[k+1] = 0
-            eq(&mut a, &[(idx(k + 1, COM_VELOCITY, i), 1.0), (idx(k, COM_VELOCITY, i), -1.0), (idx(k + 1, COM_ACCELERATION, i), -dt)], 0.0);
+            eq(
+                &mut a,
+                &[
+                    (idx(k + 1, COM_VELOCITY, i), 1.0),
+                    (idx(k, COM_VELOCITY, i), -1.0),
+                    (idx(k + 1, COM_ACCELERATION, i), -dt),
+                ],
+                0.0,
+            );
             // r[k+1] − r[k] − Δt ṙ[k+1] = 0
-            eq(&mut a, &[(idx(k + 1, COM, i), 1.0), (idx(k, COM, i), -1.0), (idx(k + 1, COM_VELOCITY, i), -dt)], 0.0);
+            eq(
+                &mut a,
+                &[
+                    (idx(k + 1, COM, i), 1.0),
+                    (idx(k, COM, i), -1.0),
+                    (idx(k + 1, COM_VELOCITY, i), -dt),
+                ],
+                0.0,
+            );
             // k[k+1] − k[k] − Δt k̇[k+1] = 0
-            eq(&mut a, &[(idx(k + 1, MOMENTUM, i), 1.0), (idx(k, MOMENTUM, i), -1.0), (idx(k + 1, MOMENTUM_RATE, i), -dt)], 0.0);
+            eq(
+                &mut a,
+                &[
+                    (idx(k + 1, MOMENTUM, i), 1.0),
+                    (idx(k, MOMENTUM, i), -1.0),
+                    (idx(k + 1, MOMENTUM_RATE, i), -dt),
+                ],
+                0.0,
+            );
         }
     }
     for k in 0..n {
@@ -263,12 +322,18 @@ pub fn build_plan_qp(params: &PlanQpParams, gait: &Gait, targets: &PlanTargets) 
         for i in 0..3 {
             eq(
                 &mut a,
-                &[(idx(k, COM_ACCELERATION, i), 1.0), (idx(k, FORCES, i), -g.norm()), (idx(k, FORCES, 3 + i), -g.norm())],
+                &[
+                    (idx(k, COM_ACCELERATION, i), 1.0),
+                    (idx(k, FORCES, i), -g.norm()),
+                    (idx(k, FORCES, 3 + i), -g.norm()),
+                ],
                 g[i],
             );
         }
         // k̇ − m‖g‖ Σ s_j × λ̃_j = 0 with s_j = c̄_j − r̄.
-        let s: Vec<Vector3<f64>> = (0..2).map(|j| targets.footholds[k][j] - targets.com[k]).collect();
+        let s: Vec<Vector3<f64>> = (0..2)
+            .map(|j| targets.footholds[k][j] - targets.com[k])
+            .collect();
         for i in 0..3 {
             let mut entries = vec![(idx(k, MOMENTUM_RATE, i), 1.0)];
             for (j, sj) in s.iter().enumerate() {
@@ -330,6 +395,9 @@ pub fn build_plan_qp(params: &PlanQpParams, gait: &Gait, targets: &PlanTargets) 
             lb[idx(k, BETA, c)] = 0.0;
         }
     }
-    let qp = Qp::builder(p, q).equalities(a, b).bounds(lb, vec![f64::INFINITY; nvar]).build()?;
+    let qp = Qp::builder(p, q)
+        .equalities(a, b)
+        .bounds(lb, vec![f64::INFINITY; nvar])
+        .build()?;
     Ok(PlanQp { qp, horizon: n })
 }

@@ -11,14 +11,19 @@
 use std::time::{Duration, Instant};
 
 use dynamics::nalgebra::{DVector, Vector3};
-use dynamics::{centroidal_momentum_matrix, com, difference, forward_kinematics, initial_posture, integrate, sample_models, Data, Model};
+use dynamics::{
+    centroidal_momentum_matrix, com, difference, forward_kinematics, initial_posture, integrate,
+    sample_models, Data, Model,
+};
 use serde::{Deserialize, Serialize};
 use solvers::hqp::HqpCascade;
 use solvers::{solver_by_name, Runner, Settings, Status, ToleranceProfile};
 
 use crate::corpus::{Family, Instance, Problem};
 use crate::plan_hqp::{build_plan_hqp, PlanHqpParams, PlanHqpTargets};
-use crate::plan_qp::{build_plan_qp, offsets, Gait, PlanQp, PlanQpParams, PlanTargets, DEFAULT_FORCE_REGULARIZATION};
+use crate::plan_qp::{
+    build_plan_qp, offsets, Gait, PlanQp, PlanQpParams, PlanTargets, DEFAULT_FORCE_REGULARIZATION,
+};
 use crate::{task_properties, ProblemError, RobotState};
 
 /// A chapter 5 planning scenario.
@@ -56,14 +61,23 @@ impl PlanScenario {
     /// scenario's distance at its speed; with another horizon the distance scales so that the
     /// speed is kept: distance · (N − 1)/79 (at N = 80, the scenario's own distance).
     pub fn by_name(name: &str, horizon: usize) -> Result<Self, ProblemError> {
-        let &(_, arms, dt, dist, speed) = SCENARIOS
-            .iter()
-            .find(|s| s.0 == name)
-            .ok_or_else(|| ProblemError::invalid(format!("unknown planning scenario {name:?} (expected {})", scenario_names().join(", "))))?;
+        let &(_, arms, dt, dist, speed) =
+            SCENARIOS.iter().find(|s| s.0 == name).ok_or_else(|| {
+                ProblemError::invalid(format!(
+                    "unknown planning scenario {name:?} (expected {})",
+                    scenario_names().join(", ")
+                ))
+            })?;
         if horizon < 12 {
-            return Err(ProblemError::invalid("the horizon needs at least 12 points (one step and a touchdown)"));
+            return Err(ProblemError::invalid(
+                "the horizon needs at least 12 points (one step and a touchdown)",
+            ));
         }
-        let model = if arms { sample_models::thesis_humanoid_arms_ch5() } else { sample_models::thesis_humanoid_noarms() };
+        let model = if arms {
+            sample_models::thesis_humanoid_arms_ch5()
+        } else {
+            sample_models::thesis_humanoid_noarms()
+        };
         let q0 = initial_posture(&model);
         let mut data = Data::new(&model);
         let c0 = *com(&model, &mut data, &q0)?;
@@ -80,7 +94,10 @@ impl PlanScenario {
             gravity: model.gravity(),
             mu: 0.8,
             com_initial: (Vector3::zeros(), Vector3::new(0.0, 0.0, speed)),
-            com_final: (Vector3::new(0.0, 0.0, distance), Vector3::new(0.0, 0.0, speed)),
+            com_final: (
+                Vector3::new(0.0, 0.0, distance),
+                Vector3::new(0.0, 0.0, speed),
+            ),
             com_height: c0.y - foot_y,
             foot_offsets: [-0.2, 0.2],
             force_regularization: DEFAULT_FORCE_REGULARIZATION,
@@ -210,7 +227,14 @@ pub struct PlanResult {
 
 /// Where foot j's point should be at point k: on its foothold in stance; in swing, moving from
 /// the previous foothold to the next one along z with a sine lift.
-fn foot_target(targets: &PlanTargets, gait: &Gait, k: usize, j: usize, lift: f64, start: Vector3<f64>) -> Vector3<f64> {
+fn foot_target(
+    targets: &PlanTargets,
+    gait: &Gait,
+    k: usize,
+    j: usize,
+    lift: f64,
+    start: Vector3<f64>,
+) -> Vector3<f64> {
     if gait.stance[k][j] {
         return targets.footholds[k][j];
     }
@@ -223,14 +247,22 @@ fn foot_target(targets: &PlanTargets, gait: &Gait, k: usize, j: usize, lift: f64
     while b + 1 < gait.len() && !gait.stance[b + 1][j] {
         b += 1;
     }
-    let from = if a == 0 { start } else { targets.footholds[a - 1][j] };
+    let from = if a == 0 {
+        start
+    } else {
+        targets.footholds[a - 1][j]
+    };
     let to = targets.footholds[k][j];
     let s = (k - a + 1) as f64 / (b - a + 2) as f64;
     from + s * (to - from) + Vector3::new(0.0, lift * (std::f64::consts::PI * s).sin(), 0.0)
 }
 
 /// Runs the planner. With `emit`, every plan-qp and plan-hqp instance met is appended to it.
-pub fn plan(scenario: &PlanScenario, settings: &PlannerSettings, mut emit: Option<&mut Vec<Instance>>) -> Result<PlanResult, ProblemError> {
+pub fn plan(
+    scenario: &PlanScenario,
+    settings: &PlannerSettings,
+    mut emit: Option<&mut Vec<Instance>>,
+) -> Result<PlanResult, ProblemError> {
     solver_by_name(&settings.solver).map_err(|e| ProblemError::invalid(e.to_string()))?;
     let start = Instant::now();
     let model = &scenario.model;
@@ -267,10 +299,17 @@ pub fn plan(scenario: &PlanScenario, settings: &PlannerSettings, mut emit: Optio
         .collect();
     let mut qp_settings = Settings::for_profile(settings.profile);
     qp_settings.max_iterations = Some(2000);
-    let mut qp_runner = Runner::new(solver_by_name(&settings.solver).map_err(|e| ProblemError::invalid(e.to_string()))?, qp_settings.clone());
+    let mut qp_runner = Runner::new(
+        solver_by_name(&settings.solver).map_err(|e| ProblemError::invalid(e.to_string()))?,
+        qp_settings.clone(),
+    );
     let eps = settings.ik_regularization;
-    let mut cascade = HqpCascade::new(&settings.solver, qp_settings.clone()).map_err(|e| ProblemError::invalid(e.to_string()))?.with_regularization(eps);
-    let mut correction = HqpCascade::new(&settings.solver, qp_settings).map_err(|e| ProblemError::invalid(e.to_string()))?.with_regularization(eps);
+    let mut cascade = HqpCascade::new(&settings.solver, qp_settings.clone())
+        .map_err(|e| ProblemError::invalid(e.to_string()))?
+        .with_regularization(eps);
+    let mut correction = HqpCascade::new(&settings.solver, qp_settings)
+        .map_err(|e| ProblemError::invalid(e.to_string()))?
+        .with_regularization(eps);
     let gain = PlanHqpParams { gain: 1.0 / dt };
     let mut outer = Vec::new();
     let mut points = Vec::new();
@@ -297,8 +336,10 @@ pub fn plan(scenario: &PlanScenario, settings: &PlannerSettings, mut emit: Optio
             break;
         }
         let x = &sol.x;
-        final_com_error = (PlanQp::block(x, n - 1, offsets::COM) - scenario.params.com_final.0).norm();
-        final_velocity_error = (PlanQp::block(x, n - 1, offsets::COM_VELOCITY) - scenario.params.com_final.1).norm();
+        final_com_error =
+            (PlanQp::block(x, n - 1, offsets::COM) - scenario.params.com_final.0).norm();
+        final_velocity_error =
+            (PlanQp::block(x, n - 1, offsets::COM_VELOCITY) - scenario.params.com_final.1).norm();
         // Kinematic planner.
         let mut q = q0.clone();
         let mut q_prev = q0.clone();
@@ -312,7 +353,12 @@ pub fn plan(scenario: &PlanScenario, settings: &PlannerSettings, mut emit: Optio
             let foot_targets: Vec<(usize, Vector3<f64>)> = feet
                 .iter()
                 .zip(&feet_start)
-                .map(|(&(i, leg), s)| (i, c0 + foot_target(&targets, &gait, k, leg, scenario.lift, *s)))
+                .map(|(&(i, leg), s)| {
+                    (
+                        i,
+                        c0 + foot_target(&targets, &gait, k, leg, scenario.lift, *s),
+                    )
+                })
                 .collect();
             let mut posture = q0.clone();
             // The posture target moves the base with the planned COM.
@@ -352,8 +398,17 @@ pub fn plan(scenario: &PlanScenario, settings: &PlannerSettings, mut emit: Optio
                     momentum: Vector3::zeros(),
                     posture: q.as_slice().to_vec(),
                 };
-                let h = build_plan_hqp(model, &mut data, q.as_slice(), &t, &PlanHqpParams { gain: 1.0 })?;
-                let one = solvers::hqp::Hqp::new(h.n(), vec![h.levels()[0].clone(), h.levels()[1].clone()])?;
+                let h = build_plan_hqp(
+                    model,
+                    &mut data,
+                    q.as_slice(),
+                    &t,
+                    &PlanHqpParams { gain: 1.0 },
+                )?;
+                let one = solvers::hqp::Hqp::new(
+                    h.n(),
+                    vec![h.levels()[0].clone(), h.levels()[1].clone()],
+                )?;
                 let c = correction.solve(&one);
                 if c.status != Status::Solved {
                     break;
@@ -373,7 +428,11 @@ pub fn plan(scenario: &PlanScenario, settings: &PlannerSettings, mut emit: Optio
             let kin_momentum = Vector3::new(h[0], h[1], h[2]);
             q_prev = q.clone();
             new_com.push(c);
-            new_momentum.push(if k == 0 { Vector3::zeros() } else { kin_momentum });
+            new_momentum.push(if k == 0 {
+                Vector3::zeros()
+            } else {
+                kin_momentum
+            });
             new_points.push(PlanPoint {
                 t: k as f64 * dt,
                 com: r,
@@ -381,7 +440,10 @@ pub fn plan(scenario: &PlanScenario, settings: &PlannerSettings, mut emit: Optio
                 momentum: kmom,
                 kinematic_com: c,
                 kinematic_momentum: kin_momentum,
-                forces: [PlanQp::block(x, k, offsets::FORCES), PlanQp::block(x, k, offsets::FORCES + 3)],
+                forces: [
+                    PlanQp::block(x, k, offsets::FORCES),
+                    PlanQp::block(x, k, offsets::FORCES + 3),
+                ],
                 stance: gait.stance[k],
                 q: q.as_slice().to_vec(),
                 contact_error: err,
@@ -389,8 +451,12 @@ pub fn plan(scenario: &PlanScenario, settings: &PlannerSettings, mut emit: Optio
             });
         }
         // Exchange: the kinematic plan's COM and momentum become (P1)'s targets.
-        let com_change = (0..n).map(|k| (new_com[k] - targets.com[k]).norm()).fold(0.0, f64::max);
-        let momentum_change = (0..n).map(|k| (new_momentum[k] - targets.momentum[k]).norm()).fold(0.0, f64::max);
+        let com_change = (0..n)
+            .map(|k| (new_com[k] - targets.com[k]).norm())
+            .fold(0.0, f64::max);
+        let momentum_change = (0..n)
+            .map(|k| (new_momentum[k] - targets.momentum[k]).norm())
+            .fold(0.0, f64::max);
         // Dimensionless: COM change over the COM height, momentum change over m·v·h (the
         // momentum of the whole mass at walking speed about a lever arm of the COM height).
         let h = scenario.params.com_height;
@@ -428,7 +494,10 @@ pub fn plan(scenario: &PlanScenario, settings: &PlannerSettings, mut emit: Optio
     Ok(PlanResult {
         scenario: scenario.name.clone(),
         solver: settings.solver.clone(),
-        max_com_tracking_error: points.iter().map(|p| (p.kinematic_com - p.com).norm()).fold(0.0, f64::max),
+        max_com_tracking_error: points
+            .iter()
+            .map(|p| (p.kinematic_com - p.com).norm())
+            .fold(0.0, f64::max),
         max_contact_error: points.iter().map(|p| p.contact_error).fold(0.0, f64::max),
         max_level_slacks,
         points,
@@ -441,7 +510,12 @@ pub fn plan(scenario: &PlanScenario, settings: &PlannerSettings, mut emit: Optio
 }
 
 /// Largest distance of a foot point from its target at q.
-fn contact_error(model: &Model, data: &mut Data, q: &DVector<f64>, feet: &[(usize, Vector3<f64>)]) -> Result<f64, ProblemError> {
+fn contact_error(
+    model: &Model,
+    data: &mut Data,
+    q: &DVector<f64>,
+    feet: &[(usize, Vector3<f64>)],
+) -> Result<f64, ProblemError> {
     forward_kinematics(model, data, q)?;
     Ok(feet
         .iter()
@@ -452,7 +526,12 @@ fn contact_error(model: &Model, data: &mut Data, q: &DVector<f64>, feet: &[(usiz
         .fold(0.0, f64::max))
 }
 
-fn plan_qp_instance(scenario: &PlanScenario, plan: &PlanQp, outer: usize, _targets: &PlanTargets) -> Instance {
+fn plan_qp_instance(
+    scenario: &PlanScenario,
+    plan: &PlanQp,
+    outer: usize,
+    _targets: &PlanTargets,
+) -> Instance {
     let mut parameters = std::collections::BTreeMap::new();
     parameters.insert("horizon".into(), scenario.horizon as f64);
     parameters.insert("outer_iteration".into(), outer as f64);
@@ -466,12 +545,21 @@ fn plan_qp_instance(scenario: &PlanScenario, plan: &PlanQp, outer: usize, _targe
         state: None,
         seed: 0,
         parameters,
-        properties: vec![task_properties("equalities-first-step", &first_rows(plan.qp.a(), 9))],
+        properties: vec![task_properties(
+            "equalities-first-step",
+            &first_rows(plan.qp.a(), 9),
+        )],
         problem: Problem::Qp(plan.qp.clone()),
     }
 }
 
-fn plan_hqp_instance(scenario: &PlanScenario, hqp: &solvers::hqp::Hqp, outer: usize, k: usize, q: &DVector<f64>) -> Instance {
+fn plan_hqp_instance(
+    scenario: &PlanScenario,
+    hqp: &solvers::hqp::Hqp,
+    outer: usize,
+    k: usize,
+    q: &DVector<f64>,
+) -> Instance {
     let mut parameters = std::collections::BTreeMap::new();
     parameters.insert("outer_iteration".into(), outer as f64);
     parameters.insert("point".into(), k as f64);
@@ -488,7 +576,11 @@ fn plan_hqp_instance(scenario: &PlanScenario, hqp: &solvers::hqp::Hqp, outer: us
         }),
         seed: 0,
         parameters,
-        properties: hqp.levels().iter().map(|l| task_properties(&l.name, &l.a)).collect(),
+        properties: hqp
+            .levels()
+            .iter()
+            .map(|l| task_properties(&l.name, &l.a))
+            .collect(),
         problem: Problem::Hqp(hqp.clone()),
     }
 }

@@ -34,7 +34,9 @@ use solvers::CscMatrix;
 
 use crate::corpus::{Family, Instance, Problem};
 use crate::plan_hqp::{build_plan_hqp, PlanHqpParams, PlanHqpTargets};
-use crate::plan_qp::{build_plan_qp, Gait, PlanQpParams, PlanTargets, DEFAULT_FORCE_REGULARIZATION};
+use crate::plan_qp::{
+    build_plan_qp, Gait, PlanQpParams, PlanTargets, DEFAULT_FORCE_REGULARIZATION,
+};
 use crate::wbc_hqp::{build_wbc_hqp, WbcHqpParams};
 use crate::wbc_qp::{build_wbc_qp, BalanceReferences, WbcQpParams};
 use crate::{task_properties, ContactSet, Feet, Posture, ProblemError, RobotState, TaskProperties};
@@ -103,7 +105,11 @@ impl StackClass {
     pub fn for_family(family: Family) -> &'static [StackClass] {
         match family {
             Family::WbcQp | Family::WbcHqp => &Self::BALANCE,
-            Family::PlanHqp => &[Self::RedundantContacts, Self::KinematicSingularity, Self::ConflictingTasks],
+            Family::PlanHqp => &[
+                Self::RedundantContacts,
+                Self::KinematicSingularity,
+                Self::ConflictingTasks,
+            ],
             Family::PlanQp => &[Self::HorizonSweep],
         }
     }
@@ -131,13 +137,21 @@ fn instance_seed(seed: u64, class: StackClass, index: usize) -> u64 {
 /// Generates the instances (deterministic: the same options give the same instances).
 pub fn generate(opts: &GenerateOptions) -> Result<Vec<Instance>, ProblemError> {
     let allowed = StackClass::for_family(opts.family);
-    let classes: Vec<StackClass> = if opts.classes.is_empty() { allowed.to_vec() } else { opts.classes.clone() };
+    let classes: Vec<StackClass> = if opts.classes.is_empty() {
+        allowed.to_vec()
+    } else {
+        opts.classes.clone()
+    };
     if let Some(c) = classes.iter().find(|c| !allowed.contains(c)) {
         return Err(ProblemError::invalid(format!(
             "class {} is not generated for family {} (its classes: {})",
             c.name(),
             opts.family.name(),
-            allowed.iter().map(|c| c.name()).collect::<Vec<_>>().join(", ")
+            allowed
+                .iter()
+                .map(|c| c.name())
+                .collect::<Vec<_>>()
+                .join(", ")
         )));
     }
     let mut out = Vec::new();
@@ -170,16 +184,28 @@ fn foot_square(model: &Model, tag: &str, half: f64) -> Result<(Model, Vec<String
     let mut m = model.clone();
     let mut names = Vec::new();
     for leg in ["1", "2"] {
-        for (k, (sx, sz)) in [(1.0, 1.0), (1.0, -1.0), (-1.0, 1.0), (-1.0, -1.0)].iter().enumerate() {
+        for (k, (sx, sz)) in [(1.0, 1.0), (1.0, -1.0), (-1.0, 1.0), (-1.0, -1.0)]
+            .iter()
+            .enumerate()
+        {
             let name = format!("{tag}{leg}_p{k}");
-            m = m.with_contact_point(&name, &format!("foot{leg}"), Vector3::new(sx * half, 0.0, sz * half))?;
+            m = m.with_contact_point(
+                &name,
+                &format!("foot{leg}"),
+                Vector3::new(sx * half, 0.0, sz * half),
+            )?;
             names.push(name);
         }
     }
     Ok((m, names))
 }
 
-fn balance_setup(class: StackClass, i: usize, seed: u64, mu: f64) -> Result<BalanceSetup, ProblemError> {
+fn balance_setup(
+    class: StackClass,
+    i: usize,
+    seed: u64,
+    mu: f64,
+) -> Result<BalanceSetup, ProblemError> {
     let base = sample_models::thesis_humanoid();
     let mut rng = Rng::new(seed);
     let mut parameters = BTreeMap::new();
@@ -204,7 +230,8 @@ fn balance_setup(class: StackClass, i: usize, seed: u64, mu: f64) -> Result<Bala
                 let cp = &base.contact_points()[c.point];
                 let twin = format!("{}_twin", cp.name);
                 let body = base.bodies()[cp.body].name.clone();
-                m = m.with_contact_point(&twin, &body, cp.position + Vector3::new(1e-7, 0.0, 0.0))?;
+                m =
+                    m.with_contact_point(&twin, &body, cp.position + Vector3::new(1e-7, 0.0, 0.0))?;
                 names.push(cp.name.clone());
                 names.push(twin);
             }
@@ -274,26 +301,56 @@ fn properties_of(tasks: &[(String, CscMatrix)], nv: Option<usize>) -> Vec<TaskPr
                 t.push(i, j - 6, v);
             }
         }
-        props.push(task_properties("contact-joint-jacobian", &t.build(c.nrows(), nv - 6)));
+        props.push(task_properties(
+            "contact-joint-jacobian",
+            &t.build(c.nrows(), nv - 6),
+        ));
     }
     props
 }
 
-fn balance_instance(family: Family, class: StackClass, i: usize, seed: u64) -> Result<Instance, ProblemError> {
+fn balance_instance(
+    family: Family,
+    class: StackClass,
+    i: usize,
+    seed: u64,
+) -> Result<Instance, ProblemError> {
     let mu = if family == Family::WbcQp { 0.8 } else { 0.6 };
     let s = balance_setup(class, i, seed, mu)?;
     let mut data = Data::new(&s.model);
     let (problem, properties) = match family {
         Family::WbcQp => {
-            let w = build_wbc_qp(&s.model, &mut data, &s.state, &s.contacts, &s.refs, &WbcQpParams::default())?;
+            let w = build_wbc_qp(
+                &s.model,
+                &mut data,
+                &s.state,
+                &s.contacts,
+                &s.refs,
+                &WbcQpParams::default(),
+            )?;
             let props = properties_of(&w.tasks, Some(s.model.nv()));
             (Problem::Qp(w.qp), props)
         }
         _ => {
-            let w = build_wbc_hqp(&s.model, &mut data, &s.state, &s.contacts, &s.refs, &WbcHqpParams::default())?;
-            let mut tasks: Vec<(String, CscMatrix)> = w.hqp.levels().iter().map(|l| (l.name.clone(), l.a.clone())).collect();
+            let w = build_wbc_hqp(
+                &s.model,
+                &mut data,
+                &s.state,
+                &s.contacts,
+                &s.refs,
+                &WbcHqpParams::default(),
+            )?;
+            let mut tasks: Vec<(String, CscMatrix)> = w
+                .hqp
+                .levels()
+                .iter()
+                .map(|l| (l.name.clone(), l.a.clone()))
+                .collect();
             tasks.push(("friction-pyramid".into(), w.hqp.hard_g().clone()));
-            (Problem::Hqp(w.hqp), properties_of(&tasks, Some(s.model.nv())))
+            (
+                Problem::Hqp(w.hqp),
+                properties_of(&tasks, Some(s.model.nv())),
+            )
         }
     };
     Ok(Instance {
@@ -341,7 +398,11 @@ fn plan_hqp_instance(class: StackClass, i: usize, seed: u64) -> Result<Instance,
         .enumerate()
         .map(|(k, cp)| {
             let p = data.o_m_i[cp.body].act_point(&cp.position);
-            let lift = if cp.name.starts_with("foot2") { Vector3::new(0.0, 0.05, step) } else { Vector3::zeros() };
+            let lift = if cp.name.starts_with("foot2") {
+                Vector3::new(0.0, 0.05, step)
+            } else {
+                Vector3::zeros()
+            };
             (k, p + lift)
         })
         .collect();
@@ -358,8 +419,18 @@ fn plan_hqp_instance(class: StackClass, i: usize, seed: u64) -> Result<Instance,
         momentum: Vector3::zeros(),
         posture: dynamics::initial_posture(&model).as_slice().to_vec(),
     };
-    let hqp = build_plan_hqp(&model, &mut data, q.as_slice(), &targets, &PlanHqpParams { gain: 80.0 })?;
-    let tasks: Vec<(String, CscMatrix)> = hqp.levels().iter().map(|l| (l.name.clone(), l.a.clone())).collect();
+    let hqp = build_plan_hqp(
+        &model,
+        &mut data,
+        q.as_slice(),
+        &targets,
+        &PlanHqpParams { gain: 80.0 },
+    )?;
+    let tasks: Vec<(String, CscMatrix)> = hqp
+        .levels()
+        .iter()
+        .map(|l| (l.name.clone(), l.a.clone()))
+        .collect();
     Ok(Instance {
         id: String::new(),
         family: Family::PlanHqp,
@@ -427,7 +498,10 @@ fn plan_qp_properties(qp: &solvers::Qp) -> Vec<TaskProperties> {
     let point0 = 12 + 1;
     vec![
         task_properties("symplectic-euler-step", &block(0..9, 0..2 * V)),
-        task_properties("dynamics-point", &block(euler + point0..euler + 2 * point0, V..2 * V)),
+        task_properties(
+            "dynamics-point",
+            &block(euler + point0..euler + 2 * point0, V..2 * V),
+        ),
     ]
 }
 

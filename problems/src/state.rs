@@ -101,7 +101,11 @@ impl Posture {
     pub fn configuration(self, model: &Model) -> DVector<f64> {
         let mut q = initial_posture(model);
         let mut set = |name: &str, value: f64| {
-            if let Some(b) = model.bodies().iter().find(|b| b.joint_name == name && b.joint.nv() == 1) {
+            if let Some(b) = model
+                .bodies()
+                .iter()
+                .find(|b| b.joint_name == name && b.joint.nv() == 1)
+            {
                 q[b.idx_q] = value;
             }
         };

@@ -68,7 +68,12 @@ pub struct WbcHqp {
 }
 
 /// Names of the four levels.
-pub const WBC_HQP_LEVELS: [&str; 4] = ["centroidal-dynamics", "contact-acceleration", "momentum", "posture"];
+pub const WBC_HQP_LEVELS: [&str; 4] = [
+    "centroidal-dynamics",
+    "contact-acceleration",
+    "momentum",
+    "posture",
+];
 
 /// Builds the wbc-hqp instance at `state`.
 pub fn build_wbc_hqp(
@@ -85,7 +90,11 @@ pub fn build_wbc_hqp(
     let nc = contacts.len();
     let n = nv + 3 * nc;
     let structure = TreeStructure::new(model);
-    let body_of_contact: Vec<usize> = contacts.contacts.iter().map(|c| model.contact_points()[c.point].body).collect();
+    let body_of_contact: Vec<usize> = contacts
+        .contacts
+        .iter()
+        .map(|c| model.contact_points()[c.point].body)
+        .collect();
 
     // 1. Centroidal dynamics.
     let mut t1 = Triplets::default();
@@ -110,14 +119,30 @@ pub fn build_wbc_hqp(
 
     // 2. Contact acceleration.
     let mut t2 = Triplets::default();
-    t2.dense(0, 0, &t.j, 1.0, |r, k| structure.moves(body_of_contact[r / 3], k));
-    let level2 = HqpLevel::equalities(WBC_HQP_LEVELS[1], t2.build(3 * nc, n), refs.contact_rhs(&t.jdot_v)?);
+    t2.dense(0, 0, &t.j, 1.0, |r, k| {
+        structure.moves(body_of_contact[r / 3], k)
+    });
+    let level2 = HqpLevel::equalities(
+        WBC_HQP_LEVELS[1],
+        t2.build(3 * nc, n),
+        refs.contact_rhs(&t.jdot_v)?,
+    );
 
     // 3. Momentum.
     let mut t3 = Triplets::default();
     t3.dense(0, 0, &t.ag, 1.0, |_, _| true);
-    let hdes = t.momentum_rate_reference(m, &refs.com, params.kp_com, params.kv_com, params.k_momentum);
-    let level3 = HqpLevel::equalities(WBC_HQP_LEVELS[2], t3.build(6, n), (0..6).map(|i| hdes[i] - t.bg[i]).collect());
+    let hdes = t.momentum_rate_reference(
+        m,
+        &refs.com,
+        params.kp_com,
+        params.kv_com,
+        params.k_momentum,
+    );
+    let level3 = HqpLevel::equalities(
+        WBC_HQP_LEVELS[2],
+        t3.build(6, n),
+        (0..6).map(|i| hdes[i] - t.bg[i]).collect(),
+    );
 
     // 4. Posture.
     let mut t4 = Triplets::default();
@@ -137,7 +162,8 @@ pub fn build_wbc_hqp(
             }
         }
     }
-    let hqp = Hqp::new(n, vec![level1, level2, level3, level4])?.with_hard_inequalities(tp.build(4 * nc, n), vec![0.0; 4 * nc])?;
+    let hqp = Hqp::new(n, vec![level1, level2, level3, level4])?
+        .with_hard_inequalities(tp.build(4 * nc, n), vec![0.0; 4 * nc])?;
     Ok(WbcHqp {
         hqp,
         layout: WbcHqpLayout { nv, nc },

@@ -107,9 +107,15 @@ impl BalanceReferences {
             )));
         }
         if let Some(i) = a.iter().position(|v| !v.is_finite()) {
-            return Err(ProblemError::invalid(format!("desired contact acceleration [{i}] is not finite")));
+            return Err(ProblemError::invalid(format!(
+                "desired contact acceleration [{i}] is not finite"
+            )));
         }
-        Ok(jdot_v.iter().enumerate().map(|(i, v)| a.get(i).copied().unwrap_or(0.0) - v).collect())
+        Ok(jdot_v
+            .iter()
+            .enumerate()
+            .map(|(i, v)| a.get(i).copied().unwrap_or(0.0) - v)
+            .collect())
     }
 }
 
@@ -186,11 +192,25 @@ pub(crate) struct BalanceTerms {
 
 impl BalanceTerms {
     /// M, h, the contact Jacobian and J̇q̇ of the contacts in `contacts`, A_G, b_G, h_G, COM.
-    pub fn compute(model: &Model, data: &mut Data, state: &RobotState, contacts: &ContactSet, need_mass: bool) -> Result<Self, ProblemError> {
+    pub fn compute(
+        model: &Model,
+        data: &mut Data,
+        state: &RobotState,
+        contacts: &ContactSet,
+        need_mass: bool,
+    ) -> Result<Self, ProblemError> {
         state.validate(model)?;
         let (q, v) = (&state.q, &state.v);
-        let m = if need_mass { crba(model, data, q)?.clone() } else { DMatrix::zeros(0, 0) };
-        let h = if need_mass { nonlinear_effects(model, data, q, v)?.clone() } else { DVector::zeros(0) };
+        let m = if need_mass {
+            crba(model, data, q)?.clone()
+        } else {
+            DMatrix::zeros(0, 0)
+        };
+        let h = if need_mass {
+            nonlinear_effects(model, data, q, v)?.clone()
+        } else {
+            DVector::zeros(0)
+        };
         contact_kinematics(model, data, q, v)?;
         let nc = contacts.len();
         let nv = model.nv();
@@ -200,10 +220,15 @@ impl BalanceTerms {
         for (c, contact) in contacts.contacts.iter().enumerate() {
             let p = contact.point;
             if p >= model.contact_points().len() {
-                return Err(ProblemError::invalid(format!("contact point index {p} out of range")));
+                return Err(ProblemError::invalid(format!(
+                    "contact point index {p} out of range"
+                )));
             }
-            j.rows_mut(3 * c, 3).copy_from(&data.contact_jacobian.rows(3 * p, 3));
-            jdot_v.rows_mut(3 * c, 3).copy_from(&data.contact_bias.rows(3 * p, 3));
+            j.rows_mut(3 * c, 3)
+                .copy_from(&data.contact_jacobian.rows(3 * p, 3));
+            jdot_v
+                .rows_mut(3 * c, 3)
+                .copy_from(&data.contact_bias.rows(3 * p, 3));
             positions.push(data.contact_positions[p]);
         }
         let (ag, bg) = centroidal_dynamics(model, data, q, v)?;
@@ -227,7 +252,14 @@ impl BalanceTerms {
     }
 
     /// ḣ_des of (3.26): [−k_G k; m k_p (r_d − r) − k_v l].
-    pub fn momentum_rate_reference(&self, mass: f64, com_ref: &Vector3<f64>, kp: f64, kv: f64, kg: f64) -> DVector<f64> {
+    pub fn momentum_rate_reference(
+        &self,
+        mass: f64,
+        com_ref: &Vector3<f64>,
+        kp: f64,
+        kv: f64,
+        kg: f64,
+    ) -> DVector<f64> {
         let mut out = DVector::zeros(6);
         for i in 0..3 {
             out[i] = -kg * self.hg[i];
@@ -241,16 +273,25 @@ impl BalanceTerms {
 /// the base (so that joint angles and rates align, q[7 + i] ↔ v[6 + i]).
 pub(crate) fn check_floating(model: &Model) -> Result<usize, ProblemError> {
     if !model.is_floating_base() {
-        return Err(ProblemError::invalid("balance formulations need a floating-base model"));
+        return Err(ProblemError::invalid(
+            "balance formulations need a floating-base model",
+        ));
     }
     if model.nq() != model.nv() + 1 {
-        return Err(ProblemError::invalid("only revolute joints are supported after the base"));
+        return Err(ProblemError::invalid(
+            "only revolute joints are supported after the base",
+        ));
     }
     Ok(model.nv() - 6)
 }
 
 /// The posture acceleration of (3.27) on the joints: k_p (q_d − q) − k_v q̇.
-pub(crate) fn posture_reference(state: &RobotState, posture: &[f64], kp: f64, kv: f64) -> Result<Vec<f64>, ProblemError> {
+pub(crate) fn posture_reference(
+    state: &RobotState,
+    posture: &[f64],
+    kp: f64,
+    kv: f64,
+) -> Result<Vec<f64>, ProblemError> {
     let qa = state.joint_angles();
     if posture.len() != qa.len() {
         return Err(ProblemError::invalid(format!(
@@ -260,7 +301,9 @@ pub(crate) fn posture_reference(state: &RobotState, posture: &[f64], kp: f64, kv
         )));
     }
     if let Some(i) = posture.iter().position(|v| !v.is_finite()) {
-        return Err(ProblemError::invalid(format!("posture reference [{i}] is not finite")));
+        return Err(ProblemError::invalid(format!(
+            "posture reference [{i}] is not finite"
+        )));
     }
     Ok(qa
         .iter()
@@ -298,12 +341,18 @@ pub fn build_wbc_qp(
     let rg = 4 * nc;
 
     // Task matrices on the core variables (unweighted), kept for analysis.
-    let body_of_contact: Vec<usize> = contacts.contacts.iter().map(|c| model.contact_points()[c.point].body).collect();
+    let body_of_contact: Vec<usize> = contacts
+        .contacts
+        .iter()
+        .map(|c| model.contact_points()[c.point].body)
+        .collect();
     let mut t1 = Triplets::default();
     t1.dense(0, qdd, &t.m, 1.0, |i, k| structure.mass_entry(i, k));
     t1.identity(6, tau, na, -1.0);
     let jt = t.j.transpose();
-    t1.dense(0, lambda, &jt, -1.0, |k, r| structure.moves(body_of_contact[r / 3], k));
+    t1.dense(0, lambda, &jt, -1.0, |k, r| {
+        structure.moves(body_of_contact[r / 3], k)
+    });
     t1.identity(nv, lambda, 3 * nc, 1.0);
     for (c, contact) in contacts.contacts.iter().enumerate() {
         let w = contact.basis();
@@ -315,7 +364,9 @@ pub fn build_wbc_qp(
     }
     let a1 = t1.build(r1, n_core);
     let mut t2 = Triplets::default();
-    t2.dense(0, qdd, &t.j, 1.0, |r, k| structure.moves(body_of_contact[r / 3], k));
+    t2.dense(0, qdd, &t.j, 1.0, |r, k| {
+        structure.moves(body_of_contact[r / 3], k)
+    });
     let a2 = t2.build(r2, n_core);
     let mut t3 = Triplets::default();
     t3.dense(0, qdd, &t.ag, 1.0, |_, _| true);
@@ -332,7 +383,13 @@ pub fn build_wbc_qp(
     b.extend(t.h.iter().map(|v| -w1 * v));
     b.extend(std::iter::repeat_n(0.0, 3 * nc));
     b.extend(refs.contact_rhs(&t.jdot_v)?.iter().map(|v| w2 * v));
-    let hdes = t.momentum_rate_reference(model.mass(), &refs.com, params.kp_com, params.kv_com, params.k_momentum);
+    let hdes = t.momentum_rate_reference(
+        model.mass(),
+        &refs.com,
+        params.kp_com,
+        params.kv_com,
+        params.k_momentum,
+    );
     b.extend((0..6).map(|i| w3 * (hdes[i] - t.bg[i])));
     let qdd_des = posture_reference(state, &refs.posture, params.kp_posture, params.kv_posture)?;
     b.extend(qdd_des.iter().map(|v| w4 * v));

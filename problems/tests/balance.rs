@@ -15,7 +15,15 @@ fn wbc_qp_has_the_thesis_dimensions() {
     let mut data = Data::new(&model);
     let contacts = ContactSet::flat(&model, Feet::Both, 0.8).unwrap();
     let refs = BalanceReferences::initial(&model).unwrap();
-    let w = build_wbc_qp(&model, &mut data, &RobotState::initial(&model), &contacts, &refs, &WbcQpParams::default()).unwrap();
+    let w = build_wbc_qp(
+        &model,
+        &mut data,
+        &RobotState::initial(&model),
+        &contacts,
+        &refs,
+        &WbcQpParams::default(),
+    )
+    .unwrap();
     assert_eq!(w.layout.n_core, 98);
     assert_eq!(w.layout.task_rows, [48, 24, 6, 18]);
     assert_eq!(w.qp.n(), 354);
@@ -30,10 +38,20 @@ fn wbc_qp_has_the_thesis_dimensions() {
     assert_eq!(p.rank_deficiency, 13);
     let a2 = &w.tasks[1].1;
     // Foot 1's rows (0..12) have no entry in leg 2's columns (velocity indices 11..16).
-    assert!(a2.iter().all(|(r, c, _)| !(r < 12 && (11..16).contains(&c))));
+    assert!(a2
+        .iter()
+        .all(|(r, c, _)| !(r < 12 && (11..16).contains(&c))));
     // Single support: 4 contacts.
     let one = ContactSet::flat(&model, Feet::Foot1, 0.8).unwrap();
-    let w1 = build_wbc_qp(&model, &mut data, &RobotState::initial(&model), &one, &refs, &WbcQpParams::default()).unwrap();
+    let w1 = build_wbc_qp(
+        &model,
+        &mut data,
+        &RobotState::initial(&model),
+        &one,
+        &refs,
+        &WbcQpParams::default(),
+    )
+    .unwrap();
     assert_eq!(w1.layout.n_core, 24 + 18 + 12 + 16);
 }
 
@@ -44,16 +62,30 @@ fn the_solved_wbc_qp_obeys_the_dynamics_and_the_friction_pyramid() {
     let contacts = ContactSet::flat(&model, Feet::Both, 0.8).unwrap();
     let refs = BalanceReferences::initial(&model).unwrap();
     let state = RobotState::initial(&model);
-    let w = build_wbc_qp(&model, &mut data, &state, &contacts, &refs, &WbcQpParams::default()).unwrap();
+    let w = build_wbc_qp(
+        &model,
+        &mut data,
+        &state,
+        &contacts,
+        &refs,
+        &WbcQpParams::default(),
+    )
+    .unwrap();
     for solver in ["dr-ipm", "clarabel"] {
-        let s = solve_once(solver_by_name(solver).unwrap(), &w.qp, &Settings::for_profile(ToleranceProfile::High));
+        let s = solve_once(
+            solver_by_name(solver).unwrap(),
+            &w.qp,
+            &Settings::for_profile(ToleranceProfile::High),
+        );
         assert_eq!(s.status, Status::Solved, "{solver}");
         let l = &w.layout;
         let qdd = DVector::from_column_slice(l.accelerations(&s.x));
         let tau = l.torques(&s.x);
         let lambda = l.forces(&s.x);
         let m = crba(&model, &mut data, &state.q).unwrap().clone();
-        let h = nonlinear_effects(&model, &mut data, &state.q, &state.v).unwrap().clone();
+        let h = nonlinear_effects(&model, &mut data, &state.q, &state.v)
+            .unwrap()
+            .clone();
         dynamics::contact_kinematics(&model, &mut data, &state.q, &state.v).unwrap();
         let j: DMatrix<f64> = data.contact_jacobian.clone();
         let mut rhs = j.transpose() * DVector::from_column_slice(lambda);
@@ -68,7 +100,10 @@ fn the_solved_wbc_qp_obeys_the_dynamics_and_the_friction_pyramid() {
         }
         // Standing still: the feet carry the weight.
         let fy: f64 = (0..8).map(|c| lambda[3 * c + 1]).sum();
-        assert!((fy - model.mass() * 9.81).abs() < 1.0, "{solver}: vertical force {fy}");
+        assert!(
+            (fy - model.mass() * 9.81).abs() < 1.0,
+            "{solver}: vertical force {fy}"
+        );
     }
 }
 
@@ -79,15 +114,29 @@ fn wbc_hqp_solutions_give_consistent_torques() {
     let contacts = ContactSet::flat(&model, Feet::Both, 0.6).unwrap();
     let refs = BalanceReferences::initial(&model).unwrap();
     let state = RobotState::initial(&model);
-    let w = build_wbc_hqp(&model, &mut data, &state, &contacts, &refs, &WbcHqpParams::default()).unwrap();
+    let w = build_wbc_hqp(
+        &model,
+        &mut data,
+        &state,
+        &contacts,
+        &refs,
+        &WbcHqpParams::default(),
+    )
+    .unwrap();
     assert_eq!(w.hqp.n(), 24 + 24);
     let names: Vec<&str> = w.hqp.levels().iter().map(|l| l.name.as_str()).collect();
     assert_eq!(names, WBC_HQP_LEVELS);
     assert_eq!(w.hqp.hard_h().len(), 32);
-    let sol = HqpCascade::new("dr-ipm", Settings::for_profile(ToleranceProfile::High)).unwrap().solve(&w.hqp);
+    let sol = HqpCascade::new("dr-ipm", Settings::for_profile(ToleranceProfile::High))
+        .unwrap()
+        .solve(&w.hqp);
     assert_eq!(sol.status, Status::Solved, "{:?}", sol.levels);
     // Levels 1 and 2 are met exactly at the nominal posture.
-    assert!(sol.levels[0].violation < 1e-10 && sol.levels[1].violation < 1e-10, "{:?}", sol.levels);
+    assert!(
+        sol.levels[0].violation < 1e-10 && sol.levels[1].violation < 1e-10,
+        "{:?}",
+        sol.levels
+    );
     let (tau, base) = torques_from_solution(&model, &mut data, &state, &contacts, &sol.x).unwrap();
     assert_eq!(tau.len(), 18);
     // The unactuated base needs no wrench: the centroidal dynamics were met.

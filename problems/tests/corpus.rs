@@ -66,7 +66,11 @@ fn damaged_and_truncated_files_give_clear_errors() {
     assert!(e.contains("truncated or damaged"), "{e}");
     // A changed number that still parses: the checksum catches it.
     let i = text.find("\"time\":0.0").expect("time field");
-    let damaged = format!("{}\"time\":0.5{}", &text[..i], &text[i + "\"time\":0.0".len()..]);
+    let damaged = format!(
+        "{}\"time\":0.5{}",
+        &text[..i],
+        &text[i + "\"time\":0.0".len()..]
+    );
     std::fs::write(&path, damaged).unwrap();
     let e = Instance::load(&path).unwrap_err().to_string();
     assert!(e.contains("checksum mismatch"), "{e}");
@@ -88,7 +92,9 @@ fn exported_npz_files_read_back() {
         seed: 3,
     })
     .unwrap();
-    let Problem::Qp(qp) = &insts[0].problem else { panic!("wbc-qp is a QP") };
+    let Problem::Qp(qp) = &insts[0].problem else {
+        panic!("wbc-qp is a QP")
+    };
     let dir = tmp("npz");
     let path = dir.join("x.npz");
     export_qp(qp, &path).unwrap();
@@ -106,7 +112,13 @@ fn exported_npz_files_read_back() {
 fn singular_classes_have_the_properties_they_are_named_for() {
     let insts = generate(&opts(Family::WbcHqp, 6)).unwrap();
     let get = |class: &str, k: usize| insts.iter().filter(|i| i.class == class).nth(k).unwrap();
-    let prop = |i: &Instance, task: &str| i.properties.iter().find(|p| p.name == task).unwrap().clone();
+    let prop = |i: &Instance, task: &str| {
+        i.properties
+            .iter()
+            .find(|p| p.name == task)
+            .unwrap()
+            .clone()
+    };
     // Four points per rigid foot, both feet: 24 rows of rank 11.
     let rc = prop(get("redundant-contacts", 0), "contact-acceleration");
     assert_eq!((rc.rows, rc.rank, rc.rank_deficiency), (24, 11, 13));
@@ -115,13 +127,23 @@ fn singular_classes_have_the_properties_they_are_named_for() {
     let nd = prop(get("near-duplicate-rows", 0), "contact-acceleration");
     assert_eq!((nd.rows, nd.rank, nd.rank_deficiency), (48, 11, 37));
     // Shrinking the feet sweeps the conditioning upward.
-    let c0 = prop(get("ill-conditioned", 0), "contact-acceleration").condition_on_range.unwrap();
-    let c5 = prop(get("ill-conditioned", 5), "contact-acceleration").condition_on_range.unwrap_or(f64::INFINITY);
+    let c0 = prop(get("ill-conditioned", 0), "contact-acceleration")
+        .condition_on_range
+        .unwrap();
+    let c5 = prop(get("ill-conditioned", 5), "contact-acceleration")
+        .condition_on_range
+        .unwrap_or(f64::INFINITY);
     assert!(c5 > 1e3 * c0, "{c0} → {c5}");
     // Straight knees: each 5-joint leg maps onto its foot's motion with rank 5 at the nominal
     // posture, 4 with the knee straight (no first-order change of leg length).
     let nominal = prop(get("redundant-contacts", 0), "contact-joint-jacobian");
     let ks = prop(get("kinematic-singularity", 0), "contact-joint-jacobian");
     assert_eq!((nominal.rank, ks.rank), (10, 8), "{nominal:?} {ks:?}");
-    assert!(generate(&GenerateOptions { family: Family::PlanQp, classes: vec![StackClass::NearDuplicateRows], count: 1, seed: 0 }).is_err());
+    assert!(generate(&GenerateOptions {
+        family: Family::PlanQp,
+        classes: vec![StackClass::NearDuplicateRows],
+        count: 1,
+        seed: 0
+    })
+    .is_err());
 }

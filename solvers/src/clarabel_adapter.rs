@@ -6,8 +6,7 @@
 
 use clarabel::algebra::CscMatrix as ClCsc;
 use clarabel::solver::{
-    DefaultSettings, DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus,
-    SupportedConeT,
+    DefaultSettings, DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus, SupportedConeT,
 };
 
 use crate::stacking::{scatter_duals, stack, Row};
@@ -26,7 +25,13 @@ struct State {
 }
 
 fn to_clarabel(m: &CscMatrix) -> ClCsc<f64> {
-    ClCsc::new(m.nrows(), m.ncols(), m.col_ptr().to_vec(), m.row_idx().to_vec(), m.values().to_vec())
+    ClCsc::new(
+        m.nrows(),
+        m.ncols(),
+        m.col_ptr().to_vec(),
+        m.row_idx().to_vec(),
+        m.values().to_vec(),
+    )
 }
 
 /// Rows and right-hand sides of the stacked problem, and the size of its zero cone.
@@ -71,7 +76,9 @@ fn settings_for(common: &Settings) -> Result<DefaultSettings<f64>, SolverError> 
     let mut b = DefaultSettingsBuilder::<f64>::default();
     b.verbose(common.verbose);
     if let Some(eps) = common.eps_abs {
-        b.tol_feas(eps).tol_gap_abs(eps).tol_gap_rel(common.eps_rel.unwrap_or(0.0));
+        b.tol_feas(eps)
+            .tol_gap_abs(eps)
+            .tol_gap_rel(common.eps_rel.unwrap_or(0.0));
         // Clarabel's infeasibility and KKT-ratio tests at the same scale.
         b.tol_ktratio(defaults.tol_ktratio.min(eps.max(1e-12)));
     }
@@ -81,7 +88,8 @@ fn settings_for(common: &Settings) -> Result<DefaultSettings<f64>, SolverError> 
     if let Some(t) = common.time_limit {
         b.time_limit(t.as_secs_f64());
     }
-    b.build().map_err(|e| SolverError::InvalidSettings(e.to_string()))
+    b.build()
+        .map_err(|e| SolverError::InvalidSettings(e.to_string()))
 }
 
 impl Solver for ClarabelSolver {
@@ -102,8 +110,15 @@ impl Solver for ClarabelSolver {
         if rows.len() > zero {
             cones.push(SupportedConeT::NonnegativeConeT(rows.len() - zero));
         }
-        let solver = DefaultSolver::new(&p, qp.q(), &to_clarabel(&c), &d, &cones, settings_for(settings)?)
-            .map_err(|e| SolverError::SetupFailed(format!("clarabel: {e}")))?;
+        let solver = DefaultSolver::new(
+            &p,
+            qp.q(),
+            &to_clarabel(&c),
+            &d,
+            &cones,
+            settings_for(settings)?,
+        )
+        .map_err(|e| SolverError::SetupFailed(format!("clarabel: {e}")))?;
         self.state = Some(State {
             qp: qp.clone(),
             rows,
@@ -154,7 +169,8 @@ impl Solver for ClarabelSolver {
             x: sol.x.clone(),
             status: Some(status),
             iterations: sol.iterations,
-            message: (status == Status::NumericalError).then(|| format!("clarabel: {:?}", sol.status)),
+            message: (status == Status::NumericalError)
+                .then(|| format!("clarabel: {:?}", sol.status)),
             ..SolverOutput::default()
         };
         scatter_duals(&state.qp, &state.rows, &sol.z, &mut out);

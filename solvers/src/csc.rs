@@ -271,7 +271,8 @@ impl CscMatrix {
     /// Iterates over `(row, col, value)` of the stored entries, column by column.
     pub fn iter(&self) -> impl Iterator<Item = (usize, usize, f64)> + '_ {
         (0..self.ncols).flat_map(move |j| {
-            (self.col_ptr[j]..self.col_ptr[j + 1]).map(move |p| (self.row_idx[p], j, self.values[p]))
+            (self.col_ptr[j]..self.col_ptr[j + 1])
+                .map(move |p| (self.row_idx[p], j, self.values[p]))
         })
     }
 

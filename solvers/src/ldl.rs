@@ -194,7 +194,10 @@ impl SparseLdl {
         )
         .map_err(|e| format!("symbolic analysis failed: {e:?}"))?;
         let req = StackReq::any_of(&[
-            symbolic.factorize_numeric_ldlt_scratch::<f64>(Par::Seq, Spec::<LdltParams, f64>::default()),
+            symbolic.factorize_numeric_ldlt_scratch::<f64>(
+                Par::Seq,
+                Spec::<LdltParams, f64>::default(),
+            ),
             symbolic.solve_in_place_scratch::<f64>(1, Par::Seq),
         ]);
         let signs = perm.iter().map(|&old| signs[old]).collect();
@@ -218,7 +221,13 @@ impl SparseLdl {
             self.values[self.scatter[k]] = v;
         }
         let a = SparseColMatRef::new(
-            SymbolicSparseColMatRef::new_checked(self.n, self.n, &self.col_ptr, None, &self.row_idx),
+            SymbolicSparseColMatRef::new_checked(
+                self.n,
+                self.n,
+                &self.col_ptr,
+                None,
+                &self.row_idx,
+            ),
             &self.values,
         );
         self.symbolic
@@ -367,8 +376,14 @@ mod tests {
         full.mul_add(1.0, &x_true, &mut b);
         for backend in [LdlBackend::Sparse, LdlBackend::Dense] {
             let mut ldl = Ldl::new(&upper, &signs, backend).unwrap();
-            ldl.factorize(upper.values(), PivotRegularization { epsilon: 1e-13, delta: 1e-7 })
-                .unwrap();
+            ldl.factorize(
+                upper.values(),
+                PivotRegularization {
+                    epsilon: 1e-13,
+                    delta: 1e-7,
+                },
+            )
+            .unwrap();
             let mut x = b.clone();
             ldl.solve_in_place(&mut x);
             for (a, e) in x.iter().zip(&x_true) {
@@ -376,8 +391,14 @@ mod tests {
             }
             // Refactor with new values on the same pattern.
             let doubled: Vec<f64> = upper.values().iter().map(|v| 2.0 * v).collect();
-            ldl.factorize(&doubled, PivotRegularization { epsilon: 1e-13, delta: 1e-7 })
-                .unwrap();
+            ldl.factorize(
+                &doubled,
+                PivotRegularization {
+                    epsilon: 1e-13,
+                    delta: 1e-7,
+                },
+            )
+            .unwrap();
             let mut x = b.clone();
             ldl.solve_in_place(&mut x);
             for (a, e) in x.iter().zip(&x_true) {

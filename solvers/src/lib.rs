@@ -34,7 +34,9 @@ mod solution;
 mod solver;
 mod stacking;
 
-pub use active_set::{ActiveConstraint, ActiveSetSettings, ActiveSetSolver, AntiCycling, KktUpdate};
+pub use active_set::{
+    ActiveConstraint, ActiveSetSettings, ActiveSetSolver, AntiCycling, KktUpdate,
+};
 pub use admm::{AdmmSettings, AdmmSolver};
 pub use clarabel_adapter::ClarabelSolver;
 pub use csc::CscMatrix;

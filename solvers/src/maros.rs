@@ -112,7 +112,9 @@ pub fn load(path: &Path) -> Result<MarosProblem, MarosError> {
         None => 0.0,
     };
     if !offset.is_finite() {
-        return Err(invalid(format!("the objective constant r = {offset} is not finite")));
+        return Err(invalid(format!(
+            "the objective constant r = {offset} is not finite"
+        )));
     }
     let n = mat.scalar("n")?;
     let m = mat.scalar("m")?;
@@ -147,7 +149,9 @@ pub fn load(path: &Path) -> Result<MarosProblem, MarosError> {
         let cols = &at.row_idx()[at.col_ptr()[i]..at.col_ptr()[i + 1]];
         let vals = &at.values()[at.col_ptr()[i]..at.col_ptr()[i + 1]];
         if cols != [i - mc] || vals != [1.0] {
-            return Err(invalid(format!("row {i} of A is not a row of the identity")));
+            return Err(invalid(format!(
+                "row {i} of A is not a row of the identity"
+            )));
         }
     }
     let lb = l[mc..].to_vec();
@@ -157,7 +161,10 @@ pub fn load(path: &Path) -> Result<MarosProblem, MarosError> {
     let a_eq = a.select_rows(&eq_rows, &vec![1.0; eq_rows.len()]);
     let b: Vec<f64> = eq_rows.iter().map(|&i| u[i]).collect();
     if let Some(i) = b.iter().position(|v| !v.is_finite()) {
-        return Err(invalid(format!("equality row {} has an infinite right-hand side", eq_rows[i])));
+        return Err(invalid(format!(
+            "equality row {} has an infinite right-hand side",
+            eq_rows[i]
+        )));
     }
     // G = [C; −C], h = [u; −l], finite h only.
     let mut g_rows = Vec::new();

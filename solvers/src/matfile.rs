@@ -109,7 +109,9 @@ impl<'a> Reader<'a> {
             .pos
             .checked_add(n)
             .filter(|&e| e <= self.buf.len())
-            .ok_or_else(|| MatError::Truncated(format!("{what} needs {n} bytes at offset {}", self.pos)))?;
+            .ok_or_else(|| {
+                MatError::Truncated(format!("{what} needs {n} bytes at offset {}", self.pos))
+            })?;
         let s = &self.buf[self.pos..end];
         self.pos = end;
         Ok(s)
@@ -197,7 +199,9 @@ fn indices(ty: u32, data: &[u8], big_endian: bool, what: &str) -> Result<Vec<usi
             if v >= 0.0 && v.fract() == 0.0 && v < usize::MAX as f64 {
                 Ok(v as usize)
             } else {
-                Err(MatError::Malformed(format!("{what} holds the invalid index {v}")))
+                Err(MatError::Malformed(format!(
+                    "{what} holds the invalid index {v}"
+                )))
             }
         })
         .collect()
@@ -266,7 +270,9 @@ fn matrix(body: &[u8], big_endian: bool) -> Result<(String, MatArray), MatError>
         let mut col_of = Vec::with_capacity(nnz);
         for j in 0..cols {
             if jc[j] > jc[j + 1] || jc[j + 1] > nnz {
-                return Err(MatError::Malformed(format!("sparse {name}: column pointers decrease")));
+                return Err(MatError::Malformed(format!(
+                    "sparse {name}: column pointers decrease"
+                )));
             }
             col_of.extend(std::iter::repeat_n(j, jc[j + 1] - jc[j]));
         }
@@ -298,7 +304,10 @@ impl MatFile {
     /// Parses the bytes of a MAT file.
     pub fn parse(bytes: &[u8]) -> Result<Self, MatError> {
         if bytes.len() < 128 {
-            return Err(MatError::NotMat(format!("{} bytes, shorter than the header", bytes.len())));
+            return Err(MatError::NotMat(format!(
+                "{} bytes, shorter than the header",
+                bytes.len()
+            )));
         }
         let big_endian = match &bytes[126..128] {
             b"IM" => false,
@@ -306,7 +315,9 @@ impl MatFile {
             other => return Err(MatError::NotMat(format!("endian indicator {other:?}"))),
         };
         if !bytes.starts_with(b"MATLAB 5.0") {
-            return Err(MatError::NotMat("header text does not start with \"MATLAB 5.0\"".into()));
+            return Err(MatError::NotMat(
+                "header text does not start with \"MATLAB 5.0\"".into(),
+            ));
         }
         let mut r = Reader {
             buf: bytes,
@@ -347,7 +358,10 @@ impl MatFile {
 
     /// The variable called `name`.
     pub fn get(&self, name: &str) -> Option<&MatArray> {
-        self.variables.iter().find(|(n, _)| n == name).map(|(_, a)| a)
+        self.variables
+            .iter()
+            .find(|(n, _)| n == name)
+            .map(|(_, a)| a)
     }
 
     /// A numeric variable as a vector (any shape, column-major), or an error.
@@ -442,7 +456,10 @@ mod tests {
         let dims: Vec<u8> = [2i32, 1].iter().flat_map(|d| d.to_le_bytes()).collect();
         push(&mut body, MI_INT32, &dims);
         push(&mut body, MI_INT8, b"v");
-        let vals: Vec<u8> = [1.5f64, -2.0].iter().flat_map(|d| d.to_le_bytes()).collect();
+        let vals: Vec<u8> = [1.5f64, -2.0]
+            .iter()
+            .flat_map(|d| d.to_le_bytes())
+            .collect();
         push(&mut body, MI_DOUBLE, &vals);
         f.extend_from_slice(&MI_MATRIX.to_le_bytes());
         f.extend_from_slice(&(body.len() as u32).to_le_bytes());
@@ -462,7 +479,10 @@ mod tests {
     fn every_truncation_is_an_error_not_a_panic() {
         let f = tiny();
         for len in 0..128 {
-            assert!(matches!(MatFile::parse(&f[..len]), Err(MatError::NotMat(_))));
+            assert!(matches!(
+                MatFile::parse(&f[..len]),
+                Err(MatError::NotMat(_))
+            ));
         }
         assert!(MatFile::parse(&f[..128]).unwrap().variables.is_empty());
         for len in 129..f.len() {

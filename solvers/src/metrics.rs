@@ -146,11 +146,17 @@ impl MetricsWork {
         }
         let mut primal: f64 = 0.0;
         // Equalities.
-        self.eq.iter_mut().zip(qp.b()).for_each(|(ri, bi)| *ri = -bi);
+        self.eq
+            .iter_mut()
+            .zip(qp.b())
+            .for_each(|(ri, bi)| *ri = -bi);
         qp.a().mul_add(1.0, x, &mut self.eq);
         primal = self.eq.iter().fold(primal, |m, v| m.max(v.abs()));
         // Inequalities.
-        self.ineq.iter_mut().zip(qp.h()).for_each(|(ri, hi)| *ri = -hi);
+        self.ineq
+            .iter_mut()
+            .zip(qp.h())
+            .for_each(|(ri, hi)| *ri = -hi);
         qp.g().mul_add(1.0, x, &mut self.ineq);
         for (r, &h) in self.ineq.iter().zip(qp.h()) {
             if h.is_finite() {
@@ -247,6 +253,9 @@ mod tests {
         assert!(ToleranceProfile::High.success(Status::Solved, &m));
         assert!(!ToleranceProfile::High.success(Status::MaxIterations, &m));
         // Wrong lengths: no metrics.
-        assert_eq!(compute_metrics(&qp, &[1.0, 2.0], &[], &[], &[1.0]).primal_residual, f64::INFINITY);
+        assert_eq!(
+            compute_metrics(&qp, &[1.0, 2.0], &[], &[], &[1.0]).primal_residual,
+            f64::INFINITY
+        );
     }
 }

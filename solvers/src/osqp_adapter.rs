@@ -131,7 +131,9 @@ impl Solver for OsqpSolver {
         let Some(x) = start.x.as_ref().filter(|x| x.len() == qp.n()) else {
             return false;
         };
-        let pick = |v: &Option<Vec<f64>>, i: usize| v.as_ref().and_then(|v| v.get(i).copied()).unwrap_or(0.0);
+        let pick = |v: &Option<Vec<f64>>, i: usize| {
+            v.as_ref().and_then(|v| v.get(i).copied()).unwrap_or(0.0)
+        };
         let y = state
             .rows
             .iter()
@@ -196,7 +198,13 @@ impl Solver for OsqpSolver {
 }
 
 impl State {
-    fn problem_update(&mut self, qp: &Qp, c: &CscMatrix, l: &[f64], u: &[f64]) -> Result<(), SolverError> {
+    fn problem_update(
+        &mut self,
+        qp: &Qp,
+        c: &CscMatrix,
+        l: &[f64],
+        u: &[f64],
+    ) -> Result<(), SolverError> {
         self.problem.update_lin_cost(qp.q());
         self.problem.update_bounds(l, u);
         self.problem

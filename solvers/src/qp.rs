@@ -168,8 +168,12 @@ impl QpBuilder {
     /// Checks every rule of [`Qp`] and returns the problem, or the first violation.
     pub fn build(self) -> Result<Qp, QpError> {
         let n = self.p.ncols();
-        let (g, h) = self.g.unwrap_or_else(|| (CscMatrix::zeros(0, n), Vec::new()));
-        let (a, b) = self.a.unwrap_or_else(|| (CscMatrix::zeros(0, n), Vec::new()));
+        let (g, h) = self
+            .g
+            .unwrap_or_else(|| (CscMatrix::zeros(0, n), Vec::new()));
+        let (a, b) = self
+            .a
+            .unwrap_or_else(|| (CscMatrix::zeros(0, n), Vec::new()));
         let qp = Qp {
             lb: self.lb.unwrap_or_else(|| vec![f64::NEG_INFINITY; n]),
             ub: self.ub.unwrap_or_else(|| vec![f64::INFINITY; n]),
@@ -212,13 +216,21 @@ impl Qp {
             return dim(format!("G has {} columns, expected {n}", self.g.ncols()));
         }
         if self.h.len() != self.g.nrows() {
-            return dim(format!("h has {} entries, G has {} rows", self.h.len(), self.g.nrows()));
+            return dim(format!(
+                "h has {} entries, G has {} rows",
+                self.h.len(),
+                self.g.nrows()
+            ));
         }
         if self.a.ncols() != n {
             return dim(format!("A has {} columns, expected {n}", self.a.ncols()));
         }
         if self.b.len() != self.a.nrows() {
-            return dim(format!("b has {} entries, A has {} rows", self.b.len(), self.a.nrows()));
+            return dim(format!(
+                "b has {} entries, A has {} rows",
+                self.b.len(),
+                self.a.nrows()
+            ));
         }
         if self.lb.len() != n || self.ub.len() != n {
             return dim(format!(
@@ -238,13 +250,25 @@ impl Qp {
         };
         finite("q", &self.q)?;
         finite("b", &self.b)?;
-        if let Some(index) = self.h.iter().position(|&x| x.is_nan() || x == f64::NEG_INFINITY) {
+        if let Some(index) = self
+            .h
+            .iter()
+            .position(|&x| x.is_nan() || x == f64::NEG_INFINITY)
+        {
             return Err(QpError::NonFinite { what: "h", index });
         }
-        if let Some(index) = self.lb.iter().position(|&x| x.is_nan() || x == f64::INFINITY) {
+        if let Some(index) = self
+            .lb
+            .iter()
+            .position(|&x| x.is_nan() || x == f64::INFINITY)
+        {
             return Err(QpError::NonFinite { what: "lb", index });
         }
-        if let Some(index) = self.ub.iter().position(|&x| x.is_nan() || x == f64::NEG_INFINITY) {
+        if let Some(index) = self
+            .ub
+            .iter()
+            .position(|&x| x.is_nan() || x == f64::NEG_INFINITY)
+        {
             return Err(QpError::NonFinite { what: "ub", index });
         }
         for i in 0..n {
@@ -422,7 +446,9 @@ impl Qp {
         Vec<f64>,
         Vec<f64>,
     ) {
-        (self.p, self.q, self.g, self.h, self.a, self.b, self.lb, self.ub)
+        (
+            self.p, self.q, self.g, self.h, self.a, self.b, self.lb, self.ub,
+        )
     }
 }
 
@@ -447,7 +473,10 @@ mod tests {
     #[test]
     fn valid_problem_builds() {
         let qp = Qp::builder(p2(), vec![1.0, 1.0])
-            .inequalities(CscMatrix::from_dense(1, 2, &[1.0, 1.0]).unwrap(), vec![f64::INFINITY])
+            .inequalities(
+                CscMatrix::from_dense(1, 2, &[1.0, 1.0]).unwrap(),
+                vec![f64::INFINITY],
+            )
             .bounds(vec![0.0, f64::NEG_INFINITY], vec![1.0, f64::INFINITY])
             .build()
             .unwrap();
@@ -459,7 +488,10 @@ mod tests {
     #[test]
     fn json_round_trip_is_exact_and_validated() {
         let qp = Qp::builder(p2(), vec![0.1, 1.0 / 3.0])
-            .inequalities(CscMatrix::from_dense(2, 2, &[1.0, 1.0, 0.0, 1.0]).unwrap(), vec![f64::INFINITY, 2.5])
+            .inequalities(
+                CscMatrix::from_dense(2, 2, &[1.0, 1.0, 0.0, 1.0]).unwrap(),
+                vec![f64::INFINITY, 2.5],
+            )
             .bounds(vec![0.0, f64::NEG_INFINITY], vec![1.0, f64::INFINITY])
             .build()
             .unwrap();
@@ -468,7 +500,11 @@ mod tests {
         assert_eq!(back, qp);
         assert_eq!(serde_json::to_string(&back).unwrap(), text);
         // An asymmetric P, or a broken sparse matrix, is refused on reading.
-        let bad = text.replacen("\"values\":[2.0,1.0,1.0,2.0]", "\"values\":[2.0,1.0,0.5,2.0]", 1);
+        let bad = text.replacen(
+            "\"values\":[2.0,1.0,1.0,2.0]",
+            "\"values\":[2.0,1.0,0.5,2.0]",
+            1,
+        );
         assert_ne!(bad, text);
         assert!(serde_json::from_str::<Qp>(&bad).is_err());
         let broken = text.replacen("\"row_idx\":[0,1,0,1]", "\"row_idx\":[1,0,0,1]", 1);
@@ -479,11 +515,22 @@ mod tests {
     #[test]
     fn invalid_problems_are_errors() {
         let nan = Qp::builder(p2(), vec![f64::NAN, 1.0]).build();
-        assert!(matches!(nan, Err(QpError::NonFinite { what: "q", index: 0 })));
+        assert!(matches!(
+            nan,
+            Err(QpError::NonFinite {
+                what: "q",
+                index: 0
+            })
+        ));
         let dims = Qp::builder(p2(), vec![1.0]).build();
         assert!(matches!(dims, Err(QpError::DimensionMismatch(_))));
-        let inverted = Qp::builder(p2(), vec![0.0, 0.0]).bounds(vec![1.0, 0.0], vec![0.0, 1.0]).build();
-        assert!(matches!(inverted, Err(QpError::BoundsInverted { index: 0, .. })));
+        let inverted = Qp::builder(p2(), vec![0.0, 0.0])
+            .bounds(vec![1.0, 0.0], vec![0.0, 1.0])
+            .build();
+        assert!(matches!(
+            inverted,
+            Err(QpError::BoundsInverted { index: 0, .. })
+        ));
         let asym = CscMatrix::from_dense(2, 2, &[2.0, 1.0, 0.5, 2.0]).unwrap();
         assert!(matches!(
             Qp::builder(asym, vec![0.0, 0.0]).build(),
@@ -492,15 +539,27 @@ mod tests {
         let upper_only = CscMatrix::from_dense(2, 2, &[2.0, 1.0, 0.0, 2.0]).unwrap();
         assert!(Qp::builder(upper_only, vec![0.0, 0.0]).build().is_err());
         let g_inf = Qp::builder(p2(), vec![0.0, 0.0])
-            .inequalities(CscMatrix::from_dense(1, 2, &[1.0, f64::INFINITY]).unwrap(), vec![1.0])
+            .inequalities(
+                CscMatrix::from_dense(1, 2, &[1.0, f64::INFINITY]).unwrap(),
+                vec![1.0],
+            )
             .build();
         assert!(matches!(g_inf, Err(QpError::NonFinite { what: "G", .. })));
         let h_minus_inf = Qp::builder(p2(), vec![0.0, 0.0])
-            .inequalities(CscMatrix::from_dense(1, 2, &[1.0, 1.0]).unwrap(), vec![f64::NEG_INFINITY])
+            .inequalities(
+                CscMatrix::from_dense(1, 2, &[1.0, 1.0]).unwrap(),
+                vec![f64::NEG_INFINITY],
+            )
             .build();
-        assert!(matches!(h_minus_inf, Err(QpError::NonFinite { what: "h", .. })));
+        assert!(matches!(
+            h_minus_inf,
+            Err(QpError::NonFinite { what: "h", .. })
+        ));
         let a_cols = Qp::builder(p2(), vec![0.0, 0.0])
-            .equalities(CscMatrix::from_dense(1, 3, &[1.0, 1.0, 1.0]).unwrap(), vec![1.0])
+            .equalities(
+                CscMatrix::from_dense(1, 3, &[1.0, 1.0, 1.0]).unwrap(),
+                vec![1.0],
+            )
             .build();
         assert!(matches!(a_cols, Err(QpError::DimensionMismatch(_))));
     }

@@ -105,11 +105,15 @@ impl RandomQpSpec {
         let n = self.n;
         let x0: Vec<f64> = (0..n).map(|_| rng.normal()).collect();
         // P = M Mᵀ + ridge I (dense).
-        let m: Vec<f64> = (0..n * self.rank).map(|_| rng.normal() / (self.rank.max(1) as f64).sqrt()).collect();
+        let m: Vec<f64> = (0..n * self.rank)
+            .map(|_| rng.normal() / (self.rank.max(1) as f64).sqrt())
+            .collect();
         let mut p = vec![0.0; n * n];
         for i in 0..n {
             for j in 0..=i {
-                let mut v: f64 = (0..self.rank).map(|k| m[i * self.rank + k] * m[j * self.rank + k]).sum();
+                let mut v: f64 = (0..self.rank)
+                    .map(|k| m[i * self.rank + k] * m[j * self.rank + k])
+                    .sum();
                 if i == j {
                     v += self.ridge;
                 }
@@ -120,7 +124,13 @@ impl RandomQpSpec {
         let q: Vec<f64> = (0..n).map(|_| rng.normal()).collect();
         let sparse_row = |rng: &mut Rng| -> Vec<f64> {
             let mut r: Vec<f64> = (0..n)
-                .map(|_| if rng.uniform() < self.density { rng.normal() } else { 0.0 })
+                .map(|_| {
+                    if rng.uniform() < self.density {
+                        rng.normal()
+                    } else {
+                        0.0
+                    }
+                })
                 .collect();
             let k = rng.below(n);
             if r.iter().all(|v| *v == 0.0) {
@@ -134,8 +144,13 @@ impl RandomQpSpec {
             // A combination of two independent rows (or a multiple of one).
             let i = rng.below(self.n_eq);
             let j = rng.below(self.n_eq);
-            let (ci, cj) = (rng.range(0.5, 2.0), if i == j { 0.0 } else { rng.range(-1.0, 1.0) });
-            let row: Vec<f64> = (0..n).map(|k| ci * a_rows[i][k] + cj * a_rows[j][k]).collect();
+            let (ci, cj) = (
+                rng.range(0.5, 2.0),
+                if i == j { 0.0 } else { rng.range(-1.0, 1.0) },
+            );
+            let row: Vec<f64> = (0..n)
+                .map(|k| ci * a_rows[i][k] + cj * a_rows[j][k])
+                .collect();
             a_rows.push(row);
         }
         let dot = |r: &[f64], x: &[f64]| r.iter().zip(x).map(|(a, b)| a * b).sum::<f64>();
@@ -143,7 +158,14 @@ impl RandomQpSpec {
         let g_rows: Vec<Vec<f64>> = (0..self.n_ineq).map(|_| sparse_row(rng)).collect();
         let h: Vec<f64> = g_rows
             .iter()
-            .map(|r| dot(r, &x0) + if rng.uniform() < 0.5 { 0.0 } else { rng.range(0.0, 1.0) })
+            .map(|r| {
+                dot(r, &x0)
+                    + if rng.uniform() < 0.5 {
+                        0.0
+                    } else {
+                        rng.range(0.0, 1.0)
+                    }
+            })
             .collect();
         let all_bounded = self.rank < n || self.ridge <= 0.0;
         let mut lb = vec![f64::NEG_INFINITY; n];
@@ -170,14 +192,18 @@ mod tests {
 
     #[test]
     fn generator_is_deterministic_and_uniformish() {
-        let a: Vec<u64> = (0..5).map({
-            let mut r = Rng::new(7);
-            move |_| r.next_u64()
-        }).collect();
-        let b: Vec<u64> = (0..5).map({
-            let mut r = Rng::new(7);
-            move |_| r.next_u64()
-        }).collect();
+        let a: Vec<u64> = (0..5)
+            .map({
+                let mut r = Rng::new(7);
+                move |_| r.next_u64()
+            })
+            .collect();
+        let b: Vec<u64> = (0..5)
+            .map({
+                let mut r = Rng::new(7);
+                move |_| r.next_u64()
+            })
+            .collect();
         assert_eq!(a, b);
         let mut r = Rng::new(1);
         let mean = (0..10_000).map(|_| r.uniform()).sum::<f64>() / 10_000.0;
@@ -187,9 +213,18 @@ mod tests {
     #[test]
     fn random_problems_are_feasible_at_x0() {
         let mut rng = Rng::new(3);
-        for spec in [RandomQpSpec::strictly_convex(12), RandomQpSpec::semidefinite(12)] {
+        for spec in [
+            RandomQpSpec::strictly_convex(12),
+            RandomQpSpec::semidefinite(12),
+        ] {
             let (qp, x0) = spec.generate(&mut rng);
-            let m = crate::compute_metrics(&qp, &x0, &vec![0.0; qp.n_eq()], &vec![0.0; qp.n_ineq()], &vec![0.0; qp.n()]);
+            let m = crate::compute_metrics(
+                &qp,
+                &x0,
+                &vec![0.0; qp.n_eq()],
+                &vec![0.0; qp.n_ineq()],
+                &vec![0.0; qp.n()],
+            );
             assert!(m.primal_residual < 1e-12, "{}", m.primal_residual);
             assert_eq!(qp.n_eq(), spec.n_eq + spec.n_dependent);
         }

@@ -123,7 +123,9 @@ mod tests {
         let a0 = a.clone();
         let s = Scaling::equilibrate(&mut p, &mut q, &mut a, &mut g, 25);
         // Scaled entries equal the original ones times the scalings.
-        assert!((p.get(0, 0) - s.c * s.d[0] * p0.get(0, 0) * s.d[0]).abs() < 1e-9 * p.get(0, 0).abs());
+        assert!(
+            (p.get(0, 0) - s.c * s.d[0] * p0.get(0, 0) * s.d[0]).abs() < 1e-9 * p.get(0, 0).abs()
+        );
         assert!((a.get(0, 1) - s.e[0] * a0.get(0, 1) * s.d[1]).abs() < 1e-12);
         // Column norms of the scaled KKT (before the cost factor) are near one.
         for j in 0..2 {

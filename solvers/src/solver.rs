@@ -170,7 +170,13 @@ impl Runner {
         self.judge(qp, out, setup_time, solve_time)
     }
 
-    fn judge(&mut self, qp: &Qp, out: SolverOutput, setup_time: Duration, solve_time: Duration) -> Solution {
+    fn judge(
+        &mut self,
+        qp: &Qp,
+        out: SolverOutput,
+        setup_time: Duration,
+        solve_time: Duration,
+    ) -> Solution {
         let status = out.status.unwrap_or(Status::NumericalError);
         let metrics = self.work.evaluate(qp, &out.x, &out.y, &out.z, &out.z_box);
         Solution {

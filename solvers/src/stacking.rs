@@ -39,7 +39,8 @@ pub(crate) fn stack(qp: &Qp, rows: &[Row]) -> CscMatrix {
             }
         }
     }
-    CscMatrix::from_triplets(rows.len(), qp.n(), &ri, &ci, &vals).expect("stacked rows are in range")
+    CscMatrix::from_triplets(rows.len(), qp.n(), &ri, &ci, &vals)
+        .expect("stacked rows are in range")
 }
 
 /// Writes the multipliers `duals` of the stacked rows into `out.y`, `out.z` and `out.z_box`

@@ -3,8 +3,7 @@
 
 use solvers::random::{RandomQpSpec, Rng};
 use solvers::{
-    solve_once, solver_by_name, CscMatrix, Qp, Runner, Settings, Solution, Status,
-    ToleranceProfile,
+    solve_once, solver_by_name, CscMatrix, Qp, Runner, Settings, Solution, Status, ToleranceProfile,
 };
 
 const INF: f64 = f64::INFINITY;
@@ -119,9 +118,18 @@ fn hand_made_problems_are_solved_by_every_solver() {
                 s.metrics
             );
             for (a, e) in s.x.iter().zip(&case.x) {
-                assert!((a - e).abs() < tol, "{solver} on {}: x = {:?}", case.name, s.x);
+                assert!(
+                    (a - e).abs() < tol,
+                    "{solver} on {}: x = {:?}",
+                    case.name,
+                    s.x
+                );
             }
-            assert!((s.metrics.objective - case.objective).abs() < tol, "{solver} on {}", case.name);
+            assert!(
+                (s.metrics.objective - case.objective).abs() < tol,
+                "{solver} on {}",
+                case.name
+            );
         }
     }
 }
@@ -151,7 +159,10 @@ fn random_problems_agree_with_a_tight_clarabel_reference() {
     let mut rng = Rng::new(2026);
     let mut count = 0;
     for &n in &[5usize, 12, 30, 80, 200] {
-        for spec in [RandomQpSpec::strictly_convex(n), RandomQpSpec::semidefinite(n)] {
+        for spec in [
+            RandomQpSpec::strictly_convex(n),
+            RandomQpSpec::semidefinite(n),
+        ] {
             let (qp, _) = spec.generate(&mut rng);
             let reference = run("clarabel", &qp, ToleranceProfile::High);
             assert!(
@@ -170,7 +181,10 @@ fn random_problems_agree_with_a_tight_clarabel_reference() {
                 ipm.metrics,
                 ipm.message
             );
-            assert!((ipm.metrics.objective - f).abs() <= 1e-7 * (1.0 + f.abs()), "dr-ipm objective on n = {n}");
+            assert!(
+                (ipm.metrics.objective - f).abs() <= 1e-7 * (1.0 + f.abs()),
+                "dr-ipm objective on n = {n}"
+            );
             // OSQP does not test the duality gap: asked for 1e-6 it can end a little above it
             // on the gap, so it is asked for 1e-8 and judged at the mid profile.
             let mut tight = Settings::for_profile(ToleranceProfile::Mid);
@@ -183,7 +197,10 @@ fn random_problems_agree_with_a_tight_clarabel_reference() {
                 osqp.status,
                 osqp.metrics
             );
-            assert!((osqp.metrics.objective - f).abs() <= 1e-4 * (1.0 + f.abs()), "osqp objective on n = {n}");
+            assert!(
+                (osqp.metrics.objective - f).abs() <= 1e-4 * (1.0 + f.abs()),
+                "osqp objective on n = {n}"
+            );
             if spec.rank == n {
                 // Strictly convex: the minimiser is unique.
                 let scale = 1.0 + reference.x.iter().fold(0.0f64, |m, v| m.max(v.abs()));
@@ -247,7 +264,11 @@ fn invalid_settings_are_a_failed_solve_not_a_panic() {
     for name in solvers::SOLVER_NAMES {
         let s = solve_once(solver_by_name(name).unwrap(), &cases()[0].qp, &settings);
         assert_eq!(s.status, Status::NumericalError, "{name}");
-        assert!(s.message.as_deref().unwrap_or("").contains("eps_abs"), "{name}: {:?}", s.message);
+        assert!(
+            s.message.as_deref().unwrap_or("").contains("eps_abs"),
+            "{name}: {:?}",
+            s.message
+        );
     }
 }
 
@@ -256,15 +277,24 @@ fn a_sequence_with_one_pattern_reuses_the_setup() {
     // Same structure, drifting q: the runner calls `update`, and the answers stay right.
     let (qp0, _) = RandomQpSpec::strictly_convex(20).generate(&mut Rng::new(5));
     for name in solvers::SOLVER_NAMES {
-        let mut runner = Runner::new(solver_by_name(name).unwrap(), Settings::for_profile(ToleranceProfile::Mid));
+        let mut runner = Runner::new(
+            solver_by_name(name).unwrap(),
+            Settings::for_profile(ToleranceProfile::Mid),
+        );
         for k in 0..4 {
             let mut qp = qp0.clone();
             let q: Vec<f64> = qp0.q().iter().map(|v| v + 0.1 * k as f64).collect();
             qp.set_q(q).unwrap();
             let warm = runner.solve(&qp, None);
             let cold = run(name, &qp, ToleranceProfile::Mid);
-            assert!(ToleranceProfile::Mid.success(warm.status, &warm.metrics), "{name} step {k}");
-            assert!((warm.metrics.objective - cold.metrics.objective).abs() < 1e-4 * (1.0 + cold.metrics.objective.abs()));
+            assert!(
+                ToleranceProfile::Mid.success(warm.status, &warm.metrics),
+                "{name} step {k}"
+            );
+            assert!(
+                (warm.metrics.objective - cold.metrics.objective).abs()
+                    < 1e-4 * (1.0 + cold.metrics.objective.abs())
+            );
         }
     }
 }
@@ -272,7 +302,8 @@ fn a_sequence_with_one_pattern_reuses_the_setup() {
 #[test]
 fn the_time_limit_is_a_status() {
     let (qp, _) = RandomQpSpec::strictly_convex(80).generate(&mut Rng::new(9));
-    let settings = Settings::for_profile(ToleranceProfile::High).with_time_limit(std::time::Duration::from_nanos(1));
+    let settings = Settings::for_profile(ToleranceProfile::High)
+        .with_time_limit(std::time::Duration::from_nanos(1));
     let s = solve_once(solver_by_name("dr-ipm").unwrap(), &qp, &settings);
     assert_eq!(s.status, Status::TimeLimit);
 }

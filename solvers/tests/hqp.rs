@@ -2,7 +2,9 @@
 //! solver and checked against the tight Clarabel reference.
 
 use solvers::hqp::{check_lexicographic, weighted_qp, Hqp, HqpCascade, HqpLevel};
-use solvers::{solve_once, solver_by_name, CscMatrix, Settings, Status, ToleranceProfile, SOLVER_NAMES};
+use solvers::{
+    solve_once, solver_by_name, CscMatrix, Settings, Status, ToleranceProfile, SOLVER_NAMES,
+};
 
 fn m(rows: usize, cols: usize, v: &[f64]) -> CscMatrix {
     CscMatrix::from_dense(rows, cols, v).unwrap()
@@ -41,7 +43,11 @@ fn stacks() -> Vec<(&'static str, Hqp, Vec<f64>, Vec<f64>)> {
             Hqp::new(
                 2,
                 vec![
-                    HqpLevel::inequalities("contradiction", m(2, 2, &[1.0, 0.0, -1.0, 0.0]), vec![-1.0, -1.0]),
+                    HqpLevel::inequalities(
+                        "contradiction",
+                        m(2, 2, &[1.0, 0.0, -1.0, 0.0]),
+                        vec![-1.0, -1.0],
+                    ),
                     HqpLevel::equalities("target", CscMatrix::identity(2), vec![5.0, 2.0]),
                 ],
             )
@@ -56,7 +62,11 @@ fn stacks() -> Vec<(&'static str, Hqp, Vec<f64>, Vec<f64>)> {
             Hqp::new(
                 3,
                 vec![
-                    HqpLevel::equalities("redundant", m(2, 3, &[1.0, 1.0, 0.0, 2.0, 2.0, 0.0]), vec![1.0, 2.0]),
+                    HqpLevel::equalities(
+                        "redundant",
+                        m(2, 3, &[1.0, 1.0, 0.0, 2.0, 2.0, 0.0]),
+                        vec![1.0, 2.0],
+                    ),
                     HqpLevel::equalities("target", CscMatrix::identity(3), vec![2.0, 0.0, 3.0]),
                 ],
             )
@@ -71,7 +81,11 @@ fn stacks() -> Vec<(&'static str, Hqp, Vec<f64>, Vec<f64>)> {
             Hqp::new(
                 2,
                 vec![
-                    HqpLevel::equalities("inconsistent", m(2, 2, &[1.0, 1.0, 2.0, 2.0]), vec![1.0, 4.0]),
+                    HqpLevel::equalities(
+                        "inconsistent",
+                        m(2, 2, &[1.0, 1.0, 2.0, 2.0]),
+                        vec![1.0, 4.0],
+                    ),
                     HqpLevel::equalities("x1 zero", m(1, 2, &[0.0, 1.0]), vec![0.0]),
                 ],
             )
@@ -104,14 +118,25 @@ fn the_cascade_finds_the_known_lexicographic_solutions_with_every_solver() {
         let reference = HqpCascade::reference().solve(&hqp);
         assert_eq!(reference.status, Status::Solved, "reference on {name}");
         for (a, e) in reference.x.iter().zip(&x) {
-            assert!((a - e).abs() < 1e-6, "reference on {name}: {:?}", reference.x);
+            assert!(
+                (a - e).abs() < 1e-6,
+                "reference on {name}: {:?}",
+                reference.x
+            );
         }
         for (a, e) in hqp.violations(&reference.x).iter().zip(&viol) {
             assert!((a - e).abs() < 1e-6, "reference violations on {name}");
         }
         for &solver in SOLVER_NAMES {
-            let sol = HqpCascade::new(solver, settings_for(solver)).unwrap().solve(&hqp);
-            assert_eq!(sol.status, Status::Solved, "{solver} on {name}: {:?}", sol.levels);
+            let sol = HqpCascade::new(solver, settings_for(solver))
+                .unwrap()
+                .solve(&hqp);
+            assert_eq!(
+                sol.status,
+                Status::Solved,
+                "{solver} on {name}: {:?}",
+                sol.levels
+            );
             assert_eq!(sol.levels.len(), hqp.levels().len());
             let report = check_lexicographic(&hqp, &sol.x, &reference.x, 1e-6);
             assert!(report.is_optimal(), "{solver} on {name}: {report:?}");
@@ -120,7 +145,12 @@ fn the_cascade_finds_the_known_lexicographic_solutions_with_every_solver() {
             }
             // Per-level records hold the achieved slacks.
             for (l, e) in sol.levels.iter().zip(&viol) {
-                assert!((l.violation - e).abs() < 1e-5, "{solver} on {name}: level {} {}", l.name, l.violation);
+                assert!(
+                    (l.violation - e).abs() < 1e-5,
+                    "{solver} on {name}: level {} {}",
+                    l.name,
+                    l.violation
+                );
             }
         }
     }
@@ -144,7 +174,11 @@ fn weighted_levels_only_approximate_the_hierarchy() {
     // "conflict with a higher level" as one weighted QP: the higher level is no longer exact.
     let (_, hqp, _, _) = stacks().remove(0);
     let qp = weighted_qp(&hqp, &[1e3, 1.0]).unwrap();
-    let s = solve_once(solver_by_name("clarabel").unwrap(), &qp, &Settings::for_profile(ToleranceProfile::High));
+    let s = solve_once(
+        solver_by_name("clarabel").unwrap(),
+        &qp,
+        &Settings::for_profile(ToleranceProfile::High),
+    );
     let v = hqp.violations(&s.x[..2]);
     // Exact optimum of the weighted problem: x0 + x1 − 2 = 4/(1000 + 1)·…; level 0 violated.
     assert!(v[0] > 1e-7 && v[0] < 1e-4, "{v:?}");
@@ -156,8 +190,24 @@ fn weighted_levels_only_approximate_the_hierarchy() {
 
 #[test]
 fn invalid_hqps_are_errors() {
-    assert!(Hqp::new(2, vec![HqpLevel::equalities("bad", m(1, 3, &[1.0, 1.0, 1.0]), vec![1.0])]).is_err());
-    assert!(Hqp::new(2, vec![HqpLevel::equalities("nan", m(1, 2, &[1.0, 1.0]), vec![f64::NAN])]).is_err());
+    assert!(Hqp::new(
+        2,
+        vec![HqpLevel::equalities(
+            "bad",
+            m(1, 3, &[1.0, 1.0, 1.0]),
+            vec![1.0]
+        )]
+    )
+    .is_err());
+    assert!(Hqp::new(
+        2,
+        vec![HqpLevel::equalities(
+            "nan",
+            m(1, 2, &[1.0, 1.0]),
+            vec![f64::NAN]
+        )]
+    )
+    .is_err());
     assert!(Hqp::with_bounds(1, vec![], vec![1.0], vec![0.0]).is_err());
 }
 
@@ -176,25 +226,46 @@ fn a_repeated_structure_reuses_the_level_setups() {
 #[test]
 fn hard_inequalities_hold_at_every_level() {
     // Hard x0 + x1 ≤ 1; level 0 wants x = (1, 1): the best is (0.5, 0.5) on the hard line.
-    let hqp = Hqp::new(2, vec![HqpLevel::equalities("target", CscMatrix::identity(2), vec![1.0, 1.0])])
-        .unwrap()
-        .with_hard_inequalities(m(1, 2, &[1.0, 1.0]), vec![1.0])
-        .unwrap();
+    let hqp = Hqp::new(
+        2,
+        vec![HqpLevel::equalities(
+            "target",
+            CscMatrix::identity(2),
+            vec![1.0, 1.0],
+        )],
+    )
+    .unwrap()
+    .with_hard_inequalities(m(1, 2, &[1.0, 1.0]), vec![1.0])
+    .unwrap();
     for &solver in SOLVER_NAMES {
-        let sol = HqpCascade::new(solver, settings_for(solver)).unwrap().solve(&hqp);
+        let sol = HqpCascade::new(solver, settings_for(solver))
+            .unwrap()
+            .solve(&hqp);
         assert_eq!(sol.status, Status::Solved, "{solver}");
-        assert!((sol.x[0] - 0.5).abs() < 1e-4 && (sol.x[1] - 0.5).abs() < 1e-4, "{solver}: {:?}", sol.x);
+        assert!(
+            (sol.x[0] - 0.5).abs() < 1e-4 && (sol.x[1] - 0.5).abs() < 1e-4,
+            "{solver}: {:?}",
+            sol.x
+        );
         assert!(hqp.hard_violation(&sol.x) < 1e-6);
     }
-    assert!(Hqp::new(2, vec![]).unwrap().with_hard_inequalities(m(1, 3, &[1.0, 1.0, 1.0]), vec![1.0]).is_err());
+    assert!(Hqp::new(2, vec![])
+        .unwrap()
+        .with_hard_inequalities(m(1, 3, &[1.0, 1.0, 1.0]), vec![1.0])
+        .is_err());
 }
 
 #[test]
 fn compressed_holds_give_the_same_hierarchy() {
     // A rank-deficient held level: the compressed and plain cascades agree.
     let (_, hqp, x, _) = stacks().remove(2);
-    let plain = HqpCascade::new("clarabel", settings_for("clarabel")).unwrap().solve(&hqp);
-    let compressed = HqpCascade::new("clarabel", settings_for("clarabel")).unwrap().with_compressed_holds(true).solve(&hqp);
+    let plain = HqpCascade::new("clarabel", settings_for("clarabel"))
+        .unwrap()
+        .solve(&hqp);
+    let compressed = HqpCascade::new("clarabel", settings_for("clarabel"))
+        .unwrap()
+        .with_compressed_holds(true)
+        .solve(&hqp);
     assert_eq!(compressed.status, Status::Solved);
     for ((a, b), e) in plain.x.iter().zip(&compressed.x).zip(&x) {
         assert!((a - b).abs() < 1e-6 && (b - e).abs() < 1e-6);

@@ -12,15 +12,26 @@ use solvers::maros::{self, Subset};
 use solvers::{solve_once, solver_by_name, Settings, ToleranceProfile};
 
 fn data(name: &str) -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../data/maros_meszaros").join(format!("{name}.mat"))
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../data/maros_meszaros")
+        .join(format!("{name}.mat"))
 }
 
 #[test]
 fn converted_dimensions_match_the_files() {
     // (name, n, equalities, inequality rows of G after splitting and dropping infinite sides)
-    for (name, n, me, mg) in [("HS21", 2, 0, 1), ("HS35", 3, 0, 1), ("QAFIRO", 32, 8, 19), ("DUALC1", 9, 1, 214)] {
+    for (name, n, me, mg) in [
+        ("HS21", 2, 0, 1),
+        ("HS35", 3, 0, 1),
+        ("QAFIRO", 32, 8, 19),
+        ("DUALC1", 9, 1, 214),
+    ] {
         let p = maros::load(&data(name)).unwrap();
-        assert_eq!((p.qp.n(), p.qp.n_eq(), p.qp.n_ineq()), (n, me, mg), "{name}");
+        assert_eq!(
+            (p.qp.n(), p.qp.n_eq(), p.qp.n_ineq()),
+            (n, me, mg),
+            "{name}"
+        );
         assert!(Subset::Dense.contains(&p.qp));
     }
     // HS21: l = (10, 2, −50), u = (∞, 50, 50) on A = [10 −1; I]: one inequality 10x0 − x1 ≥ 10.
@@ -42,11 +53,16 @@ fn optimal_objectives_match_the_published_values() {
     ] {
         let p = maros::load(&data(name)).unwrap();
         for solver in ["dr-ipm", "clarabel"] {
-            let s = solve_once(solver_by_name(solver).unwrap(), &p.qp, &Settings::for_profile(ToleranceProfile::High));
+            let s = solve_once(
+                solver_by_name(solver).unwrap(),
+                &p.qp,
+                &Settings::for_profile(ToleranceProfile::High),
+            );
             assert_eq!(s.status, solvers::Status::Solved, "{solver} on {name}");
             let f = s.metrics.objective + p.offset;
             assert!(
-                (f - published).abs() <= 1e-8 * (1.0 + published.abs()) + 5e-9 * published.abs().max(1.0) * 10.0,
+                (f - published).abs()
+                    <= 1e-8 * (1.0 + published.abs()) + 5e-9 * published.abs().max(1.0) * 10.0,
                 "{solver} on {name}: {f} vs published {published}"
             );
         }
@@ -58,7 +74,10 @@ fn bad_files_are_errors() {
     let dir = std::env::temp_dir().join(format!("hqpbench-maros-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let bytes = std::fs::read(data("HS21")).unwrap();
-    for (i, cut) in [0usize, 50, 128, 140, bytes.len() - 3].into_iter().enumerate() {
+    for (i, cut) in [0usize, 50, 128, 140, bytes.len() - 3]
+        .into_iter()
+        .enumerate()
+    {
         let f = dir.join(format!("cut{i}.mat"));
         std::fs::write(&f, &bytes[..cut]).unwrap();
         assert!(maros::load(&f).is_err(), "truncated at {cut}");
@@ -81,7 +100,11 @@ fn the_dense_subset_has_the_qpbenchmark_size() {
     assert_eq!(files.len(), 137);
     let dense = files
         .iter()
-        .filter(|f| maros::load(f).map(|p| Subset::Dense.contains(&p.qp)).unwrap_or(false))
+        .filter(|f| {
+            maros::load(f)
+                .map(|p| Subset::Dense.contains(&p.qp))
+                .unwrap_or(false)
+        })
         .count();
     assert_eq!(dense, 62);
 }

@@ -6,7 +6,9 @@ use std::time::{Duration, Instant};
 
 use serde::{Deserialize, Serialize};
 
-use crate::{solver_by_name, CscMatrix, Metrics, Qp, QpError, Runner, Settings, Solver, SolverError, Status};
+use crate::{
+    solver_by_name, CscMatrix, Metrics, Qp, QpError, Runner, Settings, Solver, SolverError, Status,
+};
 
 use super::{Hqp, HqpLevel};
 
@@ -111,7 +113,11 @@ impl HqpCascade {
     }
 
     /// A cascade over solvers made by `factory`.
-    pub fn with_factory(name: &str, factory: Box<dyn Fn() -> Box<dyn Solver>>, settings: Settings) -> Self {
+    pub fn with_factory(
+        name: &str,
+        factory: Box<dyn Fn() -> Box<dyn Solver>>,
+        settings: Settings,
+    ) -> Self {
         Self {
             name: name.to_string(),
             factory,
@@ -150,7 +156,9 @@ impl HqpCascade {
     pub fn reference() -> Self {
         let mut settings = Settings::for_profile(crate::ToleranceProfile::High);
         settings.max_iterations = Some(500);
-        Self::new("clarabel", settings).expect("clarabel is registered").with_compressed_holds(true)
+        Self::new("clarabel", settings)
+            .expect("clarabel is registered")
+            .with_compressed_holds(true)
     }
 
     /// The solver's name.
@@ -167,7 +175,8 @@ impl HqpCascade {
         let mut status = Status::Solved;
         let mut solver_time = Duration::ZERO;
         while self.runners.len() < hqp.levels().len() {
-            self.runners.push(Runner::new((self.factory)(), self.settings.clone()));
+            self.runners
+                .push(Runner::new((self.factory)(), self.settings.clone()));
         }
         for (k, level) in hqp.levels().iter().enumerate() {
             let qp = match level_problem_with(hqp, k, &x, self.regularization, self.compress) {
@@ -227,7 +236,13 @@ pub fn level_problem(hqp: &Hqp, k: usize, previous: &[f64], epsilon: f64) -> Res
 
 /// [`level_problem`], optionally with the held equality rows compressed to an orthonormal
 /// basis of their row space (see [`HqpCascade::with_compressed_holds`]).
-pub fn level_problem_with(hqp: &Hqp, k: usize, previous: &[f64], epsilon: f64, compress: bool) -> Result<Qp, QpError> {
+pub fn level_problem_with(
+    hqp: &Hqp,
+    k: usize,
+    previous: &[f64],
+    epsilon: f64,
+    compress: bool,
+) -> Result<Qp, QpError> {
     if k >= hqp.levels().len() || previous.len() != hqp.n() {
         return Err(QpError::DimensionMismatch(format!(
             "level {k} of {} with a point of {} entries (expected {})",
@@ -243,7 +258,10 @@ pub fn level_problem_with(hqp: &Hqp, k: usize, previous: &[f64], epsilon: f64, c
     // Cost ½(‖u‖² + ‖v‖²) + ε/2 ‖x‖².
     let first = if epsilon > 0.0 { 0 } else { n };
     let diag: Vec<usize> = (first..nv).collect();
-    let vals: Vec<f64> = diag.iter().map(|&i| if i < n { epsilon } else { 1.0 }).collect();
+    let vals: Vec<f64> = diag
+        .iter()
+        .map(|&i| if i < n { epsilon } else { 1.0 })
+        .collect();
     let p = CscMatrix::from_triplets(nv, nv, &diag, &diag, &vals).expect("in range");
     let q = vec![0.0; nv];
     // Equalities: [A_k −I 0] = b_k, then A_j x = b_j + u_j (j < k).
@@ -292,7 +310,11 @@ pub fn level_problem_with(hqp: &Hqp, k: usize, previous: &[f64], epsilon: f64, c
         tri.block(&l.g, row, 0);
         let mut gx = vec![0.0; l.n_ineq()];
         l.g.mul_add(1.0, previous, &mut gx);
-        h.extend(l.h.iter().zip(&gx).map(|(&hi, &gi)| if hi.is_finite() { hi.max(gi) } else { hi }));
+        h.extend(
+            l.h.iter()
+                .zip(&gx)
+                .map(|(&hi, &gi)| if hi.is_finite() { hi.max(gi) } else { hi }),
+        );
         row += l.n_ineq();
     }
     tri.block(hqp.hard_g(), row, 0);
@@ -331,7 +353,8 @@ impl Triplets {
     }
 
     fn matrix(&self, nrows: usize, ncols: usize) -> CscMatrix {
-        CscMatrix::from_triplets(nrows, ncols, &self.rows, &self.cols, &self.vals).expect("in range")
+        CscMatrix::from_triplets(nrows, ncols, &self.rows, &self.cols, &self.vals)
+            .expect("in range")
     }
 }
 

@@ -33,7 +33,12 @@ impl LexicographicReport {
 /// Compares `candidate` with `reference` level by level: level k matches when the violations
 /// differ by at most `tol · (1 + reference violation)`; the first level that does not decides
 /// the lexicographic order. A hard-constraint violation beyond `tol` counts as worse at level 0.
-pub fn check_lexicographic(hqp: &Hqp, candidate: &[f64], reference: &[f64], tol: f64) -> LexicographicReport {
+pub fn check_lexicographic(
+    hqp: &Hqp,
+    candidate: &[f64],
+    reference: &[f64],
+    tol: f64,
+) -> LexicographicReport {
     let cand = hqp.violations(candidate);
     let refv = hqp.violations(reference);
     let bound_violation = hqp.hard_violation(candidate).max(0.0);

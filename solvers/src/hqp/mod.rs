@@ -7,7 +7,10 @@ mod lexicographic;
 mod problem;
 mod weighted;
 
-pub use cascade::{level_problem, level_problem_with, HqpCascade, HqpLevelResult, HqpSolution, DEFAULT_REGULARIZATION};
+pub use cascade::{
+    level_problem, level_problem_with, HqpCascade, HqpLevelResult, HqpSolution,
+    DEFAULT_REGULARIZATION,
+};
 pub use lexicographic::{check_lexicographic, LexicographicReport};
 pub use problem::{Hqp, HqpError, HqpLevel};
 pub use weighted::weighted_qp;

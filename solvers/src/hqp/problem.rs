@@ -173,19 +173,34 @@ impl From<Hqp> for HqpRaw {
 impl TryFrom<HqpRaw> for Hqp {
     type Error = HqpError;
     fn try_from(r: HqpRaw) -> Result<Self, HqpError> {
-        Hqp::with_bounds(r.n, r.levels, none_to(&r.lb, f64::NEG_INFINITY), none_to(&r.ub, f64::INFINITY))?
-            .with_hard_inequalities(r.hard_g, none_to(&r.hard_h, f64::INFINITY))
+        Hqp::with_bounds(
+            r.n,
+            r.levels,
+            none_to(&r.lb, f64::NEG_INFINITY),
+            none_to(&r.ub, f64::INFINITY),
+        )?
+        .with_hard_inequalities(r.hard_g, none_to(&r.hard_h, f64::INFINITY))
     }
 }
 
 impl Hqp {
     /// Builds and validates an HQP without hard bounds.
     pub fn new(n: usize, levels: Vec<HqpLevel>) -> Result<Self, HqpError> {
-        Self::with_bounds(n, levels, vec![f64::NEG_INFINITY; n], vec![f64::INFINITY; n])
+        Self::with_bounds(
+            n,
+            levels,
+            vec![f64::NEG_INFINITY; n],
+            vec![f64::INFINITY; n],
+        )
     }
 
     /// Builds and validates an HQP with hard bounds.
-    pub fn with_bounds(n: usize, levels: Vec<HqpLevel>, lb: Vec<f64>, ub: Vec<f64>) -> Result<Self, HqpError> {
+    pub fn with_bounds(
+        n: usize,
+        levels: Vec<HqpLevel>,
+        lb: Vec<f64>,
+        ub: Vec<f64>,
+    ) -> Result<Self, HqpError> {
         for (k, l) in levels.iter().enumerate() {
             let err = |source| HqpError::Level {
                 level: k,
@@ -214,10 +229,19 @@ impl Hqp {
                 }
             }
             if let Some(i) = l.b.iter().position(|v| !v.is_finite()) {
-                return Err(err(QpError::NonFinite { what: "b", index: i }));
+                return Err(err(QpError::NonFinite {
+                    what: "b",
+                    index: i,
+                }));
             }
-            if let Some(i) = l.h.iter().position(|v| v.is_nan() || *v == f64::NEG_INFINITY) {
-                return Err(err(QpError::NonFinite { what: "h", index: i }));
+            if let Some(i) =
+                l.h.iter()
+                    .position(|v| v.is_nan() || *v == f64::NEG_INFINITY)
+            {
+                return Err(err(QpError::NonFinite {
+                    what: "h",
+                    index: i,
+                }));
             }
         }
         if lb.len() != n || ub.len() != n {
@@ -228,8 +252,15 @@ impl Hqp {
             ))));
         }
         for i in 0..n {
-            if lb[i].is_nan() || ub[i].is_nan() || lb[i] == f64::INFINITY || ub[i] == f64::NEG_INFINITY {
-                return Err(HqpError::Bounds(QpError::NonFinite { what: "bounds", index: i }));
+            if lb[i].is_nan()
+                || ub[i].is_nan()
+                || lb[i] == f64::INFINITY
+                || ub[i] == f64::NEG_INFINITY
+            {
+                return Err(HqpError::Bounds(QpError::NonFinite {
+                    what: "bounds",
+                    index: i,
+                }));
             }
             if lb[i] > ub[i] {
                 return Err(HqpError::Bounds(QpError::BoundsInverted {
@@ -262,10 +293,16 @@ impl Hqp {
             )));
         }
         if let Some((i, _)) = g.first_non_finite() {
-            return bad(QpError::NonFinite { what: "G", index: i });
+            return bad(QpError::NonFinite {
+                what: "G",
+                index: i,
+            });
         }
         if let Some(i) = h.iter().position(|v| v.is_nan() || *v == f64::NEG_INFINITY) {
-            return bad(QpError::NonFinite { what: "h", index: i });
+            return bad(QpError::NonFinite {
+                what: "h",
+                index: i,
+            });
         }
         self.hard_g = g;
         self.hard_h = h;
@@ -286,7 +323,11 @@ impl Hqp {
     pub fn hard_violation(&self, x: &[f64]) -> f64 {
         let mut gx = vec![0.0; self.hard_h.len()];
         self.hard_g.mul_add(1.0, x, &mut gx);
-        let ineq = gx.iter().zip(&self.hard_h).map(|(g, h)| g - h).fold(0.0, f64::max);
+        let ineq = gx
+            .iter()
+            .zip(&self.hard_h)
+            .map(|(g, h)| g - h)
+            .fold(0.0, f64::max);
         x.iter()
             .zip(self.lb.iter().zip(&self.ub))
             .map(|(x, (l, u))| (l - x).max(x - u))

@@ -17,7 +17,10 @@ pub fn weighted_qp(hqp: &Hqp, weights: &[f64]) -> Result<Qp, QpError> {
         )));
     }
     if let Some(i) = weights.iter().position(|w| !(w.is_finite() && *w > 0.0)) {
-        return Err(QpError::NonFinite { what: "weights", index: i });
+        return Err(QpError::NonFinite {
+            what: "weights",
+            index: i,
+        });
     }
     let n = hqp.n();
     let slack: usize = levels.iter().map(|l| l.n_eq() + l.n_ineq()).sum();
@@ -72,5 +75,9 @@ pub fn weighted_qp(hqp: &Hqp, weights: &[f64]) -> Result<Qp, QpError> {
     let mut ub = hqp.ub().to_vec();
     lb.resize(nv, f64::NEG_INFINITY);
     ub.resize(nv, f64::INFINITY);
-    Qp::builder(p, vec![0.0; nv]).equalities(a, b).inequalities(g, h).bounds(lb, ub).build()
+    Qp::builder(p, vec![0.0; nv])
+        .equalities(a, b)
+        .inequalities(g, h)
+        .bounds(lb, ub)
+        .build()
 }

@@ -47,7 +47,9 @@ impl IpmData {
         let upper: Vec<usize> = (0..n)
             .filter(|&i| qp.ub()[i].is_finite() && qp.lb()[i] != qp.ub()[i])
             .collect();
-        let g_rows: Vec<usize> = (0..qp.n_ineq()).filter(|&i| qp.h()[i].is_finite()).collect();
+        let g_rows: Vec<usize> = (0..qp.n_ineq())
+            .filter(|&i| qp.h()[i].is_finite())
+            .collect();
         // A with the fixed-variable rows appended.
         let fixed_rows = CscMatrix::from_triplets(
             fixed.len(),

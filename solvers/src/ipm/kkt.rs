@@ -74,7 +74,12 @@ fn assemble(data: &IpmData) -> CscMatrix {
 }
 
 impl Kkt {
-    pub fn new(data: &IpmData, backend: LdlBackend, delta: f64, reg: PivotRegularization) -> Result<Self, String> {
+    pub fn new(
+        data: &IpmData,
+        backend: LdlBackend,
+        delta: f64,
+        reg: PivotRegularization,
+    ) -> Result<Self, String> {
         let (n, me, mg) = (data.n, data.me, data.mg);
         let dim = n + me + mg;
         let upper = assemble(data);

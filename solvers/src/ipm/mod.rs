@@ -18,7 +18,9 @@ pub use settings::{IpmSettings, IpmStart};
 use std::time::Instant;
 
 use crate::ldl::PivotRegularization;
-use crate::{Metrics, MetricsWork, Qp, Settings, Solver, SolverError, SolverOutput, Status, WarmStart};
+use crate::{
+    Metrics, MetricsWork, Qp, Settings, Solver, SolverError, SolverOutput, Status, WarmStart,
+};
 
 use data::IpmData;
 use kkt::Kkt;
@@ -203,7 +205,13 @@ impl Tolerances {
 
 /// Unscales the iterate into `out`, evaluates the metrics on the original problem and builds
 /// the scaled residuals from the same vectors.
-fn evaluate(qp: &Qp, data: &IpmData, it: &mut Iterate, metrics: &mut MetricsWork, out: &mut SolverOutput) -> Metrics {
+fn evaluate(
+    qp: &Qp,
+    data: &IpmData,
+    it: &mut Iterate,
+    metrics: &mut MetricsWork,
+    out: &mut SolverOutput,
+) -> Metrics {
     it.unscale(data, out);
     let m = metrics.evaluate(qp, &out.x, &out.y, &out.z, &out.z_box);
     it.residuals(data, qp, metrics, out);
@@ -246,7 +254,12 @@ fn run(state: &mut State, opts: &IpmSettings, common: &Settings, warm: Option<&W
             // Annex D.1: one affine step from x = 0, y = 0, s = z = 1, then s, z ← max(1, |·|).
             evaluate(qp, data, it, metrics, out);
             if !factorize(data, kkt, it, out) {
-                return finish(out, Status::NumericalError, 0, "factorisation failed at the start");
+                return finish(
+                    out,
+                    Status::NumericalError,
+                    0,
+                    "factorisation failed at the start",
+                );
             }
             it.newton(data, kkt, opts, false, 0.0);
             it.thesis_finish_start();
@@ -299,11 +312,17 @@ fn run(state: &mut State, opts: &IpmSettings, common: &Settings, warm: Option<&W
         if k == max_iter {
             break (Status::MaxIterations, "");
         }
-        if common.time_limit.is_some_and(|limit| start.elapsed() >= limit) {
+        if common
+            .time_limit
+            .is_some_and(|limit| start.elapsed() >= limit)
+        {
             break (Status::TimeLimit, "");
         }
         if since_best >= STALL_ITERATIONS && it.mu() < target {
-            break (Status::NumericalError, "stalled: the residuals stopped decreasing");
+            break (
+                Status::NumericalError,
+                "stalled: the residuals stopped decreasing",
+            );
         }
         if !factorize(data, kkt, it, out) {
             break (Status::NumericalError, "the KKT factorisation failed");
@@ -326,7 +345,11 @@ fn run(state: &mut State, opts: &IpmSettings, common: &Settings, warm: Option<&W
 
 /// Scale of the relative tolerance: the largest data norm.
 fn rel_scale(qp: &Qp) -> f64 {
-    let inf = |v: &[f64]| v.iter().filter(|x| x.is_finite()).fold(0.0f64, |m, x| m.max(x.abs()));
+    let inf = |v: &[f64]| {
+        v.iter()
+            .filter(|x| x.is_finite())
+            .fold(0.0f64, |m, x| m.max(x.abs()))
+    };
     1.0_f64.max(inf(qp.q())).max(inf(qp.b())).max(inf(qp.h()))
 }
 

@@ -163,7 +163,15 @@ impl Iterate {
 
     /// The iterate in the original problem's terms.
     pub fn unscale(&self, data: &IpmData, out: &mut SolverOutput) {
-        data.unscale_into(&self.x, &self.y, &self.z, &mut out.x, &mut out.y, &mut out.z, &mut out.z_box);
+        data.unscale_into(
+            &self.x,
+            &self.y,
+            &self.z,
+            &mut out.x,
+            &mut out.y,
+            &mut out.z,
+            &mut out.z_box,
+        );
     }
 
     /// The complementarity measure μ = sᵀz / m (0 without inequalities).
@@ -181,6 +189,7 @@ impl Iterate {
             self.w[j] = self.s[j] / self.z[j];
         }
         kkt.wg.copy_from_slice(&self.w[..data.mg]);
+
         kkt.bdiag.iter_mut().for_each(|v| *v = 0.0);
         let nl = data.lower.len();
         for (k, &i) in data.lower.iter().enumerate() {
@@ -193,7 +202,14 @@ impl Iterate {
 
     /// Solves the Newton system (3.8) (affine, `corrector = false`) or (3.9) (with σμ and the
     /// second-order term) into (dx, dy, ds, dz).
-    pub fn newton(&mut self, data: &IpmData, kkt: &mut Kkt, opts: &IpmSettings, corrector: bool, sigma_mu: f64) {
+    pub fn newton(
+        &mut self,
+        data: &IpmData,
+        kkt: &mut Kkt,
+        opts: &IpmSettings,
+        corrector: bool,
+        sigma_mu: f64,
+    ) {
         let (n, me, mg, m) = (data.n, data.me, data.mg, data.m);
         for j in 0..m {
             let mut rc = self.s[j] * self.z[j];
@@ -221,7 +237,12 @@ impl Iterate {
             ry[r] = -self.re[r];
         }
         rz.copy_from_slice(&self.t[..mg]);
-        kkt.solve(data, &mut self.rhs, opts.refinement_max, opts.refinement_tol);
+        kkt.solve(
+            data,
+            &mut self.rhs,
+            opts.refinement_max,
+            opts.refinement_tol,
+        );
         self.dx.copy_from_slice(&self.rhs[..n]);
         self.dy.copy_from_slice(&self.rhs[n..n + me]);
         self.dz[..mg].copy_from_slice(&self.rhs[n + me..]);
@@ -250,7 +271,8 @@ impl Iterate {
         self.ds_aff.copy_from_slice(&self.ds);
         self.dz_aff.copy_from_slice(&self.dz);
         let mu = dot(&self.s, &self.z) / m as f64;
-        let alpha_aff = step_to_boundary(&self.s, &self.ds, 1.0).min(step_to_boundary(&self.z, &self.dz, 1.0));
+        let alpha_aff =
+            step_to_boundary(&self.s, &self.ds, 1.0).min(step_to_boundary(&self.z, &self.dz, 1.0));
         let mut mu_aff = 0.0;
         for j in 0..m {
             mu_aff += (self.s[j] + alpha_aff * self.ds[j]) * (self.z[j] + alpha_aff * self.dz[j]);
@@ -265,7 +287,8 @@ impl Iterate {
         // floating point, which would let s or z land exactly on zero.
         let margin = 0.005f64.min(mu).max(MIN_MARGIN);
         let tau = 1.0 - margin;
-        let alpha = step_to_boundary(&self.s, &self.ds, tau).min(step_to_boundary(&self.z, &self.dz, tau));
+        let alpha =
+            step_to_boundary(&self.s, &self.ds, tau).min(step_to_boundary(&self.z, &self.dz, tau));
         self.take_step(alpha);
         alpha
     }
