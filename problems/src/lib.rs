@@ -9,6 +9,8 @@
 //! [`singular`] generates labelled singular and inconsistent task stacks over the thesis
 //! humanoid's postures; [`corpus`] stores instances on disk and exports them for qpsolvers.
 #![warn(missing_docs)]
+// Assembly code indexes several arrays in step; index loops read clearer there than zips.
+#![allow(clippy::needless_range_loop)]
 
 mod analysis;
 mod assembly;

@@ -55,7 +55,7 @@ impl Gait {
         Self {
             stance: (0..horizon)
                 .map(|k| {
-                    let first = (k / period) % 2 == 0;
+                    let first = (k / period).is_multiple_of(2);
                     [first, !first]
                 })
                 .collect(),

@@ -14,6 +14,8 @@
 //! Solvers: [`DrIpm`] (the thesis's dual-regularised interior point), and adapters to
 //! Clarabel ([`ClarabelSolver`]) and OSQP ([`OsqpSolver`]).
 #![warn(missing_docs)]
+// Numerical kernels index several arrays in step; index loops read clearer there than zips.
+#![allow(clippy::needless_range_loop)]
 
 mod active_set;
 mod admm;

@@ -156,8 +156,9 @@ pub fn load(path: &Path) -> Result<MarosProblem, MarosError> {
     }
     let lb = l[mc..].to_vec();
     let ub = u[mc..].to_vec();
-    let eq_rows: Vec<usize> = (0..mc).filter(|&i| u[i] - l[i] < 1e-10).collect();
-    let ineq_rows: Vec<usize> = (0..mc).filter(|&i| !(u[i] - l[i] < 1e-10)).collect();
+    let is_equality = |i: usize| u[i] - l[i] < 1e-10;
+    let eq_rows: Vec<usize> = (0..mc).filter(|&i| is_equality(i)).collect();
+    let ineq_rows: Vec<usize> = (0..mc).filter(|&i| !is_equality(i)).collect();
     let a_eq = a.select_rows(&eq_rows, &vec![1.0; eq_rows.len()]);
     let b: Vec<f64> = eq_rows.iter().map(|&i| u[i]).collect();
     if let Some(i) = b.iter().position(|v| !v.is_finite()) {

@@ -155,6 +155,7 @@ impl<'a> Reader<'a> {
     }
 }
 
+#[allow(clippy::modulo_one)] // the conversion macro also serves 1-byte types
 fn numbers(ty: u32, data: &[u8], big_endian: bool) -> Result<Vec<f64>, MatError> {
     macro_rules! conv {
         ($t:ty, $n:expr) => {{
@@ -446,7 +447,7 @@ mod tests {
             body.extend_from_slice(&ty.to_le_bytes());
             body.extend_from_slice(&(data.len() as u32).to_le_bytes());
             body.extend_from_slice(data);
-            while body.len() % 8 != 0 {
+            while !body.len().is_multiple_of(8) {
                 body.push(0);
             }
         };

@@ -2,6 +2,7 @@
 //! seeded random problems with dependent rows and semidefinite P against a tight Clarabel
 //! reference, degenerate vertices that make a naive active-set loop cycle, rank-deficient
 //! contact rows, the two factorisation strategies, working-set warm starts, infeasibility.
+#![allow(clippy::needless_range_loop)]
 
 use solvers::random::{RandomQpSpec, Rng};
 use solvers::{

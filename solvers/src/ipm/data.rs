@@ -125,17 +125,9 @@ impl IpmData {
         }
     }
 
-    /// Maps a scaled internal iterate to the original problem's `(x, y, z, z_box)`.
-    pub fn unscale_into(
-        &self,
-        x: &[f64],
-        y: &[f64],
-        z: &[f64],
-        out_x: &mut [f64],
-        out_y: &mut [f64],
-        out_z: &mut [f64],
-        out_zb: &mut [f64],
-    ) {
+    /// Maps a scaled internal iterate to the original problem's `(x, y, z, z_box)` in `out`.
+    pub fn unscale_into(&self, x: &[f64], y: &[f64], z: &[f64], out: &mut crate::SolverOutput) {
+        let (out_x, out_y, out_z, out_zb) = (&mut out.x, &mut out.y, &mut out.z, &mut out.z_box);
         let s = &self.scaling;
         let ic = 1.0 / s.c;
         for i in 0..self.n {

@@ -163,15 +163,7 @@ impl Iterate {
 
     /// The iterate in the original problem's terms.
     pub fn unscale(&self, data: &IpmData, out: &mut SolverOutput) {
-        data.unscale_into(
-            &self.x,
-            &self.y,
-            &self.z,
-            &mut out.x,
-            &mut out.y,
-            &mut out.z,
-            &mut out.z_box,
-        );
+        data.unscale_into(&self.x, &self.y, &self.z, out);
     }
 
     /// The complementarity measure μ = sᵀz / m (0 without inequalities).
