@@ -15,6 +15,7 @@
 mod analysis;
 mod assembly;
 pub mod contacts;
+pub mod control;
 pub mod corpus;
 mod error;
 pub mod npz;

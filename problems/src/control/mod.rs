@@ -1,0 +1,169 @@
+//! Closed-loop balance control: the chapter 3 and chapter 4 controllers over any solver, the
+//! scenarios of DESIGN.md, and the loop that runs a controller against the contact simulator
+//! of the dynamics crate ([`dynamics::sim`]).
+//!
+//! - [`Controller`]: one control tick — build the instance at the simulated state, solve it,
+//!   turn the solution into joint torques. A failed solve keeps the last torques and is
+//!   counted. Implementations: [`WbcQpController`] (chapter 3, (3.31) through one
+//!   [`solvers::Runner`]) and [`WbcHqpController`] (chapter 4, table 4.2 through the
+//!   [`solvers::hqp::HqpCascade`], torques by RNEA).
+//! - [`Scenario`]: the world, pushes, references and initial state of `ch3-0` … `ch4-4`
+//!   ([`scenario`], [`SCENARIO_NAMES`]).
+//! - [`run_closed_loop`]: the loop, one controller tick per simulation step, a [`TickRecord`]
+//!   per tick and a [`Summary`] at the end (fall, COM error, failed solves, timing).
+//! - [`SeriesWriter`]: the CSV time series, written as the run goes.
+//! - [`corpus_from_sim`]: the instances met along a run, as a corpus.
+
+mod closed_loop;
+mod corpus;
+mod scenarios;
+mod series;
+mod wbc_hqp_controller;
+mod wbc_qp_controller;
+
+pub use closed_loop::{
+    run_closed_loop, ContactModelKind, KeptInstance, RunOptions, Stats, Summary, TickObserver,
+    TickRecord,
+};
+pub use corpus::corpus_from_sim;
+pub use scenarios::{scenario, single_leg_posture, ComReference, Scenario, SCENARIO_NAMES};
+pub use series::SeriesWriter;
+pub use wbc_hqp_controller::WbcHqpController;
+pub use wbc_qp_controller::WbcQpController;
+
+use std::time::Duration;
+
+use serde::{Deserialize, Serialize};
+use solvers::{CscMatrix, Settings, SolverError, Status};
+
+use crate::corpus::{Family, Problem};
+use crate::wbc_qp::BalanceReferences;
+use crate::{ContactSet, ProblemError, RobotState};
+
+/// The two balance controllers.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ControllerKind {
+    /// Chapter 3: the elastic whole-body QP (3.31), torques from its solution.
+    WbcQp,
+    /// Chapter 4: the hierarchy of table 4.2, torques by RNEA.
+    WbcHqp,
+}
+
+impl ControllerKind {
+    /// Command-line name (`wbc-qp`, `wbc-hqp`).
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::WbcQp => "wbc-qp",
+            Self::WbcHqp => "wbc-hqp",
+        }
+    }
+
+    /// Parses a name of [`ControllerKind::name`].
+    pub fn from_name(s: &str) -> Option<Self> {
+        [Self::WbcQp, Self::WbcHqp]
+            .into_iter()
+            .find(|k| k.name() == s)
+    }
+
+    /// The corpus family of its instances.
+    pub fn family(self) -> Family {
+        match self {
+            Self::WbcQp => Family::WbcQp,
+            Self::WbcHqp => Family::WbcHqp,
+        }
+    }
+
+    /// Makes the controller for `model`, solving with the solver called `solver` (the HQP cascade
+    /// over it for [`ControllerKind::WbcHqp`]) with `settings`, and the thesis's parameters.
+    pub fn make(
+        self,
+        model: &dynamics::Model,
+        solver: &str,
+        settings: Settings,
+    ) -> Result<Box<dyn Controller>, SolverError> {
+        Ok(match self {
+            Self::WbcQp => Box::new(WbcQpController::new(
+                model,
+                solver,
+                settings,
+                Default::default(),
+            )?),
+            Self::WbcHqp => Box::new(WbcHqpController::new(
+                model,
+                solver,
+                settings,
+                Default::default(),
+            )?),
+        })
+    }
+}
+
+/// What a controller is given at a tick.
+pub struct TickInput<'a> {
+    /// The simulated state.
+    pub state: &'a RobotState,
+    /// The contacts the controller assumes.
+    pub contacts: &'a ContactSet,
+    /// The references (COM, posture, contact accelerations).
+    pub refs: &'a BalanceReferences,
+    /// Simulated time (s).
+    pub time: f64,
+    /// Hand back the instance built at this tick ([`TickResult::instance`]).
+    pub keep_instance: bool,
+}
+
+/// An instance a controller built, with its named task matrices (for the corpus's measured
+/// properties).
+#[derive(Clone, Debug)]
+pub struct BuiltInstance {
+    /// The QP or HQP.
+    pub problem: Problem,
+    /// Its task matrices, named.
+    pub tasks: Vec<(String, CscMatrix)>,
+}
+
+/// What a controller tick gives.
+#[derive(Clone, Debug)]
+pub struct TickResult {
+    /// The torques to apply (actuated joints): the new ones, or the last good ones when the
+    /// solve failed (zero before the first success).
+    pub torques: Vec<f64>,
+    /// Status of the solve (for the cascade: `solved` when every level was, else the first
+    /// failure's).
+    pub status: Status,
+    /// Whether this tick's solve failed (status not `solved`, or a point that is missing or not
+    /// finite), so that the last torques were kept.
+    pub failed: bool,
+    /// Iterations (summed over the cascade's levels).
+    pub iterations: u32,
+    /// Setup (or update) plus solve time of the solver calls, the suite's clock.
+    pub solve_time: Duration,
+    /// The whole tick: building the instance, solving, computing the torques.
+    pub tick_time: Duration,
+    /// The contact forces of the solution (3 per contact, world), empty when it failed.
+    pub planned_forces: Vec<f64>,
+    /// The instance, when asked for.
+    pub instance: Option<BuiltInstance>,
+    /// The solver's message on failure.
+    pub message: Option<String>,
+}
+
+/// A balance controller: one tick turns the simulated state into joint torques.
+pub trait Controller {
+    /// Which controller.
+    fn kind(&self) -> ControllerKind;
+    /// The solver's name.
+    fn solver(&self) -> &str;
+    /// The COM gains (k_p, k_v) of its momentum task (3.26), so that a moving COM reference can
+    /// be fed forward (see [`ComReference::FollowSupport`]).
+    fn com_gains(&self) -> (f64, f64);
+    /// One tick. Errors only when the instance cannot be built (a state the model rejects);
+    /// a failed solve is a [`TickResult`] with `failed` set.
+    fn tick(&mut self, input: &TickInput) -> Result<TickResult, ProblemError>;
+}
+
+/// Whether a solution point can be used: the right length and finite.
+pub(crate) fn usable(x: &[f64], n: usize) -> bool {
+    x.len() == n && x.iter().all(|v| v.is_finite())
+}
