@@ -19,9 +19,10 @@ pub struct CorpusArgs {
 enum CorpusCmd {
     /// Generate labelled instances (deterministic: the same arguments give the same bytes).
     Generate {
-        /// Family: wbc-qp, wbc-hqp, plan-qp or plan-hqp.
-        #[arg(long)]
-        family: String,
+        /// Family: wbc-qp, wbc-hqp, plan-qp or plan-hqp (with --from-sim: the controller, wbc-qp
+        /// or wbc-hqp, by default the scenario's chapter's).
+        #[arg(long, required_unless_present = "from_sim")]
+        family: Option<String>,
         /// Comma-separated singular-stack classes (default: every class of the family).
         #[arg(long)]
         classes: Option<String>,
@@ -34,6 +35,22 @@ enum CorpusCmd {
         /// Output folder.
         #[arg(long)]
         out: PathBuf,
+        /// Instead of singular stacks, the instances met along a simulated closed-loop run of
+        /// this scenario (ch3-0 … ch4-4), each with the state that produced it.
+        #[arg(long)]
+        from_sim: Option<String>,
+        /// With --from-sim: the solver of the simulated controller.
+        #[arg(long, default_value = "dr-ipm", requires = "from_sim")]
+        solver: String,
+        /// With --from-sim: keep every k-th tick (ticks 0, k, 2k, …).
+        #[arg(long, default_value_t = 100, requires = "from_sim")]
+        every: usize,
+        /// With --from-sim: simulated steps (default: the scenario's full duration).
+        #[arg(long, requires = "from_sim")]
+        steps: Option<usize>,
+        /// With --from-sim: contact model, unilateral or bilateral.
+        #[arg(long, default_value = "unilateral", requires = "from_sim")]
+        contact_model: String,
     },
     /// Export a corpus for Python: every QP as `<id>.npz` (qpsolvers.Problem.load reads it);
     /// every HQP as the QPs of its levels along the reference cascade, `<id>.level<k>.npz`.
@@ -62,7 +79,16 @@ pub fn run(args: CorpusArgs) -> Result<(), String> {
             count,
             seed,
             out,
+            from_sim,
+            solver,
+            every,
+            steps,
+            contact_model,
         } => {
+            if let Some(sc) = from_sim {
+                return crate::sim_cmd::corpus_from_sim_cmd(&sc, family.as_deref(), &solver, every, steps, None, &contact_model, &out);
+            }
+            let family = family.ok_or("--family is required")?;
             let fam = Family::from_name(&family).ok_or_else(|| {
                 format!(
                     "unknown family {family:?} (expected {})",

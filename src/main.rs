@@ -8,6 +8,7 @@ mod plots;
 mod problem_run;
 mod report;
 mod results;
+mod sim_cmd;
 mod solve_cmd;
 
 use clap::{Parser, Subcommand};
@@ -39,6 +40,8 @@ enum Command {
     },
     /// Robot models: inspect kinematics and dynamics quantities.
     Model(model_cmd::ModelArgs),
+    /// Closed-loop balance scenarios: a controller over a solver against the contact simulator.
+    Sim(sim_cmd::SimArgs),
 }
 
 fn main() -> ExitCode {
@@ -59,6 +62,7 @@ fn main() -> ExitCode {
             Ok(())
         }
         Command::Model(args) => model_cmd::run(args),
+        Command::Sim(args) => sim_cmd::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -1,0 +1,538 @@
+//! `hqpbench sim`: a closed-loop balance scenario — the chapter 3 or 4 controller over any
+//! solver against the contact simulator — writing the time series, plots and a summary; and
+//! the corpus of the instances met along such a run (`corpus generate --from-sim`).
+
+use std::path::{Path, PathBuf};
+use std::time::Duration;
+
+use dynamics::sample_models::thesis_humanoid;
+use dynamics::sim::FrictionModel;
+use indicatif::{ProgressBar, ProgressStyle};
+use plotters::prelude::*;
+use problems::control::{
+    corpus_from_sim, run_closed_loop, scenario, ComReference, ContactModelKind, ControllerKind,
+    RunOptions, Scenario, SeriesWriter, Summary, TickRecord, SCENARIO_NAMES,
+};
+use problems::corpus::write_corpus;
+use solvers::Settings;
+
+use crate::solve_cmd::parse_profile;
+
+/// Arguments of `hqpbench sim`.
+#[derive(clap::Args)]
+pub struct SimArgs {
+    /// Scenario: ch3-0 … ch3-4, ch4-1 … ch4-4.
+    #[arg(long)]
+    scenario: String,
+    /// Controller: wbc-qp or wbc-hqp (default: the scenario's chapter's, ch. 3 wbc-qp, ch. 4
+    /// wbc-hqp).
+    #[arg(long)]
+    controller: Option<String>,
+    /// Solver (for wbc-hqp: the HQP cascade over it).
+    #[arg(long, default_value = "dr-ipm")]
+    solver: String,
+    /// Output folder (created): timeseries.csv, summary.json, com.svg, errors.svg, forces.svg,
+    /// timing.svg.
+    #[arg(long)]
+    out: PathBuf,
+    /// Print the summary as one JSON object on stdout.
+    #[arg(long)]
+    json: bool,
+    /// Simulated duration in seconds (default: the thesis's, 8 s in ch. 3, 16 s in ch. 4).
+    #[arg(long, conflicts_with = "steps")]
+    duration: Option<f64>,
+    /// Simulated steps (instead of --duration).
+    #[arg(long)]
+    steps: Option<usize>,
+    /// Contact model: unilateral (contacts with Coulomb friction, the robot can slip, tip and
+    /// fall) or bilateral (the thesis's glued feet, (4.22)).
+    #[arg(long, default_value = "unilateral")]
+    contact_model: String,
+    /// Friction set of the unilateral model: cone or pyramid.
+    #[arg(long, default_value = "cone")]
+    friction: String,
+    /// COM reference: world (fixed, the thesis's) or follow-support (moves with the platforms
+    /// under the feet, its velocity fed forward).
+    #[arg(long, default_value = "world")]
+    com_reference: String,
+    /// Tolerance profile of the solver: default (the solver's own), low, mid or high.
+    #[arg(long, default_value = "default")]
+    tol: String,
+    /// Solve every tick from scratch (by default each solve of the wbc-qp controller is
+    /// warm-started from the previous tick's solution; the cascade always starts cold).
+    #[arg(long)]
+    cold: bool,
+    /// Time limit of one solve, in milliseconds.
+    #[arg(long)]
+    time_limit_ms: Option<f64>,
+    /// Keep simulating after a fall (the first fall is still reported).
+    #[arg(long)]
+    keep_going: bool,
+    /// Do not draw the SVG plots.
+    #[arg(long)]
+    no_plots: bool,
+}
+
+/// Everything a run needs, parsed from the command line.
+struct Setup {
+    scenario: Scenario,
+    controller: ControllerKind,
+    options: RunOptions,
+    settings: Settings,
+}
+
+#[allow(clippy::too_many_arguments)]
+fn setup(
+    name: &str,
+    controller: Option<&str>,
+    duration: Option<f64>,
+    steps: Option<usize>,
+    contact_model: &str,
+    friction: &str,
+    com_reference: &str,
+    tol: &str,
+    cold: bool,
+    time_limit_ms: Option<f64>,
+) -> Result<(Setup, dynamics::Model), String> {
+    let model = thesis_humanoid();
+    let mut sc = scenario(name, &model).map_err(|e| e.to_string())?;
+    let kind = match controller {
+        None => sc.controller,
+        Some(c) => ControllerKind::from_name(c)
+            .ok_or_else(|| format!("unknown controller {c:?} (expected wbc-qp or wbc-hqp)"))?,
+    };
+    sc.com_reference = ComReference::from_name(com_reference).ok_or_else(|| {
+        format!("unknown COM reference {com_reference:?} (expected follow-support or world)")
+    })?;
+    let n = match (duration, steps) {
+        (Some(d), _) => {
+            if !(d.is_finite() && d > 0.0) {
+                return Err(format!("duration {d} must be positive"));
+            }
+            (d / sc.dt).round().max(1.0) as usize
+        }
+        (None, Some(0)) => return Err("--steps must be at least 1".into()),
+        (None, Some(s)) => s,
+        (None, None) => sc.steps,
+    };
+    let cm = ContactModelKind::from_name(contact_model).ok_or_else(|| {
+        format!("unknown contact model {contact_model:?} (expected unilateral or bilateral)")
+    })?;
+    let fr = match friction {
+        "cone" => FrictionModel::Cone,
+        "pyramid" => FrictionModel::Pyramid,
+        other => {
+            return Err(format!(
+                "unknown friction set {other:?} (expected cone or pyramid)"
+            ))
+        }
+    };
+    let mut settings = Settings::for_profile(parse_profile(tol)?);
+    settings.warm_start = !cold;
+    if let Some(ms) = time_limit_ms {
+        if !(ms.is_finite() && ms > 0.0) {
+            return Err(format!("time limit {ms} ms must be positive"));
+        }
+        settings.time_limit = Some(Duration::from_secs_f64(ms * 1e-3));
+    }
+    let options = RunOptions::new(n, cm).with_friction(fr);
+    Ok((
+        Setup {
+            scenario: sc,
+            controller: kind,
+            options,
+            settings,
+        },
+        model,
+    ))
+}
+
+fn progress(steps: usize, label: String) -> ProgressBar {
+    ProgressBar::new(steps as u64)
+        .with_style(
+            ProgressStyle::with_template(
+                "{msg} {bar:40} {pos}/{len} ticks [{elapsed_precise} < {eta_precise}]",
+            )
+            .expect("valid template"),
+        )
+        .with_message(label)
+}
+
+/// Runs `hqpbench sim`.
+pub fn run(args: SimArgs) -> Result<(), String> {
+    let (s, model) = setup(
+        &args.scenario,
+        args.controller.as_deref(),
+        args.duration,
+        args.steps,
+        &args.contact_model,
+        &args.friction,
+        &args.com_reference,
+        &args.tol,
+        args.cold,
+        args.time_limit_ms,
+    )?;
+    let mut options = s.options.clone();
+    options.stop_on_fall = !args.keep_going;
+    std::fs::create_dir_all(&args.out).map_err(|e| format!("{}: {e}", args.out.display()))?;
+    let names: Vec<String> = model
+        .contact_points()
+        .iter()
+        .map(|c| c.name.clone())
+        .collect();
+    let mut writer = SeriesWriter::create(&args.out.join("timeseries.csv"), &names)
+        .map_err(|e| e.to_string())?;
+    let mut controller = s
+        .controller
+        .make(&model, &args.solver, s.settings.clone())
+        .map_err(|e| e.to_string())?;
+    let bar = progress(
+        options.steps,
+        format!(
+            "{} {} {}",
+            s.scenario.name,
+            s.controller.name(),
+            args.solver
+        ),
+    );
+    let mut records: Vec<TickRecord> = Vec::with_capacity(options.steps);
+    let summary = run_closed_loop(
+        &model,
+        &s.scenario,
+        controller.as_mut(),
+        &options,
+        &mut |rec, _| {
+            writer.write(rec)?;
+            if rec.step % 50 == 0 {
+                bar.set_position(rec.step as u64);
+            }
+            records.push(rec.clone());
+            Ok(())
+        },
+    )
+    .map_err(|e| e.to_string())?;
+    bar.finish_and_clear();
+    writer.finish().map_err(|e| e.to_string())?;
+    let text = serde_json::to_string_pretty(&summary).map_err(|e| e.to_string())?;
+    std::fs::write(args.out.join("summary.json"), text + "\n")
+        .map_err(|e| format!("{}: {e}", args.out.display()))?;
+    if !args.no_plots {
+        plots(&args.out, &s.scenario, &summary, &records, &names)
+            .map_err(|e| format!("plots: {e}"))?;
+    }
+    if args.json {
+        println!(
+            "{}",
+            serde_json::to_string(&summary).map_err(|e| e.to_string())?
+        );
+    } else {
+        print_summary(&summary);
+    }
+    Ok(())
+}
+
+fn print_summary(s: &Summary) {
+    println!(
+        "{} / {} / {} / {} ({} steps of {} requested, {:.3} s)",
+        s.scenario,
+        s.controller,
+        s.solver,
+        s.contact_model,
+        s.steps_run,
+        s.steps_requested,
+        s.duration_s
+    );
+    match (s.fell, s.fell_at_s) {
+        (true, Some(t)) => println!(
+            "  FELL at {t:.3} s ({})",
+            s.fall_reason.as_deref().unwrap_or("?")
+        ),
+        _ => println!("  upright"),
+    }
+    if let Some(e) = &s.error {
+        println!("  error: {e}");
+    }
+    println!(
+        "  COM error: max {:.4} m, rms {:.4} m",
+        s.max_com_error, s.rms_com_error
+    );
+    println!(
+        "  failed solves: {} (longest streak {})",
+        s.failed_solves, s.longest_failure_streak
+    );
+    println!(
+        "  solve time (µs): mean {:.0}, p99 {:.0}, max {:.0}",
+        s.solve_time_us.mean, s.solve_time_us.p99, s.solve_time_us.max
+    );
+    println!(
+        "  tick time (µs):  mean {:.0}, p99 {:.0}, max {:.0}",
+        s.tick_time_us.mean, s.tick_time_us.p99, s.tick_time_us.max
+    );
+}
+
+/// Every k-th record (the first of each bucket) and, for the timing series, the bucket maxima,
+/// so that plots stay small without hiding spikes.
+fn buckets(n: usize) -> usize {
+    n.div_ceil(2000).max(1)
+}
+
+type Panel<'a> = (&'a str, Vec<(String, Vec<(f64, f64)>)>);
+
+fn draw_panels(
+    path: &Path,
+    title: &str,
+    panels: &[Panel],
+) -> Result<(), Box<dyn std::error::Error>> {
+    let height = 220 * panels.len() as u32 + 40;
+    let root = SVGBackend::new(path, (900, height)).into_drawing_area();
+    root.fill(&WHITE)?;
+    let (top, body) = root.split_vertically(36);
+    top.titled(title, ("sans-serif", 18))?;
+    let areas = body.split_evenly((panels.len(), 1));
+    for (area, (ylabel, series)) in areas.iter().zip(panels) {
+        let (mut x0, mut x1, mut y0, mut y1) = (
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+        );
+        for &(x, y) in series.iter().flat_map(|(_, p)| p.iter()) {
+            if x.is_finite() && y.is_finite() {
+                x0 = x0.min(x);
+                x1 = x1.max(x);
+                y0 = y0.min(y);
+                y1 = y1.max(y);
+            }
+        }
+        if !(x0.is_finite() && y0.is_finite()) {
+            continue;
+        }
+        if x1 <= x0 {
+            x1 = x0 + 1e-3;
+        }
+        let pad = ((y1 - y0) * 0.08).max(1e-4);
+        let mut chart = ChartBuilder::on(area)
+            .margin(8)
+            .x_label_area_size(30)
+            .y_label_area_size(70)
+            .build_cartesian_2d(x0..x1, (y0 - pad)..(y1 + pad))?;
+        chart
+            .configure_mesh()
+            .x_desc("t (s)")
+            .y_desc(*ylabel)
+            .draw()?;
+        for (k, (name, p)) in series.iter().enumerate() {
+            let color = Palette99::pick(k).to_rgba();
+            let data: Vec<(f64, f64)> = p.iter().copied().filter(|(_, y)| y.is_finite()).collect();
+            chart
+                .draw_series(LineSeries::new(data, color.stroke_width(1)))?
+                .label(name.clone())
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
+                });
+        }
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::UpperRight)
+            .background_style(WHITE.mix(0.8))
+            .border_style(BLACK)
+            .draw()?;
+    }
+    root.present()?;
+    Ok(())
+}
+
+/// The plots of the thesis's figures 3.3–3.12 and 4.5–4.8 (COM and its reference; COM and
+/// momentum errors), and the contact normal forces and solver timing per tick.
+fn plots(
+    dir: &Path,
+    sc: &Scenario,
+    s: &Summary,
+    recs: &[TickRecord],
+    names: &[String],
+) -> Result<(), Box<dyn std::error::Error>> {
+    if recs.is_empty() {
+        return Ok(());
+    }
+    let k = buckets(recs.len());
+    let sampled: Vec<&TickRecord> = recs.iter().step_by(k).collect();
+    let series = |f: &dyn Fn(&TickRecord) -> f64| -> Vec<(f64, f64)> {
+        sampled.iter().map(|r| (r.time, f(r))).collect()
+    };
+    let tag = format!(
+        "{} ({}), {} / {}, {} contacts",
+        sc.name, sc.description, s.controller, s.solver, s.contact_model
+    );
+    let axes = ["x", "y", "z"];
+    let com_panels: Vec<Panel> = (0..3)
+        .map(|a| {
+            (
+                ["COM x (m)", "COM y (m)", "COM z (m)"][a],
+                vec![
+                    (format!("COM {}", axes[a]), series(&|r| r.com[a])),
+                    (format!("reference {}", axes[a]), series(&|r| r.com_ref[a])),
+                ],
+            )
+        })
+        .collect();
+    draw_panels(
+        &dir.join("com.svg"),
+        &format!("COM and its reference — {tag}"),
+        &com_panels,
+    )?;
+    let norm3 = |v: &[f64]| (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+    let err_panels: Vec<Panel> = vec![
+        (
+            "COM error (m)",
+            (0..3)
+                .map(|a| {
+                    (
+                        format!("e_{}", axes[a]),
+                        series(&|r| r.com[a] - r.com_ref[a]),
+                    )
+                })
+                .collect(),
+        ),
+        (
+            "linear momentum error (kg m/s)",
+            vec![(
+                "‖l − m ṙ_ref‖".to_string(),
+                series(&|r| norm3(&r.momentum_error[3..])),
+            )],
+        ),
+        (
+            "angular momentum (kg m²/s)",
+            vec![(
+                "‖k‖".to_string(),
+                series(&|r| norm3(&r.momentum_error[..3])),
+            )],
+        ),
+    ];
+    draw_panels(
+        &dir.join("errors.svg"),
+        &format!("COM, linear and angular momentum errors — {tag}"),
+        &err_panels,
+    )?;
+    let feet: Vec<(String, Vec<usize>)> = ["foot1", "foot2"]
+        .iter()
+        .map(|f| {
+            (
+                format!("{f} normal force"),
+                names
+                    .iter()
+                    .enumerate()
+                    .filter(|(_, n)| n.starts_with(f))
+                    .map(|(i, _)| i)
+                    .collect(),
+            )
+        })
+        .collect();
+    let force_panels: Vec<Panel> = vec![(
+        "normal force (N)",
+        feet.iter()
+            .map(|(label, idx)| {
+                (
+                    label.clone(),
+                    series(&|r| idx.iter().map(|&i| r.normal_forces[i]).sum()),
+                )
+            })
+            .collect(),
+    )];
+    draw_panels(
+        &dir.join("forces.svg"),
+        &format!("Contact normal forces — {tag}"),
+        &force_panels,
+    )?;
+    let maxima = |f: &dyn Fn(&TickRecord) -> f64| -> Vec<(f64, f64)> {
+        recs.chunks(k)
+            .map(|c| (c[0].time, c.iter().map(f).fold(0.0, f64::max)))
+            .collect()
+    };
+    let timing_panels: Vec<Panel> = vec![(
+        "time per tick (µs)",
+        vec![
+            (
+                "solve (setup + solve)".to_string(),
+                maxima(&|r| r.solve_time_us),
+            ),
+            ("controller tick".to_string(), maxima(&|r| r.tick_time_us)),
+        ],
+    )];
+    let note = if k > 1 {
+        format!(" (maximum over each {k} ticks)")
+    } else {
+        String::new()
+    };
+    draw_panels(
+        &dir.join("timing.svg"),
+        &format!("Solver and tick time{note} — {tag}"),
+        &timing_panels,
+    )?;
+    Ok(())
+}
+
+/// `corpus generate --from-sim`: the instances of every `every`-th tick of a simulated run of
+/// `scenario`, written as a corpus in `out`.
+#[allow(clippy::too_many_arguments)]
+pub fn corpus_from_sim_cmd(
+    name: &str,
+    family: Option<&str>,
+    solver: &str,
+    every: usize,
+    steps: Option<usize>,
+    duration: Option<f64>,
+    contact_model: &str,
+    out: &Path,
+) -> Result<(), String> {
+    if !SCENARIO_NAMES.contains(&name) {
+        return Err(format!(
+            "unknown scenario {name:?} (expected one of {})",
+            SCENARIO_NAMES.join(", ")
+        ));
+    }
+    let (s, model) = setup(
+        name,
+        family,
+        duration,
+        steps,
+        contact_model,
+        "cone",
+        "world",
+        "default",
+        false,
+        None,
+    )?;
+    let mut controller = s
+        .controller
+        .make(&model, solver, s.settings.clone())
+        .map_err(|e| e.to_string())?;
+    let bar = progress(
+        s.options.steps,
+        format!("{name} {} {solver}", s.controller.name()),
+    );
+    bar.set_position(0);
+    let (insts, summary) =
+        corpus_from_sim(&model, &s.scenario, controller.as_mut(), every, &s.options)
+            .map_err(|e| e.to_string())?;
+    bar.finish_and_clear();
+    let cmd = format!(
+        "hqpbench corpus generate --from-sim {name} --family {} --solver {solver} --every {every} --steps {} --contact-model {contact_model}",
+        s.controller.name(),
+        s.options.steps
+    );
+    write_corpus(out, &insts, &cmd).map_err(|e| e.to_string())?;
+    eprintln!(
+        "wrote {} instances to {} ({} of {} steps simulated{}, {} failed solves)",
+        insts.len(),
+        out.display(),
+        summary.steps_run,
+        summary.steps_requested,
+        if summary.fell {
+            format!(", fell at {:.3} s", summary.fell_at_s.unwrap_or(0.0))
+        } else {
+            String::new()
+        },
+        summary.failed_solves
+    );
+    Ok(())
+}
