@@ -1,0 +1,244 @@
+//! End-to-end tests of `hqpbench sim` and `hqpbench corpus generate --from-sim` over short
+//! horizons.
+
+use std::path::PathBuf;
+use std::process::Command;
+
+fn bin() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_hqpbench"))
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("hqpbench-sim-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+fn run_ok(cmd: &mut Command) -> String {
+    let out = cmd.output().unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8(out.stdout).unwrap()
+}
+
+#[test]
+fn sim_json_prints_the_summary_and_writes_the_series_and_plots() {
+    let dir = tmp("json");
+    let out = run_ok(
+        bin()
+            .args([
+                "sim",
+                "--scenario",
+                "ch3-1",
+                "--controller",
+                "wbc-qp",
+                "--solver",
+                "clarabel",
+                "--steps",
+                "40",
+                "--json",
+                "--out",
+            ])
+            .arg(&dir),
+    );
+    let v: serde_json::Value = serde_json::from_str(out.trim()).unwrap();
+    for key in [
+        "fell",
+        "max_com_error",
+        "rms_com_error",
+        "failed_solves",
+        "solve_time_us",
+        "tick_time_us",
+    ] {
+        assert!(v.get(key).is_some(), "missing {key}");
+    }
+    for key in ["mean", "p99", "max"] {
+        assert!(v["solve_time_us"][key].as_f64().unwrap() > 0.0);
+        assert!(v["tick_time_us"][key].as_f64().unwrap() > 0.0);
+    }
+    assert_eq!(v["fell"], false);
+    assert_eq!(v["steps_run"], 40);
+    assert_eq!(v["scenario"], "ch3-1");
+    assert_eq!(v["contact_model"], "unilateral");
+    assert!(v["max_com_error"].as_f64().unwrap() < 0.01);
+    // The series: a header and one row per tick, with the documented columns.
+    let csv = std::fs::read_to_string(dir.join("timeseries.csv")).unwrap();
+    let lines: Vec<&str> = csv.lines().collect();
+    assert_eq!(lines.len(), 41);
+    let header: Vec<&str> = lines[0].split(',').collect();
+    for col in [
+        "time",
+        "com_x",
+        "com_ref_x",
+        "hg_lin_x",
+        "hg_err_ang_x",
+        "fn_foot1_p0",
+        "fn_foot2_p3",
+        "status",
+        "iterations",
+        "solve_time_us",
+        "tick_time_us",
+    ] {
+        assert!(header.contains(&col), "missing column {col}");
+    }
+    let last: Vec<&str> = lines[40].split(',').collect();
+    assert_eq!(last.len(), header.len());
+    assert_eq!(
+        last[header.iter().position(|c| *c == "status").unwrap()],
+        "solved"
+    );
+    let file_summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(file_summary, v);
+    for svg in ["com.svg", "errors.svg", "forces.svg", "timing.svg"] {
+        let text = std::fs::read_to_string(dir.join(svg)).unwrap();
+        assert!(
+            text.starts_with("<svg") && text.trim_end().ends_with("</svg>"),
+            "{svg}"
+        );
+        assert!(
+            text.contains("ch3-1"),
+            "{svg}: the title names the scenario"
+        );
+    }
+}
+
+#[test]
+fn sim_runs_the_glued_model_and_the_hierarchical_controller() {
+    let dir = tmp("bilateral");
+    let out = run_ok(
+        bin()
+            .args([
+                "sim",
+                "--scenario",
+                "ch4-1",
+                "--solver",
+                "osqp",
+                "--duration",
+                "0.03",
+                "--contact-model",
+                "bilateral",
+                "--json",
+                "--no-plots",
+                "--out",
+            ])
+            .arg(&dir),
+    );
+    let v: serde_json::Value = serde_json::from_str(out.trim()).unwrap();
+    assert_eq!(
+        v["controller"], "wbc-hqp",
+        "ch. 4 defaults to the hierarchical controller"
+    );
+    assert_eq!(v["contact_model"], "bilateral");
+    assert_eq!(v["steps_run"], 30);
+    assert!(!dir.join("com.svg").exists());
+}
+
+#[test]
+fn sim_rejects_bad_arguments_with_exit_code_2() {
+    let dir = tmp("bad");
+    for args in [
+        vec!["sim", "--scenario", "ch9-9", "--steps", "2"],
+        vec![
+            "sim",
+            "--scenario",
+            "ch3-0",
+            "--controller",
+            "pid",
+            "--steps",
+            "2",
+        ],
+        vec![
+            "sim",
+            "--scenario",
+            "ch3-0",
+            "--solver",
+            "nope",
+            "--steps",
+            "2",
+        ],
+        vec![
+            "sim",
+            "--scenario",
+            "ch3-0",
+            "--contact-model",
+            "sticky",
+            "--steps",
+            "2",
+        ],
+        vec!["sim", "--scenario", "ch3-0", "--duration", "-1"],
+        vec!["corpus", "generate", "--from-sim", "ch9-9", "--steps", "2"],
+    ] {
+        let out = bin().args(&args).arg("--out").arg(&dir).output().unwrap();
+        assert_eq!(out.status.code(), Some(2), "{args:?}");
+        assert!(
+            String::from_utf8_lossy(&out.stderr).contains("error"),
+            "{args:?}"
+        );
+    }
+    // --family stays required without --from-sim.
+    let out = bin()
+        .args(["corpus", "generate", "--out"])
+        .arg(&dir)
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+}
+
+#[test]
+fn corpus_generate_from_sim_stores_the_instances_of_a_run() {
+    let dir = tmp("corpus");
+    let out = bin()
+        .args([
+            "corpus",
+            "generate",
+            "--from-sim",
+            "ch3-0",
+            "--solver",
+            "clarabel",
+            "--every",
+            "10",
+            "--steps",
+            "25",
+            "--out",
+        ])
+        .arg(&dir)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let manifest: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("manifest.json")).unwrap()).unwrap();
+    let entries = manifest["instances"].as_array().unwrap();
+    assert_eq!(entries.len(), 3);
+    assert!(manifest["generator"]
+        .as_str()
+        .unwrap()
+        .contains("--from-sim ch3-0"));
+    for e in entries {
+        assert_eq!(e["family"], "wbc-qp");
+        assert_eq!(e["class"], "trajectory");
+        assert_eq!(e["scenario"], "ch3-0");
+    }
+    let file = dir.join(entries[2]["file"].as_str().unwrap());
+    let inst: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&file).unwrap()).unwrap();
+    assert!((inst["instance"]["time"].as_f64().unwrap() - 0.02).abs() < 1e-12);
+    assert_eq!(inst["instance"]["state"]["q"].as_array().unwrap().len(), 25);
+    // The stored instances are ordinary corpus instances: list and solve read them.
+    let listed = run_ok(bin().args(["corpus", "list"]).arg(&dir));
+    assert!(listed.contains("3 instances"));
+    let solved = run_ok(
+        bin()
+            .args(["solve", "--solver", "clarabel", "--json"])
+            .arg(&file),
+    );
+    let v: serde_json::Value = serde_json::from_str(solved.trim()).unwrap();
+    assert_eq!(v["status"], "solved");
+}
