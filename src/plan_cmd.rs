@@ -13,18 +13,19 @@ use crate::solve_cmd::parse_profile;
 /// Arguments of `hqpbench plan`.
 #[derive(clap::Args)]
 pub struct PlanArgs {
-    /// Scenario: ch5-1, ch5-2, ch5-3 or ch5-4.
+    /// Scenario: ch5-1, ch5-2, ch5-3 or ch5-4; a comma-separated list or `all` runs each and
+    /// writes a REPORT.md table.
     #[arg(long)]
     scenario: String,
-    /// Solver for (P1) and for the cascade of every plan-hqp.
+    /// Solver for (P1) and for the cascade of every plan-hqp; a list or `all` as for scenarios.
     #[arg(long, default_value = "dr-ipm")]
     solver: String,
     /// Tolerance profile of the solves.
     #[arg(long, default_value = "high")]
     tol: String,
-    /// Horizon N (the thesis: 80).
-    #[arg(long, default_value_t = 80)]
-    horizon: usize,
+    /// Horizon N (the thesis: 80); a comma-separated list (e.g. 40,80,160) runs each.
+    #[arg(long, default_value = "80")]
+    horizon: String,
     /// Outer iterations at most.
     #[arg(long, default_value_t = 20)]
     max_outer: usize,
@@ -34,6 +35,9 @@ pub struct PlanArgs {
     /// Relaxation of the exchange (1: the undamped iteration of Fig. 5.2).
     #[arg(long, default_value_t = 0.5)]
     relaxation: f64,
+    /// Time limit of every solve, in seconds.
+    #[arg(long, default_value_t = 10.0)]
+    time_limit: f64,
     /// Output folder (trajectories.csv, summary.json, SVG plots).
     #[arg(long)]
     out: PathBuf,
@@ -192,93 +196,151 @@ fn write_outputs(
     Ok(())
 }
 
-/// Runs `hqpbench plan`.
-pub fn run(args: PlanArgs) -> Result<(), String> {
+fn list(s: &str, all: &[&str]) -> Vec<String> {
+    if s == "all" {
+        return all.iter().map(|x| x.to_string()).collect();
+    }
+    s.split(',').map(|x| x.trim().to_string()).filter(|x| !x.is_empty()).collect()
+}
+
+/// Runs one plan and writes its folder; returns the result.
+fn run_one(args: &PlanArgs, scenario: &str, solver: &str, horizon: usize, dir: &std::path::Path, emit: Option<&std::path::Path>) -> Result<PlanResult, String> {
     let profile = parse_profile(&args.tol)?;
-    if !scenario_names().contains(&args.scenario.as_str()) {
-        return Err(format!(
-            "unknown scenario {:?} (expected {})",
-            args.scenario,
-            scenario_names().join(", ")
-        ));
-    }
-    if !(args.tolerance > 0.0 && args.relaxation > 0.0 && args.relaxation <= 1.0) {
-        return Err("tolerance must be positive and relaxation in (0, 1]".into());
-    }
-    let scenario =
-        PlanScenario::by_name(&args.scenario, args.horizon).map_err(|e| e.to_string())?;
+    let sc = PlanScenario::by_name(scenario, horizon).map_err(|e| e.to_string())?;
     let settings = PlannerSettings {
-        solver: args.solver.clone(),
+        solver: solver.to_string(),
         profile,
         max_outer: args.max_outer.max(1),
         tolerance: args.tolerance,
         relaxation: args.relaxation,
+        time_limit: Some(crate::solve_cmd::parse_time_limit(args.time_limit)?),
         ..PlannerSettings::default()
     };
     let mut emitted = Vec::new();
-    let spinner = indicatif::ProgressBar::new_spinner()
-        .with_message(format!("planning {} with {}", args.scenario, args.solver));
-    spinner.enable_steady_tick(std::time::Duration::from_millis(120));
-    let result = plan(
-        &scenario,
-        &settings,
-        args.emit.as_ref().map(|_| &mut emitted),
-    )
-    .map_err(|e| e.to_string())?;
-    spinner.finish_and_clear();
-    std::fs::create_dir_all(&args.out).map_err(|e| format!("{}: {e}", args.out.display()))?;
-    write_outputs(&args.out, &scenario, &result)?;
+    let result = plan(&sc, &settings, emit.map(|_| &mut emitted)).map_err(|e| e.to_string())?;
+    std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    write_outputs(dir, &sc, &result)?;
     let summary = summary_json(&result);
-    std::fs::write(
-        args.out.join("summary.json"),
-        serde_json::to_string_pretty(&summary).expect("serialisable") + "\n",
-    )
-    .map_err(|e| e.to_string())?;
-    if let Some(dir) = &args.emit {
-        let cmd = format!(
-            "hqpbench plan --scenario {} --solver {} --horizon {} --emit",
-            args.scenario, args.solver, args.horizon
-        );
-        write_corpus(dir, &emitted, &cmd).map_err(|e| e.to_string())?;
-        eprintln!("stored {} instances in {}", emitted.len(), dir.display());
+    std::fs::write(dir.join("summary.json"), serde_json::to_string_pretty(&summary).expect("serialisable") + "\n").map_err(|e| e.to_string())?;
+    if let Some(e) = emit {
+        let cmd = format!("hqpbench plan --scenario {scenario} --solver {solver} --horizon {horizon} --emit");
+        write_corpus(e, &emitted, &cmd).map_err(|e| e.to_string())?;
+        eprintln!("stored {} instances in {}", emitted.len(), e.display());
     }
-    if args.json {
-        println!("{summary}");
-    } else {
-        println!(
-            "scenario          {} (N = {}, solver {})",
-            result.scenario,
-            result.points.len(),
-            result.solver
-        );
-        println!(
-            "outer iterations  {} ({})",
-            result.outer.len(),
-            if result.converged {
-                "converged"
-            } else {
-                "not converged"
+    Ok(result)
+}
+
+/// The table of a run matrix.
+fn matrix_report(rows: &[(String, usize, String, Result<PlanResult, String>)], args: &PlanArgs) -> String {
+    let mut md = String::from("# Walking planner (chapter 5)\n\n");
+    let _ = writeln!(
+        md,
+        "Command: `hqpbench plan --scenario {} --solver {} --horizon {} --tol {} --max-outer {} --tolerance {} --relaxation {} --out …`  \n\
+         Fig. 5.2's alternation: (P1) by the solver, then plan-hqp at every point by the cascade over the solver. \
+         *Outer*: outer iterations run (stopping when the exchange residual falls below the tolerance); \
+         *residual*: the last exchange residual (COM change over the COM height, momentum change over m·v·h); \
+         *COM err / vel err*: the centroidal plan's final COM position and velocity against r_f, ṙ_f; \
+         *tracking*: largest distance between the kinematic and the centroidal COM; *feet*: largest foot-point error; \
+         *posture slack*: the largest slack of the lowest level. Times are wall times in a release build.\n",
+        args.scenario, args.solver, args.horizon, args.tol, args.max_outer, args.tolerance, args.relaxation
+    );
+    let _ = writeln!(md, "| scenario | N | solver | outer | converged | residual | total time (ms) | per outer (ms) | COM err (m) | vel err (m/s) | tracking (m) | feet (m) | posture slack |");
+    let _ = writeln!(md, "|:--|--:|:--|--:|:--|--:|--:|--:|--:|--:|--:|--:|--:|");
+    for (sc, n, solver, r) in rows {
+        match r {
+            Ok(r) => {
+                let per = r.outer.iter().map(|o| o.time.as_secs_f64()).sum::<f64>() / r.outer.len().max(1) as f64;
+                let _ = writeln!(
+                    md,
+                    "| {sc} | {n} | {solver} | {} | {} | {:.2e} | {:.0} | {:.1} | {:.1e} | {:.1e} | {:.1e} | {:.1e} | {:.1} |",
+                    r.outer.len(),
+                    if r.converged { "yes" } else { "no" },
+                    r.outer.last().map_or(f64::NAN, |o| o.residual),
+                    r.total_time.as_secs_f64() * 1e3,
+                    per * 1e3,
+                    r.final_com_error,
+                    r.final_velocity_error,
+                    r.max_com_tracking_error,
+                    r.max_contact_error,
+                    r.max_level_slacks[3]
+                );
             }
-        );
-        println!(
-            "residual          {:.3e}",
-            result.outer.last().map_or(f64::NAN, |o| o.residual)
-        );
-        println!(
-            "total time        {:.1} ms",
-            result.total_time.as_secs_f64() * 1e3
-        );
-        println!(
-            "final COM error   {:.3e} m, velocity {:.3e} m/s",
-            result.final_com_error, result.final_velocity_error
-        );
-        println!(
-            "COM tracking      {:.3e} m (kinematic vs centroidal)",
-            result.max_com_tracking_error
-        );
-        println!("contact error     {:.3e} m", result.max_contact_error);
-        println!("level slacks      {:?}", result.max_level_slacks);
-        println!("wrote {}", args.out.display());
+            Err(e) => {
+                let _ = writeln!(md, "| {sc} | {n} | {solver} | failed: {e} | | | | | | | | | |");
+            }
+        }
     }
+    md
+}
+
+/// Runs `hqpbench plan`.
+pub fn run(args: PlanArgs) -> Result<(), String> {
+    let scenarios = list(&args.scenario, &scenario_names());
+    let solvers = list(&args.solver, solvers::SOLVER_NAMES);
+    let horizons: Vec<usize> = args
+        .horizon
+        .split(',')
+        .map(|h| h.trim().parse().map_err(|_| format!("horizon {h:?} is not a number")))
+        .collect::<Result<_, _>>()?;
+    for s in &scenarios {
+        if !scenario_names().contains(&s.as_str()) {
+            return Err(format!("unknown scenario {s:?} (expected {})", scenario_names().join(", ")));
+        }
+    }
+    for s in &solvers {
+        solvers::solver_by_name(s).map_err(|e| e.to_string())?;
+    }
+    parse_profile(&args.tol)?;
+    if !(args.tolerance > 0.0 && args.relaxation > 0.0 && args.relaxation <= 1.0) {
+        return Err("tolerance must be positive and relaxation in (0, 1]".into());
+    }
+    if scenarios.len() == 1 && solvers.len() == 1 && horizons.len() == 1 {
+        let spinner = indicatif::ProgressBar::new_spinner().with_message(format!("planning {} with {}", scenarios[0], solvers[0]));
+        spinner.enable_steady_tick(std::time::Duration::from_millis(120));
+        let result = run_one(&args, &scenarios[0], &solvers[0], horizons[0], &args.out, args.emit.as_deref())?;
+        spinner.finish_and_clear();
+        let summary = summary_json(&result);
+        if args.json {
+            println!("{summary}");
+        } else {
+            println!("scenario          {} (N = {}, solver {})", result.scenario, result.points.len(), result.solver);
+            println!("outer iterations  {} ({})", result.outer.len(), if result.converged { "converged" } else { "not converged" });
+            println!("residual          {:.3e}", result.outer.last().map_or(f64::NAN, |o| o.residual));
+            println!("total time        {:.1} ms", result.total_time.as_secs_f64() * 1e3);
+            println!("final COM error   {:.3e} m, velocity {:.3e} m/s", result.final_com_error, result.final_velocity_error);
+            println!("COM tracking      {:.3e} m (kinematic vs centroidal)", result.max_com_tracking_error);
+            println!("contact error     {:.3e} m", result.max_contact_error);
+            println!("level slacks      {:?}", result.max_level_slacks);
+            println!("wrote {}", args.out.display());
+        }
+        return Ok(());
+    }
+    let total = scenarios.len() * solvers.len() * horizons.len();
+    let bar = indicatif::ProgressBar::new(total as u64)
+        .with_style(indicatif::ProgressStyle::with_template("{elapsed_precise} {bar:40} {pos}/{len} {msg}").expect("valid template"));
+    let mut rows = Vec::new();
+    let mut summaries = Vec::new();
+    for sc in &scenarios {
+        for &n in &horizons {
+            for solver in &solvers {
+                bar.set_message(format!("{sc} N={n} {solver}"));
+                let dir = args.out.join(sc).join(format!("N{n}")).join(solver);
+                let emit = args.emit.as_ref().map(|e| e.join(sc).join(format!("N{n}")).join(solver));
+                let r = run_one(&args, sc, solver, n, &dir, emit.as_deref());
+                if let Ok(r) = &r {
+                    summaries.push(summary_json(r));
+                }
+                rows.push((sc.clone(), n, solver.clone(), r));
+                bar.inc(1);
+            }
+        }
+    }
+    bar.finish_and_clear();
+    std::fs::create_dir_all(&args.out).map_err(|e| e.to_string())?;
+    std::fs::write(args.out.join("REPORT.md"), matrix_report(&rows, &args)).map_err(|e| e.to_string())?;
+    if args.json {
+        println!("{}", serde_json::Value::Array(summaries));
+    }
+    eprintln!("wrote {}", args.out.join("REPORT.md").display());
     Ok(())
 }

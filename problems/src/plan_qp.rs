@@ -165,8 +165,15 @@ impl PlanTargets {
                     k += 1;
                 }
             }
-            // Swing points head for the next foothold.
-            let mut next = current;
+            // Swing points head for the next foothold. A swing that runs past the horizon heads
+            // for the foothold Raibert's rule gives the touchdown after it.
+            let period = gait.stance.iter().take_while(|s| s[0]).count().max(1);
+            let last = com[n - 1];
+            let mut next = if gait.stance[n - 1][j] {
+                current
+            } else {
+                Vector3::new(last.x + params.foot_offsets[j], last.y - params.com_height, last.z + vel.z * params.dt + 0.5 * vel.z * period as f64 * params.dt)
+            };
             for k in (0..n).rev() {
                 if gait.stance[k][j] {
                     next = footholds[k][j];

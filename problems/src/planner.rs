@@ -132,6 +132,8 @@ pub struct PlannerSettings {
     /// exchange amplifies their tolerance-level differences, with 1e-6 they agree to 1e-7 m in
     /// COM (measured on ch5-2, N = 20).
     pub ik_regularization: f64,
+    /// Time limit of every solve (a plan-qp or a plan-hqp level).
+    pub time_limit: Option<Duration>,
     /// Relaxation ω of the exchange: targets ← (1 − ω) targets + ω (kinematic plan). The
     /// undamped exchange (ω = 1, Fig. 5.2 as printed) can oscillate and diverge.
     pub relaxation: f64,
@@ -147,6 +149,7 @@ impl Default for PlannerSettings {
             contact_corrections: 3,
             relaxation: 0.5,
             ik_regularization: 1e-6,
+            time_limit: Some(Duration::from_secs(10)),
         }
     }
 }
@@ -299,6 +302,7 @@ pub fn plan(
         .collect();
     let mut qp_settings = Settings::for_profile(settings.profile);
     qp_settings.max_iterations = Some(2000);
+    qp_settings.time_limit = settings.time_limit;
     let mut qp_runner = Runner::new(
         solver_by_name(&settings.solver).map_err(|e| ProblemError::invalid(e.to_string()))?,
         qp_settings.clone(),
