@@ -10,8 +10,8 @@ use dynamics::sim::FrictionModel;
 use indicatif::{ProgressBar, ProgressStyle};
 use plotters::prelude::*;
 use problems::control::{
-    corpus_from_sim, run_closed_loop, scenario, ComReference, ContactModelKind, ControllerKind,
-    RunOptions, Scenario, SeriesWriter, Summary, TickRecord, SCENARIO_NAMES,
+    corpus_from_sim, run_closed_loop, scenario, Acceptance, ComReference, ContactModelKind,
+    ControllerKind, RunOptions, Scenario, SeriesWriter, Summary, TickRecord, SCENARIO_NAMES,
 };
 use problems::corpus::write_corpus;
 use solvers::Settings;
@@ -65,6 +65,11 @@ pub struct SimArgs {
     /// Time limit of one solve, in milliseconds.
     #[arg(long)]
     time_limit_ms: Option<f64>,
+    /// Also use a wbc-qp solution whose status is not `solved` when its primal and dual
+    /// residuals are ≤ TOL and its duality gap ≤ TOL·max(1, |objective|) (counted as
+    /// accepted_unsolved). By default only `solved` is used.
+    #[arg(long, value_name = "TOL")]
+    accept_residuals: Option<f64>,
     /// Keep simulating after a fall (the first fall is still reported).
     #[arg(long)]
     keep_going: bool,
@@ -93,6 +98,7 @@ fn setup(
     tol: &str,
     cold: bool,
     time_limit_ms: Option<f64>,
+    accept_residuals: Option<f64>,
 ) -> Result<(Setup, dynamics::Model), String> {
     let model = thesis_humanoid();
     let mut sc = scenario(name, &model).map_err(|e| e.to_string())?;
@@ -135,7 +141,16 @@ fn setup(
         }
         settings.time_limit = Some(Duration::from_secs_f64(ms * 1e-3));
     }
-    let options = RunOptions::new(n, cm).with_friction(fr);
+    let mut options = RunOptions::new(n, cm).with_friction(fr);
+    if let Some(tol) = accept_residuals {
+        if !(tol.is_finite() && tol > 0.0) {
+            return Err(format!("--accept-residuals {tol} must be positive"));
+        }
+        if kind != ControllerKind::WbcQp {
+            return Err("--accept-residuals applies to the wbc-qp controller only (the cascade does not return the point of a failed level)".into());
+        }
+        options.acceptance = Acceptance::Residuals(tol);
+    }
     Ok((
         Setup {
             scenario: sc,
@@ -171,6 +186,7 @@ pub fn run(args: SimArgs) -> Result<(), String> {
         &args.tol,
         args.cold,
         args.time_limit_ms,
+        args.accept_residuals,
     )?;
     let mut options = s.options.clone();
     options.stop_on_fall = !args.keep_going;
@@ -500,6 +516,7 @@ pub fn corpus_from_sim_cmd(
         "world",
         "default",
         false,
+        None,
         None,
     )?;
     let mut controller = s

@@ -356,3 +356,32 @@ fn the_corpus_of_a_run_holds_the_instances_met_with_their_states() {
     )
     .is_err());
 }
+
+#[test]
+fn residual_acceptance_uses_unsolved_points_whose_residuals_are_small() {
+    // ch3-0's first ticks: dr-ipm stops with "stalled" on the elastic QP (objective ~2e7, the
+    // slacks of the raised-arms posture active) although its point is accurate.
+    let model = thesis_humanoid();
+    let sc = scenario("ch3-0", &model).unwrap();
+    let mut strict = ControllerKind::WbcQp
+        .make(&model, "dr-ipm", Settings::default())
+        .unwrap();
+    let opts = RunOptions::new(20, ContactModelKind::Unilateral);
+    let s = run_closed_loop(&model, &sc, strict.as_mut(), &opts, &mut |_, _| Ok(())).unwrap();
+    assert!(s.failed_solves >= 15, "{s:?}");
+    assert_eq!(s.accepted_unsolved, 0);
+    let mut lenient = ControllerKind::WbcQp
+        .make(&model, "dr-ipm", Settings::default())
+        .unwrap();
+    let mut opts = opts.clone();
+    opts.acceptance = Acceptance::Residuals(1e-6);
+    let l = run_closed_loop(&model, &sc, lenient.as_mut(), &opts, &mut |_, _| Ok(())).unwrap();
+    assert_eq!(l.failed_solves, 0, "{l:?}");
+    assert!(l.accepted_unsolved >= 15, "{l:?}");
+    assert_eq!(l.acceptance, "residuals 1e-6");
+    // The cascade hands back no point of a failed level: the HQP controller refuses.
+    let mut hqp = ControllerKind::WbcHqp
+        .make(&model, "dr-ipm", Settings::default())
+        .unwrap();
+    assert!(run_closed_loop(&model, &sc, hqp.as_mut(), &opts, &mut |_, _| Ok(())).is_err());
+}

@@ -84,6 +84,8 @@ pub struct RunOptions {
     pub fall_tilt_deg: f64,
     /// Stop at the first fall.
     pub stop_on_fall: bool,
+    /// Which solves the controller uses (set on it at the start of the run).
+    pub acceptance: super::Acceptance,
 }
 
 impl RunOptions {
@@ -99,6 +101,7 @@ impl RunOptions {
             fall_height_fraction: 0.5,
             fall_tilt_deg: 45.0,
             stop_on_fall: true,
+            acceptance: super::Acceptance::Status,
         }
     }
 
@@ -135,6 +138,8 @@ pub struct TickRecord {
     pub status: Status,
     /// Whether the solve failed (the last torques were applied).
     pub failed: bool,
+    /// Whether an unsolved status was accepted on its residuals ([`super::Acceptance`]).
+    pub accepted_unsolved: bool,
     /// Solver iterations (summed over levels).
     pub iterations: u32,
     /// Solver setup + solve time (µs).
@@ -228,6 +233,10 @@ pub struct Summary {
     pub failed_solves: usize,
     /// Longest run of consecutive failed solves.
     pub longest_failure_streak: usize,
+    /// Ticks whose status was not `solved` but whose point was used on its residuals.
+    pub accepted_unsolved: usize,
+    /// Which solves were used: `status` or `residuals <tol>`.
+    pub acceptance: String,
     /// Solver setup + solve time per tick (µs).
     pub solve_time_us: Stats,
     /// Controller tick time per tick (µs).
@@ -279,6 +288,12 @@ pub fn run_closed_loop(
     options: &RunOptions,
     on_tick: &mut TickObserver,
 ) -> Result<Summary, ProblemError> {
+    if !controller.set_acceptance(options.acceptance) {
+        return Err(ProblemError::invalid(format!(
+            "the {} controller only uses solves with status solved",
+            controller.kind().name()
+        )));
+    }
     let contacts = scenario.contact_set(model)?;
     let support = scenario.support_surfaces(model)?;
     let points: Vec<usize> = contacts.contacts.iter().map(|c| c.point).collect();
@@ -344,6 +359,11 @@ pub fn run_closed_loop(
         max_angular_momentum_error: 0.0,
         failed_solves: 0,
         longest_failure_streak: 0,
+        accepted_unsolved: 0,
+        acceptance: match options.acceptance {
+            super::Acceptance::Status => "status".into(),
+            super::Acceptance::Residuals(t) => format!("residuals {t:e}"),
+        },
         solve_time_us: Stats::default(),
         tick_time_us: Stats::default(),
         sim_time_us: Stats::default(),
@@ -441,6 +461,7 @@ pub fn run_closed_loop(
             push: to3(&push),
             status: result.status,
             failed: result.failed,
+            accepted_unsolved: result.accepted_unsolved,
             iterations: result.iterations,
             solve_time_us: us(result.solve_time),
             tick_time_us: us(result.tick_time),
@@ -475,6 +496,9 @@ pub fn run_closed_loop(
             }
         } else {
             streak = 0;
+        }
+        if rec.accepted_unsolved {
+            summary.accepted_unsolved += 1;
         }
         summary.max_penetration = summary.max_penetration.max(rec.max_penetration);
         summary.max_slip_speed = summary.max_slip_speed.max(rec.max_slip_speed);

@@ -99,6 +99,21 @@ impl ControllerKind {
     }
 }
 
+/// Which solves a controller uses.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Acceptance {
+    /// Only solves whose status is `solved` (the brief's rule: anything else is a failed solve
+    /// and keeps the last torques).
+    #[default]
+    Status,
+    /// Also a point whose status is not `solved` when the suite's own metrics of it are within
+    /// `tol`: primal and dual residuals ≤ tol and duality gap ≤ tol · max(1, |objective|). For
+    /// the wbc-qp controller only; the cascade does not hand back the point of a failed level,
+    /// so the wbc-hqp controller always uses [`Acceptance::Status`].
+    Residuals(f64),
+}
+
 /// What a controller is given at a tick.
 pub struct TickInput<'a> {
     /// The simulated state.
@@ -135,6 +150,9 @@ pub struct TickResult {
     /// Whether this tick's solve failed (status not `solved`, or a point that is missing or not
     /// finite), so that the last torques were kept.
     pub failed: bool,
+    /// Whether the solve's status was not `solved` but its point was used under
+    /// [`Acceptance::Residuals`] (then `failed` is false).
+    pub accepted_unsolved: bool,
     /// Iterations (summed over the cascade's levels).
     pub iterations: u32,
     /// Setup (or update) plus solve time of the solver calls, the suite's clock.
@@ -161,6 +179,9 @@ pub trait Controller {
     /// One tick. Errors only when the instance cannot be built (a state the model rejects);
     /// a failed solve is a [`TickResult`] with `failed` set.
     fn tick(&mut self, input: &TickInput) -> Result<TickResult, ProblemError>;
+    /// Sets which solves are used; returns false when the controller only supports
+    /// [`Acceptance::Status`] (the wbc-hqp controller).
+    fn set_acceptance(&mut self, acceptance: Acceptance) -> bool;
 }
 
 /// Whether a solution point can be used: the right length and finite.

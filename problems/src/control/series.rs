@@ -53,6 +53,7 @@ impl SeriesWriter {
                 "push_z",
                 "status",
                 "failed",
+                "accepted_unsolved",
                 "iterations",
                 "solve_time_us",
                 "tick_time_us",
@@ -85,6 +86,7 @@ impl SeriesWriter {
         f.extend(r.push.iter().map(|v| format!("{v}")));
         f.push(r.status.name().into());
         f.push(u8::from(r.failed).to_string());
+        f.push(u8::from(r.accepted_unsolved).to_string());
         f.push(r.iterations.to_string());
         f.push(format!("{:.3}", r.solve_time_us));
         f.push(format!("{:.3}", r.tick_time_us));

@@ -8,7 +8,7 @@ use dynamics::{Data, Model};
 use solvers::hqp::HqpCascade;
 use solvers::{CscMatrix, Settings, SolverError, Status};
 
-use super::{usable, BuiltInstance, Controller, ControllerKind, TickInput, TickResult};
+use super::{usable, Acceptance, BuiltInstance, Controller, ControllerKind, TickInput, TickResult};
 use crate::corpus::Problem;
 use crate::wbc_hqp::{build_wbc_hqp, torques_from_solution, WbcHqpParams};
 use crate::ProblemError;
@@ -65,6 +65,10 @@ impl Controller for WbcHqpController {
         (self.params.kp_com, self.params.kv_com)
     }
 
+    fn set_acceptance(&mut self, acceptance: Acceptance) -> bool {
+        acceptance == Acceptance::Status
+    }
+
     fn tick(&mut self, input: &TickInput) -> Result<TickResult, ProblemError> {
         let t0 = Instant::now();
         let w = build_wbc_hqp(
@@ -112,6 +116,7 @@ impl Controller for WbcHqpController {
             torques: self.torques.clone(),
             status: sol.status,
             failed: !ok,
+            accepted_unsolved: false,
             iterations: sol.iterations(),
             solve_time: sol.solver_time,
             tick_time: t0.elapsed(),

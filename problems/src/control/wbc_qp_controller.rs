@@ -7,7 +7,7 @@ use std::time::Instant;
 use dynamics::{Data, Model};
 use solvers::{solver_by_name, Runner, Settings, Solver, SolverError, Status, WarmStart};
 
-use super::{usable, BuiltInstance, Controller, ControllerKind, TickInput, TickResult};
+use super::{usable, Acceptance, BuiltInstance, Controller, ControllerKind, TickInput, TickResult};
 use crate::corpus::Problem;
 use crate::wbc_qp::{build_wbc_qp, WbcQpParams};
 use crate::ProblemError;
@@ -21,6 +21,7 @@ pub struct WbcQpController {
     solver: String,
     torques: Vec<f64>,
     warm: Option<WarmStart>,
+    acceptance: Acceptance,
 }
 
 impl WbcQpController {
@@ -57,6 +58,7 @@ impl WbcQpController {
             solver: name,
             torques: vec![0.0; model.nv().saturating_sub(6)],
             warm: None,
+            acceptance: Acceptance::Status,
         }
     }
 }
@@ -74,6 +76,11 @@ impl Controller for WbcQpController {
         (self.params.kp_com, self.params.kv_com)
     }
 
+    fn set_acceptance(&mut self, acceptance: Acceptance) -> bool {
+        self.acceptance = acceptance;
+        true
+    }
+
     fn tick(&mut self, input: &TickInput) -> Result<TickResult, ProblemError> {
         let t0 = Instant::now();
         let w = build_wbc_qp(
@@ -85,7 +92,17 @@ impl Controller for WbcQpController {
             &self.params,
         )?;
         let sol = self.runner.solve(&w.qp, self.warm.as_ref());
-        let ok = sol.status == Status::Solved && usable(&sol.x, w.qp.n());
+        let solved = sol.status == Status::Solved;
+        let close = match self.acceptance {
+            Acceptance::Status => false,
+            Acceptance::Residuals(tol) => {
+                let m = &sol.metrics;
+                m.primal_residual <= tol
+                    && m.dual_residual <= tol
+                    && m.duality_gap <= tol * m.objective.abs().max(1.0)
+            }
+        };
+        let ok = (solved || close) && usable(&sol.x, w.qp.n());
         let mut planned = Vec::new();
         if ok {
             self.torques.copy_from_slice(w.layout.torques(&sol.x));
@@ -102,6 +119,7 @@ impl Controller for WbcQpController {
             torques: self.torques.clone(),
             status: sol.status,
             failed: !ok,
+            accepted_unsolved: ok && !solved,
             iterations: sol.iterations,
             solve_time: sol.setup_time + sol.solve_time,
             tick_time: t0.elapsed(),
