@@ -5,7 +5,7 @@
 //! F G D x̃ ≤ F h, bounds lb / D ≤ x̃ ≤ ub / D. Its multipliers map back as y = E ỹ / c,
 //! z = F z̃ / c, z_box = z̃_box / (c D).
 
-use crate::CscMatrix;
+use crate::{CscMatrix, Qp};
 
 /// Smallest and largest norm taken into account when scaling (as OSQP's MIN/MAX_SCALING).
 const MIN_NORM: f64 = 1e-4;
@@ -106,6 +106,92 @@ impl Scaling {
         h.iter_mut().zip(&self.f).for_each(|(v, s)| *v *= s);
         lb.iter_mut().zip(&self.d).for_each(|(v, s)| *v /= s);
         ub.iter_mut().zip(&self.d).for_each(|(v, s)| *v /= s);
+    }
+}
+
+impl Scaling {
+    /// Scales `p`, `q`, `a` and `g` by this (already computed) scaling, as
+    /// [`Scaling::equilibrate`] leaves them.
+    pub fn apply(&self, p: &mut CscMatrix, q: &mut [f64], a: &mut CscMatrix, g: &mut CscMatrix) {
+        p.scale(&self.d, &self.d);
+        p.values_mut().iter_mut().for_each(|v| *v *= self.c);
+        a.scale(&self.e, &self.d);
+        g.scale(&self.f, &self.d);
+        for (qi, di) in q.iter_mut().zip(&self.d) {
+            *qi *= di * self.c;
+        }
+    }
+}
+
+/// A QP prepared for the own solvers: the rows of G with a finite h (the others never bind),
+/// extra equality rows appended to A when asked, and everything scaled — by Ruiz
+/// equilibration, or by a scaling kept from an earlier setup with the same matrices.
+pub(crate) struct ScaledQp {
+    pub p: CscMatrix,
+    pub q: Vec<f64>,
+    pub a: CscMatrix,
+    pub b: Vec<f64>,
+    pub g: CscMatrix,
+    pub h: Vec<f64>,
+    pub lb: Vec<f64>,
+    pub ub: Vec<f64>,
+    /// Original row of G of each kept row.
+    pub g_rows: Vec<usize>,
+    pub scaling: Scaling,
+}
+
+impl ScaledQp {
+    pub fn new(
+        qp: &Qp,
+        extra_eq: Option<(CscMatrix, Vec<f64>)>,
+        iterations: usize,
+        keep: Option<Scaling>,
+    ) -> Self {
+        let g_rows: Vec<usize> = (0..qp.n_ineq())
+            .filter(|&i| qp.h()[i].is_finite())
+            .collect();
+        let mut g = if g_rows.len() == qp.n_ineq() {
+            qp.g().clone()
+        } else {
+            qp.g().select_rows(&g_rows, &vec![1.0; g_rows.len()])
+        };
+        let mut h: Vec<f64> = g_rows.iter().map(|&i| qp.h()[i]).collect();
+        let (mut a, mut b) = match extra_eq {
+            Some((rows, rhs)) => {
+                let mut b = qp.b().to_vec();
+                b.extend(rhs);
+                (
+                    CscMatrix::vstack(&[qp.a(), &rows])
+                        .expect("extra rows have the problem's columns"),
+                    b,
+                )
+            }
+            None => (qp.a().clone(), qp.b().to_vec()),
+        };
+        let mut p = qp.p().clone();
+        let mut q = qp.q().to_vec();
+        let mut lb = qp.lb().to_vec();
+        let mut ub = qp.ub().to_vec();
+        let scaling = match keep {
+            Some(s) => {
+                s.apply(&mut p, &mut q, &mut a, &mut g);
+                s
+            }
+            None => Scaling::equilibrate(&mut p, &mut q, &mut a, &mut g, iterations),
+        };
+        scaling.scale_rhs(&mut b, &mut h, &mut lb, &mut ub);
+        Self {
+            p,
+            q,
+            a,
+            b,
+            g,
+            h,
+            lb,
+            ub,
+            g_rows,
+            scaling,
+        }
     }
 }
 

@@ -11,6 +11,7 @@ use faer::linalg::cholesky::llt::factor::{
 };
 use faer::{MatMut, MatRef, Par, Spec};
 
+use crate::scaling::ScaledQp;
 use crate::{CscMatrix, Qp, Scaling};
 
 /// What a row constrains.
@@ -109,38 +110,22 @@ impl AsData {
         keep: Option<(Scaling, f64, Vec<f64>)>,
     ) -> Result<Self, DataError> {
         let n = qp.n();
-        let g_rows: Vec<usize> = (0..qp.n_ineq())
-            .filter(|&i| qp.h()[i].is_finite())
-            .collect();
-        let mut g = if g_rows.len() == qp.n_ineq() {
-            qp.g().clone()
-        } else {
-            qp.g().select_rows(&g_rows, &vec![1.0; g_rows.len()])
+        let (kept_scaling, kept) = match keep {
+            Some((s, e, j0)) => (Some(s), Some((e, j0))),
+            None => (None, None),
         };
-        let mut h: Vec<f64> = g_rows.iter().map(|&i| qp.h()[i]).collect();
-        let mut p = qp.p().clone();
-        let mut q = qp.q().to_vec();
-        let mut a = qp.a().clone();
-        let mut b = qp.b().to_vec();
-        let mut lb = qp.lb().to_vec();
-        let mut ub = qp.ub().to_vec();
-        let (scaling, kept) = match keep {
-            Some((s, e, j0)) => {
-                p.scale(&s.d, &s.d);
-                p.values_mut().iter_mut().for_each(|v| *v *= s.c);
-                a.scale(&s.e, &s.d);
-                g.scale(&s.f, &s.d);
-                for ((qi, di), _) in q.iter_mut().zip(&s.d).zip(0..n) {
-                    *qi *= di * s.c;
-                }
-                (s, Some((e, j0)))
-            }
-            None => (
-                Scaling::equilibrate(&mut p, &mut q, &mut a, &mut g, scaling_iterations),
-                None,
-            ),
-        };
-        scaling.scale_rhs(&mut b, &mut h, &mut lb, &mut ub);
+        let ScaledQp {
+            p,
+            q,
+            a,
+            b,
+            g,
+            h,
+            lb,
+            ub,
+            g_rows,
+            scaling,
+        } = ScaledQp::new(qp, None, scaling_iterations, kept_scaling);
         let mut rows = Vec::new();
         for r in 0..a.nrows() {
             rows.push(Row::plain(Kind::Eq(r)));

@@ -2,6 +2,7 @@
 //! the rows of C̃ the equalities (l = u = b), the rows of G with finite h (l = −∞, u = h) and
 //! one identity row per variable with a finite bound (l = lb, u = ub).
 
+use crate::scaling::ScaledQp;
 use crate::{CscMatrix, Qp, Scaling};
 
 /// Where a row of C comes from.
@@ -45,35 +46,18 @@ impl AdmmData {
     /// Scales `qp` (reusing `keep` when given) and stacks its rows.
     pub fn new(qp: &Qp, scaling_iterations: usize, keep: Option<Scaling>) -> Self {
         let n = qp.n();
-        let g_rows: Vec<usize> = (0..qp.n_ineq())
-            .filter(|&i| qp.h()[i].is_finite())
-            .collect();
-        let mut g = if g_rows.len() == qp.n_ineq() {
-            qp.g().clone()
-        } else {
-            qp.g().select_rows(&g_rows, &vec![1.0; g_rows.len()])
-        };
-        let mut h: Vec<f64> = g_rows.iter().map(|&i| qp.h()[i]).collect();
-        let mut p = qp.p().clone();
-        let mut q = qp.q().to_vec();
-        let mut a = qp.a().clone();
-        let mut b = qp.b().to_vec();
-        let mut lb = qp.lb().to_vec();
-        let mut ub = qp.ub().to_vec();
-        let scaling = match keep {
-            Some(s) => {
-                p.scale(&s.d, &s.d);
-                p.values_mut().iter_mut().for_each(|v| *v *= s.c);
-                a.scale(&s.e, &s.d);
-                g.scale(&s.f, &s.d);
-                for (qi, di) in q.iter_mut().zip(&s.d) {
-                    *qi *= di * s.c;
-                }
-                s
-            }
-            None => Scaling::equilibrate(&mut p, &mut q, &mut a, &mut g, scaling_iterations),
-        };
-        scaling.scale_rhs(&mut b, &mut h, &mut lb, &mut ub);
+        let ScaledQp {
+            p,
+            q,
+            a,
+            b,
+            g,
+            h,
+            lb,
+            ub,
+            g_rows,
+            scaling,
+        } = ScaledQp::new(qp, None, scaling_iterations, keep);
         let bounded: Vec<usize> = (0..n)
             .filter(|&i| lb[i].is_finite() || ub[i].is_finite())
             .collect();

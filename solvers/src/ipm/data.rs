@@ -2,6 +2,7 @@
 //! rows of `G` with `h = +∞` dropped, and every inequality (rows of `G`, then finite lower
 //! bounds, then finite upper bounds) in one vector Ĝ x ≤ ĥ of length m.
 
+use crate::scaling::ScaledQp;
 use crate::{CscMatrix, Qp, Scaling};
 
 /// Scaled internal problem data.
@@ -47,9 +48,6 @@ impl IpmData {
         let upper: Vec<usize> = (0..n)
             .filter(|&i| qp.ub()[i].is_finite() && qp.lb()[i] != qp.ub()[i])
             .collect();
-        let g_rows: Vec<usize> = (0..qp.n_ineq())
-            .filter(|&i| qp.h()[i].is_finite())
-            .collect();
         // A with the fixed-variable rows appended.
         let fixed_rows = CscMatrix::from_triplets(
             fixed.len(),
@@ -59,21 +57,19 @@ impl IpmData {
             &vec![1.0; fixed.len()],
         )
         .expect("fixed-variable rows are in range");
-        let mut a = CscMatrix::vstack(&[qp.a(), &fixed_rows]).expect("same column count");
-        let mut b: Vec<f64> = qp.b().to_vec();
-        b.extend(fixed.iter().map(|&i| qp.lb()[i]));
-        let mut g = if g_rows.len() == qp.n_ineq() {
-            qp.g().clone()
-        } else {
-            qp.g().select_rows(&g_rows, &vec![1.0; g_rows.len()])
-        };
-        let mut h: Vec<f64> = g_rows.iter().map(|&i| qp.h()[i]).collect();
-        let mut p = qp.p().clone();
-        let mut q = qp.q().to_vec();
-        let scaling = Scaling::equilibrate(&mut p, &mut q, &mut a, &mut g, scaling_iterations);
-        let mut lb = qp.lb().to_vec();
-        let mut ub = qp.ub().to_vec();
-        scaling.scale_rhs(&mut b, &mut h, &mut lb, &mut ub);
+        let fixed_rhs = fixed.iter().map(|&i| qp.lb()[i]).collect();
+        let ScaledQp {
+            p,
+            q,
+            a,
+            b,
+            g,
+            h,
+            lb,
+            ub,
+            g_rows,
+            scaling,
+        } = ScaledQp::new(qp, Some((fixed_rows, fixed_rhs)), scaling_iterations, None);
         let mut h_hat = h;
         h_hat.extend(lower.iter().map(|&i| -lb[i]));
         h_hat.extend(upper.iter().map(|&i| ub[i]));
