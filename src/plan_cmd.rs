@@ -244,17 +244,19 @@ fn matrix_report(rows: &[(String, usize, String, Result<PlanResult, String>)], a
          *posture slack*: the largest slack of the lowest level. Times are wall times in a release build.\n",
         args.scenario, args.solver, args.horizon, args.tol, args.max_outer, args.tolerance, args.relaxation
     );
-    let _ = writeln!(md, "| scenario | N | solver | outer | converged | residual | total time (ms) | per outer (ms) | COM err (m) | vel err (m/s) | tracking (m) | feet (m) | posture slack |");
-    let _ = writeln!(md, "|:--|--:|:--|--:|:--|--:|--:|--:|--:|--:|--:|--:|--:|");
+    let _ = writeln!(md, "| scenario | N | solver | outer | converged | last plan-qp | failed IK | residual | total time (ms) | per outer (ms) | COM err (m) | vel err (m/s) | tracking (m) | feet (m) | posture slack |");
+    let _ = writeln!(md, "|:--|--:|:--|--:|:--|:--|--:|--:|--:|--:|--:|--:|--:|--:|--:|");
     for (sc, n, solver, r) in rows {
         match r {
             Ok(r) => {
                 let per = r.outer.iter().map(|o| o.time.as_secs_f64()).sum::<f64>() / r.outer.len().max(1) as f64;
                 let _ = writeln!(
                     md,
-                    "| {sc} | {n} | {solver} | {} | {} | {:.2e} | {:.0} | {:.1} | {:.1e} | {:.1e} | {:.1e} | {:.1e} | {:.1} |",
+                    "| {sc} | {n} | {solver} | {} | {} | {} | {} | {:.2e} | {:.0} | {:.1} | {:.1e} | {:.1e} | {:.1e} | {:.1e} | {:.1} |",
                     r.outer.len(),
                     if r.converged { "yes" } else { "no" },
+                    r.outer.last().map_or("–", |o| o.plan_qp_status.name()),
+                    r.outer.iter().map(|o| o.failed_ik).sum::<usize>(),
                     r.outer.last().map_or(f64::NAN, |o| o.residual),
                     r.total_time.as_secs_f64() * 1e3,
                     per * 1e3,
@@ -266,7 +268,7 @@ fn matrix_report(rows: &[(String, usize, String, Result<PlanResult, String>)], a
                 );
             }
             Err(e) => {
-                let _ = writeln!(md, "| {sc} | {n} | {solver} | failed: {e} | | | | | | | | | |");
+                let _ = writeln!(md, "| {sc} | {n} | {solver} | failed: {e} | | | | | | | | | | | |");
             }
         }
     }
