@@ -86,7 +86,16 @@ pub fn run(args: CorpusArgs) -> Result<(), String> {
             contact_model,
         } => {
             if let Some(sc) = from_sim {
-                return crate::sim_cmd::corpus_from_sim_cmd(&sc, family.as_deref(), &solver, every, steps, None, &contact_model, &out);
+                return crate::sim_cmd::corpus_from_sim_cmd(
+                    &sc,
+                    family.as_deref(),
+                    &solver,
+                    every,
+                    steps,
+                    None,
+                    &contact_model,
+                    &out,
+                );
             }
             let family = family.ok_or("--family is required")?;
             let fam = Family::from_name(&family).ok_or_else(|| {

@@ -200,11 +200,21 @@ fn list(s: &str, all: &[&str]) -> Vec<String> {
     if s == "all" {
         return all.iter().map(|x| x.to_string()).collect();
     }
-    s.split(',').map(|x| x.trim().to_string()).filter(|x| !x.is_empty()).collect()
+    s.split(',')
+        .map(|x| x.trim().to_string())
+        .filter(|x| !x.is_empty())
+        .collect()
 }
 
 /// Runs one plan and writes its folder; returns the result.
-fn run_one(args: &PlanArgs, scenario: &str, solver: &str, horizon: usize, dir: &std::path::Path, emit: Option<&std::path::Path>) -> Result<PlanResult, String> {
+fn run_one(
+    args: &PlanArgs,
+    scenario: &str,
+    solver: &str,
+    horizon: usize,
+    dir: &std::path::Path,
+    emit: Option<&std::path::Path>,
+) -> Result<PlanResult, String> {
     let profile = parse_profile(&args.tol)?;
     let sc = PlanScenario::by_name(scenario, horizon).map_err(|e| e.to_string())?;
     let settings = PlannerSettings {
@@ -221,9 +231,15 @@ fn run_one(args: &PlanArgs, scenario: &str, solver: &str, horizon: usize, dir: &
     std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
     write_outputs(dir, &sc, &result)?;
     let summary = summary_json(&result);
-    std::fs::write(dir.join("summary.json"), serde_json::to_string_pretty(&summary).expect("serialisable") + "\n").map_err(|e| e.to_string())?;
+    std::fs::write(
+        dir.join("summary.json"),
+        serde_json::to_string_pretty(&summary).expect("serialisable") + "\n",
+    )
+    .map_err(|e| e.to_string())?;
     if let Some(e) = emit {
-        let cmd = format!("hqpbench plan --scenario {scenario} --solver {solver} --horizon {horizon} --emit");
+        let cmd = format!(
+            "hqpbench plan --scenario {scenario} --solver {solver} --horizon {horizon} --emit"
+        );
         write_corpus(e, &emitted, &cmd).map_err(|e| e.to_string())?;
         eprintln!("stored {} instances in {}", emitted.len(), e.display());
     }
@@ -231,7 +247,10 @@ fn run_one(args: &PlanArgs, scenario: &str, solver: &str, horizon: usize, dir: &
 }
 
 /// The table of a run matrix.
-fn matrix_report(rows: &[(String, usize, String, Result<PlanResult, String>)], args: &PlanArgs) -> String {
+fn matrix_report(
+    rows: &[(String, usize, String, Result<PlanResult, String>)],
+    args: &PlanArgs,
+) -> String {
     let mut md = String::from("# Walking planner (chapter 5)\n\n");
     let _ = writeln!(
         md,
@@ -245,11 +264,15 @@ fn matrix_report(rows: &[(String, usize, String, Result<PlanResult, String>)], a
         args.scenario, args.solver, args.horizon, args.tol, args.max_outer, args.tolerance, args.relaxation
     );
     let _ = writeln!(md, "| scenario | N | solver | outer | converged | last plan-qp | failed IK | residual | total time (ms) | per outer (ms) | COM err (m) | vel err (m/s) | tracking (m) | feet (m) | posture slack |");
-    let _ = writeln!(md, "|:--|--:|:--|--:|:--|:--|--:|--:|--:|--:|--:|--:|--:|--:|--:|");
+    let _ = writeln!(
+        md,
+        "|:--|--:|:--|--:|:--|:--|--:|--:|--:|--:|--:|--:|--:|--:|--:|"
+    );
     for (sc, n, solver, r) in rows {
         match r {
             Ok(r) => {
-                let per = r.outer.iter().map(|o| o.time.as_secs_f64()).sum::<f64>() / r.outer.len().max(1) as f64;
+                let per = r.outer.iter().map(|o| o.time.as_secs_f64()).sum::<f64>()
+                    / r.outer.len().max(1) as f64;
                 let _ = writeln!(
                     md,
                     "| {sc} | {n} | {solver} | {} | {} | {} | {} | {:.2e} | {:.0} | {:.1} | {:.1e} | {:.1e} | {:.1e} | {:.1e} | {:.1} |",
@@ -268,7 +291,10 @@ fn matrix_report(rows: &[(String, usize, String, Result<PlanResult, String>)], a
                 );
             }
             Err(e) => {
-                let _ = writeln!(md, "| {sc} | {n} | {solver} | failed: {e} | | | | | | | | | | | |");
+                let _ = writeln!(
+                    md,
+                    "| {sc} | {n} | {solver} | failed: {e} | | | | | | | | | | | |"
+                );
             }
         }
     }
@@ -282,11 +308,18 @@ pub fn run(args: PlanArgs) -> Result<(), String> {
     let horizons: Vec<usize> = args
         .horizon
         .split(',')
-        .map(|h| h.trim().parse().map_err(|_| format!("horizon {h:?} is not a number")))
+        .map(|h| {
+            h.trim()
+                .parse()
+                .map_err(|_| format!("horizon {h:?} is not a number"))
+        })
         .collect::<Result<_, _>>()?;
     for s in &scenarios {
         if !scenario_names().contains(&s.as_str()) {
-            return Err(format!("unknown scenario {s:?} (expected {})", scenario_names().join(", ")));
+            return Err(format!(
+                "unknown scenario {s:?} (expected {})",
+                scenario_names().join(", ")
+            ));
         }
     }
     for s in &solvers {
@@ -297,20 +330,53 @@ pub fn run(args: PlanArgs) -> Result<(), String> {
         return Err("tolerance must be positive and relaxation in (0, 1]".into());
     }
     if scenarios.len() == 1 && solvers.len() == 1 && horizons.len() == 1 {
-        let spinner = indicatif::ProgressBar::new_spinner().with_message(format!("planning {} with {}", scenarios[0], solvers[0]));
+        let spinner = indicatif::ProgressBar::new_spinner()
+            .with_message(format!("planning {} with {}", scenarios[0], solvers[0]));
         spinner.enable_steady_tick(std::time::Duration::from_millis(120));
-        let result = run_one(&args, &scenarios[0], &solvers[0], horizons[0], &args.out, args.emit.as_deref())?;
+        let result = run_one(
+            &args,
+            &scenarios[0],
+            &solvers[0],
+            horizons[0],
+            &args.out,
+            args.emit.as_deref(),
+        )?;
         spinner.finish_and_clear();
         let summary = summary_json(&result);
         if args.json {
             println!("{summary}");
         } else {
-            println!("scenario          {} (N = {}, solver {})", result.scenario, result.points.len(), result.solver);
-            println!("outer iterations  {} ({})", result.outer.len(), if result.converged { "converged" } else { "not converged" });
-            println!("residual          {:.3e}", result.outer.last().map_or(f64::NAN, |o| o.residual));
-            println!("total time        {:.1} ms", result.total_time.as_secs_f64() * 1e3);
-            println!("final COM error   {:.3e} m, velocity {:.3e} m/s", result.final_com_error, result.final_velocity_error);
-            println!("COM tracking      {:.3e} m (kinematic vs centroidal)", result.max_com_tracking_error);
+            println!(
+                "scenario          {} (N = {}, solver {})",
+                result.scenario,
+                result.points.len(),
+                result.solver
+            );
+            println!(
+                "outer iterations  {} ({})",
+                result.outer.len(),
+                if result.converged {
+                    "converged"
+                } else {
+                    "not converged"
+                }
+            );
+            println!(
+                "residual          {:.3e}",
+                result.outer.last().map_or(f64::NAN, |o| o.residual)
+            );
+            println!(
+                "total time        {:.1} ms",
+                result.total_time.as_secs_f64() * 1e3
+            );
+            println!(
+                "final COM error   {:.3e} m, velocity {:.3e} m/s",
+                result.final_com_error, result.final_velocity_error
+            );
+            println!(
+                "COM tracking      {:.3e} m (kinematic vs centroidal)",
+                result.max_com_tracking_error
+            );
             println!("contact error     {:.3e} m", result.max_contact_error);
             println!("level slacks      {:?}", result.max_level_slacks);
             println!("wrote {}", args.out.display());
@@ -318,8 +384,10 @@ pub fn run(args: PlanArgs) -> Result<(), String> {
         return Ok(());
     }
     let total = scenarios.len() * solvers.len() * horizons.len();
-    let bar = indicatif::ProgressBar::new(total as u64)
-        .with_style(indicatif::ProgressStyle::with_template("{elapsed_precise} {bar:40} {pos}/{len} {msg}").expect("valid template"));
+    let bar = indicatif::ProgressBar::new(total as u64).with_style(
+        indicatif::ProgressStyle::with_template("{elapsed_precise} {bar:40} {pos}/{len} {msg}")
+            .expect("valid template"),
+    );
     let mut rows = Vec::new();
     let mut summaries = Vec::new();
     for sc in &scenarios {
@@ -327,7 +395,10 @@ pub fn run(args: PlanArgs) -> Result<(), String> {
             for solver in &solvers {
                 bar.set_message(format!("{sc} N={n} {solver}"));
                 let dir = args.out.join(sc).join(format!("N{n}")).join(solver);
-                let emit = args.emit.as_ref().map(|e| e.join(sc).join(format!("N{n}")).join(solver));
+                let emit = args
+                    .emit
+                    .as_ref()
+                    .map(|e| e.join(sc).join(format!("N{n}")).join(solver));
                 let r = run_one(&args, sc, solver, n, &dir, emit.as_deref());
                 if let Ok(r) = &r {
                     summaries.push(summary_json(r));
@@ -339,7 +410,8 @@ pub fn run(args: PlanArgs) -> Result<(), String> {
     }
     bar.finish_and_clear();
     std::fs::create_dir_all(&args.out).map_err(|e| e.to_string())?;
-    std::fs::write(args.out.join("REPORT.md"), matrix_report(&rows, &args)).map_err(|e| e.to_string())?;
+    std::fs::write(args.out.join("REPORT.md"), matrix_report(&rows, &args))
+        .map_err(|e| e.to_string())?;
     if args.json {
         println!("{}", serde_json::Value::Array(summaries));
     }

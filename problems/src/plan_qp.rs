@@ -172,7 +172,11 @@ impl PlanTargets {
             let mut next = if gait.stance[n - 1][j] {
                 current
             } else {
-                Vector3::new(last.x + params.foot_offsets[j], last.y - params.com_height, last.z + vel.z * params.dt + 0.5 * vel.z * period as f64 * params.dt)
+                Vector3::new(
+                    last.x + params.foot_offsets[j],
+                    last.y - params.com_height,
+                    last.z + vel.z * params.dt + 0.5 * vel.z * period as f64 * params.dt,
+                )
             };
             for k in (0..n).rev() {
                 if gait.stance[k][j] {
