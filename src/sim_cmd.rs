@@ -22,8 +22,8 @@ use crate::solve_cmd::parse_profile;
 #[derive(clap::Args)]
 pub struct SimArgs {
     /// Scenario: ch3-0 … ch3-4, ch4-1 … ch4-4.
-    #[arg(long)]
-    scenario: String,
+    #[arg(long, required_unless_present = "replot")]
+    scenario: Option<String>,
     /// Controller: wbc-qp or wbc-hqp (default: the scenario's chapter's, ch. 3 wbc-qp, ch. 4
     /// wbc-hqp).
     #[arg(long)]
@@ -33,8 +33,8 @@ pub struct SimArgs {
     solver: String,
     /// Output folder (created): timeseries.csv, summary.json, com.svg, errors.svg, forces.svg,
     /// timing.svg.
-    #[arg(long)]
-    out: PathBuf,
+    #[arg(long, required_unless_present = "replot")]
+    out: Option<PathBuf>,
     /// Print the summary as one JSON object on stdout.
     #[arg(long)]
     json: bool,
@@ -76,6 +76,11 @@ pub struct SimArgs {
     /// Do not draw the SVG plots.
     #[arg(long)]
     no_plots: bool,
+    /// Instead of simulating, draw the plots of an earlier run from its folder's
+    /// timeseries.csv and summary.json (an interrupted run has no summary: give one that
+    /// names the scenario, or the plots are titled from the series alone).
+    #[arg(long, value_name = "DIR", conflicts_with_all = ["scenario", "out"])]
+    replot: Option<PathBuf>,
 }
 
 /// Everything a run needs, parsed from the command line.
@@ -175,8 +180,14 @@ fn progress(steps: usize, label: String) -> ProgressBar {
 
 /// Runs `hqpbench sim`.
 pub fn run(args: SimArgs) -> Result<(), String> {
+    if let Some(dir) = &args.replot {
+        return replot(dir);
+    }
+    let (Some(scenario_name), Some(out)) = (args.scenario.clone(), args.out.clone()) else {
+        return Err("--scenario and --out are required".into());
+    };
     let (s, model) = setup(
-        &args.scenario,
+        &scenario_name,
         args.controller.as_deref(),
         args.duration,
         args.steps,
@@ -190,14 +201,14 @@ pub fn run(args: SimArgs) -> Result<(), String> {
     )?;
     let mut options = s.options.clone();
     options.stop_on_fall = !args.keep_going;
-    std::fs::create_dir_all(&args.out).map_err(|e| format!("{}: {e}", args.out.display()))?;
+    std::fs::create_dir_all(&out).map_err(|e| format!("{}: {e}", out.display()))?;
     let names: Vec<String> = model
         .contact_points()
         .iter()
         .map(|c| c.name.clone())
         .collect();
-    let mut writer = SeriesWriter::create(&args.out.join("timeseries.csv"), &names)
-        .map_err(|e| e.to_string())?;
+    let mut writer =
+        SeriesWriter::create(&out.join("timeseries.csv"), &names).map_err(|e| e.to_string())?;
     let mut controller = s
         .controller
         .make(&model, &args.solver, s.settings.clone())
@@ -230,11 +241,10 @@ pub fn run(args: SimArgs) -> Result<(), String> {
     bar.finish_and_clear();
     writer.finish().map_err(|e| e.to_string())?;
     let text = serde_json::to_string_pretty(&summary).map_err(|e| e.to_string())?;
-    std::fs::write(args.out.join("summary.json"), text + "\n")
-        .map_err(|e| format!("{}: {e}", args.out.display()))?;
+    std::fs::write(out.join("summary.json"), text + "\n")
+        .map_err(|e| format!("{}: {e}", out.display()))?;
     if !args.no_plots {
-        plots(&args.out, &s.scenario, &summary, &records, &names)
-            .map_err(|e| format!("plots: {e}"))?;
+        plots(&out, &s.scenario, &summary, &records, &names).map_err(|e| format!("plots: {e}"))?;
     }
     if args.json {
         println!(
@@ -244,6 +254,109 @@ pub fn run(args: SimArgs) -> Result<(), String> {
     } else {
         print_summary(&summary);
     }
+    Ok(())
+}
+
+/// Reads a run's timeseries.csv back into records (the columns the plots use).
+fn read_series(path: &Path) -> Result<(Vec<TickRecord>, Vec<String>), String> {
+    let mut rd = csv::Reader::from_path(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let header: Vec<String> = rd
+        .headers()
+        .map_err(|e| e.to_string())?
+        .iter()
+        .map(str::to_string)
+        .collect();
+    let col = |name: &str| {
+        header
+            .iter()
+            .position(|h| h == name)
+            .ok_or_else(|| format!("{}: no column {name}", path.display()))
+    };
+    let points: Vec<(usize, String)> = header
+        .iter()
+        .enumerate()
+        .filter_map(|(i, h)| h.strip_prefix("fn_").map(|n| (i, n.to_string())))
+        .collect();
+    let names: Vec<String> = points.iter().map(|(_, n)| n.clone()).collect();
+    let idx = |n: &str| col(n);
+    let (step, time) = (idx("step")?, idx("time")?);
+    let com: Vec<usize> = ["com_x", "com_y", "com_z"]
+        .iter()
+        .map(|c| idx(c))
+        .collect::<Result<_, _>>()?;
+    let com_ref: Vec<usize> = ["com_ref_x", "com_ref_y", "com_ref_z"]
+        .iter()
+        .map(|c| idx(c))
+        .collect::<Result<_, _>>()?;
+    let herr: Vec<usize> = ["ang_x", "ang_y", "ang_z", "lin_x", "lin_y", "lin_z"]
+        .iter()
+        .map(|c| idx(&format!("hg_err_{c}")))
+        .collect::<Result<_, _>>()?;
+    let (solve, tick) = (idx("solve_time_us")?, idx("tick_time_us")?);
+    let mut out = Vec::new();
+    for (line, row) in rd.records().enumerate() {
+        let row = row.map_err(|e| format!("{}: {e}", path.display()))?;
+        let num = |i: usize| -> Result<f64, String> {
+            row.get(i)
+                .and_then(|v| v.parse::<f64>().ok())
+                .ok_or_else(|| {
+                    format!(
+                        "{}: row {}: column {i} is not a number",
+                        path.display(),
+                        line + 2
+                    )
+                })
+        };
+        let mut r = TickRecord {
+            step: num(step)? as usize,
+            time: num(time)?,
+            com: [num(com[0])?, num(com[1])?, num(com[2])?],
+            com_ref: [num(com_ref[0])?, num(com_ref[1])?, num(com_ref[2])?],
+            com_error: 0.0,
+            momentum: [0.0; 6],
+            momentum_error: [0.0; 6],
+            normal_forces: points
+                .iter()
+                .map(|(i, _)| num(*i))
+                .collect::<Result<_, _>>()?,
+            push: [0.0; 3],
+            status: solvers::Status::Solved,
+            failed: false,
+            accepted_unsolved: false,
+            iterations: 0,
+            solve_time_us: num(solve)?,
+            tick_time_us: num(tick)?,
+            sim_time_us: 0.0,
+            contacts: 0,
+            loaded_contacts: 0,
+            pgs_iterations: 0,
+            max_slip_speed: 0.0,
+            max_penetration: 0.0,
+            base_tilt_deg: 0.0,
+        };
+        for (k, &c) in herr.iter().enumerate() {
+            r.momentum_error[k] = num(c)?;
+        }
+        out.push(r);
+    }
+    Ok((out, names))
+}
+
+/// `--replot DIR`: the plots of a run from its files.
+fn replot(dir: &Path) -> Result<(), String> {
+    let (records, names) = read_series(&dir.join("timeseries.csv"))?;
+    let text = std::fs::read_to_string(dir.join("summary.json"))
+        .map_err(|e| format!("{}: {e}", dir.join("summary.json").display()))?;
+    let summary: Summary = serde_json::from_str(&text)
+        .map_err(|e| format!("{}: {e}", dir.join("summary.json").display()))?;
+    let model = thesis_humanoid();
+    let sc = scenario(&summary.scenario, &model).map_err(|e| e.to_string())?;
+    plots(dir, &sc, &summary, &records, &names).map_err(|e| format!("plots: {e}"))?;
+    eprintln!(
+        "drew the plots of {} ticks in {}",
+        records.len(),
+        dir.display()
+    );
     Ok(())
 }
 
@@ -289,7 +402,7 @@ fn print_summary(s: &Summary) {
 /// Every k-th record (the first of each bucket) and, for the timing series, the bucket maxima,
 /// so that plots stay small without hiding spikes.
 fn buckets(n: usize) -> usize {
-    n.div_ceil(2000).max(1)
+    n.div_ceil(1000).max(1)
 }
 
 type Panel<'a> = (&'a str, Vec<(String, Vec<(f64, f64)>)>);
@@ -303,7 +416,7 @@ fn draw_panels(
     let root = SVGBackend::new(path, (900, height)).into_drawing_area();
     root.fill(&WHITE)?;
     let (top, body) = root.split_vertically(36);
-    top.titled(title, ("sans-serif", 18))?;
+    top.titled(title, ("sans-serif", 14))?;
     let areas = body.split_evenly((panels.len(), 1));
     for (area, (ylabel, series)) in areas.iter().zip(panels) {
         let (mut x0, mut x1, mut y0, mut y1) = (

@@ -135,6 +135,15 @@ fn sim_runs_the_glued_model_and_the_hierarchical_controller() {
     assert_eq!(v["contact_model"], "bilateral");
     assert_eq!(v["steps_run"], 30);
     assert!(!dir.join("com.svg").exists());
+    // --replot draws them afterwards from the run's files.
+    run_ok(bin().args(["sim", "--replot"]).arg(&dir));
+    for svg in ["com.svg", "errors.svg", "forces.svg", "timing.svg"] {
+        let text = std::fs::read_to_string(dir.join(svg)).unwrap();
+        assert!(
+            text.contains("ch4-1") && text.contains("bilateral"),
+            "{svg}"
+        );
+    }
 }
 
 #[test]

@@ -234,8 +234,10 @@ pub struct Summary {
     /// Longest run of consecutive failed solves.
     pub longest_failure_streak: usize,
     /// Ticks whose status was not `solved` but whose point was used on its residuals.
+    #[serde(default)]
     pub accepted_unsolved: usize,
     /// Which solves were used: `status` or `residuals <tol>`.
+    #[serde(default = "status_acceptance")]
     pub acceptance: String,
     /// Solver setup + solve time per tick (µs).
     pub solve_time_us: Stats,
@@ -251,6 +253,10 @@ pub struct Summary {
     pub max_slip_speed: f64,
     /// Statuses other than `solved` and how often.
     pub failure_statuses: Vec<(String, usize)>,
+}
+
+fn status_acceptance() -> String {
+    "status".into()
 }
 
 /// An instance kept along the run, with the state that produced it.
