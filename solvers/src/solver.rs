@@ -69,7 +69,8 @@ pub trait Solver {
     /// Sets the solver up for `qp`.
     fn setup(&mut self, qp: &Qp, settings: &Settings) -> Result<(), SolverError>;
 
-    /// Loads a problem with the structure of the one set up. The default sets up again.
+    /// Loads a problem with the structure of the one set up (numeric data only), or returns
+    /// [`SolverError::PatternMismatch`], after which the [`Runner`] sets up afresh.
     fn update(&mut self, qp: &Qp) -> Result<(), SolverError>;
 
     /// Hands a starting point to the next `solve`; returns whether the solver will use it.
