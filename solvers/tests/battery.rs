@@ -307,3 +307,35 @@ fn the_time_limit_is_a_status() {
     let s = solve_once(solver_by_name("dr-ipm").unwrap(), &qp, &settings);
     assert_eq!(s.status, Status::TimeLimit);
 }
+
+#[test]
+fn the_default_profile_is_relative_to_the_data_scale() {
+    // min ½ s‖x − c‖² over the simplex, s = 1e10: the objective is ~1e10, so an absolute 1e-8
+    // on the gap would ask for 18 digits. The default profile (each solver's own relative
+    // tolerances) must still end solved, at the minimiser of the unscaled problem.
+    let n = 20;
+    let c: Vec<f64> = (0..n).map(|i| ((i * 7) % 11) as f64 / 5.0 - 1.0).collect();
+    let simplex = |s: f64| {
+        let mut p = CscMatrix::identity(n);
+        p.values_mut().iter_mut().for_each(|v| *v = s);
+        Qp::builder(p, c.iter().map(|v| -s * v).collect())
+            .equalities(dense(1, n, &vec![1.0; n]), vec![1.0])
+            .bounds(vec![0.0; n], vec![INF; n])
+            .build()
+            .unwrap()
+    };
+    let reference = run("clarabel", &simplex(1.0), ToleranceProfile::High);
+    assert!(ToleranceProfile::High.success(reference.status, &reference.metrics));
+    let scaled = simplex(1e10);
+    for name in ["dr-ipm", "clarabel"] {
+        let sol = run(name, &scaled, ToleranceProfile::Default);
+        assert_eq!(sol.status, Status::Solved, "{name}: {:?}", sol.message);
+        assert!(
+            sol.metrics.objective.abs() > 1e9,
+            "{name}: the scale is real"
+        );
+        for (a, b) in sol.x.iter().zip(&reference.x) {
+            assert!((a - b).abs() <= 1e-6, "{name}: x {a} against {b}");
+        }
+    }
+}

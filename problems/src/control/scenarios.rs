@@ -28,8 +28,11 @@
 //! foot 2 lifted 5 cm, at rest. The posture comes from [`single_leg_posture`]: from annex C.2's
 //! posture, the base and the leg joints (arms and torso kept) are moved by Gauss–Newton so that
 //! foot 1 stays where it was, flat; the COM is over the centre of foot 1 (x and z); the pelvis
-//! stays upright; foot 2 stays flat, 5 cm higher (its lateral position free). That posture is
-//! also the posture reference, and its COM the COM reference, so the robot starts balanced
+//! stays upright; foot 2 stays flat, 5 cm higher (its lateral position free). The solution
+//! straightens the stance leg (hip 1 pitch 0, knee 1 −0.06 rad, hip and ankle 1 roll
+//! ±0.218 rad, pelvis upright and 17.5 cm higher): with a bent knee the "x then z" hip cannot
+//! shift an upright pelvis sideways over a flat foot. That posture is also the posture
+//! reference, and its COM the COM reference, so the robot starts balanced
 //! but not at a static equilibrium of the simulated contacts (the controller has to find the
 //! forces from the first tick).
 //!

@@ -23,6 +23,10 @@ pub enum IpmStart {
 pub struct IpmSettings {
     /// Absolute tolerance when the common settings leave it to the solver.
     pub default_eps_abs: f64,
+    /// Relative tolerance when the common settings leave it to the solver (Clarabel's and
+    /// OSQP's defaults are relative too: an absolute 1e-8 on the gap is out of reach for a
+    /// problem whose objective is 1e7, as the elastic wbc-qp's is).
+    pub default_eps_rel: f64,
     /// Iteration limit when the common settings leave it to the solver.
     pub default_max_iterations: u32,
     /// Dual regularisation δ of the Newton matrix (thesis (3.2)–(3.5)): +δ on the primal
@@ -55,6 +59,7 @@ impl Default for IpmSettings {
     fn default() -> Self {
         Self {
             default_eps_abs: 1e-8,
+            default_eps_rel: 1e-8,
             default_max_iterations: 200,
             delta: 1e-8,
             dynamic_eps: 1e-13,
@@ -79,6 +84,9 @@ impl IpmSettings {
         }
         if self.default_eps_abs.is_nan() || self.default_eps_abs <= 0.0 {
             return bad("default_eps_abs must be positive");
+        }
+        if !(self.default_eps_rel.is_finite() && self.default_eps_rel >= 0.0) {
+            return bad("default_eps_rel must be finite and non-negative");
         }
         if !(self.dynamic_eps >= 0.0 && self.dynamic_delta >= 0.0) {
             return bad("dynamic regularisation values must be non-negative");
