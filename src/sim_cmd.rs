@@ -238,6 +238,8 @@ pub fn run(args: SimArgs) -> Result<(), String> {
         },
     )
     .map_err(|e| e.to_string())?;
+    let mut summary = summary;
+    summary.tolerance = Some(args.tol.clone());
     bar.finish_and_clear();
     writer.finish().map_err(|e| e.to_string())?;
     let text = serde_json::to_string_pretty(&summary).map_err(|e| e.to_string())?;

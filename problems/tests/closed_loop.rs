@@ -11,7 +11,10 @@ use dynamics::{com, forward_kinematics, Data};
 use problems::control::*;
 use problems::corpus::Problem;
 use problems::wbc_qp::{build_wbc_qp, BalanceReferences, WbcQpParams};
-use solvers::{solver_by_name, Qp, Settings, Solver, SolverError, SolverOutput, Status, WarmStart};
+use solvers::{
+    solver_by_name, Qp, Settings, Solver, SolverError, SolverOutput, Status, ToleranceProfile,
+    WarmStart,
+};
 
 fn run(
     name: &str,
@@ -359,19 +362,22 @@ fn the_corpus_of_a_run_holds_the_instances_met_with_their_states() {
 
 #[test]
 fn residual_acceptance_uses_unsolved_points_whose_residuals_are_small() {
-    // ch3-0's first ticks: dr-ipm stops with "stalled" on the elastic QP (objective ~2e7, the
-    // slacks of the raised-arms posture active) although its point is accurate.
+    // ch3-0's first ticks at the high profile (absolute 1e-9, no relative part): dr-ipm stops
+    // with "stalled" on the elastic QP (objective ~2e7, the slacks of the raised-arms posture
+    // active) although its point is accurate to 1e-6. (Its default profile is relative and
+    // solves these.)
     let model = thesis_humanoid();
     let sc = scenario("ch3-0", &model).unwrap();
+    let high = Settings::for_profile(ToleranceProfile::High);
     let mut strict = ControllerKind::WbcQp
-        .make(&model, "dr-ipm", Settings::default())
+        .make(&model, "dr-ipm", high.clone())
         .unwrap();
     let opts = RunOptions::new(20, ContactModelKind::Unilateral);
     let s = run_closed_loop(&model, &sc, strict.as_mut(), &opts, &mut |_, _| Ok(())).unwrap();
     assert!(s.failed_solves >= 15, "{s:?}");
     assert_eq!(s.accepted_unsolved, 0);
     let mut lenient = ControllerKind::WbcQp
-        .make(&model, "dr-ipm", Settings::default())
+        .make(&model, "dr-ipm", high.clone())
         .unwrap();
     let mut opts = opts.clone();
     opts.acceptance = Acceptance::Residuals(1e-6);
@@ -380,8 +386,6 @@ fn residual_acceptance_uses_unsolved_points_whose_residuals_are_small() {
     assert!(l.accepted_unsolved >= 15, "{l:?}");
     assert_eq!(l.acceptance, "residuals 1e-6");
     // The cascade hands back no point of a failed level: the HQP controller refuses.
-    let mut hqp = ControllerKind::WbcHqp
-        .make(&model, "dr-ipm", Settings::default())
-        .unwrap();
+    let mut hqp = ControllerKind::WbcHqp.make(&model, "dr-ipm", high).unwrap();
     assert!(run_closed_loop(&model, &sc, hqp.as_mut(), &opts, &mut |_, _| Ok(())).is_err());
 }

@@ -205,6 +205,10 @@ pub struct Summary {
     pub friction: String,
     /// COM reference mode.
     pub com_reference: String,
+    /// The solver's tolerance profile as named on the command line (`hqpbench sim --tol`;
+    /// `None` when the loop was run from code, whose settings the loop does not see).
+    #[serde(default)]
+    pub tolerance: Option<String>,
     /// Time step (s).
     pub dt: f64,
     /// Steps asked for.
@@ -352,6 +356,7 @@ pub fn run_closed_loop(
         },
         com_reference: scenario.com_reference.name().into(),
         dt: scenario.dt,
+        tolerance: None,
         steps_requested: options.steps,
         steps_run: 0,
         duration_s: 0.0,

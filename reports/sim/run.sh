@@ -1,0 +1,25 @@
+#!/bin/sh
+# Reproduces reports/sim: every scenario × solver × contact model at the thesis's durations
+# (ch. 3: 8000 steps, ch. 4: 16000 steps of 1 ms; a run stops when the robot falls), one run at a
+# time, then the table (table.py, Python 3 standard library only).
+#
+#   sh reports/sim/run.sh            # all runs missing from reports/sim/summaries, then the table
+#   RUNS=/somewhere sh reports/sim/run.sh   # where the full-resolution runs go (default /tmp)
+set -e
+cd "$(dirname "$0")/../.."
+cargo build --release
+BIN=./target/release/hqpbench
+RUNS=${RUNS:-/tmp/hqpbench-sim-runs}
+mkdir -p reports/sim/summaries
+for sc in ch3-0 ch3-1 ch3-2 ch3-3 ch3-4 ch4-1 ch4-2 ch4-3 ch4-4; do
+  for solver in $($BIN solvers --list | tr , ' '); do
+    for cm in unilateral bilateral; do
+      s=reports/sim/summaries/$sc-$solver-$cm.json
+      [ -s "$s" ] && continue
+      echo "== $sc $solver $cm"
+      $BIN sim --scenario "$sc" --solver "$solver" --contact-model "$cm" --out "$RUNS/$sc/$solver-$cm" --json > "$s.tmp"
+      mv "$s.tmp" "$s"
+    done
+  done
+done
+python3 reports/sim/table.py
