@@ -273,21 +273,30 @@ fn matrix_report(
             Ok(r) => {
                 let per = r.outer.iter().map(|o| o.time.as_secs_f64()).sum::<f64>()
                     / r.outer.len().max(1) as f64;
+                // Unknown values (no plan or no kinematic pass) print as "–".
+                let e = |v: f64, digits: usize| {
+                    if v.is_finite() {
+                        format!("{v:.digits$e}")
+                    } else {
+                        "–".to_string()
+                    }
+                };
+                let slack = r.max_level_slacks[3];
                 let _ = writeln!(
                     md,
-                    "| {sc} | {n} | {solver} | {} | {} | {} | {} | {:.2e} | {:.0} | {:.1} | {:.1e} | {:.1e} | {:.1e} | {:.1e} | {:.1} |",
+                    "| {sc} | {n} | {solver} | {} | {} | {} | {} | {} | {:.0} | {:.1} | {} | {} | {} | {} | {} |",
                     r.outer.len(),
                     if r.converged { "yes" } else { "no" },
                     r.outer.last().map_or("–", |o| o.plan_qp_status.name()),
                     r.outer.iter().map(|o| o.failed_ik).sum::<usize>(),
-                    r.outer.last().map_or(f64::NAN, |o| o.residual),
+                    e(r.outer.last().map_or(f64::NAN, |o| o.residual), 2),
                     r.total_time.as_secs_f64() * 1e3,
                     per * 1e3,
-                    r.final_com_error,
-                    r.final_velocity_error,
-                    r.max_com_tracking_error,
-                    r.max_contact_error,
-                    r.max_level_slacks[3]
+                    e(r.final_com_error, 1),
+                    e(r.final_velocity_error, 1),
+                    e(r.max_com_tracking_error, 1),
+                    e(r.max_contact_error, 1),
+                    if slack.is_finite() { format!("{slack:.1}") } else { "–".into() }
                 );
             }
             Err(e) => {

@@ -145,8 +145,24 @@ pub fn run_item(
                 && reference.status == Status::Solved
                 && lex.is_optimal();
             let message = if reference.status != Status::Solved {
+                let at = reference
+                    .levels
+                    .iter()
+                    .find(|l| l.status != Status::Solved)
+                    .map(|l| {
+                        format!(
+                            " at level {} ({}{})",
+                            l.name,
+                            l.status,
+                            l.message
+                                .as_deref()
+                                .map(|m| format!(": {m}"))
+                                .unwrap_or_default()
+                        )
+                    })
+                    .unwrap_or_default();
                 Some(format!(
-                    "the reference cascade failed ({}): optimality cannot be judged",
+                    "the reference cascade failed ({}){at}: optimality cannot be judged",
                     reference.status
                 ))
             } else {

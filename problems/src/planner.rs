@@ -218,11 +218,12 @@ pub struct PlanResult {
     pub final_com_error: f64,
     /// ‖ṙ[N] − ṙ_f‖.
     pub final_velocity_error: f64,
-    /// Largest distance between the kinematic and the centroidal COM over the plan.
+    /// Largest distance between the kinematic and the centroidal COM over the plan (NaN when
+    /// no kinematic pass ran).
     pub max_com_tracking_error: f64,
-    /// Largest foot-point error over the plan.
+    /// Largest foot-point error over the plan (NaN when no kinematic pass ran).
     pub max_contact_error: f64,
-    /// Largest slack of each plan-hqp level over the plan.
+    /// Largest slack of each plan-hqp level over the plan (NaN when no kinematic pass ran).
     pub max_level_slacks: [f64; 4],
     /// Total wall time.
     pub total_time: Duration,
@@ -486,8 +487,12 @@ pub fn plan(
             break;
         }
     }
+    // No kinematic pass ran (the first plan-qp failed): the kinematic measures are unknown,
+    // not zero.
+    let none = points.is_empty();
+    let max_or_unknown = |v: f64| if none { f64::NAN } else { v };
     let max_level_slacks = {
-        let mut m = [0.0f64; 4];
+        let mut m = [if none { f64::NAN } else { 0.0 }; 4];
         for p in &points {
             for (a, b) in m.iter_mut().zip(&p.level_slacks) {
                 *a = a.max(*b);
@@ -498,11 +503,15 @@ pub fn plan(
     Ok(PlanResult {
         scenario: scenario.name.clone(),
         solver: settings.solver.clone(),
-        max_com_tracking_error: points
-            .iter()
-            .map(|p| (p.kinematic_com - p.com).norm())
-            .fold(0.0, f64::max),
-        max_contact_error: points.iter().map(|p| p.contact_error).fold(0.0, f64::max),
+        max_com_tracking_error: max_or_unknown(
+            points
+                .iter()
+                .map(|p| (p.kinematic_com - p.com).norm())
+                .fold(0.0, f64::max),
+        ),
+        max_contact_error: max_or_unknown(
+            points.iter().map(|p| p.contact_error).fold(0.0, f64::max),
+        ),
         max_level_slacks,
         points,
         outer,

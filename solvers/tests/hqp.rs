@@ -276,3 +276,32 @@ fn compressed_holds_give_the_same_hierarchy() {
     let qp = solvers::hqp::level_problem(&hqp, 1, &compressed.x, 0.0).unwrap();
     assert_eq!(qp.n_eq(), 3 + 2);
 }
+
+#[test]
+fn a_fallback_retries_a_level_the_first_attempt_did_not_solve() {
+    use solvers::hqp::Fallback;
+    let (_, hqp, x, _) = stacks().remove(0);
+    // Settings the solver refuses: every level fails at first.
+    let mut starved = Settings::for_profile(ToleranceProfile::High);
+    starved.eps_abs = Some(-1.0);
+    let plain = HqpCascade::new("clarabel", starved.clone())
+        .unwrap()
+        .solve(&hqp);
+    assert_ne!(plain.status, Status::Solved);
+    assert_eq!(plain.levels.len(), 1);
+    let retried = HqpCascade::new("clarabel", starved)
+        .unwrap()
+        .with_fallbacks(vec![Fallback {
+            settings: Settings::for_profile(ToleranceProfile::High),
+            compress: true,
+            label: "retry".into(),
+        }])
+        .solve(&hqp);
+    assert_eq!(retried.status, Status::Solved);
+    for (a, b) in retried.x.iter().zip(&x) {
+        assert!((a - b).abs() < 1e-6, "{:?}", retried.x);
+    }
+    for l in &retried.levels {
+        assert_eq!(l.message.as_deref(), Some("retry"));
+    }
+}

@@ -98,6 +98,19 @@ pub struct HqpCascade {
     runners: Vec<Runner>,
     regularization: f64,
     compress: bool,
+    fallbacks: Vec<Fallback>,
+}
+
+/// A second attempt at a level the cascade's solver did not solve: the same level, held the
+/// same way or not, by a fresh solver from the cascade's factory with other settings.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Fallback {
+    /// The settings of the retry.
+    pub settings: Settings,
+    /// Whether the retry compresses the held rows (see [`HqpCascade::with_compressed_holds`]).
+    pub compress: bool,
+    /// What the retry is, for the level's message.
+    pub label: String,
 }
 
 impl HqpCascade {
@@ -125,7 +138,16 @@ impl HqpCascade {
             runners: Vec::new(),
             regularization: DEFAULT_REGULARIZATION,
             compress: false,
+            fallbacks: Vec::new(),
         }
+    }
+
+    /// Retries, in order, of a level the solver did not solve (none by default: the benchmark
+    /// measures a solver's first answer). The first retry that solves the level replaces the
+    /// failed attempt; its time is added to the level's, and its label is the level's message.
+    pub fn with_fallbacks(mut self, fallbacks: Vec<Fallback>) -> Self {
+        self.fallbacks = fallbacks;
+        self
     }
 
     /// Holds the earlier levels' equality rows through an orthonormal basis of their row space
@@ -152,13 +174,33 @@ impl HqpCascade {
         self.regularization
     }
 
-    /// The reference cascade: Clarabel at the high profile (1e-9 absolute, no relative term).
+    /// The reference cascade: Clarabel at the high profile (1e-9 absolute, no relative term)
+    /// with compressed holds. A level it does not solve so is retried with the plain holds of
+    /// (4.21) at the same tolerance, then with compressed holds at 1e-9 absolute plus 1e-9
+    /// relative (Clarabel's own scaling of the residuals and gap): on near-singular task stacks
+    /// (the kinematic-singularity class) Clarabel can stall at 1e-9 absolute on one of the two
+    /// formulations of a level and not on the other.
     pub fn reference() -> Self {
         let mut settings = Settings::for_profile(crate::ToleranceProfile::High);
         settings.max_iterations = Some(500);
-        Self::new("clarabel", settings)
+        let mut relative = settings.clone();
+        relative.eps_rel = Some(1e-9);
+        Self::new("clarabel", settings.clone())
             .expect("clarabel is registered")
             .with_compressed_holds(true)
+            .with_fallbacks(vec![
+                Fallback {
+                    settings,
+                    compress: false,
+                    label: "reference retry: plain holds, 1e-9 absolute".into(),
+                },
+                Fallback {
+                    settings: relative,
+                    compress: true,
+                    label: "reference retry: compressed holds, 1e-9 absolute + 1e-9 relative"
+                        .into(),
+                },
+            ])
     }
 
     /// The solver's name.
@@ -187,9 +229,35 @@ impl HqpCascade {
                     break;
                 }
             };
-            let sol = self.runners[k].solve(&qp, None);
+            let mut sol = self.runners[k].solve(&qp, None);
+            let mut qp = qp;
+            let solved =
+                |s: &crate::Solution, qp: &Qp| s.status == Status::Solved && s.x.len() == qp.n();
+            if !solved(&sol, &qp) {
+                for f in &self.fallbacks {
+                    let Ok(retry_qp) =
+                        level_problem_with(hqp, k, &x, self.regularization, f.compress)
+                    else {
+                        continue;
+                    };
+                    let mut retry =
+                        Runner::new((self.factory)(), f.settings.clone()).solve(&retry_qp, None);
+                    retry.setup_time += sol.setup_time;
+                    retry.solve_time += sol.solve_time;
+                    retry.iterations += sol.iterations;
+                    if solved(&retry, &retry_qp) {
+                        retry.message = Some(f.label.clone());
+                        sol = retry;
+                        qp = retry_qp;
+                        break;
+                    }
+                    sol.setup_time = retry.setup_time;
+                    sol.solve_time = retry.solve_time;
+                    sol.iterations = retry.iterations;
+                }
+            }
             solver_time += sol.setup_time + sol.solve_time;
-            let ok = sol.status == Status::Solved && sol.x.len() == qp.n();
+            let ok = solved(&sol, &qp);
             let xk: &[f64] = if ok { &sol.x[..n] } else { &x };
             let (eq, ineq) = level.slack_norms(xk);
             levels.push(HqpLevelResult {

@@ -8,7 +8,7 @@ mod problem;
 mod weighted;
 
 pub use cascade::{
-    level_problem, level_problem_with, HqpCascade, HqpLevelResult, HqpSolution,
+    level_problem, level_problem_with, Fallback, HqpCascade, HqpLevelResult, HqpSolution,
     DEFAULT_REGULARIZATION,
 };
 pub use lexicographic::{check_lexicographic, LexicographicReport};
