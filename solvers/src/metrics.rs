@@ -41,6 +41,67 @@ impl Metrics {
     }
 }
 
+/// The largest data norm, max(1, ‖q‖∞, ‖b‖∞, ‖h‖∞ over finite rows): one scale for a relative
+/// tolerance on all three metrics (the admm solver's final check of its point).
+pub(crate) fn data_scale(qp: &Qp) -> f64 {
+    let inf = |v: &[f64]| {
+        v.iter()
+            .filter(|x| x.is_finite())
+            .fold(0.0f64, |m, x| m.max(x.abs()))
+    };
+    1.0_f64.max(inf(qp.q())).max(inf(qp.b())).max(inf(qp.h()))
+}
+
+/// The stopping test of the solvers written here, on the suite's metrics: each metric within
+/// eps_abs + eps_rel · max(1, its scale) — the primal residual against the right-hand sides
+/// (finite b, h and bounds) and ‖x‖∞, the dual residual against ‖q‖∞, the duality gap against
+/// |objective| — as Clarabel and OSQP scale theirs. With eps_rel = 0 (every tolerance profile)
+/// it is qpbenchmark's absolute test, [`Metrics::within`].
+#[derive(Clone, Debug)]
+pub(crate) struct StopTest {
+    abs: f64,
+    rel: f64,
+    rhs_norm: f64,
+    q_norm: f64,
+}
+
+impl StopTest {
+    /// The test at (eps_abs, eps_rel) for `qp`.
+    pub(crate) fn new(abs: f64, rel: f64, qp: &Qp) -> Self {
+        let inf = |v: &[f64]| {
+            v.iter()
+                .filter(|x| x.is_finite())
+                .fold(0.0f64, |m, x| m.max(x.abs()))
+        };
+        Self {
+            abs,
+            rel,
+            rhs_norm: inf(qp.b())
+                .max(inf(qp.h()))
+                .max(inf(qp.lb()))
+                .max(inf(qp.ub())),
+            q_norm: inf(qp.q()),
+        }
+    }
+
+    /// Whether `m`, the metrics of the point `x`, passes.
+    pub(crate) fn accept(&self, m: &Metrics, x: &[f64]) -> bool {
+        if self.rel == 0.0 {
+            return m.within(self.abs);
+        }
+        let x_norm = x.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+        let t = |scale: f64| self.abs + self.rel * scale.max(1.0);
+        m.primal_residual <= t(self.rhs_norm.max(x_norm))
+            && m.dual_residual <= t(self.q_norm)
+            && m.duality_gap <= t(m.objective.abs())
+    }
+
+    /// The smallest tolerance any metric is held to.
+    pub(crate) fn floor(&self) -> f64 {
+        self.abs + self.rel
+    }
+}
+
 /// qpbenchmark's tolerance profiles.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 pub enum ToleranceProfile {

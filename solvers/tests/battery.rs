@@ -327,7 +327,7 @@ fn the_default_profile_is_relative_to_the_data_scale() {
     let reference = run("clarabel", &simplex(1.0), ToleranceProfile::High);
     assert!(ToleranceProfile::High.success(reference.status, &reference.metrics));
     let scaled = simplex(1e10);
-    for name in ["dr-ipm", "clarabel"] {
+    for name in ["dr-ipm", "active-set", "clarabel"] {
         let sol = run(name, &scaled, ToleranceProfile::Default);
         assert_eq!(sol.status, Status::Solved, "{name}: {:?}", sol.message);
         assert!(

@@ -30,6 +30,7 @@ pub use settings::{ActiveSetSettings, AntiCycling, KktUpdate};
 
 use std::time::Instant;
 
+use crate::metrics::StopTest;
 use crate::qp::norm_inf;
 use crate::{MetricsWork, Qp, Settings, Solver, SolverError, SolverOutput, Status, WarmStart};
 
@@ -282,19 +283,6 @@ impl Solver for ActiveSetSolver {
     }
 }
 
-/// Tolerance and scale of the stopping test.
-struct Target {
-    abs: f64,
-    rel: f64,
-    scale: f64,
-}
-
-impl Target {
-    fn met(&self, m: &crate::Metrics) -> bool {
-        m.within(self.abs + self.rel * self.scale)
-    }
-}
-
 /// One solve: start point, phase 1, phase 2 with proximal outer iterations.
 fn run(
     state: &mut State,
@@ -309,11 +297,11 @@ fn run(
         deadline: common.time_limit.map(|t| start + t),
         changes: 0,
     };
-    let target = Target {
-        abs: common.eps_abs.unwrap_or(opts.default_eps_abs),
-        rel: common.eps_rel.unwrap_or(0.0),
-        scale: rel_scale(&state.qp),
-    };
+    let target = StopTest::new(
+        common.eps_abs.unwrap_or(opts.default_eps_abs),
+        common.eps_rel.unwrap_or(opts.default_eps_rel),
+        &state.qp,
+    );
     state.out.message = None;
     state.out.factorizations = 1;
     let n = state.data.n;
@@ -586,7 +574,7 @@ fn phase_two(
     state: &mut State,
     opts: &ActiveSetSettings,
     common: &Settings,
-    target: &Target,
+    target: &StopTest,
     budget: &mut Budget,
 ) -> (Status, &'static str) {
     let State {
@@ -626,7 +614,7 @@ fn phase_two(
             Inner::TimeLimit => return (Status::TimeLimit, ""),
             Inner::Failed => return (Status::NumericalError, "the step is not finite"),
         }
-        if target.met(&m) {
+        if target.accept(&m, &out.x) {
             return (Status::Solved, "");
         }
         if unbounded_ray(data, work, tmp, opts.infeasibility_tol) {
@@ -845,14 +833,4 @@ fn finish(state: &mut State, status: Status, iterations: u32, message: &str) {
             }
         }
     }
-}
-
-/// Scale of the relative tolerance: the largest data norm.
-fn rel_scale(qp: &Qp) -> f64 {
-    let inf = |v: &[f64]| {
-        v.iter()
-            .filter(|x| x.is_finite())
-            .fold(0.0f64, |m, x| m.max(x.abs()))
-    };
-    1.0_f64.max(inf(qp.q())).max(inf(qp.b())).max(inf(qp.h()))
 }

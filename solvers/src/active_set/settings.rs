@@ -32,6 +32,9 @@ pub enum AntiCycling {
 pub struct ActiveSetSettings {
     /// Absolute tolerance when the common settings leave it to the solver.
     pub default_eps_abs: f64,
+    /// Relative tolerance when the common settings leave it to the solver (as dr-ipm's: the
+    /// elastic wbc-qp's objective is ~1e7, out of reach of an absolute 1e-8 on the gap).
+    pub default_eps_rel: f64,
     /// Iteration limit (working-set changes plus proximal steps) when the common settings
     /// leave it to the solver.
     pub default_max_iterations: u32,
@@ -62,6 +65,7 @@ impl Default for ActiveSetSettings {
     fn default() -> Self {
         Self {
             default_eps_abs: 1e-8,
+            default_eps_rel: 1e-8,
             default_max_iterations: 100_000,
             proximal_weight: 1e-9,
             max_proximal_iterations: 200,
@@ -82,6 +86,9 @@ impl ActiveSetSettings {
         let bad = |why: &str| Err(SolverError::InvalidSettings(why.to_string()));
         if !(self.default_eps_abs > 0.0 && self.default_eps_abs.is_finite()) {
             return bad("default_eps_abs must be positive");
+        }
+        if !(self.default_eps_rel.is_finite() && self.default_eps_rel >= 0.0) {
+            return bad("default_eps_rel must be finite and non-negative");
         }
         if self.default_max_iterations == 0 || self.max_proximal_iterations == 0 {
             return bad("iteration limits must be positive");

@@ -32,6 +32,7 @@ pub use settings::AdmmSettings;
 
 use std::time::Instant;
 
+use crate::metrics::data_scale;
 use crate::{
     Metrics, MetricsWork, Qp, Settings, Solver, SolverError, SolverOutput, Status, WarmStart,
 };
@@ -242,22 +243,14 @@ fn write_point(data: &AdmmData, x: &[f64], y: &[f64], out: &mut SolverOutput) {
     }
 }
 
-/// Scale of the relative tolerance of the metrics: the largest data norm.
-fn rel_scale(qp: &Qp) -> f64 {
-    let inf = |v: &[f64]| {
-        v.iter()
-            .filter(|x| x.is_finite())
-            .fold(0.0f64, |m, x| m.max(x.abs()))
-    };
-    1.0_f64.max(inf(qp.q())).max(inf(qp.b())).max(inf(qp.h()))
-}
-
 /// The ADMM loop.
 fn run(state: &mut State, opts: &AdmmSettings, common: &Settings, warm: Option<&WarmStart>) {
     let start = Instant::now();
     let eps_abs = common.eps_abs.unwrap_or(opts.default_eps_abs);
     let eps_rel = common.eps_rel.unwrap_or(opts.default_eps_rel);
-    let target = eps_abs + eps_rel * rel_scale(&state.qp);
+    // OSQP's own test (relative to its residual norms) runs first; the suite's metrics are
+    // then held to one scalar, eps_abs + eps_rel · the largest data norm.
+    let target = eps_abs + eps_rel * data_scale(&state.qp);
     let max_iter = common.max_iterations.unwrap_or(opts.default_max_iterations);
     state.out.message = None;
     state.kkt.factorizations = 0;

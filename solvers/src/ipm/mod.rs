@@ -191,54 +191,6 @@ impl Solver for DrIpm {
     }
 }
 
-/// Tolerances the iteration stops on: each metric within eps_abs + eps_rel · its scale — the
-/// primal residual against the right-hand sides and ‖x‖∞, the dual residual against ‖q‖∞,
-/// the gap against the objective's magnitude (as Clarabel and OSQP scale theirs). With
-/// eps_rel = 0 (every profile) this is qpbenchmark's absolute test.
-struct Tolerances {
-    abs: f64,
-    rel: f64,
-    /// max(‖b‖∞, ‖h‖∞ over finite rows, finite bounds).
-    rhs_norm: f64,
-    /// ‖q‖∞.
-    q_norm: f64,
-}
-
-impl Tolerances {
-    fn new(abs: f64, rel: f64, qp: &Qp) -> Self {
-        let inf = |v: &[f64]| {
-            v.iter()
-                .filter(|x| x.is_finite())
-                .fold(0.0f64, |m, x| m.max(x.abs()))
-        };
-        Self {
-            abs,
-            rel,
-            rhs_norm: inf(qp.b())
-                .max(inf(qp.h()))
-                .max(inf(qp.lb()))
-                .max(inf(qp.ub())),
-            q_norm: inf(qp.q()),
-        }
-    }
-
-    fn accept(&self, m: &crate::Metrics, x: &[f64]) -> bool {
-        if self.rel == 0.0 {
-            return m.within(self.abs);
-        }
-        let x_norm = x.iter().fold(0.0f64, |a, v| a.max(v.abs()));
-        let t = |scale: f64| self.abs + self.rel * scale.max(1.0);
-        m.primal_residual <= t(self.rhs_norm.max(x_norm))
-            && m.dual_residual <= t(self.q_norm)
-            && m.duality_gap <= t(m.objective.abs())
-    }
-
-    /// The smallest tolerance any metric is held to (for the stall test).
-    fn floor(&self) -> f64 {
-        self.abs + self.rel
-    }
-}
-
 /// Unscales the iterate into `out`, evaluates the metrics on the original problem and builds
 /// the scaled residuals from the same vectors.
 fn evaluate(
@@ -260,7 +212,7 @@ const STALL_ITERATIONS: u32 = 10;
 /// The interior point loop (Fig. 3.2).
 fn run(state: &mut State, opts: &IpmSettings, common: &Settings, warm: Option<&WarmStart>) {
     let start = Instant::now();
-    let tol = Tolerances::new(
+    let tol = crate::metrics::StopTest::new(
         common.eps_abs.unwrap_or(opts.default_eps_abs),
         common.eps_rel.unwrap_or(opts.default_eps_rel),
         &state.qp,
