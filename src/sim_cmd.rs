@@ -11,9 +11,11 @@ use indicatif::{ProgressBar, ProgressStyle};
 use plotters::prelude::*;
 use problems::control::{
     corpus_from_sim, run_closed_loop, scenario, Acceptance, ComReference, ContactModelKind,
-    ControllerKind, RunOptions, Scenario, SeriesWriter, Summary, TickRecord, SCENARIO_NAMES,
+    ControllerKind, RunOptions, Scenario, SeriesWriter, Summary, TickRecord, WbcHqpController,
+    SCENARIO_NAMES,
 };
 use problems::corpus::write_corpus;
+use problems::wbc_hqp::WbcHqpParams;
 use solvers::Settings;
 
 use crate::solve_cmd::parse_profile;
@@ -70,6 +72,10 @@ pub struct SimArgs {
     /// accepted_unsolved). By default only `solved` is used.
     #[arg(long, value_name = "TOL")]
     accept_residuals: Option<f64>,
+    /// wbc-hqp only: add a pelvis-orientation task of gain K (critically damped, towards
+    /// upright) to the posture level; the thesis's posture (4.20) acts on the joints only.
+    #[arg(long, value_name = "K")]
+    pelvis_gain: Option<f64>,
     /// Keep simulating after a fall (the first fall is still reported).
     #[arg(long)]
     keep_going: bool,
@@ -209,10 +215,28 @@ pub fn run(args: SimArgs) -> Result<(), String> {
         .collect();
     let mut writer =
         SeriesWriter::create(&out.join("timeseries.csv"), &names).map_err(|e| e.to_string())?;
-    let mut controller = s
-        .controller
-        .make(&model, &args.solver, s.settings.clone())
-        .map_err(|e| e.to_string())?;
+    let mut controller = match args.pelvis_gain {
+        None => s
+            .controller
+            .make(&model, &args.solver, s.settings.clone())
+            .map_err(|e| e.to_string())?,
+        Some(k) => {
+            if s.controller != ControllerKind::WbcHqp {
+                return Err("--pelvis-gain applies to the wbc-hqp controller only".into());
+            }
+            if !(k.is_finite() && k > 0.0) {
+                return Err(format!("--pelvis-gain {k} must be positive"));
+            }
+            let params = WbcHqpParams {
+                kp_base: k,
+                ..Default::default()
+            };
+            Box::new(
+                WbcHqpController::new(&model, &args.solver, s.settings.clone(), params)
+                    .map_err(|e| e.to_string())?,
+            )
+        }
+    };
     let bar = progress(
         options.steps,
         format!(
@@ -240,6 +264,9 @@ pub fn run(args: SimArgs) -> Result<(), String> {
     .map_err(|e| e.to_string())?;
     let mut summary = summary;
     summary.tolerance = Some(args.tol.clone());
+    if let Some(k) = args.pelvis_gain {
+        summary.controller = format!("{} + pelvis task (k = {k})", summary.controller);
+    }
     bar.finish_and_clear();
     writer.finish().map_err(|e| e.to_string())?;
     let text = serde_json::to_string_pretty(&summary).map_err(|e| e.to_string())?;

@@ -11,7 +11,7 @@
 //! 4. posture (4.20): q̈_a = k_p (q_d − q_a) − k_v q̇_a.
 
 use dynamics::nalgebra::{DVector, Vector3};
-use dynamics::spatial::Force;
+use dynamics::spatial::{quat_to_matrix, so3_log, Force};
 use dynamics::{rnea, Data, Model};
 use serde::{Deserialize, Serialize};
 use solvers::hqp::{Hqp, HqpLevel};
@@ -34,6 +34,12 @@ pub struct WbcHqpParams {
     pub kp_posture: f64,
     /// Posture damping.
     pub kv_posture: f64,
+    /// Gain of an optional pelvis-orientation task in the posture level (0, the default: off,
+    /// as in the thesis, whose posture (4.20) acts on the joint angles only). When positive the
+    /// level also asks the base's angular acceleration for k (log(Rᵀ)) − 2√k ω, which turns the
+    /// pelvis back to upright (R = I) with critical damping.
+    #[serde(default)]
+    pub kp_base: f64,
 }
 
 impl Default for WbcHqpParams {
@@ -45,6 +51,7 @@ impl Default for WbcHqpParams {
             kv_com: kv,
             kp_posture: 10.0,
             kv_posture: kv,
+            kp_base: 0.0,
         }
     }
 }
@@ -144,14 +151,22 @@ pub fn build_wbc_hqp(
         (0..6).map(|i| hdes[i] - t.bg[i]).collect(),
     );
 
-    // 4. Posture.
+    // 4. Posture (and, optionally, the pelvis orientation).
     let mut t4 = Triplets::default();
     t4.identity(0, 6, na, 1.0);
-    let level4 = HqpLevel::equalities(
-        WBC_HQP_LEVELS[3],
-        t4.build(na, n),
-        posture_reference(state, &refs.posture, params.kp_posture, params.kv_posture)?,
-    );
+    let mut b4 = posture_reference(state, &refs.posture, params.kp_posture, params.kv_posture)?;
+    let mut rows4 = na;
+    if params.kp_base > 0.0 {
+        // Base angular velocity and acceleration are in base coordinates (x[0..3]); the error
+        // log(Rᵀ R_ref) with R_ref = I is in base coordinates too.
+        let r = quat_to_matrix(&[state.q[3], state.q[4], state.q[5], state.q[6]]);
+        let e = so3_log(&r.transpose());
+        let kv = 2.0 * params.kp_base.sqrt();
+        t4.identity(na, 0, 3, 1.0);
+        b4.extend((0..3).map(|i| params.kp_base * e[i] - kv * state.v[i]));
+        rows4 += 3;
+    }
+    let level4 = HqpLevel::equalities(WBC_HQP_LEVELS[3], t4.build(rows4, n), b4);
 
     // Hard friction pyramids.
     let mut tp = Triplets::default();

@@ -142,3 +142,39 @@ fn wbc_hqp_solutions_give_consistent_torques() {
     // The unactuated base needs no wrench: the centroidal dynamics were met.
     assert!(base.iter().all(|v| v.abs() < 1e-5), "base wrench {base:?}");
 }
+
+#[test]
+fn the_optional_pelvis_task_turns_a_tilted_base_back_to_upright() {
+    let model = sample_models::thesis_humanoid();
+    let mut data = Data::new(&model);
+    let contacts = ContactSet::flat(&model, Feet::Both, 0.6).unwrap();
+    let refs = BalanceReferences::initial(&model).unwrap();
+    let mut state = RobotState::initial(&model);
+    let params = WbcHqpParams {
+        kp_base: 10.0,
+        ..Default::default()
+    };
+    let rows = |state: &RobotState, data: &mut Data, params: &WbcHqpParams| {
+        let w = build_wbc_hqp(&model, data, state, &contacts, &refs, params).unwrap();
+        let l = &w.hqp.levels()[3];
+        (l.a.nrows(), l.b.clone())
+    };
+    // Off by default (the thesis's posture acts on the 18 joints only).
+    assert_eq!(rows(&state, &mut data, &WbcHqpParams::default()).0, 18);
+    // Upright and at rest: three more rows, asking for no angular acceleration.
+    let (n, b) = rows(&state, &mut data, &params);
+    assert_eq!(n, 21);
+    assert!(b[18..].iter().all(|v| v.abs() < 1e-12), "{:?}", &b[18..]);
+    // The pelvis pitched by +0.2 rad about its x axis (quaternion w, x, y, z): the task asks
+    // for k·(−0.2) about x, with the base turning at ω = 0.1 rad/s about x: −2√k·0.1 more.
+    let half: f64 = 0.1;
+    state.q[3] = half.cos();
+    state.q[4] = half.sin();
+    state.q[5] = 0.0;
+    state.q[6] = 0.0;
+    state.v[0] = 0.1;
+    let (_, b) = rows(&state, &mut data, &params);
+    let expected = -10.0 * 0.2 - 2.0 * 10f64.sqrt() * 0.1;
+    assert!((b[18] - expected).abs() < 1e-12, "{} against {expected}", b[18]);
+    assert!(b[19].abs() < 1e-12 && b[20].abs() < 1e-12);
+}

@@ -5,7 +5,8 @@
 #    controller uses dr-ipm's accurate but "stalled" points?);
 #  - --com-reference follow-support on the platform scenarios (clarabel for ch. 3, osqp for
 #    ch. 4: the solvers that fail least there);
-#  - the inclined platforms of ch4-4 with the chapter 3 controller (clarabel).
+#  - the inclined platforms of ch4-4 with the chapter 3 controller (clarabel), and with the
+#    chapter 4 controller plus a pelvis-orientation task (every solver).
 # Same conventions as run.sh (summaries in reports/sim/summaries_extra, runs under $RUNS).
 set -e
 cd "$(dirname "$0")/../.."
@@ -34,5 +35,12 @@ for cm in unilateral bilateral; do
     run "$sc-osqp-$cm-follow-support" --scenario $sc --solver osqp --contact-model $cm --com-reference follow-support
   done
   run "ch4-4-clarabel-$cm-wbc-qp" --scenario ch4-4 --controller wbc-qp --solver clarabel --contact-model $cm
+done
+# The chapter 4 controller with a pelvis-orientation task added to its posture level
+# (--pelvis-gain 10, the gains of table 4.3) on the inclined platforms, every solver.
+for solver in $($BIN solvers --list | tr , ' '); do
+  for cm in unilateral bilateral; do
+    run "ch4-4-$solver-$cm-pelvis" --scenario ch4-4 --solver "$solver" --contact-model $cm --pelvis-gain 10
+  done
 done
 python3 reports/sim/table.py
