@@ -207,14 +207,6 @@ pub fn run(args: SimArgs) -> Result<(), String> {
     )?;
     let mut options = s.options.clone();
     options.stop_on_fall = !args.keep_going;
-    std::fs::create_dir_all(&out).map_err(|e| format!("{}: {e}", out.display()))?;
-    let names: Vec<String> = model
-        .contact_points()
-        .iter()
-        .map(|c| c.name.clone())
-        .collect();
-    let mut writer =
-        SeriesWriter::create(&out.join("timeseries.csv"), &names).map_err(|e| e.to_string())?;
     let mut controller = match args.pelvis_gain {
         None => s
             .controller
@@ -237,6 +229,14 @@ pub fn run(args: SimArgs) -> Result<(), String> {
             )
         }
     };
+    std::fs::create_dir_all(&out).map_err(|e| format!("{}: {e}", out.display()))?;
+    let names: Vec<String> = model
+        .contact_points()
+        .iter()
+        .map(|c| c.name.clone())
+        .collect();
+    let mut writer =
+        SeriesWriter::create(&out.join("timeseries.csv"), &names).map_err(|e| e.to_string())?;
     let bar = progress(
         options.steps,
         format!(

@@ -179,6 +179,25 @@ fn sim_rejects_bad_arguments_with_exit_code_2() {
             "2",
         ],
         vec!["sim", "--scenario", "ch3-0", "--duration", "-1"],
+        // The pelvis task belongs to the chapter 4 controller, with a positive gain.
+        vec![
+            "sim",
+            "--scenario",
+            "ch3-0",
+            "--pelvis-gain",
+            "10",
+            "--steps",
+            "2",
+        ],
+        vec![
+            "sim",
+            "--scenario",
+            "ch4-1",
+            "--pelvis-gain",
+            "-1",
+            "--steps",
+            "2",
+        ],
         vec!["corpus", "generate", "--from-sim", "ch9-9", "--steps", "2"],
     ] {
         let out = bin().args(&args).arg("--out").arg(&dir).output().unwrap();
