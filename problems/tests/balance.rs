@@ -175,6 +175,10 @@ fn the_optional_pelvis_task_turns_a_tilted_base_back_to_upright() {
     state.v[0] = 0.1;
     let (_, b) = rows(&state, &mut data, &params);
     let expected = -10.0 * 0.2 - 2.0 * 10f64.sqrt() * 0.1;
-    assert!((b[18] - expected).abs() < 1e-12, "{} against {expected}", b[18]);
+    assert!(
+        (b[18] - expected).abs() < 1e-12,
+        "{} against {expected}",
+        b[18]
+    );
     assert!(b[19].abs() < 1e-12 && b[20].abs() < 1e-12);
 }
