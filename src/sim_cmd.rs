@@ -16,6 +16,7 @@ use problems::control::{
 };
 use problems::corpus::write_corpus;
 use problems::wbc_hqp::WbcHqpParams;
+use solvers::hqp::HqpCascade;
 use solvers::Settings;
 
 use crate::solve_cmd::parse_profile;
@@ -76,6 +77,10 @@ pub struct SimArgs {
     /// upright) to the posture level; the thesis's posture (4.20) acts on the joints only.
     #[arg(long, value_name = "K")]
     pelvis_gain: Option<f64>,
+    /// wbc-hqp only: the Tikhonov term ε of the cascade's levels (default 1e-8,
+    /// `solvers::hqp::DEFAULT_REGULARIZATION`).
+    #[arg(long, value_name = "EPS")]
+    regularization: Option<f64>,
     /// Keep simulating after a fall (the first fall is still reported).
     #[arg(long)]
     keep_going: bool,
@@ -207,27 +212,35 @@ pub fn run(args: SimArgs) -> Result<(), String> {
     )?;
     let mut options = s.options.clone();
     options.stop_on_fall = !args.keep_going;
-    let mut controller = match args.pelvis_gain {
-        None => s
-            .controller
+    let custom_hqp = args.pelvis_gain.is_some() || args.regularization.is_some();
+    let mut controller = if !custom_hqp {
+        s.controller
             .make(&model, &args.solver, s.settings.clone())
-            .map_err(|e| e.to_string())?,
-        Some(k) => {
-            if s.controller != ControllerKind::WbcHqp {
-                return Err("--pelvis-gain applies to the wbc-hqp controller only".into());
-            }
+            .map_err(|e| e.to_string())?
+    } else {
+        if s.controller != ControllerKind::WbcHqp {
+            return Err(
+                "--pelvis-gain and --regularization apply to the wbc-hqp controller only".into(),
+            );
+        }
+        let mut params = WbcHqpParams::default();
+        if let Some(k) = args.pelvis_gain {
             if !(k.is_finite() && k > 0.0) {
                 return Err(format!("--pelvis-gain {k} must be positive"));
             }
-            let params = WbcHqpParams {
-                kp_base: k,
-                ..Default::default()
-            };
-            Box::new(
-                WbcHqpController::new(&model, &args.solver, s.settings.clone(), params)
-                    .map_err(|e| e.to_string())?,
-            )
+            params.kp_base = k;
         }
+        let mut cascade =
+            HqpCascade::new(&args.solver, s.settings.clone()).map_err(|e| e.to_string())?;
+        if let Some(eps) = args.regularization {
+            if !(eps.is_finite() && eps >= 0.0) {
+                return Err(format!(
+                    "--regularization {eps} must be finite and non-negative"
+                ));
+            }
+            cascade = cascade.with_regularization(eps);
+        }
+        Box::new(WbcHqpController::with_cascade(&model, cascade, params))
     };
     std::fs::create_dir_all(&out).map_err(|e| format!("{}: {e}", out.display()))?;
     let names: Vec<String> = model
@@ -266,6 +279,9 @@ pub fn run(args: SimArgs) -> Result<(), String> {
     summary.tolerance = Some(args.tol.clone());
     if let Some(k) = args.pelvis_gain {
         summary.controller = format!("{} + pelvis task (k = {k})", summary.controller);
+    }
+    if let Some(eps) = args.regularization {
+        summary.controller = format!("{}, cascade ε = {eps:e}", summary.controller);
     }
     bar.finish_and_clear();
     writer.finish().map_err(|e| e.to_string())?;

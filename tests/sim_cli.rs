@@ -198,6 +198,24 @@ fn sim_rejects_bad_arguments_with_exit_code_2() {
             "--steps",
             "2",
         ],
+        vec![
+            "sim",
+            "--scenario",
+            "ch3-0",
+            "--regularization",
+            "1e-6",
+            "--steps",
+            "2",
+        ],
+        vec![
+            "sim",
+            "--scenario",
+            "ch4-1",
+            "--regularization",
+            "nan",
+            "--steps",
+            "2",
+        ],
         vec!["corpus", "generate", "--from-sim", "ch9-9", "--steps", "2"],
     ] {
         let out = bin().args(&args).arg("--out").arg(&dir).output().unwrap();

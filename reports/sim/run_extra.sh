@@ -6,7 +6,8 @@
 #  - --com-reference follow-support on the platform scenarios (clarabel for ch. 3, osqp for
 #    ch. 4: the solvers that fail least there);
 #  - the inclined platforms of ch4-4 with the chapter 3 controller (clarabel), and with the
-#    chapter 4 controller plus a pelvis-orientation task (every solver).
+#    chapter 4 controller plus a pelvis-orientation task (every solver);
+#  - the chapter 4 scenarios with the cascade's Tikhonov term ε = 1e-6 (dr-ipm, clarabel).
 # Same conventions as run.sh (summaries in reports/sim/summaries_extra, runs under $RUNS).
 set -e
 cd "$(dirname "$0")/../.."
@@ -41,6 +42,15 @@ done
 for solver in $($BIN solvers --list | tr , ' '); do
   for cm in unilateral bilateral; do
     run "ch4-4-$solver-$cm-pelvis" --scenario ch4-4 --solver "$solver" --contact-model $cm --pelvis-gain 10
+  done
+done
+# The chapter 4 scenarios with the cascade's Tikhonov term at 1e-6 instead of 1e-8 (dr-ipm stalls
+# on the flattest levels at 1e-8), the two interior points.
+for sc in ch4-1 ch4-2 ch4-3 ch4-4; do
+  for solver in dr-ipm clarabel; do
+    for cm in unilateral bilateral; do
+      run "$sc-$solver-$cm-eps1e-6" --scenario $sc --solver $solver --contact-model $cm --regularization 1e-6
+    done
   done
 done
 python3 reports/sim/table.py
