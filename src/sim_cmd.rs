@@ -8,7 +8,6 @@ use std::time::Duration;
 use dynamics::sample_models::thesis_humanoid;
 use dynamics::sim::FrictionModel;
 use indicatif::{ProgressBar, ProgressStyle};
-use plotters::prelude::*;
 use problems::control::{
     corpus_from_sim, run_closed_loop, scenario, Acceptance, ComReference, ContactModelKind,
     ControllerKind, RunOptions, Scenario, SeriesWriter, Summary, TickRecord, WbcHqpController,
@@ -19,6 +18,7 @@ use problems::wbc_hqp::WbcHqpParams;
 use solvers::hqp::HqpCascade;
 use solvers::Settings;
 
+use crate::plots::{panel_plot, Panel, Series};
 use crate::solve_cmd::parse_profile;
 
 /// Arguments of `hqpbench sim`.
@@ -450,72 +450,6 @@ fn buckets(n: usize) -> usize {
     n.div_ceil(1000).max(1)
 }
 
-type Panel<'a> = (&'a str, Vec<(String, Vec<(f64, f64)>)>);
-
-fn draw_panels(
-    path: &Path,
-    title: &str,
-    panels: &[Panel],
-) -> Result<(), Box<dyn std::error::Error>> {
-    let height = 220 * panels.len() as u32 + 40;
-    let root = SVGBackend::new(path, (900, height)).into_drawing_area();
-    root.fill(&WHITE)?;
-    let (top, body) = root.split_vertically(36);
-    top.titled(title, ("sans-serif", 14))?;
-    let areas = body.split_evenly((panels.len(), 1));
-    for (area, (ylabel, series)) in areas.iter().zip(panels) {
-        let (mut x0, mut x1, mut y0, mut y1) = (
-            f64::INFINITY,
-            f64::NEG_INFINITY,
-            f64::INFINITY,
-            f64::NEG_INFINITY,
-        );
-        for &(x, y) in series.iter().flat_map(|(_, p)| p.iter()) {
-            if x.is_finite() && y.is_finite() {
-                x0 = x0.min(x);
-                x1 = x1.max(x);
-                y0 = y0.min(y);
-                y1 = y1.max(y);
-            }
-        }
-        if !(x0.is_finite() && y0.is_finite()) {
-            continue;
-        }
-        if x1 <= x0 {
-            x1 = x0 + 1e-3;
-        }
-        let pad = ((y1 - y0) * 0.08).max(1e-4);
-        let mut chart = ChartBuilder::on(area)
-            .margin(8)
-            .x_label_area_size(30)
-            .y_label_area_size(70)
-            .build_cartesian_2d(x0..x1, (y0 - pad)..(y1 + pad))?;
-        chart
-            .configure_mesh()
-            .x_desc("t (s)")
-            .y_desc(*ylabel)
-            .draw()?;
-        for (k, (name, p)) in series.iter().enumerate() {
-            let color = Palette99::pick(k).to_rgba();
-            let data: Vec<(f64, f64)> = p.iter().copied().filter(|(_, y)| y.is_finite()).collect();
-            chart
-                .draw_series(LineSeries::new(data, color.stroke_width(1)))?
-                .label(name.clone())
-                .legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
-                });
-        }
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperRight)
-            .background_style(WHITE.mix(0.8))
-            .border_style(BLACK)
-            .draw()?;
-    }
-    root.present()?;
-    Ok(())
-}
-
 /// The plots of the thesis's figures 3.3–3.12 and 4.5–4.8 (COM and its reference; COM and
 /// momentum errors), and the contact normal forces and solver timing per tick.
 fn plots(
@@ -543,15 +477,16 @@ fn plots(
             (
                 ["COM x (m)", "COM y (m)", "COM z (m)"][a],
                 vec![
-                    (format!("COM {}", axes[a]), series(&|r| r.com[a])),
-                    (format!("reference {}", axes[a]), series(&|r| r.com_ref[a])),
+                    Series::new(format!("COM {}", axes[a]), series(&|r| r.com[a])),
+                    Series::new(format!("reference {}", axes[a]), series(&|r| r.com_ref[a])),
                 ],
             )
         })
         .collect();
-    draw_panels(
+    panel_plot(
         &dir.join("com.svg"),
         &format!("COM and its reference — {tag}"),
+        "t (s)",
         &com_panels,
     )?;
     let norm3 = |v: &[f64]| (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
@@ -560,7 +495,7 @@ fn plots(
             "COM error (m)",
             (0..3)
                 .map(|a| {
-                    (
+                    Series::new(
                         format!("e_{}", axes[a]),
                         series(&|r| r.com[a] - r.com_ref[a]),
                     )
@@ -569,22 +504,23 @@ fn plots(
         ),
         (
             "linear momentum error (kg m/s)",
-            vec![(
-                "‖l − m ṙ_ref‖".to_string(),
+            vec![Series::new(
+                "‖l − m ṙ_ref‖",
                 series(&|r| norm3(&r.momentum_error[3..])),
             )],
         ),
         (
             "angular momentum (kg m²/s)",
-            vec![(
-                "‖k‖".to_string(),
+            vec![Series::new(
+                "‖k‖",
                 series(&|r| norm3(&r.momentum_error[..3])),
             )],
         ),
     ];
-    draw_panels(
+    panel_plot(
         &dir.join("errors.svg"),
         &format!("COM, linear and angular momentum errors — {tag}"),
+        "t (s)",
         &err_panels,
     )?;
     let feet: Vec<(String, Vec<usize>)> = ["foot1", "foot2"]
@@ -605,16 +541,17 @@ fn plots(
         "normal force (N)",
         feet.iter()
             .map(|(label, idx)| {
-                (
+                Series::new(
                     label.clone(),
                     series(&|r| idx.iter().map(|&i| r.normal_forces[i]).sum()),
                 )
             })
             .collect(),
     )];
-    draw_panels(
+    panel_plot(
         &dir.join("forces.svg"),
         &format!("Contact normal forces — {tag}"),
+        "t (s)",
         &force_panels,
     )?;
     let maxima = |f: &dyn Fn(&TickRecord) -> f64| -> Vec<(f64, f64)> {
@@ -625,11 +562,8 @@ fn plots(
     let timing_panels: Vec<Panel> = vec![(
         "time per tick (µs)",
         vec![
-            (
-                "solve (setup + solve)".to_string(),
-                maxima(&|r| r.solve_time_us),
-            ),
-            ("controller tick".to_string(), maxima(&|r| r.tick_time_us)),
+            Series::new("solve (setup + solve)", maxima(&|r| r.solve_time_us)),
+            Series::new("controller tick", maxima(&|r| r.tick_time_us)),
         ],
     )];
     let note = if k > 1 {
@@ -637,9 +571,10 @@ fn plots(
     } else {
         String::new()
     };
-    draw_panels(
+    panel_plot(
         &dir.join("timing.svg"),
         &format!("Solver and tick time{note} — {tag}"),
+        "t (s)",
         &timing_panels,
     )?;
     Ok(())

@@ -340,13 +340,7 @@ fn balance_instance(
                 &s.refs,
                 &WbcHqpParams::default(),
             )?;
-            let mut tasks: Vec<(String, CscMatrix)> = w
-                .hqp
-                .levels()
-                .iter()
-                .map(|l| (l.name.clone(), l.a.clone()))
-                .collect();
-            tasks.push(("friction-pyramid".into(), w.hqp.hard_g().clone()));
+            let tasks = w.task_matrices();
             (
                 Problem::Hqp(w.hqp),
                 properties_of(&tasks, Some(s.model.nv())),

@@ -74,6 +74,21 @@ pub struct WbcHqp {
     pub layout: WbcHqpLayout,
 }
 
+impl WbcHqp {
+    /// The task matrices whose properties the corpus records: each level's A, then the
+    /// friction pyramid (the hard inequalities).
+    pub fn task_matrices(&self) -> Vec<(String, solvers::CscMatrix)> {
+        let mut tasks: Vec<(String, solvers::CscMatrix)> = self
+            .hqp
+            .levels()
+            .iter()
+            .map(|l| (l.name.clone(), l.a.clone()))
+            .collect();
+        tasks.push(("friction-pyramid".into(), self.hqp.hard_g().clone()));
+        tasks
+    }
+}
+
 /// Names of the four levels.
 pub const WBC_HQP_LEVELS: [&str; 4] = [
     "centroidal-dynamics",

@@ -14,33 +14,11 @@
 
 use std::time::Duration;
 
-use solvers::random::{RandomQpSpec, Rng};
+use solvers::random::{drifting_sequence, RandomQpSpec, Rng};
 use solvers::{
     solve_once, solver_by_name, ActiveSetSettings, ActiveSetSolver, DrIpm, IpmSettings, IpmStart,
     KktUpdate, Qp, Runner, Settings, Solution, Solver, ToleranceProfile, WarmStart,
 };
-
-/// Step `k` of the sequence: q and h move along slow sinusoids; h only grows, so the base
-/// problem's feasible point stays feasible.
-fn drifted(base: &Qp, phases: &[f64], k: usize) -> Qp {
-    let mut qp = base.clone();
-    let t = k as f64 * 0.05;
-    let q: Vec<f64> = base
-        .q()
-        .iter()
-        .enumerate()
-        .map(|(i, v)| v + 0.3 * (t + phases[i]).sin())
-        .collect();
-    qp.set_q(q).expect("finite q");
-    let h: Vec<f64> = base
-        .h()
-        .iter()
-        .enumerate()
-        .map(|(i, v)| v + 0.05 * (1.0 + (0.7 * t + phases[i + base.n()]).sin()))
-        .collect();
-    qp.set_h(h).expect("valid h");
-    qp
-}
 
 struct Row {
     label: String,
@@ -154,17 +132,12 @@ fn main() {
         kkt_measurement(profile);
         return;
     }
-    let mut rng = Rng::new(seed);
-    let (base, _) = RandomQpSpec::strictly_convex(n).generate(&mut rng);
-    let phases: Vec<f64> = (0..base.n() + base.n_ineq())
-        .map(|_| rng.range(0.0, std::f64::consts::TAU))
-        .collect();
-    let seq: Vec<Qp> = (0..steps).map(|k| drifted(&base, &phases, k)).collect();
+    let seq = drifting_sequence(n, steps, seed);
     let settings = Settings::for_profile(profile);
     println!(
         "drifting sequence: n = {n}, {} equalities, {} inequalities, {steps} steps, profile {} (seed {seed})\n",
-        base.n_eq(),
-        base.n_ineq(),
+        seq.first().map_or(0, |q| q.n_eq()),
+        seq.first().map_or(0, |q| q.n_ineq()),
         profile.name()
     );
     println!("| solver | solved | iterations (mean) | solve time (mean, µs) | setup + solve (mean, µs) |");

@@ -186,6 +186,39 @@ impl RandomQpSpec {
     }
 }
 
+/// A drifting sequence for warm-start studies: a seeded strictly convex problem of `n`
+/// variables whose q and h move along slow sinusoids (phases drawn once from the seed), one
+/// problem per step. h only grows above its base value, so the base problem's feasible point
+/// stays feasible at every step.
+pub fn drifting_sequence(n: usize, steps: usize, seed: u64) -> Vec<Qp> {
+    let mut rng = Rng::new(seed);
+    let (base, _) = RandomQpSpec::strictly_convex(n).generate(&mut rng);
+    let phases: Vec<f64> = (0..base.n() + base.n_ineq())
+        .map(|_| rng.range(0.0, std::f64::consts::TAU))
+        .collect();
+    (0..steps)
+        .map(|k| {
+            let mut qp = base.clone();
+            let t = k as f64 * 0.05;
+            let q: Vec<f64> = base
+                .q()
+                .iter()
+                .zip(&phases)
+                .map(|(v, p)| v + 0.3 * (t + p).sin())
+                .collect();
+            qp.set_q(q).expect("q stays finite");
+            let h: Vec<f64> = base
+                .h()
+                .iter()
+                .zip(&phases[base.n()..])
+                .map(|(v, p)| v + 0.05 * (1.0 + (0.7 * t + p).sin()))
+                .collect();
+            qp.set_h(h).expect("h stays valid");
+            qp
+        })
+        .collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -2,43 +2,11 @@
 //! random problem whose q and h drift smoothly), every solver started from the previous
 //! solution returns the same solutions as when started cold, within its tolerance.
 
-use solvers::random::{RandomQpSpec, Rng};
+use solvers::random::drifting_sequence;
 use solvers::{
     solver_by_name, DrIpm, IpmSettings, IpmStart, Qp, Runner, Settings, Solution, Solver,
     ToleranceProfile, WarmStart,
 };
-
-/// Step `k` of the drifting sequence built on `base`: q and h move along slow sinusoids with
-/// phases drawn once; h only grows above its base value, so the base problem's feasible point
-/// stays feasible.
-fn drifted(base: &Qp, phases: &[f64], k: usize) -> Qp {
-    let mut qp = base.clone();
-    let t = k as f64 * 0.05;
-    let q: Vec<f64> = base
-        .q()
-        .iter()
-        .enumerate()
-        .map(|(i, v)| v + 0.3 * (t + phases[i]).sin())
-        .collect();
-    qp.set_q(q).unwrap();
-    let h: Vec<f64> = base
-        .h()
-        .iter()
-        .enumerate()
-        .map(|(i, v)| v + 0.05 * (1.0 + (0.7 * t + phases[i + base.n()]).sin()))
-        .collect();
-    qp.set_h(h).unwrap();
-    qp
-}
-
-fn sequence(n: usize, steps: usize, seed: u64) -> Vec<Qp> {
-    let mut rng = Rng::new(seed);
-    let (base, _) = RandomQpSpec::strictly_convex(n).generate(&mut rng);
-    let phases: Vec<f64> = (0..base.n() + base.n_ineq())
-        .map(|_| rng.range(0.0, std::f64::consts::TAU))
-        .collect();
-    (0..steps).map(|k| drifted(&base, &phases, k)).collect()
-}
 
 /// Runs the sequence with one runner, warm-started from the previous solution when `warm`.
 fn run(solver: Box<dyn Solver>, settings: &Settings, seq: &[Qp], warm: bool) -> Vec<Solution> {
@@ -84,7 +52,7 @@ fn solver(name: &str, warm: bool) -> Box<dyn Solver> {
 
 #[test]
 fn warm_started_sequences_give_the_cold_solutions() {
-    let seq = sequence(30, 200, 11);
+    let seq = drifting_sequence(30, 200, 11);
     for name in solvers::SOLVER_NAMES {
         let (settings, profile, tol) = settings_for(name);
         let cold = run(solver(name, false), &settings, &seq, false);
@@ -124,7 +92,7 @@ fn warm_started_sequences_give_the_cold_solutions() {
 /// iterations over the sequence than started cold (a count, not a time).
 #[test]
 fn warm_started_active_set_takes_fewer_iterations() {
-    let seq = sequence(30, 60, 12);
+    let seq = drifting_sequence(30, 60, 12);
     let (settings, _, _) = settings_for("active-set");
     let cold: u32 = run(solver("active-set", false), &settings, &seq, false)
         .iter()

@@ -6,7 +6,7 @@ use std::time::Instant;
 
 use dynamics::{Data, Model};
 use solvers::hqp::HqpCascade;
-use solvers::{CscMatrix, Settings, SolverError, Status};
+use solvers::{Settings, SolverError, Status};
 
 use super::{usable, Acceptance, BuiltInstance, Controller, ControllerKind, TickInput, TickResult};
 use crate::corpus::Problem;
@@ -100,13 +100,7 @@ impl Controller for WbcHqpController {
             }
         }
         let instance = input.keep_instance.then(|| {
-            let mut tasks: Vec<(String, CscMatrix)> = w
-                .hqp
-                .levels()
-                .iter()
-                .map(|l| (l.name.clone(), l.a.clone()))
-                .collect();
-            tasks.push(("friction-pyramid".into(), w.hqp.hard_g().clone()));
+            let tasks = w.task_matrices();
             BuiltInstance {
                 problem: Problem::Hqp(w.hqp.clone()),
                 tasks,
