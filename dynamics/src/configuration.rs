@@ -2,7 +2,8 @@
 //!
 //! `q` stacks each joint's coordinates in body order: a free flyer takes
 //! `[x, y, z, qw, qx, qy, qz]` (base position in the world, unit quaternion of its orientation), a
-//! revolute joint its angle; nq = nv + 1 for a floating-base tree of revolute joints. `v` stacks
+//! revolute joint its angle, a prismatic joint its displacement; nq = nv + 1 for a floating-base
+//! tree of one-degree-of-freedom joints. `v` stacks
 //! the velocities: the free flyer's spatial velocity `[ω; v]` in base coordinates, then the joint
 //! rates (DESIGN.md).
 
@@ -81,7 +82,8 @@ pub fn validate_velocity(model: &Model, v: &DVector<f64>) -> Result<(), ModelErr
 
 /// `q_out = q ⊕ v·dt`: integrates the constant velocity `v` over `dt` on the configuration
 /// manifold. The free flyer moves along the SE(3) exponential of its body twist,
-/// `T ← T · exp(v dt)` (2.51), its quaternion renormalised; revolute angles add `v dt`.
+/// `T ← T · exp(v dt)` (2.51), its quaternion renormalised; revolute angles and prismatic
+/// displacements add `v dt`.
 pub fn integrate(
     model: &Model,
     q: &(impl AsRef<[f64]> + ?Sized),
@@ -128,7 +130,7 @@ pub fn integrate_in_place(
                 }
                 qs[iq + 3..iq + 7].copy_from_slice(&qn);
             }
-            JointType::Revolute(_) => qs[iq] += v[iv] * dt,
+            JointType::Revolute(_) | JointType::Prismatic(_) => qs[iq] += v[iv] * dt,
             JointType::Fixed => {}
         }
     }
@@ -136,7 +138,8 @@ pub fn integrate_in_place(
 }
 
 /// `v_out = q1 ⊖ q0`, the velocity that [`integrate`] turns into `q1` from `q0` in unit time:
-/// the SE(3) logarithm of `T0⁻¹ T1` for the free flyer, angle differences otherwise.
+/// the SE(3) logarithm of `T0⁻¹ T1` for the free flyer, angle (or displacement) differences
+/// otherwise.
 pub fn difference(
     model: &Model,
     q0: &(impl AsRef<[f64]> + ?Sized),
@@ -160,7 +163,7 @@ pub fn difference(
                     v_out[iv + 3 + k] = lin[k];
                 }
             }
-            JointType::Revolute(_) => v_out[iv] = q1[iq] - q0[iq],
+            JointType::Revolute(_) | JointType::Prismatic(_) => v_out[iv] = q1[iq] - q0[iq],
             JointType::Fixed => {}
         }
     }
@@ -169,7 +172,8 @@ pub fn difference(
 
 /// A configuration with every coordinate drawn from `uniform` (which must return numbers in
 /// [−1, 1]): base position in the unit cube, a unit quaternion of a random rotation, joint angles
-/// in [−π/2, π/2]. Tests, benchmarks and the scaling study use it with a seeded generator.
+/// in [−π/2, π/2], prismatic displacements in [−0.5, 0.5] m (one draw per coordinate, limits
+/// ignored). Tests, benchmarks and the scaling study use it with a seeded generator.
 pub fn random_configuration(model: &Model, uniform: &mut impl FnMut() -> f64) -> DVector<f64> {
     let mut q = neutral(model);
     for b in model.bodies() {
@@ -186,6 +190,7 @@ pub fn random_configuration(model: &Model, uniform: &mut impl FnMut() -> f64) ->
                 }
             }
             JointType::Revolute(_) => q[iq] = uniform() * std::f64::consts::FRAC_PI_2,
+            JointType::Prismatic(_) => q[iq] = uniform() * 0.5,
             JointType::Fixed => {}
         }
     }

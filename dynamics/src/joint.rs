@@ -1,10 +1,11 @@
-//! Joint models: free flyer, revolute about a unit axis, fixed. Each gives the joint transform
-//! `e^{S q}` (2.51) and its motion subspace S in the child body's coordinates.
+//! Joint models: free flyer, revolute about a unit axis, prismatic along a unit axis, fixed. Each
+//! gives the joint transform `e^{S q}` (2.51) and its motion subspace S in the child body's
+//! coordinates.
 
 use crate::spatial::{axis_angle, quat_to_matrix, rot_x, rot_y, rot_z, Motion, SE3};
 use nalgebra::{Matrix3, Vector3};
 
-/// The axis of a revolute joint, in the joint (child body) frame.
+/// The axis of a revolute or prismatic joint, in the joint (child body) frame.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Axis {
     /// The x axis.
@@ -64,7 +65,13 @@ pub enum JointType {
     /// subspace: the identity.
     FreeFlyer,
     /// One rotational degree of freedom about a unit axis of the child frame, `S = [axis; 0]`.
+    /// Configuration: the angle (rad); velocity: its rate. URDF `revolute` and `continuous`
+    /// joints are both this joint (a continuous one has no limits).
     Revolute(Axis),
+    /// One translational degree of freedom along a unit axis of the child frame,
+    /// `S = [0; axis]`: the child frame is the joint frame translated by `q · axis`.
+    /// Configuration: the displacement (m); velocity: its rate.
+    Prismatic(Axis),
     /// A rigid attachment without degrees of freedom.
     Fixed,
 }
@@ -75,7 +82,7 @@ impl JointType {
     pub fn nq(&self) -> usize {
         match self {
             JointType::FreeFlyer => 7,
-            JointType::Revolute(_) => 1,
+            JointType::Revolute(_) | JointType::Prismatic(_) => 1,
             JointType::Fixed => 0,
         }
     }
@@ -85,8 +92,17 @@ impl JointType {
     pub fn nv(&self) -> usize {
         match self {
             JointType::FreeFlyer => 6,
-            JointType::Revolute(_) => 1,
+            JointType::Revolute(_) | JointType::Prismatic(_) => 1,
             JointType::Fixed => 0,
+        }
+    }
+
+    /// The axis of a one-degree-of-freedom joint (revolute or prismatic), `None` otherwise.
+    #[inline]
+    pub fn axis(&self) -> Option<Axis> {
+        match self {
+            JointType::Revolute(a) | JointType::Prismatic(a) => Some(*a),
+            JointType::FreeFlyer | JointType::Fixed => None,
         }
     }
 
@@ -104,6 +120,7 @@ impl JointType {
                 m
             }
             JointType::Revolute(a) => Motion::new(a.vector(), Vector3::zeros()),
+            JointType::Prismatic(a) => Motion::new(Vector3::zeros(), a.vector()),
             JointType::Fixed => Motion::zero(),
         }
     }
@@ -117,6 +134,7 @@ impl JointType {
                 Vector3::new(qd[3], qd[4], qd[5]),
             ),
             JointType::Revolute(a) => Motion::new(a.vector() * qd[0], Vector3::zeros()),
+            JointType::Prismatic(a) => Motion::new(Vector3::zeros(), a.vector() * qd[0]),
             JointType::Fixed => Motion::zero(),
         }
     }
@@ -131,6 +149,7 @@ impl JointType {
                 Vector3::new(qj[0], qj[1], qj[2]),
             ),
             JointType::Revolute(a) => SE3::from_rotation(a.rotation(qj[0])),
+            JointType::Prismatic(a) => SE3::from_translation(a.vector() * qj[0]),
             JointType::Fixed => SE3::identity(),
         }
     }
@@ -151,6 +170,12 @@ impl JointType {
                 Axis::Y => f.angular.y,
                 Axis::Z => f.angular.z,
                 Axis::Unit(u) => u.dot(&f.angular),
+            },
+            JointType::Prismatic(a) => match a {
+                Axis::X => f.linear.x,
+                Axis::Y => f.linear.y,
+                Axis::Z => f.linear.z,
+                Axis::Unit(u) => u.dot(&f.linear),
             },
             JointType::Fixed => 0.0,
         }

@@ -187,6 +187,11 @@ pub(crate) fn joint_momentum(joint: &JointType, inertia: &Inertia, qd: &[f64]) -
         JointType::Revolute(Axis::Y) => ax_momentum::<1>(inertia, qd[0]),
         JointType::Revolute(Axis::Z) => ax_momentum::<2>(inertia, qd[0]),
         JointType::Revolute(Axis::Unit(a)) => inertia.mul_angular(&(a * qd[0])),
+        JointType::Prismatic(a) => {
+            // I [0; v] = [h × v; m v].
+            let v = a.vector() * qd[0];
+            Force::new(inertia.h.cross(&v), v * inertia.mass)
+        }
         JointType::FreeFlyer => inertia.mul_motion(&joint.joint_velocity(qd)),
         JointType::Fixed => Force::zero(),
     }
@@ -200,7 +205,7 @@ pub(crate) fn cross_joint(joint: &JointType, m: &Motion, qd: &[f64]) -> Motion {
         JointType::Revolute(Axis::X) => ax_motion_cross::<0>(m, qd[0]),
         JointType::Revolute(Axis::Y) => ax_motion_cross::<1>(m, qd[0]),
         JointType::Revolute(Axis::Z) => ax_motion_cross::<2>(m, qd[0]),
-        JointType::Revolute(Axis::Unit(_)) | JointType::FreeFlyer => {
+        JointType::Revolute(Axis::Unit(_)) | JointType::Prismatic(_) | JointType::FreeFlyer => {
             m.cross(&joint.joint_velocity(qd))
         }
         JointType::Fixed => Motion::zero(),
@@ -224,7 +229,7 @@ pub(crate) fn joint_variation(joint: &JointType, inertia: &Inertia, qd: &[f64]) 
         JointType::Revolute(Axis::X) => ax_variation::<0>(inertia, qd[0]),
         JointType::Revolute(Axis::Y) => ax_variation::<1>(inertia, qd[0]),
         JointType::Revolute(Axis::Z) => ax_variation::<2>(inertia, qd[0]),
-        JointType::Revolute(Axis::Unit(_)) | JointType::FreeFlyer => {
+        JointType::Revolute(Axis::Unit(_)) | JointType::Prismatic(_) | JointType::FreeFlyer => {
             inertia.variation(&joint.joint_velocity(qd))
         }
         JointType::Fixed => Inertia::zero(),
@@ -378,6 +383,14 @@ mod tests {
             assert!((jv.to_matrix() - inertia.variation(&w).to_matrix()).norm() < e);
             let jc = cross_joint(&joint, &m, &[0.8]);
             assert!((jc.to_vector() - m.cross(&w).to_vector()).norm() < e);
+            let prismatic = JointType::Prismatic(Axis::canonical(Vector3::ith(axis, 1.0)));
+            let wp = Motion::new(Vector3::zeros(), Vector3::ith(axis, 0.8));
+            let pm = joint_momentum(&prismatic, &inertia, &[0.8]);
+            assert!((pm.to_vector() - inertia.mul_motion(&wp).to_vector()).norm() < e);
+            let pv = joint_variation(&prismatic, &inertia, &[0.8]);
+            assert!((pv.to_matrix() - inertia.variation(&wp).to_matrix()).norm() < e);
+            let pc = cross_joint(&prismatic, &m, &[0.8]);
+            assert!((pc.to_vector() - m.cross(&wp).to_vector()).norm() < e);
             let ia = inertia.to_matrix()
                 + Motion::new(t, m.angular).cross_force_matrix()
                     * inertia.to_matrix()

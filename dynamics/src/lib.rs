@@ -7,7 +7,8 @@
 //!
 //! - world y up, gravity (0, −9.81, 0), walking along +z, x lateral;
 //! - spatial vectors `[angular; linear]` (Featherstone), motions [`Motion`] and forces [`Force`];
-//! - `q = [base position (3); quaternion w, x, y, z (4); joint angles]`, nq = nv + 1;
+//! - `q = [base position (3); quaternion w, x, y, z (4); joint coordinates]` (angles of revolute,
+//!   displacements of prismatic joints), nq = nv + 1;
 //!   `v = [base spatial velocity [ω; v] in base coordinates (6); joint rates]`, in model order;
 //! - rows of the centroidal momentum matrix A_G are `[angular; linear]` momentum about the centre
 //!   of mass, in world axes: `h_G = A_G v`, `ḣ_G = A_G v̇ + b_G`, `b_G = Ȧ_G v` (4.9–4.10);

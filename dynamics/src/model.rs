@@ -33,16 +33,17 @@ pub struct Body {
     pub limits: Option<JointLimits>,
 }
 
-/// Limits of a one-degree-of-freedom joint (URDF `<limit>`).
+/// Limits of a one-degree-of-freedom joint (URDF `<limit>`); lengths in metres and forces in
+/// newtons for a prismatic joint.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct JointLimits {
-    /// Lowest position (rad); −∞ when unbounded.
+    /// Lowest position (rad or m); −∞ when unbounded.
     pub lower: f64,
-    /// Highest position (rad); +∞ when unbounded.
+    /// Highest position (rad or m); +∞ when unbounded.
     pub upper: f64,
-    /// Largest effort magnitude (N·m).
+    /// Largest effort magnitude (N·m or N).
     pub effort: f64,
-    /// Largest speed (rad/s).
+    /// Largest speed (rad/s or m/s).
     pub velocity: f64,
 }
 
@@ -179,7 +180,8 @@ impl Model {
     }
 
     /// One name per velocity coordinate (length nv): a free flyer `j` gives `j.wx, j.wy, j.wz,
-    /// j.vx, j.vy, j.vz` (body-frame angular then linear velocity), a revolute joint its name.
+    /// j.vx, j.vy, j.vz` (body-frame angular then linear velocity), a revolute or prismatic joint
+    /// its name.
     pub fn velocity_names(&self) -> Vec<String> {
         let mut out = Vec::with_capacity(self.nv);
         for b in &self.bodies {
@@ -189,7 +191,7 @@ impl Model {
                         out.push(format!("{}.{}", b.joint_name, s));
                     }
                 }
-                JointType::Revolute(_) => out.push(b.joint_name.clone()),
+                JointType::Revolute(_) | JointType::Prismatic(_) => out.push(b.joint_name.clone()),
                 JointType::Fixed => {}
             }
         }
@@ -272,8 +274,8 @@ impl ModelBuilder {
 
     /// Adds a body attached to `parent` (`None` only for the first body, the root) by `joint`,
     /// with the joint frame at `placement` in the parent frame and `inertia` in the body frame.
-    /// Returns the new body's index. A free flyer must be the root; a revolute axis is
-    /// normalised (a zero axis is an error).
+    /// Returns the new body's index. A free flyer must be the root; a revolute or prismatic axis
+    /// is normalised (a zero axis is an error).
     pub fn add_body(
         &mut self,
         parent: Option<usize>,
@@ -309,16 +311,18 @@ impl ModelBuilder {
                 "free-flyer joint '{joint_name}' must be the root joint"
             )));
         }
-        let joint = match joint {
-            JointType::Revolute(Axis::Unit(a)) => {
-                let n = a.norm();
-                if !(n.is_finite() && n > 1e-12) {
-                    return Err(ModelError::InvalidModel(format!(
-                        "revolute joint '{joint_name}' has a zero axis"
-                    )));
-                }
-                JointType::Revolute(Axis::canonical(a / n))
+        let unit = |a: Vector3<f64>, kind: &str| {
+            let n = a.norm();
+            if !(n.is_finite() && n > 1e-12) {
+                return Err(ModelError::InvalidModel(format!(
+                    "{kind} joint '{joint_name}' has a zero or non-finite axis"
+                )));
             }
+            Ok(Axis::canonical(a / n))
+        };
+        let joint = match joint {
+            JointType::Revolute(Axis::Unit(a)) => JointType::Revolute(unit(a, "revolute")?),
+            JointType::Prismatic(Axis::Unit(a)) => JointType::Prismatic(unit(a, "prismatic")?),
             j => j,
         };
         let finite = inertia.mass.is_finite()

@@ -1,5 +1,6 @@
 //! Sample models shared by tests, benchmarks and the command-line program: the thesis humanoid
-//! (annex C.2, table 3.1) and its chapter-5 variants, and generated chains and trees for scaling.
+//! (annex C.2, table 3.1) and its chapter-5 variants, generated chains and trees for scaling, and
+//! a robot with prismatic joints ([`prismatic_robot`]).
 //!
 //! # The thesis humanoid
 //!
@@ -36,7 +37,7 @@
 
 use crate::joint::{Axis, JointType};
 use crate::model::{Model, ModelBuilder};
-use crate::spatial::{quat_from_matrix, rot_y, rot_z, Inertia, SE3};
+use crate::spatial::{quat_from_matrix, rot_x, rot_y, rot_z, Inertia, SE3};
 use nalgebra::{DVector, Vector3};
 
 /// Link radius of the thesis humanoid (annex C.2).
@@ -270,6 +271,128 @@ pub fn branching_tree(n: usize) -> Model {
         .expect("the sample model is well formed");
     }
     b.build().expect("the sample model is well formed")
+}
+
+/// A floating-base robot that mixes prismatic and revolute joints, for the tests: a base
+/// (10 kg) with a torso lift (prismatic along y), a head (revolute z), one arm with an oblique
+/// shoulder (revolute about (1, 1, 0)/√2 under a turned placement), a telescopic forearm
+/// (prismatic along an oblique axis under a turned placement), a wrist welded by a fixed joint
+/// and two fingers (prismatic along +x and −x, 0.1 kg each), and two legs with a hip (revolute
+/// x), a telescopic shank (prismatic along y, placement turned 0.2 rad about x) and an ankle
+/// (revolute x). 27 kg, 14 bodies, nv = 18 (7 prismatic and 5 revolute joints after the
+/// base). Initial configuration: the neutral one. No contact points.
+pub fn prismatic_robot() -> Model {
+    let mut b = ModelBuilder::new("prismatic-robot");
+    let ok = "the sample model is well formed";
+    let base = b
+        .add_body(
+            None,
+            JointType::FreeFlyer,
+            SE3::identity(),
+            Inertia::cylinder_y(10.0, 0.15, 0.3, Vector3::new(0.0, 0.0, 0.02)),
+            "base",
+            "root_joint",
+        )
+        .expect(ok);
+    let torso = b
+        .add_body(
+            Some(base),
+            JointType::Prismatic(Axis::Y),
+            tr(0.0, 0.2, 0.0),
+            Inertia::cylinder_y(6.0, 0.12, 0.4, Vector3::new(0.01, 0.2, 0.0)),
+            "torso",
+            "lift",
+        )
+        .expect(ok);
+    b.add_body(
+        Some(torso),
+        JointType::Revolute(Axis::Z),
+        tr(0.0, 0.45, 0.0),
+        Inertia::cylinder_y(1.5, 0.08, 0.15, Vector3::new(0.0, 0.08, 0.03)),
+        "head",
+        "neck",
+    )
+    .expect(ok);
+    let upper = b
+        .add_body(
+            Some(torso),
+            JointType::Revolute(Axis::Unit(Vector3::new(1.0, 1.0, 0.0))),
+            SE3::new(rot_x(0.3), Vector3::new(-0.2, 0.35, 0.0)),
+            Inertia::cylinder_y(1.2, 0.04, 0.3, Vector3::new(0.0, -0.15, 0.01)),
+            "upper_arm",
+            "shoulder",
+        )
+        .expect(ok);
+    let fore = b
+        .add_body(
+            Some(upper),
+            JointType::Prismatic(Axis::Unit(Vector3::new(0.2, -1.0, 0.1))),
+            SE3::new(rot_z(0.4), Vector3::new(0.0, -0.3, 0.0)),
+            Inertia::cylinder_y(0.8, 0.03, 0.25, Vector3::new(0.0, -0.12, 0.0)),
+            "forearm",
+            "telescope",
+        )
+        .expect(ok);
+    let wrist = b
+        .add_body(
+            Some(fore),
+            JointType::Fixed,
+            SE3::new(rot_y(0.5), Vector3::new(0.0, -0.25, 0.0)),
+            Inertia::cylinder_y(0.3, 0.03, 0.05, Vector3::zeros()),
+            "wrist",
+            "wrist_weld",
+        )
+        .expect(ok);
+    for (name, axis, x) in [
+        ("finger_left", Axis::X, 0.02),
+        (
+            "finger_right",
+            Axis::Unit(Vector3::new(-1.0, 0.0, 0.0)),
+            -0.02,
+        ),
+    ] {
+        b.add_body(
+            Some(wrist),
+            JointType::Prismatic(axis),
+            tr(x, -0.04, 0.0),
+            Inertia::cylinder_y(0.1, 0.01, 0.05, Vector3::new(0.0, -0.025, 0.0)),
+            name,
+            &format!("{name}_joint"),
+        )
+        .expect(ok);
+    }
+    for (leg, x) in [("left", 0.1), ("right", -0.1)] {
+        let thigh = b
+            .add_body(
+                Some(base),
+                JointType::Revolute(Axis::X),
+                tr(x, -0.15, 0.0),
+                Inertia::cylinder_y(1.5, 0.05, 0.35, Vector3::new(0.0, -0.17, 0.0)),
+                &format!("{leg}_thigh"),
+                &format!("{leg}_hip"),
+            )
+            .expect(ok);
+        let shank = b
+            .add_body(
+                Some(thigh),
+                JointType::Prismatic(Axis::Y),
+                SE3::new(rot_x(0.2), Vector3::new(0.0, -0.35, 0.0)),
+                Inertia::cylinder_y(0.9, 0.04, 0.3, Vector3::new(0.0, -0.15, 0.0)),
+                &format!("{leg}_shank"),
+                &format!("{leg}_telescope"),
+            )
+            .expect(ok);
+        b.add_body(
+            Some(shank),
+            JointType::Revolute(Axis::X),
+            tr(0.0, -0.3, 0.0),
+            Inertia::cylinder_y(0.45, 0.05, 0.05, Vector3::new(0.0, -0.02, 0.03)),
+            &format!("{leg}_foot"),
+            &format!("{leg}_ankle"),
+        )
+        .expect(ok);
+    }
+    b.build().expect(ok)
 }
 
 /// The `simple_humanoid.urdf` of example-robot-data (BSD-2-Clause, LAAS-CNRS et al.; copy in

@@ -87,6 +87,7 @@ fn free_floating_energy_and_momentum_are_conserved_without_gravity() {
     for model in [
         dynamics::sample_models::thesis_humanoid(),
         dynamics::sample_models::simple_humanoid(),
+        dynamics::sample_models::prismatic_robot(),
     ] {
         let model = model.with_gravity(Vector3::zeros());
         let (q0, v0, _) = random_state(&model, &mut u);
@@ -130,4 +131,12 @@ fn energy_is_conserved_with_gravity() {
     let (q0, v0, _) = random_state(&model, &mut u);
     let fine = drift(&model, &q0, &(v0 * 0.5), 2e-3, 100);
     assert!(fine < 1e-6, "relative energy drift {fine:.2e}");
+    // Prismatic joints exchange potential energy with gravity too (the lift and the shanks).
+    let model = dynamics::sample_models::prismatic_robot();
+    let (q0, v0, _) = random_state(&model, &mut u);
+    let fine = drift(&model, &q0, &(v0 * 0.5), 2e-3, 100);
+    assert!(
+        fine < 1e-6,
+        "prismatic robot: relative energy drift {fine:.2e}"
+    );
 }

@@ -324,3 +324,40 @@ fn generated_models_have_the_requested_size() {
     assert!(!fixed.is_floating_base());
     assert_eq!(fixed.nq(), fixed.nv());
 }
+
+#[test]
+fn prismatic_robot_matches_its_description() {
+    let m = sample_models::prismatic_robot();
+    assert!((m.mass() - 25.7).abs() < 1e-12);
+    assert_eq!((m.nbodies(), m.nq(), m.nv()), (14, 19, 18));
+    let prismatic = m
+        .bodies()
+        .iter()
+        .filter(|b| matches!(b.joint, dynamics::JointType::Prismatic(_)))
+        .count();
+    assert_eq!(prismatic, 6);
+    // The lift translates the torso along the base's y axis by exactly q, without turning it.
+    let mut d = Data::new(&m);
+    let lift = m.body_index("torso").unwrap();
+    let mut q = initial_posture(&m);
+    forward_kinematics(&m, &mut d, &q).unwrap();
+    let p0 = d.o_m_i[lift].translation;
+    q[m.bodies()[lift].idx_q] = 0.37;
+    forward_kinematics(&m, &mut d, &q).unwrap();
+    assert!((d.o_m_i[lift].translation - p0 - Vector3::new(0.0, 0.37, 0.0)).norm() < 1e-15);
+    assert!((d.o_m_i[lift].rotation - nalgebra::Matrix3::identity()).norm() < 1e-15);
+    // A finger's diagonal entry of M is its mass (a pure translation of a point mass body).
+    let mm = crba(&m, &mut d, &q).unwrap();
+    let finger = &m.bodies()[m.body_index("finger_left").unwrap()];
+    assert!((mm[(finger.idx_v, finger.idx_v)] - 0.1).abs() < 1e-14);
+    // Gravity on the lift: the generalised force holding the upper body up is its weight.
+    let v = DVector::zeros(m.nv());
+    let tau = rnea(&m, &mut d, &q, &v, &v, None).unwrap();
+    let upper: f64 = ["torso", "head", "upper_arm", "forearm", "wrist"]
+        .iter()
+        .map(|n| m.bodies()[m.body_index(n).unwrap()].inertia.mass)
+        .sum::<f64>()
+        + 0.2;
+    assert!((tau[m.bodies()[lift].idx_v] - upper * 9.81).abs() < 1e-10);
+    assert_eq!(m.velocity_names()[m.bodies()[lift].idx_v], "lift");
+}

@@ -2,7 +2,7 @@
 //! allocator, after a first call).
 
 use dynamics::nalgebra::{DMatrix, DVector, Vector3};
-use dynamics::sample_models::{simple_humanoid, thesis_humanoid};
+use dynamics::sample_models::{prismatic_robot, simple_humanoid, thesis_humanoid};
 use dynamics::*;
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -33,7 +33,7 @@ fn allocations_of(mut f: impl FnMut()) -> usize {
 
 #[test]
 fn algorithms_do_not_allocate() {
-    for model in [thesis_humanoid(), simple_humanoid()] {
+    for model in [thesis_humanoid(), simple_humanoid(), prismatic_robot()] {
         let mut d = Data::new(&model);
         let q = initial_posture(&model);
         let v = DVector::from_fn(model.nv(), |i, _| 0.1 * (i as f64).sin());

@@ -21,7 +21,7 @@ use nalgebra::{DVector, Vector3, Vector6};
 /// Fills `data.li_m_i`, `data.v`, `data.c`, `data.ia`, `data.pa`, `data.u_vec`, `data.d_inv`,
 /// `data.u_scalar`, `data.a_gf` (accelerations plus the upward gravity acceleration) and
 /// `data.ddq`. Errors with `Singular` if an articulated inertia is not positive definite (a
-/// massless leaf on a revolute joint, for instance).
+/// massless leaf on a revolute or prismatic joint, for instance).
 pub fn aba<'a>(
     model: &Model,
     data: &'a mut Data,
@@ -86,6 +86,27 @@ pub fn aba<'a>(
                 let pa_v = data.pa[i].to_vector() + ia_a * data.c[i].to_vector() + u * (us * d_inv);
                 (ia_a, Force::from_vector(&pa_v))
             }
+            JointType::Prismatic(axis) => {
+                // S = [0; s]: U = IA S is the right half of IA times s.
+                let s = axis.vector();
+                let ia = &data.ia[i];
+                let u = ia.fixed_view::<6, 3>(0, 3) * s;
+                let d = s.dot(&u.fixed_rows::<3>(3));
+                if !(d > 0.0 && d.is_finite()) {
+                    return Err(ModelError::Singular("articulated-body inertia (ABA)"));
+                }
+                let d_inv = 1.0 / d;
+                let us = tau[b.idx_v] - s.dot(&data.pa[i].linear);
+                data.u_vec[i] = u;
+                data.d_inv[i] = d_inv;
+                data.u_scalar[i] = us;
+                if b.parent.is_none() {
+                    continue;
+                }
+                let ia_a = ia - u * u.transpose() * d_inv;
+                let pa_v = data.pa[i].to_vector() + ia_a * data.c[i].to_vector() + u * (us * d_inv);
+                (ia_a, Force::from_vector(&pa_v))
+            }
             JointType::Fixed => {
                 if b.parent.is_none() {
                     continue;
@@ -129,6 +150,12 @@ pub fn aba<'a>(
                 let qdd = (data.u_scalar[i] - data.u_vec[i].dot(&av)) * data.d_inv[i];
                 data.ddq[b.idx_v] = qdd;
                 a_par + Motion::new(axis.vector() * qdd, Vector3::zeros())
+            }
+            JointType::Prismatic(axis) => {
+                let av = a_par.to_vector();
+                let qdd = (data.u_scalar[i] - data.u_vec[i].dot(&av)) * data.d_inv[i];
+                data.ddq[b.idx_v] = qdd;
+                a_par + Motion::new(Vector3::zeros(), axis.vector() * qdd)
             }
             JointType::Fixed => a_par,
         };

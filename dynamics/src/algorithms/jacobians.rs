@@ -70,6 +70,12 @@ fn for_each_support_column(
                 let w = x.rotation * axis.vector();
                 f(b.idx_v, Motion::new(w, x.translation.cross(&w)));
             }
+            JointType::Prismatic(axis) => {
+                f(
+                    b.idx_v,
+                    Motion::new(Vector3::zeros(), x.rotation * axis.vector()),
+                );
+            }
             JointType::FreeFlyer => {
                 for k in 0..6 {
                     f(b.idx_v + k, x.act_motion(&b.joint.subspace_column(k)));

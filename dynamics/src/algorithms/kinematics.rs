@@ -10,7 +10,7 @@ use crate::spatial::{Motion, SE3};
 
 /// Pose of body `i` in its parent frame, `placement · e^{S q}` (2.51), with the structure of its
 /// rotation (about a coordinate axis for an axis-aligned revolute joint whose placement does not
-/// rotate).
+/// rotate; a prismatic joint keeps its placement's rotation).
 #[inline(always)]
 pub(crate) fn joint_placement(model: &Model, i: usize, body: &Body, q: &[f64]) -> (SE3, RotKind) {
     let p = &body.placement;
@@ -36,6 +36,18 @@ pub(crate) fn joint_placement(model: &Model, i: usize, body: &Body, q: &[f64]) -
             } else {
                 (
                     SE3::new(p.rotation * axis.rotation(angle), p.translation),
+                    RotKind::General,
+                )
+            }
+        }
+        JointType::Prismatic(axis) => {
+            // placement · Translation(q a): the rotation is the placement's.
+            let d = axis.vector() * q[body.idx_q];
+            if model.placement_rot_identity[i] {
+                (SE3::new(p.rotation, p.translation + d), RotKind::General)
+            } else {
+                (
+                    SE3::new(p.rotation, p.translation + p.rotation * d),
                     RotKind::General,
                 )
             }

@@ -85,21 +85,75 @@ pub fn fixed_base_arm() -> Model {
     b.build().unwrap()
 }
 
+/// A fixed-base robot on a linear rail: the root joint is prismatic along an oblique axis under a
+/// turned placement, then a revolute joint, a second prismatic joint (axis-aligned, placement
+/// not turned) and a revolute leaf — the fixed-root paths of the prismatic code.
+pub fn rail_arm() -> Model {
+    let mut b = ModelBuilder::new("rail-arm");
+    let l = |m: f64| Inertia::cylinder_y(m, 0.05, 0.4, Vector3::new(0.02, -0.2, 0.01));
+    let carriage = b
+        .add_body(
+            None,
+            JointType::Prismatic(Axis::Unit(Vector3::new(1.0, 0.2, -0.3))),
+            SE3::new(dynamics::spatial::rot_z(0.3), Vector3::new(0.0, 1.0, 0.0)),
+            l(3.0),
+            "carriage",
+            "rail",
+        )
+        .unwrap();
+    let link1 = b
+        .add_body(
+            Some(carriage),
+            JointType::Revolute(Axis::Z),
+            SE3::from_translation(Vector3::new(0.0, -0.4, 0.0)),
+            l(1.5),
+            "link1",
+            "j1",
+        )
+        .unwrap();
+    let slider = b
+        .add_body(
+            Some(link1),
+            JointType::Prismatic(Axis::Y),
+            SE3::from_translation(Vector3::new(0.0, -0.4, 0.05)),
+            l(1.0),
+            "slider",
+            "slide",
+        )
+        .unwrap();
+    let tip = b
+        .add_body(
+            Some(slider),
+            JointType::Revolute(Axis::X),
+            SE3::new(dynamics::spatial::rot_y(-0.4), Vector3::new(0.0, -0.4, 0.0)),
+            l(0.6),
+            "tip",
+            "j3",
+        )
+        .unwrap();
+    b.add_contact_point("tip_point", tip, Vector3::new(0.0, -0.4, 0.0))
+        .unwrap();
+    b.build().unwrap()
+}
+
 /// The floating-base models every identity is checked on: the two humanoids of the issue, the
-/// chapter-5 variant and a generated tree with oblique axes and rotated placements.
+/// chapter-5 variant, a generated tree with oblique axes and rotated placements, and the robot
+/// with prismatic joints.
 pub fn floating_models() -> Vec<Model> {
     vec![
         sample_models::thesis_humanoid(),
         sample_models::simple_humanoid(),
         sample_models::thesis_humanoid_noarms(),
         sample_models::branching_tree(12),
+        sample_models::prismatic_robot(),
     ]
 }
 
-/// `floating_models()` and the fixed-base arm.
+/// `floating_models()`, the fixed-base arm and the rail arm.
 pub fn all_models() -> Vec<Model> {
     let mut m = floating_models();
     m.push(fixed_base_arm());
+    m.push(rail_arm());
     m
 }
 
