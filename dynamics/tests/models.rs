@@ -189,11 +189,10 @@ fn urdf_errors_are_values() {
         urdf::load_from_str("<robot name='x'><link"),
         Err(ModelError::Urdf(_))
     ));
-    let prismatic = r#"<robot name="p"><link name="a"/><link name="b"/>
-        <joint name="j" type="prismatic"><parent link="a"/><child link="b"/>
-        <limit lower="0" upper="1" effort="1" velocity="1"/></joint></robot>"#;
-    let e = urdf::load_from_str(prismatic).unwrap_err();
-    assert!(e.to_string().contains("Prismatic"), "{e}");
+    let planar = r#"<robot name="p"><link name="a"/><link name="b"/>
+        <joint name="j" type="planar"><parent link="a"/><child link="b"/></joint></robot>"#;
+    let e = urdf::load_from_str(planar).unwrap_err();
+    assert!(e.to_string().contains("type planar"), "{e}");
     let two_roots = r#"<robot name="p"><link name="a"/><link name="b"/></robot>"#;
     assert!(urdf::load_from_str(two_roots)
         .unwrap_err()
