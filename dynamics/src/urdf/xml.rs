@@ -41,20 +41,30 @@ impl Element {
 
 /// Line number (1-based) of byte offset `pos` of `text`.
 fn line_of(text: &str, pos: usize) -> usize {
-    let pos = pos.min(text.len());
-    1 + text.as_bytes()[..pos]
-        .iter()
-        .filter(|&&b| b == b'\n')
-        .count()
+    Lines::default().at(text, pos)
 }
 
-fn element(
-    reader: &Reader<&[u8]>,
-    start: &BytesStart<'_>,
-    text: &str,
+/// Line numbers of increasing byte offsets, counted incrementally (linear in the text's size).
+#[derive(Default)]
+struct Lines {
     pos: usize,
-) -> Result<Element, String> {
-    let line = line_of(text, pos);
+    newlines: usize,
+}
+
+impl Lines {
+    /// The line of byte offset `pos`; offsets must not decrease between calls.
+    fn at(&mut self, text: &str, pos: usize) -> usize {
+        let pos = pos.min(text.len()).max(self.pos);
+        self.newlines += text.as_bytes()[self.pos..pos]
+            .iter()
+            .filter(|&&b| b == b'\n')
+            .count();
+        self.pos = pos;
+        1 + self.newlines
+    }
+}
+
+fn element(reader: &Reader<&[u8]>, start: &BytesStart<'_>, line: usize) -> Result<Element, String> {
     let name = String::from_utf8_lossy(start.name().as_ref()).into_owned();
     let mut attributes = Vec::new();
     for a in start.attributes() {
@@ -80,8 +90,10 @@ pub(crate) fn parse(text: &str) -> Result<Element, String> {
     reader.config_mut().check_end_names = true;
     let mut stack: Vec<Element> = Vec::new();
     let mut root: Option<Element> = None;
+    let mut lines = Lines::default();
     loop {
-        let pos = reader.buffer_position() as usize;
+        // The line of the event starting at this offset (an element's '<').
+        let line = lines.at(text, reader.buffer_position() as usize);
         let event = reader.read_event().map_err(|e| {
             let at = reader.error_position() as usize;
             format!("malformed XML at line {}: {e}", line_of(text, at))
@@ -89,14 +101,13 @@ pub(crate) fn parse(text: &str) -> Result<Element, String> {
         match event {
             Event::Start(s) | Event::Empty(s) if root.is_some() => {
                 return Err(format!(
-                    "line {}: element <{}> after the root element",
-                    line_of(text, pos),
+                    "line {line}: element <{}> after the root element",
                     String::from_utf8_lossy(s.name().as_ref())
                 ));
             }
-            Event::Start(s) => stack.push(element(&reader, &s, text, pos)?),
+            Event::Start(s) => stack.push(element(&reader, &s, line)?),
             Event::Empty(s) => {
-                let e = element(&reader, &s, text, pos)?;
+                let e = element(&reader, &s, line)?;
                 match stack.last_mut() {
                     Some(parent) => parent.children.push(e),
                     None => root = Some(e),
@@ -105,7 +116,7 @@ pub(crate) fn parse(text: &str) -> Result<Element, String> {
             Event::End(_) => {
                 let done = stack
                     .pop()
-                    .ok_or_else(|| format!("line {}: unmatched end tag", line_of(text, pos)))?;
+                    .ok_or_else(|| format!("line {line}: unmatched end tag"))?;
                 match stack.last_mut() {
                     Some(parent) => parent.children.push(done),
                     None => root = Some(done),
