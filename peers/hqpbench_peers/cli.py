@@ -97,7 +97,8 @@ def record(prob_name: str, solver: str, profile: str, out: Outcome, prep: Option
            adapter: Adapter, repeat: int) -> Dict[str, Any]:
     """The JSON object for one solve, sized as the EXPORTED problem."""
     x = y = z = z_box = None
-    if prep is not None and out.x is not None and len(out.x) == prep.n:
+    if (prep is not None and out.x is not None and len(out.x) == prep.n
+            and np.all(np.isfinite(out.x))):
         x = out.x
         if out.y is not None and len(out.y) == prep.n_eq:
             y = out.y
@@ -190,13 +191,16 @@ def solve_one(adapter: Adapter, prep: Prepared, profile: str, time_limit: Option
     opts = solver_settings(adapter.qpsolvers_name, profile, time_limit)
     best: Optional[Outcome] = None
     for _ in range(max(1, repeat)):
+        t0 = time.perf_counter()
         try:
             with warnings.catch_warnings():
                 warnings.simplefilter("ignore")
                 out = adapter.run(prep, opts, time_limit)
         except Exception as exn:  # a solver failure must not stop the run
+            elapsed = time.perf_counter() - t0
             msg = f"{type(exn).__name__}: {exn}".strip()
             return Outcome(status="numerical_error", message=f"exception: {msg}",
+                           setup_time=0.0, solve_time=elapsed, wall_time=elapsed,
                            clock="wall")
         total = (out.setup_time or 0.0) + (out.solve_time or 0.0)
         if best is None or total < (best.setup_time or 0.0) + (best.solve_time or 0.0):
@@ -213,8 +217,10 @@ def solve_one(adapter: Adapter, prep: Prepared, profile: str, time_limit: Option
 
 def run(export_dir: str, solvers: List[str], profiles: List[str], out_path: str,
         time_limit: Optional[float] = 1000.0, repeat: int = 1, fresh: bool = False,
-        log=sys.stderr) -> Dict[str, int]:
+        log=None) -> Dict[str, int]:
     """Solve and append; returns counts {'solved_now', 'skipped', 'unavailable'}."""
+    if log is None:
+        log = sys.stderr
     entries = read_manifest(export_dir)
     usable: List[Adapter] = []
     unavailable = 0

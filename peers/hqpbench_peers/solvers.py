@@ -351,7 +351,6 @@ class Clarabel(Adapter):
         t1 = time.perf_counter()
         res = solver.solve()
         wall = time.perf_counter() - t0
-        S = clarabel.SolverStatus
         status_map = {
             "Solved": "solved",
             "PrimalInfeasible": "primal_infeasible",
@@ -364,7 +363,6 @@ class Clarabel(Adapter):
             "AlmostSolved": "numerical_error",
         }
         st = str(res.status)
-        del S
         zz = _vec(res.z, Ac.shape[0])
         y = z = z_box = None
         if zz is not None:

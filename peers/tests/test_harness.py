@@ -1,0 +1,442 @@
+"""Tests of the peers harness (pytest peers/tests; about half a minute).
+
+Three tiny QPs are written with the Python writer of the export format:
+
+- ``kkt``: equalities, inequalities (one active, one inactive, one with
+  h = +inf) and bounds (one active lower, others inactive or infinite),
+  built from a chosen KKT point, so x*, y*, z*, z_box* are known exactly and
+  unique (P ≻ 0, active gradients independent, strict complementarity);
+- ``infeas``: x1 + x2 ≤ -1 with x ≥ 0, primal infeasible;
+- ``infrow``: an inactive h = +inf row beside an active one.
+
+Every installed solver is run on them at every profile through the harness;
+the multipliers are checked against the known ones and through the dual
+residual ‖Px + q + Aᵀy + Gᵀz + z_box‖∞, which is how qpsolvers' sign
+conventions are verified.
+"""
+
+import json
+import os
+import shutil
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+PEERS = os.path.dirname(HERE)
+sys.path.insert(0, PEERS)
+
+from hqpbench_peers import cli  # noqa: E402
+from hqpbench_peers.export_format import (  # noqa: E402
+    iter_export, load_npz, make_problem, read_manifest, save_npz, write_export,
+)
+from hqpbench_peers.problem import Prepared  # noqa: E402
+from hqpbench_peers.settings import PROFILES, solver_settings  # noqa: E402
+from hqpbench_peers.solvers import ADAPTERS, STATUSES, Outcome  # noqa: E402
+
+INF = np.inf
+
+# --- the three problems ----------------------------------------------------
+P1 = np.array([[4.0, 1.0, 0.0], [1.0, 2.0, 0.0], [0.0, 0.0, 2.0]])
+X1 = np.array([1.0, 0.5, -1.0])
+A1 = np.array([[1.0, 1.0, 1.0]])
+Y1 = np.array([0.3])
+G1 = np.array([[1.0, 0.0, 0.0],    # x1 ≤ 1: active, z = 0.7
+               [0.0, 1.0, -1.0],   # x2 - x3 ≤ 5: inactive
+               [1.0, 1.0, 0.0]])   # h = +inf: dropped, z = 0
+H1 = np.array([1.0, 5.0, INF])
+Z1 = np.array([0.7, 0.0, 0.0])
+LB1 = np.array([-INF, -2.0, -1.0])  # x3 ≥ -1 active: z_box = -0.4
+UB1 = np.array([INF, 2.0, INF])
+ZB1 = np.array([0.0, 0.0, -0.4])
+Q1 = -(P1 @ X1 + A1.T @ Y1 + G1[:2].T @ Z1[:2] + ZB1)
+
+X3 = np.array([0.5, 1.0])
+Z3 = np.array([0.0, 0.5])
+
+
+def problems():
+    return [
+        make_problem("kkt", P1, Q1, G1, H1, A1, A1 @ X1, LB1, UB1, family="test"),
+        make_problem("infeas", np.eye(2), np.zeros(2), np.array([[1.0, 1.0]]), np.array([-1.0]),
+                     lb=np.zeros(2), family="test"),
+        make_problem("infrow", np.eye(2), -np.ones(2), np.array([[1.0, 1.0], [1.0, 0.0]]),
+                     np.array([INF, 0.5]), family="test",
+                     hqp={"id": "test-hqp-0000", "level": 1, "levels": 2}),
+    ]
+
+
+# What each solver says on the infeasible problem (checked below, and listed
+# in README.md).  None of them may call it solved with a feasible point.
+INFEASIBLE_STATUS = {
+    "py-piqp": "primal_infeasible",
+    "py-piqp-dense": "primal_infeasible",
+    "py-proxqp": "primal_infeasible",
+    "py-proxqp-sparse": "primal_infeasible",
+    "py-daqp": "primal_infeasible",
+    "py-quadprog": "primal_infeasible",
+    "py-qpalm": "primal_infeasible",
+    "py-highs": "primal_infeasible",
+    "py-osqp": "primal_infeasible",
+    "py-clarabel": "primal_infeasible",
+    "py-scs": "primal_infeasible",
+    "py-ecos": "primal_infeasible",
+    "py-cvxopt": "numerical_error",   # cvxopt raises "domain error"
+    "py-kvxopt": "numerical_error",   # same as cvxopt
+    "py-qpmad": "primal_infeasible",
+    "py-qtqp": "primal_infeasible",
+    "py-sip": "numerical_error",      # SIP stops at its line-search iteration limit
+}
+
+# Accuracy reached at the high profile on ``kkt``: most solvers reach 1e-7;
+# ECOS and CVXOPT/KVXOPT have only a feasibility tolerance in qpbenchmark's
+# settings (their gap tolerances keep their defaults), HiGHS's QP duals are
+# good to its internal 1e-7.
+X_TOL = {"py-cvxopt": 1e-4, "py-kvxopt": 1e-4, "py-ecos": 1e-5}
+DUAL_TOL = {"py-cvxopt": 1e-3, "py-kvxopt": 1e-3, "py-ecos": 1e-3, "py-highs": 1e-5}
+
+INSTALLED = [name for name, a in ADAPTERS.items() if a.unavailable() is None]
+
+
+def strict_loads(line):
+    def reject(token):
+        raise ValueError(f"non-JSON constant {token}")
+    return json.loads(line, parse_constant=reject)
+
+
+@pytest.fixture(scope="module")
+def export_dir(tmp_path_factory):
+    d = tmp_path_factory.mktemp("export")
+    write_export(str(d), problems())
+    return str(d)
+
+
+@pytest.fixture(scope="module")
+def all_lines(export_dir, tmp_path_factory):
+    """Run every installed solver at every profile once; parse the output."""
+    out = str(tmp_path_factory.mktemp("out") / "solutions.jsonl")
+    counts = cli.run(export_dir, list(ADAPTERS), list(PROFILES), out, time_limit=60.0)
+    assert counts["solved_now"] == 3 * len(INSTALLED) * len(PROFILES)
+    with open(out) as fh:
+        raw = fh.read()
+    lines = [strict_loads(line) for line in raw.splitlines()]
+    return {(r["problem"], r["solver"], r["profile"]): r for r in lines}, raw
+
+
+def dual_residual(prob, r):
+    x, y, z, zb = (np.array(r[k]) for k in ("x", "y", "z", "z_box"))
+    return np.abs(prob.P @ x + prob.q + prob.A.T @ y + prob.G.T @ z + zb).max()
+
+
+# --- the export format -------------------------------------------------------
+def test_export_roundtrip(tmp_path):
+    for prob in problems():
+        path = str(tmp_path / f"{prob.name}.npz")
+        save_npz(path, prob)
+        with np.load(path, allow_pickle=False) as data:
+            assert data["P_indptr"].dtype == np.int64 and data["P_data"].dtype == np.float64
+            assert list(data["G_shape"]) == [prob.n_ineq, prob.n]
+        back = load_npz(path)
+        assert (back.P != prob.P).nnz == 0 and (back.G != prob.G).nnz == 0
+        for key in ("q", "h", "b", "lb", "ub"):
+            assert np.array_equal(getattr(back, key), getattr(prob, key))
+
+
+def test_manifest(export_dir):
+    entries = read_manifest(export_dir)
+    assert [e["name"] for e in entries] == ["kkt", "infeas", "infrow"]
+    assert entries[0] == {"name": "kkt", "file": "problems/kkt.npz", "family": "test",
+                          "class": "", "hqp": None, "n": 3, "n_eq": 1, "n_ineq": 3}
+    assert entries[2]["hqp"] == {"id": "test-hqp-0000", "level": 1, "levels": 2}
+    assert [p.name for p in iter_export(export_dir)] == ["kkt", "infeas", "infrow"]
+
+
+def test_empty_matrices_and_bounds():
+    prob = make_problem("free", np.eye(2), np.array([1.0, -1.0]))
+    prep = Prepared(prob)
+    assert prep.G is None and prep.A is None and prep.lb is None and not prep.has_bounds
+    prob = make_problem("onlyinf", np.eye(2), np.ones(2), np.ones((1, 2)), np.array([INF]))
+    prep = Prepared(prob)
+    assert prep.G is None and list(prep.full_z(None)) == [0.0]
+
+
+def test_bound_rows_fold_back():
+    prep = Prepared(problems()[0])
+    E, e = prep.bound_rows()
+    # finite bounds only: ub of x2, lb of x2 and x3
+    assert E.shape == (3, 3) and list(e) == [2.0, 2.0, 1.0]
+    z, zb = prep.split_bound_duals(np.array([0.7, 0.0, 0.25, 0.5, 0.4]))
+    assert list(z) == [0.7, 0.0] and list(zb) == [0.0, 0.25 - 0.5, -0.4]
+
+
+def test_settings_follow_qpbenchmark():
+    assert solver_settings("osqp", "high", 5.0) == {"eps_abs": 1e-9, "eps_rel": 0.0,
+                                                     "time_limit": 5.0}
+    assert solver_settings("piqp", "mid", None) == {
+        "eps_abs": 1e-6, "eps_duality_gap_abs": 1e-6, "eps_rel": 0.0,
+        "eps_duality_gap_rel": 0.0, "check_duality_gap": True}
+    assert solver_settings("daqp", "low", None) == {"dual_tol": 1e-3, "primal_tol": 1e-3}
+    assert solver_settings("quadprog", "high", 10.0) == {}
+    assert solver_settings("clarabel", "default", 10.0) == {"time_limit": 10.0}
+
+
+# --- every installed solver --------------------------------------------------
+def test_main_solvers_installed():
+    for name in ("py-proxqp", "py-piqp", "py-daqp", "py-quadprog", "py-qpalm", "py-highs",
+                 "py-osqp", "py-clarabel"):
+        assert name in INSTALLED, ADAPTERS[name].unavailable()
+
+
+@pytest.mark.parametrize("solver", list(ADAPTERS))
+def test_known_solution(solver, all_lines):
+    if solver not in INSTALLED:
+        pytest.skip(ADAPTERS[solver].unavailable())
+    lines, _ = all_lines
+    prob = problems()[0]
+    for profile in PROFILES:
+        r = lines[("kkt", solver, profile)]
+        assert r["status"] == "solved", (profile, r["message"])
+        assert r["x"] is not None and r["z"] is not None and r["y"] is not None
+    r = lines[("kkt", solver, "high")]
+    x_tol = X_TOL.get(solver, 1e-7)
+    d_tol = DUAL_TOL.get(solver, 1e-6)
+    assert np.allclose(r["x"], X1, atol=x_tol), r["x"]
+    # qpsolvers' conventions: the known multipliers, signs included
+    assert np.allclose(r["y"], Y1, atol=d_tol * 100), r["y"]
+    assert np.allclose(r["z"], Z1, atol=d_tol * 100), r["z"]
+    assert np.allclose(r["z_box"], ZB1, atol=d_tol * 100), r["z_box"]
+    assert r["z"][2] == 0.0  # the dropped +inf row
+    assert dual_residual(prob, r) < d_tol
+
+
+@pytest.mark.parametrize("solver", list(ADAPTERS))
+def test_infeasible(solver, all_lines):
+    if solver not in INSTALLED:
+        pytest.skip(ADAPTERS[solver].unavailable())
+    lines, _ = all_lines
+    for profile in PROFILES:
+        r = lines[("infeas", solver, profile)]
+        if r["status"] == "solved":
+            x = np.array(r["x"])
+            assert not (x.sum() <= -1 + 1e-6 and (x >= -1e-6).all())
+        assert r["status"] != "solved", (profile, r["message"])
+    assert lines[("infeas", solver, "high")]["status"] == INFEASIBLE_STATUS[solver], \
+        lines[("infeas", solver, "high")]["message"]
+
+
+@pytest.mark.parametrize("solver", list(ADAPTERS))
+def test_inactive_infinite_row(solver, all_lines):
+    if solver not in INSTALLED:
+        pytest.skip(ADAPTERS[solver].unavailable())
+    lines, _ = all_lines
+    prob = problems()[2]
+    r = lines[("infrow", solver, "high")]
+    assert r["status"] == "solved", r["message"]
+    assert np.allclose(r["x"], X3, atol=X_TOL.get(solver, 1e-7))
+    assert len(r["z"]) == 2 and r["z"][0] == 0.0
+    assert np.allclose(r["z"], Z3, atol=DUAL_TOL.get(solver, 1e-6) * 100)
+    assert r["y"] == [] and r["z_box"] == [0.0, 0.0]
+    assert dual_residual(prob, r) < DUAL_TOL.get(solver, 1e-6)
+
+
+def test_lines_well_formed(all_lines):
+    lines, raw = all_lines
+    assert "NaN" not in raw and "Infinity" not in raw
+    sizes = {"kkt": (3, 1, 3), "infeas": (2, 0, 1), "infrow": (2, 0, 2)}
+    keys = {"problem", "solver", "profile", "status", "x", "y", "z", "z_box", "iterations",
+            "setup_time_s", "solve_time_s", "clock", "backend", "version", "message",
+            "wall_time_s", "repeat"}
+    assert len(lines) == 3 * len(INSTALLED) * len(PROFILES)
+    for (prob, solver, profile), r in lines.items():
+        assert set(r) == keys
+        assert r["status"] in STATUSES
+        assert r["clock"] in ("solver", "wall")
+        assert r["backend"] == ADAPTERS[solver].backend
+        assert isinstance(r["version"], str) and r["version"]
+        # times are null only when nothing ran (a problem that did not load)
+        assert isinstance(r["setup_time_s"], float) and r["setup_time_s"] >= 0, r
+        assert isinstance(r["solve_time_s"], float) and r["solve_time_s"] >= 0, r
+        assert isinstance(r["wall_time_s"], float) and r["wall_time_s"] >= 0, r
+        assert r["iterations"] is None or isinstance(r["iterations"], int)
+        n, n_eq, n_ineq = sizes[prob]
+        for key, size in (("x", n), ("y", n_eq), ("z", n_ineq), ("z_box", n)):
+            assert r[key] is None or (len(r[key]) == size
+                                      and all(isinstance(v, float) for v in r[key])), (key, r)
+        if r["x"] is None:
+            assert r["y"] is None and r["z"] is None and r["z_box"] is None
+        if r["status"] == "solved":
+            assert r["x"] is not None
+
+
+# --- the run: resume, failures, options -------------------------------------
+def test_resume(export_dir, tmp_path):
+    out = str(tmp_path / "s.jsonl")
+    solvers = [s for s in ("py-piqp", "py-daqp", "py-quadprog") if s in INSTALLED]
+    c1 = cli.run(export_dir, solvers, ["high", "mid"], out)
+    assert c1["solved_now"] == 3 * len(solvers) * 2
+    c2 = cli.run(export_dir, solvers, ["high", "mid"], out)
+    assert c2 == {"solved_now": 0, "skipped": c1["solved_now"], "unavailable": 0}
+    with open(out) as fh:
+        lines = fh.read().splitlines()
+    # lose two lines and cut the last one in half, as a kill would
+    kept = lines[:-3] + [lines[-1][: len(lines[-1]) // 2]]
+    with open(out, "w") as fh:
+        fh.write("\n".join(kept))
+    c3 = cli.run(export_dir, solvers, ["high", "mid"], out)
+    assert c3["solved_now"] == 3
+    with open(out) as fh:
+        again = [strict_loads(line) for line in fh.read().splitlines()]
+    keys = [(r["problem"], r["solver"], r["profile"]) for r in again]
+    assert len(keys) == len(set(keys)) == len(lines)
+    c4 = cli.run(export_dir, solvers[:1], ["high"], out, fresh=True)
+    assert c4["solved_now"] == 3
+    with open(out) as fh:
+        assert len(fh.read().splitlines()) == 3
+
+
+def test_cli_subprocess(export_dir, tmp_path):
+    out = str(tmp_path / "cli.jsonl")
+    cmd = [sys.executable, os.path.join(PEERS, "run_peers.py"), export_dir,
+           "--solvers", "piqp,py-osqp", "--profiles", "high,default", "--out", out,
+           "--time-limit", "30", "--repeat", "3"]
+    res = subprocess.run(cmd, capture_output=True, text=True, timeout=120)
+    assert res.returncode == 0, res.stderr
+    assert "[12/12]" in res.stderr
+    assert res.stdout == ""  # solver chatter is kept off stdout
+    with open(out) as fh:
+        rows = [strict_loads(line) for line in fh]
+    assert len(rows) == 12 and all(r["repeat"] == 3 for r in rows)
+    assert {r["solver"] for r in rows} == {"py-piqp", "py-osqp"}
+    res = subprocess.run(cmd, capture_output=True, text=True, timeout=120)
+    assert res.returncode == 0 and "0 solved now, 12 already" in res.stderr
+    bad = subprocess.run(cmd[:3] + ["--solvers", "nosuch", "--out", out],
+                         capture_output=True, text=True, timeout=60)
+    assert bad.returncode != 0 and "unknown solver" in bad.stderr
+    listing = subprocess.run([sys.executable, os.path.join(PEERS, "run_peers.py"), "--list"],
+                             capture_output=True, text=True, timeout=60)
+    assert listing.returncode == 0 and "py-clarabel" in listing.stdout
+
+
+def test_unavailable_solver_is_skipped(export_dir, tmp_path, monkeypatch, capsys):
+    monkeypatch.setattr(ADAPTERS["py-daqp"], "unavailable", lambda: "py-daqp: not here")
+    out = str(tmp_path / "u.jsonl")
+    counts = cli.run(export_dir, ["py-daqp", "py-piqp"], ["high"], out)
+    assert counts["unavailable"] == 1 and counts["solved_now"] == 3
+    assert "skipping py-daqp: not here" in capsys.readouterr().err
+    with open(out) as fh:
+        assert {strict_loads(line)["solver"] for line in fh} == {"py-piqp"}
+
+
+def test_solver_failures_are_recorded(tmp_path):
+    d = str(tmp_path / "exp")
+    bad = make_problem("notpd", np.array([[1.0, 0.0], [0.0, -1.0]]), np.zeros(2),
+                       np.array([[1.0, 0.0]]), np.array([1.0]))
+    write_export(d, [bad, problems()[2]])
+    # a missing archive: the run records it and goes on
+    entries = read_manifest(d)
+    entries.insert(1, dict(entries[1], name="missing", file="problems/missing.npz"))
+    with open(os.path.join(d, "manifest.json"), "w") as fh:
+        json.dump({"format": "hqpbench-peers/1", "problems": entries}, fh)
+    out = str(tmp_path / "f.jsonl")
+    solvers = [s for s in ("py-quadprog", "py-qpmad", "py-piqp") if s in INSTALLED]
+    cli.run(d, solvers, ["high"], out)
+    with open(out) as fh:
+        rows = {(r["problem"], r["solver"]): r for r in map(strict_loads, fh)}
+    assert len(rows) == 3 * len(solvers)
+    for s in solvers:
+        assert rows[("missing", s)]["status"] == "numerical_error"
+        assert rows[("missing", s)]["solve_time_s"] is None
+        assert "could not load problem" in rows[("missing", s)]["message"]
+        assert rows[("infrow", s)]["status"] == "solved"
+    if "py-quadprog" in solvers:
+        r = rows[("notpd", "py-quadprog")]
+        assert r["status"] == "numerical_error" and "positive definite" in r["message"]
+        assert r["x"] is None
+
+
+class _Slow:
+    name = "py-slow"
+    qpsolvers_name = "none"
+    backend = "dense"
+
+    def run(self, prep, opts, time_limit):
+        return Outcome(status="solved", x=np.zeros(prep.n), setup_time=0.0, solve_time=2.0,
+                       clock="wall")
+
+
+class _Broken(_Slow):
+    name = "py-broken"
+
+    def run(self, prep, opts, time_limit):
+        raise RuntimeError("boom")
+
+
+def test_time_limit_and_exceptions():
+    prep = Prepared(problems()[2])
+    out = cli.solve_one(_Slow(), prep, "high", 1.0, 1)
+    assert out.status == "time_limit" and "solver status was solved" in out.message
+    assert cli.solve_one(_Slow(), prep, "high", 10.0, 1).status == "solved"
+    out = cli.solve_one(_Broken(), prep, "high", 10.0, 2)
+    assert out.status == "numerical_error" and "RuntimeError: boom" in out.message
+
+
+def test_nan_becomes_null():
+    assert cli._arr([1.0, float("nan")]) is None
+    assert cli._num(float("inf")) is None and cli._num(2.0) == 2.0
+    with pytest.raises(ValueError):
+        cli.dumps({"a": float("nan")})
+
+
+# --- the qpbenchmark test-set module -----------------------------------------
+def _qpbenchmark_env(tmp_path):
+    env = dict(os.environ)
+    env["MPLBACKEND"] = "Agg"
+    env.setdefault("MPLCONFIGDIR", str(tmp_path / "mpl"))
+    return env
+
+
+@pytest.mark.slow
+def test_qpbenchmark_module_runs(tmp_path):
+    out = tmp_path / "qpb"
+    write_export(str(out), problems())
+    module = out / "hqpbench_corpus.py"
+    shutil.copy(os.path.join(PEERS, "qpbenchmark_testset.py"), module)
+    (out / "results").mkdir()
+    csv = out / "results" / "hqpbench_corpus.csv"
+    exe = os.path.join(os.path.dirname(sys.executable), "qpbenchmark")
+    # all four settings: qpbenchmark 2.7.1's closing report fails (KeyError)
+    # when `run --settings` restricted the results to one of them
+    cmd = [exe, str(module), "--results-path", str(csv), "run", "--solver", "clarabel",
+           "--author", "hqpbench-tests"]
+    res = subprocess.run(cmd, capture_output=True, text=True, timeout=300,
+                         stdin=subprocess.DEVNULL, env=_qpbenchmark_env(tmp_path))
+    assert res.returncode == 0, res.stderr[-3000:]
+    lines = csv.read_text().splitlines()
+    assert lines[0] == ("problem,solver,settings,runtime,found,primal_residual,"
+                        "dual_residual,duality_gap")
+    assert len(lines) == 1 + 3 * 4
+    rows = {line.split(",")[0]: line.split(",") for line in lines[1:]
+            if line.split(",")[2] == "high_accuracy"}
+    assert set(rows) == {"kkt", "infeas", "infrow"}
+    assert {line.split(",")[2] for line in lines[1:]} == {
+        "default", "high_accuracy", "mid_accuracy", "low_accuracy"}
+    assert all(r[1] == "clarabel" for r in rows.values())
+    assert rows["kkt"][4] == "True" and float(rows["kkt"][6]) < 1e-8
+    assert rows["infrow"][4] == "True"
+    assert rows["infeas"][4] == "False"
+    assert (out / "results" / "hqpbench_corpus.md").exists()
+
+
+@pytest.mark.slow
+def test_qpbenchmark_module_any_file_name(tmp_path):
+    out = tmp_path / "qpb2"
+    write_export(str(out), problems())
+    module = out / "wbc_set_2.py"  # qpbenchmark will look for class "WbcSet2"
+    shutil.copy(os.path.join(PEERS, "qpbenchmark_testset.py"), module)
+    res = subprocess.run([sys.executable, str(module), "list_problems"], capture_output=True,
+                         text=True, timeout=120, stdin=subprocess.DEVNULL,
+                         env=_qpbenchmark_env(tmp_path))
+    assert res.returncode == 0, res.stderr[-3000:]
+    assert res.stdout.split() == ["kkt", "infeas", "infrow"]
