@@ -2,6 +2,9 @@
 //!
 //! - `thesis_humanoid/*` and `urdf_humanoid/*`: every algorithm on the two humanoids, at a seeded
 //!   random state (targets on the thesis humanoid: RNEA ≤ 1 µs, CRBA ≤ 2 µs, A_G with b_G ≤ 1.5 µs).
+//! - `talos_reduced/*` (nv 38), `g1_29dof/*` (nv 35) and `romeo/*` (nv 61): the same algorithms on
+//!   example-robot-data's URDFs (committed in `dynamics/data/urdf/example-robot-data/`). Romeo has
+//!   massless links on moving joints, so its M is singular and ABA is not timed on it.
 //! - `scaling_chain/*`, `scaling_tree/*`: the thesis's O(N) centroidal algorithm against the
 //!   CRBA + RNEA reference on generated chains and binary trees of 10 to 1000 bodies.
 //!
@@ -15,7 +18,7 @@ use dynamics::sample_models::{branching_tree, chain, simple_humanoid, thesis_hum
 use dynamics::{
     aba, centroidal_bias_reference, centroidal_dynamics, centroidal_momentum_matrix, com_jacobian,
     contact_kinematics, crba, forward_kinematics, nonlinear_effects, random_configuration,
-    random_velocity, rnea, Data, Model,
+    random_velocity, rnea, urdf, Data, Model,
 };
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -60,19 +63,22 @@ fn bench_model(c: &mut Criterion, group_name: &str, model: &Model) {
     g.bench_function("crba", |b| {
         b.iter(|| crba(model, &mut data, black_box(&q)).unwrap()[(0, 0)])
     });
-    g.bench_function("aba", |b| {
-        b.iter(|| {
-            aba(
-                model,
-                &mut data,
-                black_box(&q),
-                black_box(&v),
-                black_box(&tau),
-                None,
-            )
-            .unwrap()[0]
-        })
-    });
+    // ABA needs a regular M (romeo.urdf's is singular: ModelError::Singular).
+    if aba(model, &mut data, &q, &v, &tau, None).is_ok() {
+        g.bench_function("aba", |b| {
+            b.iter(|| {
+                aba(
+                    model,
+                    &mut data,
+                    black_box(&q),
+                    black_box(&v),
+                    black_box(&tau),
+                    None,
+                )
+                .unwrap()[0]
+            })
+        });
+    }
     g.bench_function("centroidal_dynamics_O(N)", |b| {
         b.iter(|| {
             centroidal_dynamics(model, &mut data, black_box(&q), black_box(&v))
@@ -101,9 +107,33 @@ fn bench_model(c: &mut Criterion, group_name: &str, model: &Model) {
     g.finish();
 }
 
+/// A URDF of example-robot-data, from the committed copies.
+fn example_robot(path: &str) -> Model {
+    let full = format!(
+        "{}/dynamics/data/urdf/example-robot-data/{path}",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    urdf::load(&full).unwrap_or_else(|e| panic!("{e}"))
+}
+
 fn humanoids(c: &mut Criterion) {
     bench_model(c, "thesis_humanoid", &thesis_humanoid());
     bench_model(c, "urdf_humanoid", &simple_humanoid());
+    bench_model(
+        c,
+        "talos_reduced",
+        &example_robot("talos_data/robots/talos_reduced.urdf"),
+    );
+    bench_model(
+        c,
+        "g1_29dof",
+        &example_robot("g1_description/urdf/g1_29dof_rev_1_0.urdf"),
+    );
+    bench_model(
+        c,
+        "romeo",
+        &example_robot("romeo_description/urdf/romeo.urdf"),
+    );
 }
 
 fn scaling(c: &mut Criterion) {
