@@ -39,7 +39,8 @@ fn settings() -> Settings {
 fn record(inst: &Instance, solver: &str) -> (Status, u32, bool) {
     match &inst.problem {
         Problem::Qp(qp) => {
-            let s = solve_once(solver_by_name(solver).expect("registered"), qp, &settings());
+            let s = solve_once(solver_by_name(solver).expect("registered"), qp, &settings())
+                .unwrap_or_else(|e| solvers::Solution::setup_error(&e));
             (
                 s.status,
                 s.iterations,

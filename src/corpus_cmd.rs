@@ -254,7 +254,8 @@ fn reference_solve(qp: &solvers::Qp, n: usize, k: usize) -> Result<Vec<f64>, Str
         solvers::solver_by_name("clarabel").map_err(|e| e.to_string())?,
         qp,
         &settings,
-    );
+    )
+    .map_err(|e| e.to_string())?;
     if s.status != solvers::Status::Solved {
         return Err(format!(
             "the reference solve of level {k} failed: {}",

@@ -115,7 +115,8 @@ pub fn run_item(
     match &item.problem {
         Problem::Qp(qp) => {
             let s = Runner::new(solver_by_name(solver).map_err(|e| e.to_string())?, settings)
-                .solve(qp, None);
+                .solve(qp, None)
+                .unwrap_or_else(|e| Solution::setup_error(&e));
             Ok(qp_outcome(profile, s))
         }
         Problem::Hqp(hqp) => {

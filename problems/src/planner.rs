@@ -327,7 +327,9 @@ pub fn plan(
         if let Some(out) = emit.as_deref_mut() {
             out.push(plan_qp_instance(scenario, &plan, it, &targets));
         }
-        let sol = qp_runner.solve(&plan.qp, None);
+        let sol = qp_runner
+            .solve(&plan.qp, None)
+            .unwrap_or_else(|e| solvers::Solution::setup_error(&e));
         if sol.status != Status::Solved {
             outer.push(OuterIteration {
                 residual: f64::NAN,

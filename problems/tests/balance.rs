@@ -76,7 +76,8 @@ fn the_solved_wbc_qp_obeys_the_dynamics_and_the_friction_pyramid() {
             solver_by_name(solver).unwrap(),
             &w.qp,
             &Settings::for_profile(ToleranceProfile::High),
-        );
+        )
+        .unwrap();
         assert_eq!(s.status, Status::Solved, "{solver}");
         let l = &w.layout;
         let qdd = DVector::from_column_slice(l.accelerations(&s.x));

@@ -129,14 +129,13 @@ impl Solver for Flaky {
     fn warm_start(&mut self, start: &WarmStart) -> bool {
         self.inner.warm_start(start)
     }
-    fn solve(&mut self) -> SolverOutput {
+    fn solve(&mut self, out: &mut SolverOutput) {
         let k = self.calls.get();
         self.calls.set(k + 1);
-        let mut out = self.inner.solve();
+        self.inner.solve(out);
         if k % 2 == 1 {
             out.status = Some(Status::MaxIterations);
         }
-        out
     }
 }
 

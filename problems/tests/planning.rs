@@ -41,7 +41,8 @@ fn plan_qp_has_29_variables_per_point_and_walks() {
             solver_by_name(solver).unwrap(),
             &plan.qp,
             &Settings::for_profile(ToleranceProfile::Mid),
-        );
+        )
+        .unwrap();
         assert_eq!(s.status, Status::Solved, "{solver}: {:?}", s.message);
         // Point 0's forces are free in (P1): r̈[1] enters no integration step.
         let mut sum = 0.0;

@@ -42,7 +42,7 @@ fn run(
     let mut previous: Option<WarmStart> = None;
     let (mut solved, mut its, mut solve, mut total) = (0, 0u64, Duration::ZERO, Duration::ZERO);
     for qp in seq {
-        let s: Solution = runner.solve(qp, previous.as_ref());
+        let s: Solution = runner.solve(qp, previous.as_ref()).unwrap();
         if profile.success(s.status, &s.metrics) {
             solved += 1;
         }
@@ -100,7 +100,8 @@ fn kkt_measurement(profile: ToleranceProfile) {
                 let mut best = f64::INFINITY;
                 for _ in 0..3 {
                     let s =
-                        solve_once(Box::new(ActiveSetSolver::new(opts.clone())), &qp, &settings);
+                        solve_once(Box::new(ActiveSetSolver::new(opts.clone())), &qp, &settings)
+                            .unwrap();
                     assert!(
                         profile.success(s.status, &s.metrics),
                         "n = {n}: {:?}",

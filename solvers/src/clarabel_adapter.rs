@@ -1,15 +1,16 @@
 //! Adapter for the Clarabel interior point solver (crate `clarabel`).
 //!
-//! Clarabel solves min ½xᵀPx + qᵀx s.t. Cx + s = d, s ∈ K. The rows are stacked as
-//! [A; fixed variables] in the zero cone and [G (finite h); upper bounds; −lower bounds] in the
-//! non-negative cone, so that Clarabel's multipliers are y, z and ±z_box directly.
+//! Clarabel solves min ½xᵀPx + qᵀx s.t. Cx + s = d, s ∈ K. The rows are those of the shared
+//! one-sided layout ([`crate::layout`]): [A; fixed variables] in the zero cone and
+//! [G (finite h); −lower bounds; upper bounds] in the non-negative cone, so that Clarabel's
+//! multipliers are y, z and ±z_box directly.
 
 use clarabel::algebra::CscMatrix as ClCsc;
 use clarabel::solver::{
     DefaultSettings, DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus, SupportedConeT,
 };
 
-use crate::stacking::{scatter_duals, stack, Row};
+use crate::layout::{one_sided_rhs_into, scatter_duals, Row, RowLayout, Stacked};
 use crate::{CscMatrix, Qp, Settings, Solver, SolverError, SolverOutput, Status};
 
 /// Clarabel behind the [`Solver`] interface.
@@ -20,7 +21,11 @@ pub struct ClarabelSolver {
 
 struct State {
     qp: Qp,
+    /// The zero-cone rows, then the non-negative ones.
     rows: Vec<Row>,
+    stacked: Stacked,
+    p_upper: CscMatrix,
+    d: Vec<f64>,
     solver: DefaultSolver<f64>,
 }
 
@@ -34,41 +39,15 @@ fn to_clarabel(m: &CscMatrix) -> ClCsc<f64> {
     )
 }
 
-/// Rows and right-hand sides of the stacked problem, and the size of its zero cone.
-fn layout(qp: &Qp) -> (Vec<Row>, Vec<f64>, usize) {
-    let n = qp.n();
-    let mut rows = Vec::new();
-    let mut d = Vec::new();
-    for i in 0..qp.n_eq() {
-        rows.push(Row::Eq(i));
-        d.push(qp.b()[i]);
-    }
-    for i in 0..n {
-        if qp.lb()[i] == qp.ub()[i] {
-            rows.push(Row::Bound { var: i, sign: 1.0 });
-            d.push(qp.lb()[i]);
-        }
-    }
+/// The rows of the shared one-sided layout: equalities (A, fixed variables) in the zero cone,
+/// inequalities (kept rows of G, then −lower and +upper bounds) in the non-negative cone, and
+/// the size of the zero cone.
+fn layout(qp: &Qp) -> (Vec<Row>, usize) {
+    let l = RowLayout::new(qp);
+    let mut rows = l.equality_rows();
     let zero = rows.len();
-    for i in 0..qp.n_ineq() {
-        if qp.h()[i].is_finite() {
-            rows.push(Row::Ineq(i));
-            d.push(qp.h()[i]);
-        }
-    }
-    for i in 0..n {
-        if qp.ub()[i].is_finite() && qp.lb()[i] != qp.ub()[i] {
-            rows.push(Row::Bound { var: i, sign: 1.0 });
-            d.push(qp.ub()[i]);
-        }
-    }
-    for i in 0..n {
-        if qp.lb()[i].is_finite() && qp.lb()[i] != qp.ub()[i] {
-            rows.push(Row::Bound { var: i, sign: -1.0 });
-            d.push(-qp.lb()[i]);
-        }
-    }
-    (rows, d, zero)
+    rows.extend(l.inequality_rows());
+    (rows, zero)
 }
 
 fn settings_for(common: &Settings) -> Result<DefaultSettings<f64>, SolverError> {
@@ -100,9 +79,11 @@ impl Solver for ClarabelSolver {
     fn setup(&mut self, qp: &Qp, settings: &Settings) -> Result<(), SolverError> {
         settings.validate()?;
         self.state = None;
-        let (rows, d, zero) = layout(qp);
-        let c = stack(qp, &rows);
-        let p = to_clarabel(&qp.p().upper_triangle());
+        let (rows, zero) = layout(qp);
+        let stacked = Stacked::new(qp, &rows);
+        let mut d = vec![0.0; rows.len()];
+        one_sided_rhs_into(qp, &rows, &mut d);
+        let p_upper = qp.p().upper_triangle();
         let mut cones = Vec::new();
         if zero > 0 {
             cones.push(SupportedConeT::ZeroConeT(zero));
@@ -111,9 +92,9 @@ impl Solver for ClarabelSolver {
             cones.push(SupportedConeT::NonnegativeConeT(rows.len() - zero));
         }
         let solver = DefaultSolver::new(
-            &p,
+            &to_clarabel(&p_upper),
             qp.q(),
-            &to_clarabel(&c),
+            &to_clarabel(&stacked.matrix),
             &d,
             &cones,
             settings_for(settings)?,
@@ -122,6 +103,9 @@ impl Solver for ClarabelSolver {
         self.state = Some(State {
             qp: qp.clone(),
             rows,
+            stacked,
+            p_upper,
+            d,
             solver,
         });
         Ok(())
@@ -132,27 +116,37 @@ impl Solver for ClarabelSolver {
         if !state.qp.same_structure(qp) || !state.solver.is_data_update_allowed() {
             return Err(SolverError::PatternMismatch);
         }
-        let (rows, d, _) = layout(qp);
-        let c = stack(qp, &rows);
-        let p = qp.p().upper_triangle();
+        state.stacked.refill(qp);
+        one_sided_rhs_into(qp, &state.rows, &mut state.d);
+        // P's upper triangle keeps its pattern: its values in column order.
+        let mut k = 0;
+        let p = qp.p();
+        let vals = state.p_upper.values_mut();
+        for j in 0..p.ncols() {
+            for t in p.col_ptr()[j]..p.col_ptr()[j + 1] {
+                if p.row_idx()[t] <= j {
+                    vals[k] = p.values()[t];
+                    k += 1;
+                }
+            }
+        }
         let s = &mut state.solver;
-        s.update_P(&p.values().to_vec())
+        s.update_P(&state.p_upper.values().to_vec())
             .and_then(|_| s.update_q(&qp.q().to_vec()))
-            .and_then(|_| s.update_A(&c.values().to_vec()))
-            .and_then(|_| s.update_b(&d))
+            .and_then(|_| s.update_A(&state.stacked.matrix.values().to_vec()))
+            .and_then(|_| s.update_b(&state.d))
             .map_err(|_| SolverError::PatternMismatch)?;
-        state.qp = qp.clone();
-        state.rows = rows;
+        state
+            .qp
+            .copy_values_from(qp)
+            .map_err(|_| SolverError::PatternMismatch)?;
         Ok(())
     }
 
-    fn solve(&mut self) -> SolverOutput {
+    fn solve(&mut self, out: &mut SolverOutput) {
         let Some(state) = self.state.as_mut() else {
-            return SolverOutput {
-                status: Some(Status::NumericalError),
-                message: Some("solve called before setup".into()),
-                ..SolverOutput::default()
-            };
+            out.set_not_set_up();
+            return;
         };
         state.solver.solve();
         let sol = &state.solver.solution;
@@ -165,15 +159,23 @@ impl Solver for ClarabelSolver {
             // "Almost" results are not solved at the requested tolerance.
             _ => Status::NumericalError,
         };
-        let mut out = SolverOutput {
-            x: sol.x.clone(),
-            status: Some(status),
-            iterations: sol.iterations,
-            message: (status == Status::NumericalError)
-                .then(|| format!("clarabel: {:?}", sol.status)),
-            ..SolverOutput::default()
-        };
-        scatter_duals(&state.qp, &state.rows, &sol.z, &mut out);
-        out
+        out.x.clone_from(&sol.x);
+        out.status = Some(status);
+        out.iterations = sol.iterations;
+        out.factorizations = 0;
+        out.message =
+            (status == Status::NumericalError).then(|| format!("clarabel: {:?}", sol.status));
+        let qp = &state.qp;
+        out.y.resize(qp.n_eq(), 0.0);
+        out.z.resize(qp.n_ineq(), 0.0);
+        out.z_box.resize(qp.n(), 0.0);
+        scatter_duals(
+            &state.rows,
+            &sol.z,
+            |_, _| 1.0,
+            &mut out.y,
+            &mut out.z,
+            &mut out.z_box,
+        );
     }
 }

@@ -346,6 +346,31 @@ impl CscMatrix {
         }
     }
 
+    /// The transpose and, for each stored entry of `self`, its position in the transpose's
+    /// values: a numeric update of `self` is then copied into the transpose in place
+    /// ([`CscMatrix::transpose_values_into`]).
+    pub fn transpose_with_map(&self) -> (CscMatrix, Vec<usize>) {
+        let t = self.transpose();
+        let mut next = t.col_ptr[..self.nrows].to_vec();
+        let mut map = vec![0usize; self.nnz()];
+        for j in 0..self.ncols {
+            for p in self.col_ptr[j]..self.col_ptr[j + 1] {
+                let i = self.row_idx[p];
+                map[p] = next[i];
+                next[i] += 1;
+            }
+        }
+        (t, map)
+    }
+
+    /// Copies the values of `self` into its transpose `t` through the map of
+    /// [`CscMatrix::transpose_with_map`].
+    pub fn transpose_values_into(&self, map: &[usize], t: &mut CscMatrix) {
+        for (&p, &v) in map.iter().zip(&self.values) {
+            t.values[p] = v;
+        }
+    }
+
     /// The upper triangle (entries with `row ≤ col`).
     pub fn upper_triangle(&self) -> CscMatrix {
         let mut col_ptr = Vec::with_capacity(self.ncols + 1);

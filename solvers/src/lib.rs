@@ -23,6 +23,8 @@ mod clarabel_adapter;
 mod csc;
 pub mod hqp;
 mod ipm;
+mod kkt_pattern;
+mod layout;
 pub mod ldl;
 pub mod maros;
 mod matfile;
@@ -34,7 +36,6 @@ mod scaling;
 mod settings;
 mod solution;
 mod solver;
-mod stacking;
 
 pub use active_set::{
     ActiveConstraint, ActiveSetSettings, ActiveSetSolver, AntiCycling, KktUpdate,

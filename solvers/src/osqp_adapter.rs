@@ -1,14 +1,14 @@
 //! Adapter for OSQP 0.6 (crate `osqp`).
 //!
-//! OSQP solves min ½xᵀPx + qᵀx s.t. l ≤ Cx ≤ u. The rows are stacked as A (l = u = b), the rows
-//! of G with finite h (l = −∞, u = h), and one identity row per variable with a finite bound
-//! (l = lb, u = ub); OSQP's multiplier of a row is positive at its upper side and negative at
+//! OSQP solves min ½xᵀPx + qᵀx s.t. l ≤ Cx ≤ u. The rows are those of the shared two-sided
+//! layout ([`crate::layout`]): A (l = u = b), the rows of G with finite h (l = −∞, u = h), and
+//! one identity row per variable with a finite bound (l = lb, u = ub); OSQP's multiplier of a row is positive at its upper side and negative at
 //! its lower side, which is exactly the sign convention of z and z_box.
 
 use osqp::{CscMatrix as OsqpCsc, Problem, Settings as OsqpSettings, Status as OsqpStatus};
 use std::borrow::Cow;
 
-use crate::stacking::{scatter_duals, stack, Row};
+use crate::layout::{gather_duals, scatter_duals, two_sided_into, Row, RowLayout, Stacked};
 use crate::{CscMatrix, Qp, Settings, Solver, SolverError, SolverOutput, Status, WarmStart};
 
 /// OSQP's own infinity.
@@ -18,12 +18,18 @@ const OSQP_INFTY: f64 = 1e30;
 #[derive(Default)]
 pub struct OsqpSolver {
     state: Option<State>,
-    warm: Option<(Vec<f64>, Vec<f64>)>,
+    has_warm: bool,
 }
 
 struct State {
     qp: Qp,
     rows: Vec<Row>,
+    stacked: Stacked,
+    p_upper: CscMatrix,
+    l: Vec<f64>,
+    u: Vec<f64>,
+    warm_x: Vec<f64>,
+    warm_y: Vec<f64>,
     problem: Problem,
 }
 
@@ -37,35 +43,17 @@ fn to_osqp(m: &CscMatrix) -> OsqpCsc<'static> {
     }
 }
 
-fn clamp(v: f64) -> f64 {
-    v.clamp(-OSQP_INFTY, OSQP_INFTY)
+/// `v` when it has `len` entries.
+fn fits(v: &Option<Vec<f64>>, len: usize) -> Option<&[f64]> {
+    v.as_deref().filter(|v| v.len() == len)
 }
 
-/// Rows and their lower and upper sides.
-fn layout(qp: &Qp) -> (Vec<Row>, Vec<f64>, Vec<f64>) {
-    let mut rows = Vec::new();
-    let mut l = Vec::new();
-    let mut u = Vec::new();
-    for i in 0..qp.n_eq() {
-        rows.push(Row::Eq(i));
-        l.push(qp.b()[i]);
-        u.push(qp.b()[i]);
+/// The sides of the two-sided rows, infinities clamped to OSQP's.
+fn sides(qp: &Qp, rows: &[Row], l: &mut [f64], u: &mut [f64]) {
+    two_sided_into(qp, rows, l, u);
+    for v in l.iter_mut().chain(u.iter_mut()) {
+        *v = v.clamp(-OSQP_INFTY, OSQP_INFTY);
     }
-    for i in 0..qp.n_ineq() {
-        if qp.h()[i].is_finite() {
-            rows.push(Row::Ineq(i));
-            l.push(-OSQP_INFTY);
-            u.push(qp.h()[i]);
-        }
-    }
-    for i in 0..qp.n() {
-        if qp.lb()[i].is_finite() || qp.ub()[i].is_finite() {
-            rows.push(Row::Bound { var: i, sign: 1.0 });
-            l.push(clamp(qp.lb()[i]));
-            u.push(clamp(qp.ub()[i]));
-        }
-    }
-    (rows, l, u)
 }
 
 fn settings_for(common: &Settings) -> OsqpSettings {
@@ -90,13 +78,16 @@ impl Solver for OsqpSolver {
     fn setup(&mut self, qp: &Qp, settings: &Settings) -> Result<(), SolverError> {
         settings.validate()?;
         self.state = None;
-        self.warm = None;
-        let (rows, l, u) = layout(qp);
-        let c = stack(qp, &rows);
+        self.has_warm = false;
+        let rows = RowLayout::new(qp).two_sided_rows();
+        let stacked = Stacked::new(qp, &rows);
+        let (mut l, mut u) = (vec![0.0; rows.len()], vec![0.0; rows.len()]);
+        sides(qp, &rows, &mut l, &mut u);
+        let p_upper = qp.p().upper_triangle();
         let problem = Problem::new(
-            to_osqp(&qp.p().upper_triangle()),
+            to_osqp(&p_upper),
             qp.q(),
-            to_osqp(&c),
+            to_osqp(&stacked.matrix),
             &l,
             &u,
             &settings_for(settings),
@@ -104,7 +95,13 @@ impl Solver for OsqpSolver {
         .map_err(|e| SolverError::SetupFailed(format!("osqp: {e:?}")))?;
         self.state = Some(State {
             qp: qp.clone(),
+            warm_x: vec![0.0; qp.n()],
+            warm_y: vec![0.0; rows.len()],
             rows,
+            stacked,
+            p_upper,
+            l,
+            u,
             problem,
         });
         Ok(())
@@ -115,57 +112,53 @@ impl Solver for OsqpSolver {
         if !state.qp.same_structure(qp) {
             return Err(SolverError::PatternMismatch);
         }
-        let (rows, l, u) = layout(qp);
-        let c = stack(qp, &rows);
-        let p = state.problem_update(qp, &c, &l, &u);
-        state.qp = qp.clone();
-        state.rows = rows;
-        p
+        state.stacked.refill(qp);
+        sides(qp, &state.rows, &mut state.l, &mut state.u);
+        state.p_upper = qp.p().upper_triangle();
+        state.problem.update_lin_cost(qp.q());
+        state.problem.update_bounds(&state.l, &state.u);
+        state
+            .problem
+            .update_P_A(to_osqp(&state.p_upper), to_osqp(&state.stacked.matrix));
+        state
+            .qp
+            .copy_values_from(qp)
+            .map_err(|_| SolverError::PatternMismatch)?;
+        Ok(())
     }
 
     fn warm_start(&mut self, start: &WarmStart) -> bool {
-        let Some(state) = self.state.as_ref() else {
+        let Some(state) = self.state.as_mut() else {
             return false;
         };
         let qp = &state.qp;
         let Some(x) = start.x.as_ref().filter(|x| x.len() == qp.n()) else {
             return false;
         };
-        let pick = |v: &Option<Vec<f64>>, i: usize| {
-            v.as_ref().and_then(|v| v.get(i).copied()).unwrap_or(0.0)
-        };
-        let y = state
-            .rows
-            .iter()
-            .map(|r| match *r {
-                Row::Eq(i) => pick(&start.y, i),
-                Row::Ineq(i) => pick(&start.z, i),
-                Row::Bound { var, .. } => pick(&start.z_box, var),
-            })
-            .collect();
-        self.warm = Some((x.clone(), y));
+        let (y, z, zb) = (
+            fits(&start.y, qp.n_eq()),
+            fits(&start.z, qp.n_ineq()),
+            fits(&start.z_box, qp.n()),
+        );
+        state.warm_x.copy_from_slice(x);
+        // OSQP's multiplier of a bound row is z_box itself (its sign gives the side).
+        gather_duals(&state.rows, y, z, zb, &mut state.warm_y);
+        self.has_warm = true;
         true
     }
 
-    fn solve(&mut self) -> SolverOutput {
+    fn solve(&mut self, out: &mut SolverOutput) {
         let Some(state) = self.state.as_mut() else {
-            return SolverOutput {
-                status: Some(Status::NumericalError),
-                message: Some("solve called before setup".into()),
-                ..SolverOutput::default()
-            };
+            out.set_not_set_up();
+            return;
         };
-        if let Some((x, y)) = self.warm.take() {
-            state.problem.warm_start(&x, &y);
+        if std::mem::take(&mut self.has_warm) {
+            state.problem.warm_start(&state.warm_x, &state.warm_y);
         }
-        let qp = &state.qp;
-        let rows = &state.rows;
         let result = state.problem.solve();
-        let iterations = result.iter();
-        let mut out = SolverOutput {
-            iterations,
-            ..SolverOutput::default()
-        };
+        out.iterations = result.iter();
+        out.factorizations = 0;
+        out.message = None;
         let (status, sol) = match &result {
             OsqpStatus::Solved(s) => (Status::Solved, Some(s)),
             OsqpStatus::SolvedInaccurate(s) => (Status::NumericalError, Some(s)),
@@ -182,33 +175,29 @@ impl Solver for OsqpSolver {
         if let OsqpStatus::SolvedInaccurate(_) = result {
             out.message = Some("osqp: solved inaccurate".into());
         }
+        let qp = &state.qp;
+        out.y.resize(qp.n_eq(), 0.0);
+        out.z.resize(qp.n_ineq(), 0.0);
+        out.z_box.resize(qp.n(), 0.0);
         match sol {
             Some(s) => {
-                out.x = s.x().to_vec();
-                scatter_duals(qp, rows, s.y(), &mut out);
+                out.x.clear();
+                out.x.extend_from_slice(s.x());
+                scatter_duals(
+                    &state.rows,
+                    s.y(),
+                    |_, _| 1.0,
+                    &mut out.y,
+                    &mut out.z,
+                    &mut out.z_box,
+                );
             }
             None => {
-                out.x = vec![0.0; qp.n()];
-                scatter_duals(qp, rows, &[], &mut out);
+                out.x.clear();
+                out.x.resize(qp.n(), 0.0);
+                scatter_duals(&[], &[], |_, _| 1.0, &mut out.y, &mut out.z, &mut out.z_box);
             }
         }
         out.status = Some(status);
-        out
-    }
-}
-
-impl State {
-    fn problem_update(
-        &mut self,
-        qp: &Qp,
-        c: &CscMatrix,
-        l: &[f64],
-        u: &[f64],
-    ) -> Result<(), SolverError> {
-        self.problem.update_lin_cost(qp.q());
-        self.problem.update_bounds(l, u);
-        self.problem
-            .update_P_A(to_osqp(&qp.p().upper_triangle()), to_osqp(c));
-        Ok(())
     }
 }

@@ -33,6 +33,10 @@ pub enum QpError {
         /// Its upper bound.
         ub: f64,
     },
+    /// A value setter was asked for a change of structure (a row of G that starts or stops
+    /// binding, a bound that becomes finite or fixed, another sparsity pattern).
+    #[error("structure change: {0}")]
+    StructureChange(String),
     /// The cost matrix is not symmetric.
     #[error("P is not symmetric: P[{row},{col}] = {a} but P[{col},{row}] = {b}")]
     NotSymmetric {
@@ -54,9 +58,16 @@ pub enum QpError {
 /// `P` is stored whole (both triangles) and must be symmetric; `h` may hold `+∞` (a row that
 /// never binds), `lb` may hold `−∞` and `ub` `+∞`. Every other number must be finite. A `Qp`
 /// can only be built through [`QpBuilder::build`], which checks all of this.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+///
+/// Every problem carries a *pattern id*: problems built separately get different ids, a clone
+/// and a problem changed through the value setters ([`Qp::set_q`], [`Qp::set_a_values`], …)
+/// keep theirs. A solver set up for one problem takes another with the same id as a numeric
+/// update without comparing their structures (see [`crate::Runner`]). The id is not part of
+/// the problem's value: equality compares the data only.
+#[derive(Clone, Debug, Serialize, Deserialize)]
 #[serde(try_from = "QpRaw", into = "QpRaw")]
 pub struct Qp {
+    id: u64,
     p: CscMatrix,
     q: Vec<f64>,
     g: CscMatrix,
@@ -91,6 +102,26 @@ pub(crate) fn none_to(v: &[Option<f64>], inf: f64) -> Vec<f64> {
     v.iter().map(|x| x.unwrap_or(inf)).collect()
 }
 
+/// A fresh pattern id.
+fn next_id() -> u64 {
+    use std::sync::atomic::{AtomicU64, Ordering};
+    static NEXT: AtomicU64 = AtomicU64::new(1);
+    NEXT.fetch_add(1, Ordering::Relaxed)
+}
+
+impl PartialEq for Qp {
+    fn eq(&self, o: &Self) -> bool {
+        self.p == o.p
+            && self.q == o.q
+            && self.g == o.g
+            && self.h == o.h
+            && self.a == o.a
+            && self.b == o.b
+            && self.lb == o.lb
+            && self.ub == o.ub
+    }
+}
+
 impl From<Qp> for QpRaw {
     fn from(qp: Qp) -> Self {
         Self {
@@ -110,6 +141,7 @@ impl TryFrom<QpRaw> for Qp {
     type Error = QpError;
     fn try_from(r: QpRaw) -> Result<Self, QpError> {
         let qp = Qp {
+            id: next_id(),
             h: none_to(&r.h, f64::INFINITY),
             lb: none_to(&r.lb, f64::NEG_INFINITY),
             ub: none_to(&r.ub, f64::INFINITY),
@@ -175,6 +207,7 @@ impl QpBuilder {
             .a
             .unwrap_or_else(|| (CscMatrix::zeros(0, n), Vec::new()));
         let qp = Qp {
+            id: next_id(),
             lb: self.lb.unwrap_or_else(|| vec![f64::NEG_INFINITY; n]),
             ub: self.ub.unwrap_or_else(|| vec![f64::INFINITY; n]),
             p: self.p,
@@ -280,33 +313,7 @@ impl Qp {
                 });
             }
         }
-        // Symmetry: every stored entry must be matched by its mirror (a missing mirror is a
-        // zero), to a relative tolerance that forgives the rounding of a file format.
-        for (i, j, v) in self.p.iter() {
-            if i < j {
-                continue;
-            }
-            let w = self.p.get(j, i);
-            if (v - w).abs() > 1e-12 * v.abs().max(w.abs()).max(1.0) {
-                return Err(QpError::NotSymmetric {
-                    row: i,
-                    col: j,
-                    a: v,
-                    b: w,
-                });
-            }
-        }
-        for (i, j, w) in self.p.iter() {
-            if i < j && self.p.get(j, i) == 0.0 && w != 0.0 {
-                return Err(QpError::NotSymmetric {
-                    row: i,
-                    col: j,
-                    a: w,
-                    b: 0.0,
-                });
-            }
-        }
-        Ok(())
+        check_symmetric(&self.p)
     }
 
     /// Number of variables.
@@ -372,6 +379,9 @@ impl Qp {
     /// Whether `other` has the same dimensions and sparsity patterns (so that a solver set up
     /// for `self` may take `other` as a numeric update), and the same set of finite bounds.
     pub fn same_structure(&self, other: &Qp) -> bool {
+        if self.id == other.id {
+            return true;
+        }
         self.p.same_pattern(&other.p)
             && self.g.same_pattern(&other.g)
             && self.a.same_pattern(&other.a)
@@ -406,29 +416,110 @@ impl Qp {
         0.5 * dot(x, &px) + dot(&self.q, x)
     }
 
-    /// Replaces the linear cost (same length).
-    pub fn set_q(&mut self, q: Vec<f64>) -> Result<(), QpError> {
-        if q.len() != self.n() {
-            return Err(QpError::DimensionMismatch(format!(
-                "q has {} entries, expected {}",
-                q.len(),
-                self.n()
-            )));
-        }
-        if let Some(index) = q.iter().position(|x| !x.is_finite()) {
-            return Err(QpError::NonFinite { what: "q", index });
-        }
-        self.q = q;
+    /// The pattern id (see [`Qp`]).
+    pub fn pattern_id(&self) -> u64 {
+        self.id
+    }
+
+    /// Replaces the linear cost (same length, finite).
+    pub fn set_q(&mut self, q: &[f64]) -> Result<(), QpError> {
+        check_vector("q", q, self.n(), |x| x.is_finite())?;
+        self.q.copy_from_slice(q);
         Ok(())
     }
 
-    /// Replaces the inequality right-hand side (same length).
-    pub fn set_h(&mut self, h: Vec<f64>) -> Result<(), QpError> {
-        let old = std::mem::replace(&mut self.h, h);
-        if let Err(e) = self.validate() {
-            self.h = old;
-            return Err(e);
+    /// Replaces the equality right-hand side (same length, finite).
+    pub fn set_b(&mut self, b: &[f64]) -> Result<(), QpError> {
+        check_vector("b", b, self.n_eq(), |x| x.is_finite())?;
+        self.b.copy_from_slice(b);
+        Ok(())
+    }
+
+    /// Replaces the inequality right-hand side: same length, and finite exactly where it was
+    /// (a row that starts or stops binding changes the structure: build a new problem).
+    pub fn set_h(&mut self, h: &[f64]) -> Result<(), QpError> {
+        check_vector("h", h, self.n_ineq(), |x| {
+            !x.is_nan() && x != f64::NEG_INFINITY
+        })?;
+        if let Some(i) = (0..h.len()).find(|&i| h[i].is_finite() != self.h[i].is_finite()) {
+            return Err(QpError::StructureChange(format!(
+                "h[{i}] changes between finite and infinite"
+            )));
         }
+        self.h.copy_from_slice(h);
+        Ok(())
+    }
+
+    /// Replaces the bounds: same lengths, lb ≤ ub, and the same finite, infinite and fixed
+    /// (lb = ub) entries as before.
+    pub fn set_bounds(&mut self, lb: &[f64], ub: &[f64]) -> Result<(), QpError> {
+        let n = self.n();
+        check_vector("lb", lb, n, |x| !x.is_nan() && x != f64::INFINITY)?;
+        check_vector("ub", ub, n, |x| !x.is_nan() && x != f64::NEG_INFINITY)?;
+        for i in 0..n {
+            if lb[i] > ub[i] {
+                return Err(QpError::BoundsInverted {
+                    index: i,
+                    lb: lb[i],
+                    ub: ub[i],
+                });
+            }
+            if lb[i].is_finite() != self.lb[i].is_finite()
+                || ub[i].is_finite() != self.ub[i].is_finite()
+                || (lb[i] == ub[i]) != (self.lb[i] == self.ub[i])
+            {
+                return Err(QpError::StructureChange(format!(
+                    "the bounds of variable {i} change kind (finite, infinite or fixed)"
+                )));
+            }
+        }
+        self.lb.copy_from_slice(lb);
+        self.ub.copy_from_slice(ub);
+        Ok(())
+    }
+
+    /// Replaces the stored values of `A` (its pattern, CSC order), all finite.
+    pub fn set_a_values(&mut self, values: &[f64]) -> Result<(), QpError> {
+        check_vector("A", values, self.a.nnz(), |x| x.is_finite())?;
+        self.a.values_mut().copy_from_slice(values);
+        Ok(())
+    }
+
+    /// Replaces the stored values of `G` (its pattern, CSC order), all finite.
+    pub fn set_g_values(&mut self, values: &[f64]) -> Result<(), QpError> {
+        check_vector("G", values, self.g.nnz(), |x| x.is_finite())?;
+        self.g.values_mut().copy_from_slice(values);
+        Ok(())
+    }
+
+    /// Replaces the stored values of `P` (its pattern, CSC order): finite, and symmetric.
+    pub fn set_p_values(&mut self, values: &[f64]) -> Result<(), QpError> {
+        check_vector("P", values, self.p.nnz(), |x| x.is_finite())?;
+        let mut p = self.p.clone();
+        p.values_mut().copy_from_slice(values);
+        check_symmetric(&p)?;
+        self.p.values_mut().copy_from_slice(values);
+        Ok(())
+    }
+
+    /// Copies every number of `other`, a problem of the same structure, into this one's
+    /// buffers (nothing is allocated), and takes its pattern id. Errors when the structures
+    /// differ.
+    pub fn copy_values_from(&mut self, other: &Qp) -> Result<(), QpError> {
+        if self.id != other.id && !self.same_structure(other) {
+            return Err(QpError::StructureChange(
+                "the problems have different structures".into(),
+            ));
+        }
+        self.p.values_mut().copy_from_slice(other.p.values());
+        self.a.values_mut().copy_from_slice(other.a.values());
+        self.g.values_mut().copy_from_slice(other.g.values());
+        self.q.copy_from_slice(&other.q);
+        self.b.copy_from_slice(&other.b);
+        self.h.copy_from_slice(&other.h);
+        self.lb.copy_from_slice(&other.lb);
+        self.ub.copy_from_slice(&other.ub);
+        self.id = other.id;
         Ok(())
     }
 
@@ -449,6 +540,55 @@ impl Qp {
         (
             self.p, self.q, self.g, self.h, self.a, self.b, self.lb, self.ub,
         )
+    }
+}
+
+/// Symmetry: every stored entry must be matched by its mirror (a missing mirror is a zero),
+/// to a relative tolerance that forgives the rounding of a file format.
+fn check_symmetric(p: &CscMatrix) -> Result<(), QpError> {
+    for (i, j, v) in p.iter() {
+        if i < j {
+            continue;
+        }
+        let w = p.get(j, i);
+        if (v - w).abs() > 1e-12 * v.abs().max(w.abs()).max(1.0) {
+            return Err(QpError::NotSymmetric {
+                row: i,
+                col: j,
+                a: v,
+                b: w,
+            });
+        }
+    }
+    for (i, j, w) in p.iter() {
+        if i < j && p.get(j, i) == 0.0 && w != 0.0 {
+            return Err(QpError::NotSymmetric {
+                row: i,
+                col: j,
+                a: w,
+                b: 0.0,
+            });
+        }
+    }
+    Ok(())
+}
+
+/// Checks the length of a replacement vector and that every entry passes `ok`.
+fn check_vector(
+    what: &'static str,
+    v: &[f64],
+    len: usize,
+    ok: impl Fn(f64) -> bool,
+) -> Result<(), QpError> {
+    if v.len() != len {
+        return Err(QpError::DimensionMismatch(format!(
+            "{what} has {} entries, expected {len}",
+            v.len()
+        )));
+    }
+    match v.iter().position(|&x| !ok(x)) {
+        Some(index) => Err(QpError::NonFinite { what, index }),
+        None => Ok(()),
     }
 }
 

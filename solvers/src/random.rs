@@ -206,14 +206,14 @@ pub fn drifting_sequence(n: usize, steps: usize, seed: u64) -> Vec<Qp> {
                 .zip(&phases)
                 .map(|(v, p)| v + 0.3 * (t + p).sin())
                 .collect();
-            qp.set_q(q).expect("q stays finite");
+            qp.set_q(&q).expect("q stays finite");
             let h: Vec<f64> = base
                 .h()
                 .iter()
                 .zip(&phases[base.n()..])
                 .map(|(v, p)| v + 0.05 * (1.0 + (0.7 * t + p).sin()))
                 .collect();
-            qp.set_h(h).expect("h stays valid");
+            qp.set_h(&h).expect("h stays valid");
             qp
         })
         .collect()

@@ -5,6 +5,7 @@
 //! F G D x̃ ≤ F h, bounds lb / D ≤ x̃ ≤ ub / D. Its multipliers map back as y = E ỹ / c,
 //! z = F z̃ / c, z_box = z̃_box / (c D).
 
+use crate::layout::{one_sided_rhs_into, Row, RowLayout, Stacked};
 use crate::{CscMatrix, Qp};
 
 /// Smallest and largest norm taken into account when scaling (as OSQP's MIN/MAX_SCALING).
@@ -54,39 +55,62 @@ impl Scaling {
         g: &mut CscMatrix,
         iterations: usize,
     ) -> Self {
+        let mut s = Self::identity(p.ncols(), a.nrows(), g.nrows());
+        let mut work = RuizWork::new(p.ncols(), a.nrows(), g.nrows());
+        s.equilibrate_in_place(p, q, a, g, iterations, &mut work);
+        s
+    }
+
+    /// [`Scaling::equilibrate`] into this scaling's buffers, with scratch held by the caller:
+    /// nothing is allocated.
+    pub(crate) fn equilibrate_in_place(
+        &mut self,
+        p: &mut CscMatrix,
+        q: &mut [f64],
+        a: &mut CscMatrix,
+        g: &mut CscMatrix,
+        iterations: usize,
+        w: &mut RuizWork,
+    ) {
         let n = p.ncols();
-        let mut s = Self::identity(n, a.nrows(), g.nrows());
-        let mut col = vec![0.0; n];
-        let mut row_a = vec![0.0; a.nrows()];
-        let mut row_g = vec![0.0; g.nrows()];
+        self.d.iter_mut().for_each(|v| *v = 1.0);
+        self.e.iter_mut().for_each(|v| *v = 1.0);
+        self.f.iter_mut().for_each(|v| *v = 1.0);
+        self.c = 1.0;
         for _ in 0..iterations {
-            col.iter_mut().for_each(|v| *v = 0.0);
-            row_a.iter_mut().for_each(|v| *v = 0.0);
-            row_g.iter_mut().for_each(|v| *v = 0.0);
-            p.col_abs_max_into(&mut col);
-            a.col_abs_max_into(&mut col);
-            g.col_abs_max_into(&mut col);
-            a.row_abs_max_into(&mut row_a);
-            g.row_abs_max_into(&mut row_g);
-            let dd: Vec<f64> = col.iter().map(|&v| 1.0 / limit(v).sqrt()).collect();
-            let de: Vec<f64> = row_a.iter().map(|&v| 1.0 / limit(v).sqrt()).collect();
-            let df: Vec<f64> = row_g.iter().map(|&v| 1.0 / limit(v).sqrt()).collect();
-            p.scale(&dd, &dd);
-            a.scale(&de, &dd);
-            g.scale(&df, &dd);
-            for (qi, di) in q.iter_mut().zip(&dd) {
+            w.col.iter_mut().for_each(|v| *v = 0.0);
+            w.row_a.iter_mut().for_each(|v| *v = 0.0);
+            w.row_g.iter_mut().for_each(|v| *v = 0.0);
+            p.col_abs_max_into(&mut w.col);
+            a.col_abs_max_into(&mut w.col);
+            g.col_abs_max_into(&mut w.col);
+            a.row_abs_max_into(&mut w.row_a);
+            g.row_abs_max_into(&mut w.row_g);
+            for (o, &v) in w.dd.iter_mut().zip(&w.col) {
+                *o = 1.0 / limit(v).sqrt();
+            }
+            for (o, &v) in w.de.iter_mut().zip(&w.row_a) {
+                *o = 1.0 / limit(v).sqrt();
+            }
+            for (o, &v) in w.df.iter_mut().zip(&w.row_g) {
+                *o = 1.0 / limit(v).sqrt();
+            }
+            p.scale(&w.dd, &w.dd);
+            a.scale(&w.de, &w.dd);
+            g.scale(&w.df, &w.dd);
+            for (qi, di) in q.iter_mut().zip(&w.dd) {
                 *qi *= di;
             }
-            s.d.iter_mut().zip(&dd).for_each(|(v, x)| *v *= x);
-            s.e.iter_mut().zip(&de).for_each(|(v, x)| *v *= x);
-            s.f.iter_mut().zip(&df).for_each(|(v, x)| *v *= x);
+            self.d.iter_mut().zip(&w.dd).for_each(|(v, x)| *v *= x);
+            self.e.iter_mut().zip(&w.de).for_each(|(v, x)| *v *= x);
+            self.f.iter_mut().zip(&w.df).for_each(|(v, x)| *v *= x);
         }
         // Cost scaling: bring the mean column norm of P and the norm of q near one.
         if iterations > 0 {
-            col.iter_mut().for_each(|v| *v = 0.0);
-            p.col_abs_max_into(&mut col);
+            w.col.iter_mut().for_each(|v| *v = 0.0);
+            p.col_abs_max_into(&mut w.col);
             let mean = if n > 0 {
-                col.iter().sum::<f64>() / n as f64
+                w.col.iter().sum::<f64>() / n as f64
             } else {
                 0.0
             };
@@ -94,9 +118,8 @@ impl Scaling {
             let c = 1.0 / limit(mean.max(qn));
             p.values_mut().iter_mut().for_each(|v| *v *= c);
             q.iter_mut().for_each(|v| *v *= c);
-            s.c = c;
+            self.c = c;
         }
-        s
     }
 
     /// Scales right-hand sides and bounds: b ← E b, h ← F h, lb ← lb / D, ub ← ub / D
@@ -107,9 +130,7 @@ impl Scaling {
         lb.iter_mut().zip(&self.d).for_each(|(v, s)| *v /= s);
         ub.iter_mut().zip(&self.d).for_each(|(v, s)| *v /= s);
     }
-}
 
-impl Scaling {
     /// Scales `p`, `q`, `a` and `g` by this (already computed) scaling, as
     /// [`Scaling::equilibrate`] leaves them.
     pub fn apply(&self, p: &mut CscMatrix, q: &mut [f64], a: &mut CscMatrix, g: &mut CscMatrix) {
@@ -123,75 +144,110 @@ impl Scaling {
     }
 }
 
-/// A QP prepared for the own solvers: the rows of G with a finite h (the others never bind),
-/// extra equality rows appended to A when asked, and everything scaled — by Ruiz
-/// equilibration, or by a scaling kept from an earlier setup with the same matrices.
+/// Scratch of the Ruiz passes, sized once.
+#[derive(Clone, Debug)]
+pub(crate) struct RuizWork {
+    col: Vec<f64>,
+    row_a: Vec<f64>,
+    row_g: Vec<f64>,
+    dd: Vec<f64>,
+    de: Vec<f64>,
+    df: Vec<f64>,
+}
+
+impl RuizWork {
+    pub fn new(n: usize, me: usize, mi: usize) -> Self {
+        Self {
+            col: vec![0.0; n],
+            row_a: vec![0.0; me],
+            row_g: vec![0.0; mi],
+            dd: vec![0.0; n],
+            de: vec![0.0; me],
+            df: vec![0.0; mi],
+        }
+    }
+}
+
+/// A QP prepared for the own solvers, from the shared [`RowLayout`]: the equality rows (the
+/// rows of `A`, and the fixed variables when asked), the rows of G with a finite h (the
+/// others never bind), and everything scaled — by Ruiz equilibration, or by the scaling kept
+/// from the last one. [`ScaledQp::refresh`] reloads a problem of the same structure in place.
 pub(crate) struct ScaledQp {
     pub p: CscMatrix,
     pub q: Vec<f64>,
-    pub a: CscMatrix,
+    /// Scaled equality rows.
+    pub a: Stacked,
     pub b: Vec<f64>,
-    pub g: CscMatrix,
+    /// Scaled kept rows of G.
+    pub g: Stacked,
     pub h: Vec<f64>,
     pub lb: Vec<f64>,
     pub ub: Vec<f64>,
-    /// Original row of G of each kept row.
-    pub g_rows: Vec<usize>,
+    /// The equality rows and the kept rows of G, as stacked in `a` and `g`.
+    pub eq_rows: Vec<Row>,
+    pub g_rows: Vec<Row>,
     pub scaling: Scaling,
+    work: RuizWork,
 }
 
 impl ScaledQp {
-    pub fn new(
-        qp: &Qp,
-        extra_eq: Option<(CscMatrix, Vec<f64>)>,
-        iterations: usize,
-        keep: Option<Scaling>,
-    ) -> Self {
-        let g_rows: Vec<usize> = (0..qp.n_ineq())
-            .filter(|&i| qp.h()[i].is_finite())
-            .collect();
-        let mut g = if g_rows.len() == qp.n_ineq() {
-            qp.g().clone()
+    /// Stacks and scales `qp` (`iterations` Ruiz passes); with `fixed_as_equalities` the fixed
+    /// variables are equality rows after those of `A`.
+    pub fn new(qp: &Qp, layout: &RowLayout, fixed_as_equalities: bool, iterations: usize) -> Self {
+        let eq_rows = if fixed_as_equalities {
+            layout.equality_rows()
         } else {
-            qp.g().select_rows(&g_rows, &vec![1.0; g_rows.len()])
+            layout.equality_rows()[..layout.n_eq].to_vec()
         };
-        let mut h: Vec<f64> = g_rows.iter().map(|&i| qp.h()[i]).collect();
-        let (mut a, mut b) = match extra_eq {
-            Some((rows, rhs)) => {
-                let mut b = qp.b().to_vec();
-                b.extend(rhs);
-                (
-                    CscMatrix::vstack(&[qp.a(), &rows])
-                        .expect("extra rows have the problem's columns"),
-                    b,
-                )
-            }
-            None => (qp.a().clone(), qp.b().to_vec()),
-        };
-        let mut p = qp.p().clone();
-        let mut q = qp.q().to_vec();
-        let mut lb = qp.lb().to_vec();
-        let mut ub = qp.ub().to_vec();
-        let scaling = match keep {
-            Some(s) => {
-                s.apply(&mut p, &mut q, &mut a, &mut g);
-                s
-            }
-            None => Scaling::equilibrate(&mut p, &mut q, &mut a, &mut g, iterations),
-        };
-        scaling.scale_rhs(&mut b, &mut h, &mut lb, &mut ub);
-        Self {
-            p,
-            q,
-            a,
-            b,
-            g,
-            h,
-            lb,
-            ub,
+        let g_rows = layout.g_rows();
+        let (me, mg) = (eq_rows.len(), g_rows.len());
+        let mut s = Self {
+            p: qp.p().clone(),
+            q: qp.q().to_vec(),
+            a: Stacked::new(qp, &eq_rows),
+            b: vec![0.0; me],
+            g: Stacked::new(qp, &g_rows),
+            h: vec![0.0; mg],
+            lb: qp.lb().to_vec(),
+            ub: qp.ub().to_vec(),
+            eq_rows,
             g_rows,
-            scaling,
+            scaling: Scaling::identity(qp.n(), me, mg),
+            work: RuizWork::new(qp.n(), me, mg),
+        };
+        s.refresh(qp, Some(iterations));
+        s
+    }
+
+    /// Reloads the numbers of `qp` (the structure stacked): `Some(iterations)` equilibrates
+    /// afresh, `None` keeps the current scaling. Nothing is allocated.
+    pub fn refresh(&mut self, qp: &Qp, rescale: Option<usize>) {
+        self.p.values_mut().copy_from_slice(qp.p().values());
+        self.q.copy_from_slice(qp.q());
+        self.a.refill(qp);
+        self.g.refill(qp);
+        one_sided_rhs_into(qp, &self.eq_rows, &mut self.b);
+        one_sided_rhs_into(qp, &self.g_rows, &mut self.h);
+        self.lb.copy_from_slice(qp.lb());
+        self.ub.copy_from_slice(qp.ub());
+        match rescale {
+            Some(iterations) => self.scaling.equilibrate_in_place(
+                &mut self.p,
+                &mut self.q,
+                &mut self.a.matrix,
+                &mut self.g.matrix,
+                iterations,
+                &mut self.work,
+            ),
+            None => self.scaling.apply(
+                &mut self.p,
+                &mut self.q,
+                &mut self.a.matrix,
+                &mut self.g.matrix,
+            ),
         }
+        self.scaling
+            .scale_rhs(&mut self.b, &mut self.h, &mut self.lb, &mut self.ub);
     }
 }
 

@@ -113,7 +113,65 @@ pub struct Solution {
     pub message: Option<String>,
 }
 
+impl SolverOutput {
+    /// Copies `other` into this output's buffers (reused: nothing is allocated once the sizes
+    /// are reached).
+    pub fn copy_from(&mut self, other: &SolverOutput) {
+        self.x.clone_from(&other.x);
+        self.y.clone_from(&other.y);
+        self.z.clone_from(&other.z);
+        self.z_box.clone_from(&other.z_box);
+        self.status = other.status;
+        self.iterations = other.iterations;
+        self.factorizations = other.factorizations;
+        self.message.clone_from(&other.message);
+    }
+
+    /// The output of a solver asked to solve before it was set up.
+    pub fn set_not_set_up(&mut self) {
+        self.x.clear();
+        self.y.clear();
+        self.z.clear();
+        self.z_box.clear();
+        self.status = Some(Status::NumericalError);
+        self.iterations = 0;
+        self.factorizations = 0;
+        self.message = Some("solve called before setup".into());
+    }
+}
+
 impl Solution {
+    /// A solution without a point, to be filled by [`crate::Runner::solve_into`].
+    pub fn empty() -> Self {
+        let mut s = Self::failed(Status::NumericalError, String::new(), Duration::ZERO);
+        s.message = None;
+        s
+    }
+
+    /// Marks this solution as failed without a point (buffers kept).
+    pub fn set_failed(&mut self, status: Status, message: String) {
+        self.x.clear();
+        self.y.clear();
+        self.z.clear();
+        self.z_box.clear();
+        self.status = status;
+        self.iterations = 0;
+        self.factorizations = 0;
+        self.metrics = Metrics::NONE;
+        self.message = Some(message);
+    }
+
+    /// The record of a solve whose setup failed, for the places (benchmark rows, a controller's
+    /// tick) that must count such a solve as a failure: status `numerical_error`, the error as
+    /// the message (prefixed "setup error").
+    pub fn setup_error(e: &crate::SolverError) -> Self {
+        Self::failed(
+            Status::NumericalError,
+            format!("setup error: {e}"),
+            Duration::ZERO,
+        )
+    }
+
     /// A failed solve without a point.
     pub fn failed(status: Status, message: impl Into<String>, setup_time: Duration) -> Self {
         Self {

@@ -1,7 +1,7 @@
 //! The interface every solver implements, and the clock that times them all the same way.
 
 use std::panic::{catch_unwind, AssertUnwindSafe};
-use std::time::{Duration, Instant};
+use std::time::Instant;
 
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
@@ -45,13 +45,48 @@ pub struct WarmStart {
 impl WarmStart {
     /// The point and multipliers of a previous solution.
     pub fn from_solution(s: &Solution) -> Self {
-        let some = |v: &Vec<f64>| (!v.is_empty()).then(|| v.clone());
-        Self {
-            x: some(&s.x),
-            y: some(&s.y),
-            z: some(&s.z),
-            z_box: some(&s.z_box),
+        let mut w = Self::default();
+        w.copy_from_solution(s);
+        w
+    }
+
+    /// Loads the point and multipliers of `s` into this warm start's buffers (reusing them:
+    /// nothing is allocated once the sizes are reached).
+    pub fn copy_from_solution(&mut self, s: &Solution) {
+        fn load(dst: &mut Option<Vec<f64>>, src: &[f64]) {
+            if src.is_empty() {
+                *dst = None;
+                return;
+            }
+            match dst {
+                Some(v) => v.clone_from_slice_resized(src),
+                None => *dst = Some(src.to_vec()),
+            }
         }
+        load(&mut self.x, &s.x);
+        load(&mut self.y, &s.y);
+        load(&mut self.z, &s.z);
+        load(&mut self.z_box, &s.z_box);
+    }
+
+    /// Copies `other` into this warm start's buffers (see [`WarmStart::copy_from_solution`]).
+    pub fn copy_from(&mut self, other: &WarmStart) {
+        self.x.clone_from(&other.x);
+        self.y.clone_from(&other.y);
+        self.z.clone_from(&other.z);
+        self.z_box.clone_from(&other.z_box);
+    }
+}
+
+/// `clone_from` for a vector from a slice: reuses the allocation.
+trait ResizeFrom {
+    fn clone_from_slice_resized(&mut self, src: &[f64]);
+}
+
+impl ResizeFrom for Vec<f64> {
+    fn clone_from_slice_resized(&mut self, src: &[f64]) {
+        self.clear();
+        self.extend_from_slice(src);
     }
 }
 
@@ -59,9 +94,13 @@ impl WarmStart {
 ///
 /// `setup` does everything that depends only on the sparsity pattern and the data of the
 /// first problem (conversion, scaling, symbolic factorisation). `update` loads the numbers of a
-/// problem with the same structure ([`Qp::same_structure`]), reusing the symbolic work.
-/// `solve` runs the method. The suite times these calls itself (see [`Runner`]): a solver
-/// must not do its work outside them.
+/// problem with the same structure ([`Qp::same_structure`]; problems with one pattern id
+/// always have it) into the solver's buffers, reusing the symbolic work. `solve` runs the
+/// method and writes into the caller's output, whose buffers it reuses. The suite times these
+/// calls itself (see [`Runner`]): a solver must not do its work outside them.
+///
+/// Settings are checked when the solver is set up: a bad setting is a
+/// [`SolverError::InvalidSettings`], never a status.
 pub trait Solver {
     /// The solver's name as used on the command line (`dr-ipm`, `clarabel`, …).
     fn name(&self) -> &'static str;
@@ -78,18 +117,28 @@ pub trait Solver {
         false
     }
 
-    /// Solves the problem set up (or updated) last.
-    fn solve(&mut self) -> SolverOutput;
+    /// Solves the problem set up (or updated) last into `out` (resized as needed; a solver
+    /// that was not set up reports [`Status::NumericalError`]).
+    fn solve(&mut self, out: &mut SolverOutput);
 }
 
 /// Runs a solver over one problem or a sequence, timing `setup`/`update` and `solve` with the
 /// suite's clock and judging every result with the one metrics function.
 ///
-/// Foreign code that panics is caught and reported as [`Status::NumericalError`].
+/// It keeps no copy of the problem: after a setup it tries the solver's `update` for the next
+/// problem (a problem with the pattern id of the last one is an update by construction; the
+/// solver compares structures otherwise and asks for a setup when they differ). A setup that
+/// fails is an error ([`SolverError`]); foreign code that panics during a setup is reported as
+/// [`SolverError::SetupFailed`], during a solve as [`Status::NumericalError`] (and the solver
+/// is set up afresh next time).
 pub struct Runner {
     solver: Box<dyn Solver>,
     settings: Settings,
-    current: Option<Qp>,
+    set_up: bool,
+    /// Pattern id of the last problem loaded.
+    pattern: Option<u64>,
+    setups: u32,
+    out: SolverOutput,
     work: MetricsWork,
 }
 
@@ -99,7 +148,10 @@ impl Runner {
         Self {
             solver,
             settings,
-            current: None,
+            set_up: false,
+            pattern: None,
+            setups: 0,
+            out: SolverOutput::default(),
             work: MetricsWork::default(),
         }
     }
@@ -114,18 +166,44 @@ impl Runner {
         &self.settings
     }
 
-    /// Solves `qp`. When the previous problem had the same structure the solver's `update` is
-    /// used (its time is reported as setup time), otherwise `setup`.
-    pub fn solve(&mut self, qp: &Qp, warm: Option<&WarmStart>) -> Solution {
-        let reuse = self.current.as_ref().is_some_and(|c| c.same_structure(qp));
+    /// How many full setups the runner has asked for (updates not counted).
+    pub fn setups(&self) -> u32 {
+        self.setups
+    }
+
+    /// Pattern id of the last problem loaded into the solver.
+    pub fn pattern_id(&self) -> Option<u64> {
+        self.pattern
+    }
+
+    /// Solves `qp` (see [`Runner::solve_into`]) into a new [`Solution`].
+    pub fn solve(&mut self, qp: &Qp, warm: Option<&WarmStart>) -> Result<Solution, SolverError> {
+        let mut sol = Solution::empty();
+        self.solve_into(qp, warm, &mut sol)?;
+        Ok(sol)
+    }
+
+    /// Solves `qp` into `sol`, reusing its buffers: when the solver was set up for a problem
+    /// of the same structure its `update` is used (its time is reported as setup time),
+    /// otherwise `setup`. Nothing is allocated once the buffers have their sizes.
+    pub fn solve_into(
+        &mut self,
+        qp: &Qp,
+        warm: Option<&WarmStart>,
+        sol: &mut Solution,
+    ) -> Result<(), SolverError> {
         let t0 = Instant::now();
         let set = catch_unwind(AssertUnwindSafe(|| {
-            if reuse {
+            if self.set_up {
                 match self.solver.update(qp) {
-                    Err(SolverError::PatternMismatch) => self.solver.setup(qp, &self.settings),
+                    Err(SolverError::PatternMismatch) => {
+                        self.setups += 1;
+                        self.solver.setup(qp, &self.settings)
+                    }
                     other => other,
                 }
             } else {
+                self.setups += 1;
                 self.solver.setup(qp, &self.settings)
             }
         }));
@@ -133,71 +211,68 @@ impl Runner {
         match set {
             Ok(Ok(())) => {}
             Ok(Err(e)) => {
-                self.current = None;
-                return Solution::failed(Status::NumericalError, e.to_string(), setup_time);
+                self.reset();
+                return Err(e);
             }
             Err(panic) => {
-                self.current = None;
-                return Solution::failed(
-                    Status::NumericalError,
-                    format!("solver panicked during setup: {}", panic_message(&panic)),
-                    setup_time,
-                );
+                self.reset();
+                return Err(SolverError::SetupFailed(format!(
+                    "solver panicked during setup: {}",
+                    panic_message(&panic)
+                )));
             }
         }
-        self.current = Some(qp.clone());
+        self.set_up = true;
+        self.pattern = Some(qp.pattern_id());
         let t1 = Instant::now();
-        let out = catch_unwind(AssertUnwindSafe(|| {
-            if let (true, Some(w)) = (self.settings.warm_start, warm) {
-                self.solver.warm_start(w);
+        let out = &mut self.out;
+        let solver = &mut self.solver;
+        let use_warm = self.settings.warm_start;
+        let solved = catch_unwind(AssertUnwindSafe(|| {
+            if let (true, Some(w)) = (use_warm, warm) {
+                solver.warm_start(w);
             }
-            self.solver.solve()
+            solver.solve(out);
         }));
         let solve_time = t1.elapsed();
-        let out = match out {
-            Ok(o) => o,
-            Err(panic) => {
-                // The solver's internal state is unknown after a panic: set it up afresh next time.
-                self.current = None;
-                let mut s = Solution::failed(
-                    Status::NumericalError,
-                    format!("solver panicked during solve: {}", panic_message(&panic)),
-                    setup_time,
-                );
-                s.solve_time = solve_time;
-                return s;
-            }
-        };
-        self.judge(qp, out, setup_time, solve_time)
+        if let Err(panic) = solved {
+            // The solver's internal state is unknown after a panic: set it up afresh next time.
+            self.reset();
+            sol.set_failed(
+                Status::NumericalError,
+                format!("solver panicked during solve: {}", panic_message(&panic)),
+            );
+            sol.setup_time = setup_time;
+            sol.solve_time = solve_time;
+            return Ok(());
+        }
+        let metrics = self.work.evaluate(qp, &out.x, &out.y, &out.z, &out.z_box);
+        std::mem::swap(&mut sol.x, &mut out.x);
+        std::mem::swap(&mut sol.y, &mut out.y);
+        std::mem::swap(&mut sol.z, &mut out.z);
+        std::mem::swap(&mut sol.z_box, &mut out.z_box);
+        std::mem::swap(&mut sol.message, &mut out.message);
+        sol.status = out.status.unwrap_or(Status::NumericalError);
+        sol.iterations = out.iterations;
+        sol.factorizations = out.factorizations;
+        sol.setup_time = setup_time;
+        sol.solve_time = solve_time;
+        sol.metrics = metrics;
+        Ok(())
     }
 
-    fn judge(
-        &mut self,
-        qp: &Qp,
-        out: SolverOutput,
-        setup_time: Duration,
-        solve_time: Duration,
-    ) -> Solution {
-        let status = out.status.unwrap_or(Status::NumericalError);
-        let metrics = self.work.evaluate(qp, &out.x, &out.y, &out.z, &out.z_box);
-        Solution {
-            x: out.x,
-            y: out.y,
-            z: out.z,
-            z_box: out.z_box,
-            status,
-            iterations: out.iterations,
-            factorizations: out.factorizations,
-            setup_time,
-            solve_time,
-            metrics,
-            message: out.message,
-        }
+    fn reset(&mut self) {
+        self.set_up = false;
+        self.pattern = None;
     }
 }
 
 /// Solves one problem with a fresh setup.
-pub fn solve_once(solver: Box<dyn Solver>, qp: &Qp, settings: &Settings) -> Solution {
+pub fn solve_once(
+    solver: Box<dyn Solver>,
+    qp: &Qp,
+    settings: &Settings,
+) -> Result<Solution, SolverError> {
     Runner::new(solver, settings.clone()).solve(qp, None)
 }
 

@@ -1,13 +1,12 @@
-//! dr-ipm's iteration loop allocates nothing: a solve stopped after 6 iterations allocates
-//! exactly as often as one stopped after 2 (what allocates is the setup, and the copy of the
-//! result handed back).
+//! dr-ipm allocates nothing after its setup: a numeric update and a solve into an output of
+//! the right size make no allocation at all, however many iterations run.
 
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 use solvers::ldl::LdlBackend;
 use solvers::random::{RandomQpSpec, Rng};
-use solvers::{DrIpm, IpmSettings, Settings, Solver, ToleranceProfile};
+use solvers::{DrIpm, IpmSettings, Settings, Solver, SolverOutput, ToleranceProfile};
 
 struct Counting;
 
@@ -35,27 +34,33 @@ fn allocations_of_a_solve(backend: LdlBackend, iterations: u32) -> (usize, u32) 
     let mut settings = Settings::for_profile(ToleranceProfile::High);
     settings.max_iterations = Some(iterations);
     solver.setup(&qp, &settings).unwrap();
+    let mut out = SolverOutput::default();
+    // The first solve sizes the output (and lets the dense kernels make their thread-local
+    // scratch, once).
+    solver.solve(&mut out);
+    let mut next = qp.clone();
+    next.set_q(&qp.q().iter().map(|v| v + 0.1).collect::<Vec<_>>())
+        .unwrap();
     let before = ALLOCATIONS.load(Ordering::Relaxed);
-    let out = solver.solve();
+    solver.update(&next).unwrap();
+    solver.solve(&mut out);
     let count = ALLOCATIONS.load(Ordering::Relaxed) - before;
     (count, out.iterations)
 }
 
 #[test]
-fn the_interior_point_loop_does_not_allocate() {
+fn the_interior_point_allocates_nothing_after_setup() {
     for backend in [LdlBackend::Sparse, LdlBackend::Dense] {
-        // A first solve lets the dense kernels make their thread-local scratch, once.
-        allocations_of_a_solve(backend, 6);
-        let (one, it1) = allocations_of_a_solve(backend, 2);
-        let (many, itn) = allocations_of_a_solve(backend, 6);
-        assert_eq!(
-            (it1, itn),
-            (2, 6),
-            "{backend:?}: both runs stop at their iteration limit"
-        );
-        assert_eq!(
-            one, many,
-            "{backend:?}: {one} allocations in {it1} iteration(s), {many} in {itn}"
-        );
+        for iterations in [2, 6] {
+            let (count, it) = allocations_of_a_solve(backend, iterations);
+            assert_eq!(
+                it, iterations,
+                "{backend:?}: the run stops at its iteration limit"
+            );
+            assert_eq!(
+                count, 0,
+                "{backend:?}: {count} allocations in an update and a solve of {it} iterations"
+            );
+        }
     }
 }

@@ -14,7 +14,7 @@ fn run(name: &str, qp: &Qp, profile: ToleranceProfile) -> Solution {
         // First-order: give it room to reach tight tolerances.
         settings.max_iterations = Some(200_000);
     }
-    solve_once(solver_by_name(name).unwrap(), qp, &settings)
+    solve_once(solver_by_name(name).unwrap(), qp, &settings).unwrap()
 }
 
 fn dense(rows: usize, cols: usize, v: &[f64]) -> CscMatrix {
@@ -190,7 +190,7 @@ fn random_problems_agree_with_a_tight_clarabel_reference() {
             let mut tight = Settings::for_profile(ToleranceProfile::Mid);
             tight.eps_abs = Some(1e-8);
             tight.max_iterations = Some(200_000);
-            let osqp = solve_once(solver_by_name("osqp").unwrap(), &qp, &tight);
+            let osqp = solve_once(solver_by_name("osqp").unwrap(), &qp, &tight).unwrap();
             assert!(
                 ToleranceProfile::Mid.success(osqp.status, &osqp.metrics),
                 "osqp on n = {n}: {:?} {:?}",
@@ -250,7 +250,8 @@ fn infeasible_and_unbounded_problems_are_recognised() {
 fn a_solver_used_before_setup_reports_a_status() {
     for name in solvers::SOLVER_NAMES {
         let mut s = solver_by_name(name).unwrap();
-        let out = s.solve();
+        let mut out = solvers::SolverOutput::default();
+        s.solve(&mut out);
         assert_eq!(out.status, Some(Status::NumericalError), "{name}");
         assert!(s.update(&cases()[0].qp).is_err(), "{name}");
     }
@@ -258,17 +259,16 @@ fn a_solver_used_before_setup_reports_a_status() {
 }
 
 #[test]
-fn invalid_settings_are_a_failed_solve_not_a_panic() {
+fn invalid_settings_are_a_setup_error_not_a_status_or_a_panic() {
     let mut settings = Settings::for_profile(ToleranceProfile::Mid);
     settings.eps_abs = Some(f64::NAN);
     for name in solvers::SOLVER_NAMES {
-        let s = solve_once(solver_by_name(name).unwrap(), &cases()[0].qp, &settings);
-        assert_eq!(s.status, Status::NumericalError, "{name}");
+        let e = solve_once(solver_by_name(name).unwrap(), &cases()[0].qp, &settings).unwrap_err();
         assert!(
-            s.message.as_deref().unwrap_or("").contains("eps_abs"),
-            "{name}: {:?}",
-            s.message
+            matches!(e, solvers::SolverError::InvalidSettings(_)),
+            "{name}: {e}"
         );
+        assert!(e.to_string().contains("eps_abs"), "{name}: {e}");
     }
 }
 
@@ -284,8 +284,8 @@ fn a_sequence_with_one_pattern_reuses_the_setup() {
         for k in 0..4 {
             let mut qp = qp0.clone();
             let q: Vec<f64> = qp0.q().iter().map(|v| v + 0.1 * k as f64).collect();
-            qp.set_q(q).unwrap();
-            let warm = runner.solve(&qp, None);
+            qp.set_q(&q).unwrap();
+            let warm = runner.solve(&qp, None).unwrap();
             let cold = run(name, &qp, ToleranceProfile::Mid);
             assert!(
                 ToleranceProfile::Mid.success(warm.status, &warm.metrics),
@@ -304,7 +304,7 @@ fn the_time_limit_is_a_status() {
     let (qp, _) = RandomQpSpec::strictly_convex(80).generate(&mut Rng::new(9));
     let settings = Settings::for_profile(ToleranceProfile::High)
         .with_time_limit(std::time::Duration::from_nanos(1));
-    let s = solve_once(solver_by_name("dr-ipm").unwrap(), &qp, &settings);
+    let s = solve_once(solver_by_name("dr-ipm").unwrap(), &qp, &settings).unwrap();
     assert_eq!(s.status, Status::TimeLimit);
 }
 

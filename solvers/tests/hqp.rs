@@ -178,7 +178,8 @@ fn weighted_levels_only_approximate_the_hierarchy() {
         solver_by_name("clarabel").unwrap(),
         &qp,
         &Settings::for_profile(ToleranceProfile::High),
-    );
+    )
+    .unwrap();
     let v = hqp.violations(&s.x[..2]);
     // Exact optimum of the weighted problem: x0 + x1 − 2 = 4/(1000 + 1)·…; level 0 violated.
     assert!(v[0] > 1e-7 && v[0] < 1e-4, "{v:?}");

@@ -57,7 +57,8 @@ fn optimal_objectives_match_the_published_values() {
                 solver_by_name(solver).unwrap(),
                 &p.qp,
                 &Settings::for_profile(ToleranceProfile::High),
-            );
+            )
+            .unwrap();
             assert_eq!(s.status, solvers::Status::Solved, "{solver} on {name}");
             let f = s.metrics.objective + p.offset;
             assert!(

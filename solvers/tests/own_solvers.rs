@@ -7,7 +7,8 @@
 use solvers::random::{RandomQpSpec, Rng};
 use solvers::{
     solve_once, solver_by_name, ActiveConstraint, ActiveSetSettings, ActiveSetSolver, AntiCycling,
-    CscMatrix, KktUpdate, Qp, Runner, Settings, Solution, Solver, Status, ToleranceProfile,
+    CscMatrix, KktUpdate, Qp, Runner, Settings, Solution, Solver, SolverError, SolverOutput,
+    Status, ToleranceProfile,
 };
 
 const INF: f64 = f64::INFINITY;
@@ -33,7 +34,7 @@ fn active_set(settings: ActiveSetSettings) -> Box<dyn Solver> {
 }
 
 fn reference(qp: &Qp) -> Solution {
-    let r = solve_once(solver_by_name("clarabel").unwrap(), qp, &high());
+    let r = solve_once(solver_by_name("clarabel").unwrap(), qp, &high()).unwrap();
     assert!(
         ToleranceProfile::High.success(r.status, &r.metrics),
         "reference: {:?} {:?}",
@@ -76,7 +77,7 @@ fn active_set_matches_clarabel_on_random_problems() {
                     kkt_update: update,
                     ..ActiveSetSettings::default()
                 };
-                let s = solve_once(active_set(opts), &qp, &high());
+                let s = solve_once(active_set(opts), &qp, &high()).unwrap();
                 assert_matches(
                     &format!("active-set {update:?} n = {n} rank {}", spec.rank),
                     &s,
@@ -106,7 +107,7 @@ fn admm_matches_clarabel_on_random_problems() {
         ] {
             let (qp, _) = spec.generate(&mut rng);
             let r = reference(&qp);
-            let s = solve_once(solver_by_name("admm").unwrap(), &qp, &admm_settings());
+            let s = solve_once(solver_by_name("admm").unwrap(), &qp, &admm_settings()).unwrap();
             assert_matches(
                 &format!("admm n = {n} rank {}", spec.rank),
                 &s,
@@ -224,7 +225,7 @@ fn degenerate_and_rank_deficient_problems_are_solved() {
     ] {
         // Clarabel misses 1e-9 on Beale's degenerate vertex: the known optimum is the
         // reference there.
-        let mut r = solve_once(solver_by_name("clarabel").unwrap(), &qp, &high());
+        let mut r = solve_once(solver_by_name("clarabel").unwrap(), &qp, &high()).unwrap();
         match objective {
             Some(f) => {
                 assert!(
@@ -239,7 +240,7 @@ fn degenerate_and_rank_deficient_problems_are_solved() {
                 "{name} reference"
             ),
         }
-        let s = solve_once(solver_by_name("active-set").unwrap(), &qp, &high());
+        let s = solve_once(solver_by_name("active-set").unwrap(), &qp, &high()).unwrap();
         assert_matches(
             &format!("active-set on {name}"),
             &s,
@@ -247,7 +248,7 @@ fn degenerate_and_rank_deficient_problems_are_solved() {
             ToleranceProfile::High,
             1e-8,
         );
-        let s = solve_once(solver_by_name("admm").unwrap(), &qp, &admm_settings());
+        let s = solve_once(solver_by_name("admm").unwrap(), &qp, &admm_settings()).unwrap();
         assert_matches(
             &format!("admm on {name}"),
             &s,
@@ -384,7 +385,7 @@ fn degenerate_cones_cycle_the_naive_loop_but_not_the_solver() {
                 anti_cycling: rule,
                 ..ActiveSetSettings::default()
             };
-            let s = solve_once(active_set(opts), &qp, &high());
+            let s = solve_once(active_set(opts), &qp, &high()).unwrap();
             assert_matches(
                 &format!("active-set {rule:?}"),
                 &s,
@@ -394,7 +395,7 @@ fn degenerate_cones_cycle_the_naive_loop_but_not_the_solver() {
             );
             assert!(s.iterations < 50, "{rule:?}: {} iterations", s.iterations);
         }
-        let s = solve_once(solver_by_name("admm").unwrap(), &qp, &admm_settings());
+        let s = solve_once(solver_by_name("admm").unwrap(), &qp, &admm_settings()).unwrap();
         assert_matches("admm", &s, &r, ToleranceProfile::Mid, 1e-5);
     }
 }
@@ -467,7 +468,7 @@ fn infeasibility_certificates_are_valid() {
         ("active-set", high(), 1e-8),
         ("admm", admm_settings(), 1e-4),
     ] {
-        let s = solve_once(solver_by_name(name).unwrap(), &qp, &settings);
+        let s = solve_once(solver_by_name(name).unwrap(), &qp, &settings).unwrap();
         assert_eq!(
             s.status,
             Status::PrimalInfeasible,
@@ -495,7 +496,7 @@ fn unbounded_directions_are_rays() {
         .build()
         .unwrap();
     for (name, settings) in [("active-set", high()), ("admm", admm_settings())] {
-        let s = solve_once(solver_by_name(name).unwrap(), &qp, &settings);
+        let s = solve_once(solver_by_name(name).unwrap(), &qp, &settings).unwrap();
         assert_eq!(s.status, Status::DualInfeasible, "{name}: {:?}", s.message);
         let d = &s.x;
         let norm = d.iter().fold(0.0f64, |m, v| m.max(v.abs()));
@@ -515,24 +516,24 @@ fn bad_settings_and_non_convex_costs_are_setup_errors() {
         proximal_weight: -1.0,
         ..ActiveSetSettings::default()
     };
-    let s = solve_once(active_set(bad), &qp, &high());
-    assert_eq!(s.status, Status::NumericalError);
-    assert!(s.message.unwrap().contains("proximal_weight"));
+    let e = solve_once(active_set(bad), &qp, &high()).unwrap_err();
+    assert!(matches!(e, SolverError::InvalidSettings(_)), "{e}");
+    assert!(e.to_string().contains("proximal_weight"));
     let bad = solvers::AdmmSettings {
         alpha: 2.5,
         ..solvers::AdmmSettings::default()
     };
-    let s = solve_once(Box::new(solvers::AdmmSolver::new(bad)), &qp, &high());
-    assert_eq!(s.status, Status::NumericalError);
-    assert!(s.message.unwrap().contains("alpha"));
+    let e = solve_once(Box::new(solvers::AdmmSolver::new(bad)), &qp, &high()).unwrap_err();
+    assert!(matches!(e, SolverError::InvalidSettings(_)), "{e}");
+    assert!(e.to_string().contains("alpha"));
     // A concave cost: P = −I.
     let concave = Qp::builder(dense(2, 2, &[-1.0, 0.0, 0.0, -1.0]), vec![0.0, 0.0])
         .bounds(vec![-1.0; 2], vec![1.0; 2])
         .build()
         .unwrap();
-    let s = solve_once(solver_by_name("active-set").unwrap(), &concave, &high());
-    assert_eq!(s.status, Status::NumericalError);
-    assert!(s.message.unwrap().contains("semidefinite"));
+    let e = solve_once(solver_by_name("active-set").unwrap(), &concave, &high()).unwrap_err();
+    assert!(matches!(e, SolverError::SetupFailed(_)), "{e}");
+    assert!(e.to_string().contains("semidefinite"));
 }
 
 /// A working set and point handed over explicitly: the next problem of a small change is
@@ -543,7 +544,8 @@ fn a_given_working_set_warm_starts_the_active_set_solver() {
     let (qp, _) = RandomQpSpec::strictly_convex(40).generate(&mut rng);
     let mut solver = ActiveSetSolver::default();
     solver.setup(&qp, &high()).unwrap();
-    let first = solver.solve();
+    let mut first = SolverOutput::default();
+    solver.solve(&mut first);
     assert_eq!(first.status, Some(Status::Solved));
     let set: Vec<ActiveConstraint> = solver.working_set().to_vec();
     assert!(!set.is_empty());
@@ -561,12 +563,13 @@ fn a_given_working_set_warm_starts_the_active_set_solver() {
         assert!(active, "{c:?} is not active");
     }
     let mut next = qp.clone();
-    next.set_q(qp.q().iter().map(|v| v + 1e-3).collect())
+    next.set_q(&qp.q().iter().map(|v| v + 1e-3).collect::<Vec<_>>())
         .unwrap();
     solver.update(&next).unwrap();
     assert!(solver.warm_start_from(&first.x, &set));
-    let warm = solver.solve();
-    let cold = solve_once(solver_by_name("active-set").unwrap(), &next, &high());
+    let mut warm = SolverOutput::default();
+    solver.solve(&mut warm);
+    let cold = solve_once(solver_by_name("active-set").unwrap(), &next, &high()).unwrap();
     assert_eq!(warm.status, Some(Status::Solved));
     assert!(
         warm.iterations < cold.iterations / 2,
@@ -596,14 +599,16 @@ fn updates_with_new_vectors_or_new_matrices_stay_right() {
         .build()
         .unwrap();
     let mut shifted = qp.clone();
-    shifted.set_q(q.iter().map(|v| v - 0.2).collect()).unwrap();
+    shifted
+        .set_q(&q.iter().map(|v| v - 0.2).collect::<Vec<_>>())
+        .unwrap();
     for (name, settings, profile, tol) in [
         ("active-set", high(), ToleranceProfile::High, 1e-8),
         ("admm", admm_settings(), ToleranceProfile::Mid, 1e-5),
     ] {
         let mut runner = Runner::new(solver_by_name(name).unwrap(), settings.clone());
         for problem in [&qp, &shifted, &scaled, &qp] {
-            let s = runner.solve(problem, None);
+            let s = runner.solve(problem, None).unwrap();
             let r = reference(problem);
             assert_matches(&format!("{name} via update"), &s, &r, profile, tol);
         }

@@ -16,7 +16,7 @@ fn run(solver: Box<dyn Solver>, settings: &Settings, seq: &[Qp], warm: bool) -> 
     let mut previous: Option<WarmStart> = None;
     let mut out = Vec::with_capacity(seq.len());
     for qp in seq {
-        let s = runner.solve(qp, previous.as_ref());
+        let s = runner.solve(qp, previous.as_ref()).unwrap();
         previous = Some(WarmStart::from_solution(&s));
         out.push(s);
     }

@@ -91,7 +91,10 @@ impl Controller for WbcQpController {
             input.refs,
             &self.params,
         )?;
-        let sol = self.runner.solve(&w.qp, self.warm.as_ref());
+        let sol = self
+            .runner
+            .solve(&w.qp, self.warm.as_ref())
+            .unwrap_or_else(|e| solvers::Solution::setup_error(&e));
         let solved = sol.status == Status::Solved;
         let close = match self.acceptance {
             Acceptance::Status => false,

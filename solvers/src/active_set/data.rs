@@ -11,6 +11,7 @@ use faer::linalg::cholesky::llt::factor::{
 };
 use faer::{MatMut, MatRef, Par, Spec};
 
+use crate::layout::RowLayout;
 use crate::scaling::ScaledQp;
 use crate::{CscMatrix, Qp, Scaling};
 
@@ -114,6 +115,16 @@ impl AsData {
             Some((s, e, j0)) => (Some(s), Some((e, j0))),
             None => (None, None),
         };
+        let layout = RowLayout::new(qp);
+        let scaled = match kept_scaling {
+            Some(s) => {
+                let mut scaled = ScaledQp::new(qp, &layout, false, 0);
+                scaled.scaling = s;
+                scaled.refresh(qp, None);
+                scaled
+            }
+            None => ScaledQp::new(qp, &layout, false, scaling_iterations),
+        };
         let ScaledQp {
             p,
             q,
@@ -123,32 +134,20 @@ impl AsData {
             h,
             lb,
             ub,
-            g_rows,
             scaling,
-        } = ScaledQp::new(qp, None, scaling_iterations, kept_scaling);
+            ..
+        } = scaled;
+        let (a, g) = (a.matrix, g.matrix);
+        let g_rows = layout.g_rows.clone();
         let mut rows = Vec::new();
         for r in 0..a.nrows() {
             rows.push(Row::plain(Kind::Eq(r)));
         }
-        for i in 0..n {
-            if qp.lb()[i] == qp.ub()[i] {
-                rows.push(Row::plain(Kind::Fixed(i)));
-            }
-        }
+        rows.extend(layout.fixed.iter().map(|&i| Row::plain(Kind::Fixed(i))));
         let n_equalities = rows.len();
-        for k in 0..g.nrows() {
-            rows.push(Row::plain(Kind::Ineq(k)));
-        }
-        for i in 0..n {
-            if lb[i].is_finite() && qp.lb()[i] != qp.ub()[i] {
-                rows.push(Row::plain(Kind::Lower(i)));
-            }
-        }
-        for i in 0..n {
-            if ub[i].is_finite() && qp.lb()[i] != qp.ub()[i] {
-                rows.push(Row::plain(Kind::Upper(i)));
-            }
-        }
+        rows.extend((0..g.nrows()).map(|k| Row::plain(Kind::Ineq(k))));
+        rows.extend(layout.lower.iter().map(|&i| Row::plain(Kind::Lower(i))));
+        rows.extend(layout.upper.iter().map(|&i| Row::plain(Kind::Upper(i))));
         let (eps, j0) = match kept {
             Some(k) => k,
             None => inverse_cholesky(&p, eps)?,

@@ -269,17 +269,14 @@ impl Solver for ActiveSetSolver {
         true
     }
 
-    fn solve(&mut self) -> SolverOutput {
+    fn solve(&mut self, out: &mut SolverOutput) {
         let Some(state) = self.state.as_mut() else {
-            return SolverOutput {
-                status: Some(Status::NumericalError),
-                message: Some("solve called before setup".into()),
-                ..SolverOutput::default()
-            };
+            out.set_not_set_up();
+            return;
         };
         let warm = self.warm.take();
         run(state, &self.settings, &self.common, warm);
-        state.out.clone()
+        out.copy_from(&state.out);
     }
 }
 

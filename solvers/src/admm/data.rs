@@ -1,34 +1,28 @@
 //! The problem in OSQP's form, scaled: minimise ½x̃ᵀP̃x̃ + q̃ᵀx̃ subject to l ≤ C̃x̃ ≤ u, with
-//! the rows of C̃ the equalities (l = u = b), the rows of G with finite h (l = −∞, u = h) and
-//! one identity row per variable with a finite bound (l = lb, u = ub).
+//! the rows of C̃ those of the shared two-sided layout ([`crate::layout`]): the equalities
+//! (l = u = b), the rows of G with finite h (l = −∞, u = h) and one identity row per variable
+//! with a finite bound (l = lb, u = ub). [`AdmmData::refresh`] reloads a problem of the same
+//! structure in place.
 
+use crate::layout::{two_sided_into, Row, RowLayout, Source, Stacked};
 use crate::scaling::ScaledQp;
 use crate::{CscMatrix, Qp, Scaling};
-
-/// Where a row of C comes from.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub(crate) enum RowKind {
-    /// Row `r` of `A`.
-    Eq(usize),
-    /// Original row `i` of `G`.
-    Ineq(usize),
-    /// Bound row of variable `i`.
-    Bound(usize),
-}
 
 /// Scaled problem data.
 pub(crate) struct AdmmData {
     pub n: usize,
     pub m: usize,
-    /// Scaled P (both triangles).
-    pub p: CscMatrix,
-    pub q: Vec<f64>,
-    /// Scaled C (m × n) and its transpose (columns = rows of C).
+    /// Scaled P, q (and the rows of A and G, whose scaling they carry).
+    pub scaled: ScaledQp,
+    /// Unscaled C (the two-sided rows, stacked from the problem).
+    stacked: Stacked,
+    /// Scaled C = diag(r) C D (m × n) and its transpose (columns = rows of C).
     pub c: CscMatrix,
     pub ct: CscMatrix,
+    ct_map: Vec<usize>,
     pub l: Vec<f64>,
     pub u: Vec<f64>,
-    pub rows: Vec<RowKind>,
+    pub rows: Vec<Row>,
     /// Row i of the original problem equals `row_scale[i]` times row i of the scaled one
     /// (1/E, 1/F, or D for a bound row): unscaled row residual = scaled · `row_scale`.
     pub row_scale: Vec<f64>,
@@ -37,92 +31,102 @@ pub(crate) struct AdmmData {
     /// Unscaled l and u (for the infeasibility certificate).
     pub l_orig: Vec<f64>,
     pub u_orig: Vec<f64>,
-    pub scaling: Scaling,
     pub n_eq: usize,
     pub n_ineq: usize,
+    scaling_iterations: usize,
 }
 
 impl AdmmData {
-    /// Scales `qp` (reusing `keep` when given) and stacks its rows.
-    pub fn new(qp: &Qp, scaling_iterations: usize, keep: Option<Scaling>) -> Self {
-        let n = qp.n();
-        let ScaledQp {
-            p,
-            q,
-            a,
-            b,
-            g,
-            h,
-            lb,
-            ub,
-            g_rows,
-            scaling,
-        } = ScaledQp::new(qp, None, scaling_iterations, keep);
-        let bounded: Vec<usize> = (0..n)
-            .filter(|&i| lb[i].is_finite() || ub[i].is_finite())
-            .collect();
-        let sel = CscMatrix::from_triplets(
-            bounded.len(),
-            n,
-            &(0..bounded.len()).collect::<Vec<_>>(),
-            &bounded,
-            &vec![1.0; bounded.len()],
-        )
-        .expect("bound rows are in range");
-        let c = CscMatrix::vstack(&[&a, &g, &sel]).expect("same column count");
-        let mut rows = Vec::with_capacity(c.nrows());
-        let mut l = Vec::with_capacity(c.nrows());
-        let mut u = Vec::with_capacity(c.nrows());
-        let mut l_orig = Vec::with_capacity(c.nrows());
-        let mut u_orig = Vec::with_capacity(c.nrows());
-        let mut row_scale = Vec::with_capacity(c.nrows());
-        let mut dual_scale = Vec::with_capacity(c.nrows());
-        let s = &scaling;
-        for r in 0..a.nrows() {
-            rows.push(RowKind::Eq(r));
-            l.push(b[r]);
-            u.push(b[r]);
-            l_orig.push(qp.b()[r]);
-            u_orig.push(qp.b()[r]);
-            row_scale.push(1.0 / s.e[r]);
-            dual_scale.push(s.e[r] / s.c);
-        }
-        for (k, &i) in g_rows.iter().enumerate() {
-            rows.push(RowKind::Ineq(i));
-            l.push(f64::NEG_INFINITY);
-            u.push(h[k]);
-            l_orig.push(f64::NEG_INFINITY);
-            u_orig.push(qp.h()[i]);
-            row_scale.push(1.0 / s.f[k]);
-            dual_scale.push(s.f[k] / s.c);
-        }
-        for &i in &bounded {
-            rows.push(RowKind::Bound(i));
-            l.push(lb[i]);
-            u.push(ub[i]);
-            l_orig.push(qp.lb()[i]);
-            u_orig.push(qp.ub()[i]);
-            row_scale.push(s.d[i]);
-            dual_scale.push(1.0 / (s.c * s.d[i]));
-        }
-        Self {
-            n,
-            m: c.nrows(),
-            ct: c.transpose(),
-            p,
-            q,
+    /// Scales `qp` and stacks its rows.
+    pub fn new(qp: &Qp, scaling_iterations: usize) -> Self {
+        let layout = RowLayout::new(qp);
+        let scaled = ScaledQp::new(qp, &layout, false, scaling_iterations);
+        let rows = layout.two_sided_rows();
+        let stacked = Stacked::new(qp, &rows);
+        let c = stacked.matrix.clone();
+        let (ct, ct_map) = c.transpose_with_map();
+        let m = rows.len();
+        let mut d = Self {
+            n: qp.n(),
+            m,
+            scaled,
+            stacked,
             c,
-            l,
-            u,
+            ct,
+            ct_map,
+            l: vec![0.0; m],
+            u: vec![0.0; m],
             rows,
-            row_scale,
-            dual_scale,
-            l_orig,
-            u_orig,
-            scaling,
+            row_scale: vec![1.0; m],
+            dual_scale: vec![1.0; m],
+            l_orig: vec![0.0; m],
+            u_orig: vec![0.0; m],
             n_eq: qp.n_eq(),
             n_ineq: qp.n_ineq(),
+            scaling_iterations,
+        };
+        d.fill(qp);
+        d
+    }
+
+    /// Reloads the numbers of `qp` (same structure); `rescale` equilibrates afresh, otherwise
+    /// the scaling of the last setup is kept (a sequence whose matrices stay fixed keeps its
+    /// factorisation).
+    pub fn refresh(&mut self, qp: &Qp, rescale: bool) {
+        self.scaled
+            .refresh(qp, rescale.then_some(self.scaling_iterations));
+        self.stacked.refill(qp);
+        self.fill(qp);
+    }
+
+    /// Scales the stacked rows and their sides with the current scaling.
+    fn fill(&mut self, qp: &Qp) {
+        let s = &self.scaled.scaling;
+        let mut k_ineq = 0;
+        for (i, row) in self.rows.iter().enumerate() {
+            let (rs, ds) = match row.source {
+                Source::Eq(r) => (1.0 / s.e[r], s.e[r] / s.c),
+                Source::Ineq(_) => {
+                    let f = s.f[k_ineq];
+                    k_ineq += 1;
+                    (1.0 / f, f / s.c)
+                }
+                Source::Bound(j) => (s.d[j], 1.0 / (s.c * s.d[j])),
+            };
+            self.row_scale[i] = rs;
+            self.dual_scale[i] = ds;
         }
+        // C̃ = diag(1 / row_scale) C D.
+        self.c
+            .values_mut()
+            .copy_from_slice(self.stacked.matrix.values());
+        let inv: &mut Vec<f64> = &mut self.l;
+        for (v, r) in inv.iter_mut().zip(&self.row_scale) {
+            *v = 1.0 / r;
+        }
+        self.c.scale(inv, &s.d);
+        self.c.transpose_values_into(&self.ct_map, &mut self.ct);
+        two_sided_into(qp, &self.rows, &mut self.l_orig, &mut self.u_orig);
+        for i in 0..self.m {
+            // Scaled sides: a row scaled by 1/row_scale moves its sides the same way.
+            self.l[i] = self.l_orig[i] / self.row_scale[i];
+            self.u[i] = self.u_orig[i] / self.row_scale[i];
+        }
+    }
+
+    /// Scaled P (both triangles).
+    pub fn p(&self) -> &CscMatrix {
+        &self.scaled.p
+    }
+
+    /// Scaled q.
+    pub fn q(&self) -> &[f64] {
+        &self.scaled.q
+    }
+
+    /// The scaling.
+    pub fn scaling(&self) -> &Scaling {
+        &self.scaled.scaling
     }
 
     /// Whether row i is an equality (l = u).

@@ -35,9 +35,9 @@ pub(crate) fn primal_infeasible(data: &AdmmData, dy: &[f64], cty: &mut [f64], ep
     }
     cty.iter_mut().for_each(|v| *v = 0.0);
     data.c.tmul_add(1.0, dy, cty);
-    let ic = 1.0 / data.scaling.c;
+    let ic = 1.0 / data.scaling().c;
     let r = (0..data.n).fold(0.0f64, |m, j| {
-        m.max((cty[j] * ic / data.scaling.d[j]).abs())
+        m.max((cty[j] * ic / data.scaling().d[j]).abs())
     });
     r <= eps * norm
 }
@@ -51,18 +51,18 @@ pub(crate) fn dual_infeasible(
     cdx: &mut [f64],
     eps: f64,
 ) -> bool {
-    let s = &data.scaling;
+    let s = data.scaling();
     let norm = (0..data.n).fold(0.0f64, |m, j| m.max((dx[j] * s.d[j]).abs()));
     if !(norm > 0.0 && norm.is_finite()) {
         return false;
     }
     let ic = 1.0 / s.c;
-    let qdx = ic * crate::qp::dot(&data.q, dx);
+    let qdx = ic * crate::qp::dot(data.q(), dx);
     if qdx >= -eps * norm {
         return false;
     }
     pdx.iter_mut().for_each(|v| *v = 0.0);
-    data.p.mul_add(1.0, dx, pdx);
+    data.p().mul_add(1.0, dx, pdx);
     if (0..data.n).any(|j| (pdx[j] * ic / s.d[j]).abs() > eps * norm) {
         return false;
     }

@@ -37,7 +37,8 @@ use crate::{
     Metrics, MetricsWork, Qp, Settings, Solver, SolverError, SolverOutput, Status, WarmStart,
 };
 
-use data::{AdmmData, RowKind};
+use crate::layout::{gather_duals, scatter_duals};
+use data::AdmmData;
 use kkt::AdmmKkt;
 use residuals::{residuals, ResidualWork};
 use variables::Iterate;
@@ -47,7 +48,8 @@ pub struct AdmmSolver {
     settings: AdmmSettings,
     common: Settings,
     state: Option<State>,
-    warm: Option<WarmStart>,
+    warm: WarmStart,
+    has_warm: bool,
 }
 
 struct State {
@@ -79,7 +81,8 @@ impl AdmmSolver {
             settings,
             common: Settings::default(),
             state: None,
-            warm: None,
+            warm: WarmStart::default(),
+            has_warm: false,
         }
     }
 
@@ -97,7 +100,7 @@ impl AdmmSolver {
 impl State {
     fn new(qp: &Qp, opts: &AdmmSettings) -> Result<Self, SolverError> {
         let rho = opts.rho;
-        let data = AdmmData::new(qp, opts.scaling_iterations, None);
+        let data = AdmmData::new(qp, opts.scaling_iterations);
         let kkt =
             AdmmKkt::new(&data, opts.sigma, opts.backend).map_err(SolverError::SetupFailed)?;
         let mut it = Iterate::new(&data);
@@ -133,7 +136,7 @@ impl Solver for AdmmSolver {
         settings.validate()?;
         self.settings.validate()?;
         self.common = settings.clone();
-        self.warm = None;
+        self.has_warm = false;
         self.state = None;
         self.state = Some(State::new(qp, &self.settings)?);
         Ok(())
@@ -149,22 +152,17 @@ impl Solver for AdmmSolver {
             && state.qp.g().values() == qp.g().values();
         if same_matrices {
             // Keep the scaling, the factorisation and ρ: only the vectors change.
-            let data = AdmmData::new(
-                qp,
-                self.settings.scaling_iterations,
-                Some(state.data.scaling.clone()),
-            );
-            state.data = data;
-            state.qp = qp.clone();
-            state.metrics = MetricsWork::new(qp);
+            state.data.refresh(qp, false);
         } else {
             // Same pattern: new scaling and values, the symbolic analysis and ρ kept.
-            state.data = AdmmData::new(qp, self.settings.scaling_iterations, None);
+            state.data.refresh(qp, true);
             state.kkt.reload(&state.data, self.settings.sigma);
             state.polish = None;
-            state.qp = qp.clone();
-            state.metrics = MetricsWork::new(qp);
         }
+        state
+            .qp
+            .copy_values_from(qp)
+            .map_err(|_| SolverError::PatternMismatch)?;
         Ok(())
     }
 
@@ -175,28 +173,26 @@ impl Solver for AdmmSolver {
         if start.x.as_ref().is_none_or(|x| x.len() != state.qp.n()) {
             return false;
         }
-        self.warm = Some(start.clone());
+        self.warm.copy_from(start);
+        self.has_warm = true;
         true
     }
 
-    fn solve(&mut self) -> SolverOutput {
+    fn solve(&mut self, out: &mut SolverOutput) {
         let Some(state) = self.state.as_mut() else {
-            return SolverOutput {
-                status: Some(Status::NumericalError),
-                message: Some("solve called before setup".into()),
-                ..SolverOutput::default()
-            };
+            out.set_not_set_up();
+            return;
         };
-        let warm = self.warm.take();
-        run(state, &self.settings, &self.common, warm.as_ref());
-        state.out.clone()
+        let warm = std::mem::take(&mut self.has_warm).then_some(&self.warm);
+        run(state, &self.settings, &self.common, warm);
+        out.copy_from(&state.out);
     }
 }
 
 /// Loads the starting iterate: the warm start in scaled units, or zero.
 fn start_point(state: &mut State, warm: Option<&WarmStart>) {
     let State { data, it, .. } = state;
-    let s = &data.scaling;
+    let s = data.scaling();
     it.x.iter_mut().for_each(|v| *v = 0.0);
     it.y.iter_mut().for_each(|v| *v = 0.0);
     it.z.iter_mut().for_each(|v| *v = 0.0);
@@ -208,16 +204,15 @@ fn start_point(state: &mut State, warm: Option<&WarmStart>) {
             it.x[j] = x[j] / s.d[j];
         }
     }
-    let pick = |v: &Option<Vec<f64>>, i: usize, len: usize| {
-        v.as_ref().filter(|v| v.len() == len).map_or(0.0, |v| v[i])
-    };
-    for (i, row) in data.rows.iter().enumerate() {
-        let orig = match *row {
-            RowKind::Eq(r) => pick(&w.y, r, data.n_eq),
-            RowKind::Ineq(k) => pick(&w.z, k, data.n_ineq),
-            RowKind::Bound(j) => pick(&w.z_box, j, data.n),
-        };
-        it.y[i] = orig / data.dual_scale[i];
+    gather_duals(
+        &data.rows,
+        fits(&w.y, data.n_eq),
+        fits(&w.z, data.n_ineq),
+        fits(&w.z_box, data.n),
+        &mut it.y,
+    );
+    for (yi, ds) in it.y.iter_mut().zip(&data.dual_scale) {
+        *yi /= ds;
     }
     // z = Cx, projected on [l, u].
     data.c.mul_add(1.0, &it.x, &mut it.z);
@@ -226,21 +221,24 @@ fn start_point(state: &mut State, warm: Option<&WarmStart>) {
     }
 }
 
+/// `v` when it has `len` entries.
+fn fits(v: &Option<Vec<f64>>, len: usize) -> Option<&[f64]> {
+    v.as_deref().filter(|v| v.len() == len)
+}
+
 /// Writes the unscaled point of the scaled (x, y) into `out`.
 fn write_point(data: &AdmmData, x: &[f64], y: &[f64], out: &mut SolverOutput) {
     for j in 0..data.n {
-        out.x[j] = data.scaling.d[j] * x[j];
+        out.x[j] = data.scaling().d[j] * x[j];
     }
-    out.z_box.iter_mut().for_each(|v| *v = 0.0);
-    out.z.iter_mut().for_each(|v| *v = 0.0);
-    for (i, row) in data.rows.iter().enumerate() {
-        let v = y[i] * data.dual_scale[i];
-        match *row {
-            RowKind::Eq(r) => out.y[r] = v,
-            RowKind::Ineq(k) => out.z[k] = v,
-            RowKind::Bound(j) => out.z_box[j] = v,
-        }
-    }
+    scatter_duals(
+        &data.rows,
+        y,
+        |i, _| data.dual_scale[i],
+        &mut out.y,
+        &mut out.z,
+        &mut out.z_box,
+    );
 }
 
 /// The ADMM loop.

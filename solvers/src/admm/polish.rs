@@ -7,8 +7,8 @@
 //! pattern, so a new [`Ldl`]; kept while the guess and the data stay the same) and refined
 //! against δ = 0.
 
+use crate::kkt_pattern::KktPattern;
 use crate::ldl::{Ldl, LdlBackend, PivotRegularization};
-use crate::CscMatrix;
 
 use super::data::AdmmData;
 use super::variables::Iterate;
@@ -69,7 +69,7 @@ pub(crate) fn polish(
     let (active, ldl) = (&cache.active, &mut cache.ldl);
     let dim = n + active.len();
     let mut rhs = vec![0.0; dim];
-    rhs[..n].iter_mut().zip(&data.q).for_each(|(r, q)| *r = -q);
+    rhs[..n].iter_mut().zip(data.q()).for_each(|(r, q)| *r = -q);
     for (k, &(_, _, r)) in active.iter().enumerate() {
         rhs[n + k] = r;
     }
@@ -81,7 +81,7 @@ pub(crate) fn polish(
     for _ in 0..refine {
         res.iter_mut().for_each(|v| *v = 0.0);
         let (rx, ry) = res.split_at_mut(n);
-        data.p.mul_add(1.0, &sol[..n], rx);
+        data.p().mul_add(1.0, &sol[..n], rx);
         for (k, &(i, _, _)) in active.iter().enumerate() {
             let yk = sol[n + k];
             let mut acc = 0.0;
@@ -125,35 +125,22 @@ pub(crate) fn polish(
 /// Assembles and factorises [P + δI, C_Aᵀ; C_A, −δI] for the active rows.
 fn factor(data: &AdmmData, active: &[Active], delta: f64, backend: LdlBackend) -> Option<Ldl> {
     let n = data.n;
+    let rows: Vec<usize> = active.iter().map(|a| a.0).collect();
+    let c_active = data.c.select_rows(&rows, &vec![1.0; rows.len()]);
+    let mut kkt = KktPattern::new(data.p(), &[&c_active]);
     let dim = n + active.len();
-    let mut rows = Vec::new();
-    let mut cols = Vec::new();
-    let mut vals = Vec::new();
-    for (i, j, v) in data.p.iter() {
-        if i <= j {
-            rows.push(i);
-            cols.push(j);
-            vals.push(v);
-        }
-    }
-    let ct = &data.ct;
-    for (k, &(i, _, _)) in active.iter().enumerate() {
-        for p in ct.col_ptr()[i]..ct.col_ptr()[i + 1] {
-            rows.push(ct.row_idx()[p]);
-            cols.push(n + k);
-            vals.push(ct.values()[p]);
-        }
-    }
     for d in 0..dim {
-        rows.push(d);
-        cols.push(d);
-        vals.push(if d < n { delta } else { -delta });
+        let v = if d < n {
+            kkt.p_diag()[d] + delta
+        } else {
+            -delta
+        };
+        kkt.set_diag(d, v);
     }
-    let upper = CscMatrix::from_triplets(dim, dim, &rows, &cols, &vals).ok()?;
     let signs: Vec<i8> = (0..dim).map(|d| if d < n { 1 } else { -1 }).collect();
-    let mut ldl = Ldl::new(&upper, &signs, backend).ok()?;
+    let mut ldl = Ldl::new(kkt.upper(), &signs, backend).ok()?;
     ldl.factorize(
-        upper.values(),
+        kkt.values(),
         PivotRegularization {
             epsilon: 1e-13,
             delta: 1e-9,

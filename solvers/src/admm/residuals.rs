@@ -56,25 +56,25 @@ pub(crate) fn residuals(data: &AdmmData, it: &Iterate, w: &mut ResidualWork) -> 
         r.prim_norm_s = r.prim_norm_s.max(w.cx[i].abs()).max(it.z[i].abs());
     }
     w.px.iter_mut().for_each(|v| *v = 0.0);
-    data.p.mul_add(1.0, &it.x, &mut w.px);
+    data.p().mul_add(1.0, &it.x, &mut w.px);
     w.cty.iter_mut().for_each(|v| *v = 0.0);
     data.c.tmul_add(1.0, &it.y, &mut w.cty);
-    let ic = 1.0 / data.scaling.c;
+    let ic = 1.0 / data.scaling().c;
     for j in 0..data.n {
-        let s = ic / data.scaling.d[j];
-        let d = w.px[j] + data.q[j] + w.cty[j];
+        let s = ic / data.scaling().d[j];
+        let d = w.px[j] + data.q()[j] + w.cty[j];
         r.dual = r.dual.max((d * s).abs());
         r.dual_norm = r
             .dual_norm
             .max((w.px[j] * s).abs())
             .max((w.cty[j] * s).abs())
-            .max((data.q[j] * s).abs());
+            .max((data.q()[j] * s).abs());
         r.dual_s = r.dual_s.max(d.abs());
         r.dual_norm_s = r
             .dual_norm_s
             .max(w.px[j].abs())
             .max(w.cty[j].abs())
-            .max(data.q[j].abs());
+            .max(data.q()[j].abs());
     }
     r
 }

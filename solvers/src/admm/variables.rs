@@ -53,7 +53,7 @@ impl Iterate {
     pub fn step(&mut self, data: &AdmmData, kkt: &mut AdmmKkt, sigma: f64, alpha: f64) {
         let (n, m) = (data.n, data.m);
         for j in 0..n {
-            self.rhs[j] = sigma * self.x[j] - data.q[j];
+            self.rhs[j] = sigma * self.x[j] - data.q()[j];
         }
         for i in 0..m {
             self.rhs[n + i] = self.z[i] - self.y[i] / self.rho[i];

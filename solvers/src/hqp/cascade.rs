@@ -7,7 +7,8 @@ use std::time::{Duration, Instant};
 use serde::{Deserialize, Serialize};
 
 use crate::{
-    solver_by_name, CscMatrix, Metrics, Qp, QpError, Runner, Settings, Solver, SolverError, Status,
+    solver_by_name, CscMatrix, Metrics, Qp, QpError, Runner, Settings, Solution, Solver,
+    SolverError, Status,
 };
 
 use super::{Hqp, HqpLevel};
@@ -229,7 +230,10 @@ impl HqpCascade {
                     break;
                 }
             };
-            let mut sol = self.runners[k].solve(&qp, None);
+            let mut sol = match self.runners[k].solve(&qp, None) {
+                Ok(sol) => sol,
+                Err(e) => Solution::setup_error(&e),
+            };
             let mut qp = qp;
             let solved =
                 |s: &crate::Solution, qp: &Qp| s.status == Status::Solved && s.x.len() == qp.n();
@@ -240,8 +244,9 @@ impl HqpCascade {
                     else {
                         continue;
                     };
-                    let mut retry =
-                        Runner::new((self.factory)(), f.settings.clone()).solve(&retry_qp, None);
+                    let mut retry = Runner::new((self.factory)(), f.settings.clone())
+                        .solve(&retry_qp, None)
+                        .unwrap_or_else(|e| Solution::setup_error(&e));
                     retry.setup_time += sol.setup_time;
                     retry.solve_time += sol.solve_time;
                     retry.iterations += sol.iterations;

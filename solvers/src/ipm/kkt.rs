@@ -13,8 +13,8 @@
 //! Iterative refinement against the same matrix without δ removes the bias of the
 //! regularisation from the Newton direction.
 
+use crate::kkt_pattern::KktPattern;
 use crate::ldl::{Ldl, LdlBackend, PivotRegularization};
-use crate::CscMatrix;
 
 use super::data::IpmData;
 
@@ -23,12 +23,8 @@ pub(crate) struct Kkt {
     n: usize,
     me: usize,
     mg: usize,
-    /// Upper-triangle values: the static part (P, Aᵀ, Gᵀ) plus the current diagonals.
-    values: Vec<f64>,
-    /// Position of each diagonal entry in `values` (last entry of each column).
-    diag: Vec<usize>,
-    /// Diagonal of the scaled P.
-    p_diag: Vec<f64>,
+    /// The KKT pattern with the static values (P, Aᵀ, Gᵀ) and the current diagonal.
+    pattern: KktPattern,
     /// Current bound diagonal B and row weights W of G.
     pub bdiag: Vec<f64>,
     pub wg: Vec<f64>,
@@ -41,38 +37,6 @@ pub(crate) struct Kkt {
     best: Vec<f64>,
 }
 
-/// Upper-triangle pattern of the KKT matrix of `data`, with the static values.
-fn assemble(data: &IpmData) -> CscMatrix {
-    let (n, me, mg) = (data.n, data.me, data.mg);
-    let dim = n + me + mg;
-    let mut rows = Vec::new();
-    let mut cols = Vec::new();
-    let mut vals = Vec::new();
-    for (i, j, v) in data.p.iter() {
-        if i <= j {
-            rows.push(i);
-            cols.push(j);
-            vals.push(v);
-        }
-    }
-    for (r, j, v) in data.a.iter() {
-        rows.push(j);
-        cols.push(n + r);
-        vals.push(v);
-    }
-    for (k, j, v) in data.g.iter() {
-        rows.push(j);
-        cols.push(n + me + k);
-        vals.push(v);
-    }
-    for d in 0..dim {
-        rows.push(d);
-        cols.push(d);
-        vals.push(0.0);
-    }
-    CscMatrix::from_triplets(dim, dim, &rows, &cols, &vals).expect("KKT entries are in range")
-}
-
 impl Kkt {
     pub fn new(
         data: &IpmData,
@@ -82,19 +46,15 @@ impl Kkt {
     ) -> Result<Self, String> {
         let (n, me, mg) = (data.n, data.me, data.mg);
         let dim = n + me + mg;
-        let upper = assemble(data);
+        let pattern = KktPattern::new(data.p(), &[data.a(), data.g()]);
         let signs: Vec<i8> = (0..dim).map(|d| if d < n { 1 } else { -1 }).collect();
-        let ldl = Ldl::new(&upper, &signs, backend)?;
-        let diag = (0..dim).map(|j| upper.col_ptr()[j + 1] - 1).collect();
-        let p_diag = (0..n).map(|j| data.p.get(j, j)).collect();
+        let ldl = Ldl::new(pattern.upper(), &signs, backend)?;
         Ok(Self {
             dim,
             n,
             me,
             mg,
-            values: upper.values().to_vec(),
-            diag,
-            p_diag,
+            pattern,
             bdiag: vec![0.0; n],
             wg: vec![1.0; mg],
             delta,
@@ -106,14 +66,11 @@ impl Kkt {
         })
     }
 
-    /// Reloads the static values after a numeric update of `data` (same structure).
+    /// Scatters the static values after a numeric update of `data` (same structure).
     pub fn reload(&mut self, data: &IpmData) {
-        let upper = assemble(data);
-        debug_assert_eq!(upper.nnz(), self.values.len());
-        self.values.copy_from_slice(upper.values());
-        for (j, d) in self.p_diag.iter_mut().enumerate() {
-            *d = data.p.get(j, j);
-        }
+        self.pattern.fill_p(data.p());
+        self.pattern.fill_block(0, data.a());
+        self.pattern.fill_block(1, data.g());
     }
 
     /// Whether the dense backend is in use.
@@ -124,15 +81,17 @@ impl Kkt {
     /// Writes the diagonals from `bdiag`, `wg` and `delta` and factors.
     pub fn factorize(&mut self) -> bool {
         for j in 0..self.n {
-            self.values[self.diag[j]] = self.p_diag[j] + self.bdiag[j] + self.delta;
+            let v = self.pattern.p_diag()[j] + self.bdiag[j] + self.delta;
+            self.pattern.set_diag(j, v);
         }
         for r in 0..self.me {
-            self.values[self.diag[self.n + r]] = -self.delta;
+            self.pattern.set_diag(self.n + r, -self.delta);
         }
         for k in 0..self.mg {
-            self.values[self.diag[self.n + self.me + k]] = -(self.wg[k] + self.delta);
+            self.pattern
+                .set_diag(self.n + self.me + k, -(self.wg[k] + self.delta));
         }
-        self.ldl.factorize(&self.values, self.reg).is_ok()
+        self.ldl.factorize(self.pattern.values(), self.reg).is_ok()
     }
 
     /// `out ← K₀ v`, K₀ being the matrix without δ.
@@ -143,14 +102,14 @@ impl Kkt {
         out.iter_mut().for_each(|o| *o = 0.0);
         let (ox, rest) = out.split_at_mut(n);
         let (oy, oz) = rest.split_at_mut(me);
-        data.p.mul_add(1.0, vx, ox);
+        data.p().mul_add(1.0, vx, ox);
         for j in 0..n {
             ox[j] += self.bdiag[j] * vx[j];
         }
-        data.a.tmul_add(1.0, vy, ox);
-        data.g.tmul_add(1.0, vz, ox);
-        data.a.mul_add(1.0, vx, oy);
-        data.g.mul_add(1.0, vx, oz);
+        data.a().tmul_add(1.0, vy, ox);
+        data.g().tmul_add(1.0, vz, ox);
+        data.a().mul_add(1.0, vx, oy);
+        data.g().mul_add(1.0, vx, oz);
         for k in 0..self.mg {
             oz[k] -= self.wg[k] * vz[k];
         }

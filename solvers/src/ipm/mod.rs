@@ -39,7 +39,9 @@ pub struct DrIpm {
     settings: IpmSettings,
     common: Settings,
     state: Option<State>,
-    warm: Option<WarmStart>,
+    /// The warm start handed over for the next solve (buffers reused), and whether there is one.
+    warm: WarmStart,
+    has_warm: bool,
 }
 
 struct State {
@@ -101,7 +103,8 @@ impl DrIpm {
             settings,
             common: Settings::default(),
             state: None,
-            warm: None,
+            warm: WarmStart::default(),
+            has_warm: false,
         }
     }
 
@@ -125,7 +128,7 @@ impl Solver for DrIpm {
         settings.validate()?;
         self.settings.validate()?;
         self.common = settings.clone();
-        self.warm = None;
+        self.has_warm = false;
         let data = IpmData::new(qp, self.settings.scaling_iterations);
         let kkt = Kkt::new(
             &data,
@@ -162,32 +165,33 @@ impl Solver for DrIpm {
         if !state.qp.same_structure(qp) {
             return Err(SolverError::PatternMismatch);
         }
-        state.data = IpmData::new(qp, self.settings.scaling_iterations);
+        state.data.refresh(qp);
         state.kkt.reload(&state.data);
-        state.qp = qp.clone();
+        state
+            .qp
+            .copy_values_from(qp)
+            .map_err(|_| SolverError::PatternMismatch)?;
         Ok(())
     }
 
     fn warm_start(&mut self, start: &WarmStart) -> bool {
         if self.settings.start == IpmStart::Warm {
-            self.warm = Some(start.clone());
+            self.warm.copy_from(start);
+            self.has_warm = true;
             true
         } else {
             false
         }
     }
 
-    fn solve(&mut self) -> SolverOutput {
+    fn solve(&mut self, out: &mut SolverOutput) {
         let Some(state) = self.state.as_mut() else {
-            return SolverOutput {
-                status: Some(Status::NumericalError),
-                message: Some("solve called before setup".into()),
-                ..SolverOutput::default()
-            };
+            out.set_not_set_up();
+            return;
         };
-        let warm = self.warm.take();
-        run(state, &self.settings, &self.common, warm.as_ref());
-        state.out.clone()
+        let warm = std::mem::take(&mut self.has_warm).then_some(&self.warm);
+        run(state, &self.settings, &self.common, warm);
+        out.copy_from(&state.out);
     }
 }
 

@@ -92,7 +92,7 @@ impl Iterate {
         let Some(x) = w.x.as_ref().filter(|x| x.len() == data.n) else {
             return false;
         };
-        let sc = &data.scaling;
+        let sc = data.scaling();
         for ((xi, &wi), &di) in self.x.iter_mut().zip(x).zip(&sc.d) {
             *xi = wi / di;
         }
@@ -103,7 +103,7 @@ impl Iterate {
             }
         }
         let zb = w.z_box.as_ref().filter(|v| v.len() == data.n);
-        for (k, &i) in data.fixed.iter().enumerate() {
+        for (k, &i) in data.fixed().iter().enumerate() {
             let r = data.me_orig + k;
             self.y[r] = zb.map_or(0.0, |v| v[i]) * sc.c / sc.e[r];
         }
@@ -115,16 +115,16 @@ impl Iterate {
         }
         self.z.iter_mut().for_each(|v| *v = margin);
         if let Some(z) = w.z.as_ref().filter(|z| z.len() == data.mg_orig) {
-            for (k, &row) in data.g_rows.iter().enumerate() {
+            for (k, &row) in data.g_rows().iter().enumerate() {
                 self.z[k] = (z[row] * sc.c / sc.f[k]).max(margin);
             }
         }
         if let Some(zb) = zb {
-            let nl = data.lower.len();
-            for (k, &i) in data.lower.iter().enumerate() {
+            let nl = data.lower().len();
+            for (k, &i) in data.lower().iter().enumerate() {
                 self.z[data.mg + k] = (-zb[i] * sc.c * sc.d[i]).max(margin);
             }
-            for (k, &i) in data.upper.iter().enumerate() {
+            for (k, &i) in data.upper().iter().enumerate() {
                 self.z[data.mg + nl + k] = (zb[i] * sc.c * sc.d[i]).max(margin);
             }
         }
@@ -136,26 +136,26 @@ impl Iterate {
     /// original data and scaling them afterwards lets the Newton step correct the residuals
     /// that are judged, not those of the rounded scaled copy.
     pub fn residuals(&mut self, data: &IpmData, qp: &Qp, work: &MetricsWork, out: &SolverOutput) {
-        let sc = &data.scaling;
+        let sc = data.scaling();
         for (i, r) in self.rd.iter_mut().enumerate() {
             *r = sc.c * sc.d[i] * work.dual_vector()[i];
         }
         for r in 0..data.me_orig {
             self.re[r] = sc.e[r] * work.eq_vector()[r];
         }
-        for (k, &i) in data.fixed.iter().enumerate() {
+        for (k, &i) in data.fixed().iter().enumerate() {
             let r = data.me_orig + k;
             self.re[r] = sc.e[r] * (out.x[i] - qp.lb()[i]);
         }
-        for (k, &row) in data.g_rows.iter().enumerate() {
+        for (k, &row) in data.g_rows().iter().enumerate() {
             self.ri[k] = sc.f[k] * work.ineq_vector()[row] + self.s[k];
         }
-        let nl = data.lower.len();
-        for (k, &i) in data.lower.iter().enumerate() {
+        let nl = data.lower().len();
+        for (k, &i) in data.lower().iter().enumerate() {
             let j = data.mg + k;
             self.ri[j] = (qp.lb()[i] - out.x[i]) / sc.d[i] + self.s[j];
         }
-        for (k, &i) in data.upper.iter().enumerate() {
+        for (k, &i) in data.upper().iter().enumerate() {
             let j = data.mg + nl + k;
             self.ri[j] = (out.x[i] - qp.ub()[i]) / sc.d[i] + self.s[j];
         }
@@ -183,11 +183,11 @@ impl Iterate {
         kkt.wg.copy_from_slice(&self.w[..data.mg]);
 
         kkt.bdiag.iter_mut().for_each(|v| *v = 0.0);
-        let nl = data.lower.len();
-        for (k, &i) in data.lower.iter().enumerate() {
+        let nl = data.lower().len();
+        for (k, &i) in data.lower().iter().enumerate() {
             kkt.bdiag[i] += 1.0 / self.w[data.mg + k];
         }
-        for (k, &i) in data.upper.iter().enumerate() {
+        for (k, &i) in data.upper().iter().enumerate() {
             kkt.bdiag[i] += 1.0 / self.w[data.mg + nl + k];
         }
     }
@@ -216,12 +216,12 @@ impl Iterate {
         for i in 0..n {
             rx[i] = -self.rd[i];
         }
-        let nl = data.lower.len();
-        for (k, &i) in data.lower.iter().enumerate() {
+        let nl = data.lower().len();
+        for (k, &i) in data.lower().iter().enumerate() {
             let j = mg + k;
             rx[i] -= self.t[j] / self.w[j];
         }
-        for (k, &i) in data.upper.iter().enumerate() {
+        for (k, &i) in data.upper().iter().enumerate() {
             let j = mg + nl + k;
             rx[i] += self.t[j] / self.w[j];
         }
@@ -238,11 +238,11 @@ impl Iterate {
         self.dx.copy_from_slice(&self.rhs[..n]);
         self.dy.copy_from_slice(&self.rhs[n..n + me]);
         self.dz[..mg].copy_from_slice(&self.rhs[n + me..]);
-        for (k, &i) in data.lower.iter().enumerate() {
+        for (k, &i) in data.lower().iter().enumerate() {
             let j = mg + k;
             self.dz[j] = (-self.dx[i] - self.t[j]) / self.w[j];
         }
-        for (k, &i) in data.upper.iter().enumerate() {
+        for (k, &i) in data.upper().iter().enumerate() {
             let j = mg + nl + k;
             self.dz[j] = (self.dx[i] - self.t[j]) / self.w[j];
         }
@@ -317,12 +317,12 @@ impl Iterate {
         if ny == 0.0 || !ny.is_finite() || z.iter().any(|&v| v < -eps * ny) {
             return false;
         }
-        let v = dot(&data.b, y) + dot(&data.h_hat, z);
+        let v = dot(data.b(), y) + dot(&data.h_hat, z);
         if v >= -eps.sqrt() * ny {
             return false;
         }
         self.tmp_n.iter_mut().for_each(|v| *v = 0.0);
-        data.a.tmul_add(1.0, y, &mut self.tmp_n);
+        data.a().tmul_add(1.0, y, &mut self.tmp_n);
         data.ghat_tmul_add(z, &mut self.tmp_n);
         norm_inf(&self.tmp_n) <= eps * ny
     }
@@ -347,16 +347,16 @@ impl Iterate {
         if nx == 0.0 || !nx.is_finite() {
             return false;
         }
-        if dot(&data.q, x) >= -eps.sqrt() * nx {
+        if dot(data.q(), x) >= -eps.sqrt() * nx {
             return false;
         }
         self.tmp_n.iter_mut().for_each(|v| *v = 0.0);
-        data.p.mul_add(1.0, x, &mut self.tmp_n);
+        data.p().mul_add(1.0, x, &mut self.tmp_n);
         if norm_inf(&self.tmp_n) > eps * nx {
             return false;
         }
         self.tmp_e.iter_mut().for_each(|v| *v = 0.0);
-        data.a.mul_add(1.0, x, &mut self.tmp_e);
+        data.a().mul_add(1.0, x, &mut self.tmp_e);
         if norm_inf(&self.tmp_e) > eps * nx {
             return false;
         }
