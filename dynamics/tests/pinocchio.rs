@@ -210,6 +210,11 @@ fn eight_robots_agree_with_pinocchio() {
         let fx: Value = serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
         let urdf_path = repo.join(fx["urdf"].as_str().unwrap());
         let model = urdf::load(&urdf_path).unwrap();
+        if fx["robot"] == "simple_humanoid" {
+            // The embedded humanoid of sample_models is the same file.
+            let text = std::fs::read_to_string(&urdf_path).unwrap();
+            assert_eq!(text, dynamics::sample_models::SIMPLE_HUMANOID_URDF);
+        }
         assert_eq!(model.nv() as u64, fx["nv"].as_u64().unwrap());
         let mass = fx["mass"].as_f64().unwrap();
         assert!(
