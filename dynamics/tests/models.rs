@@ -301,6 +301,17 @@ fn algorithms_reject_bad_sizes_and_mismatched_data() {
             "k"
         )
         .is_err());
+    let e = b
+        .add_body(
+            Some(0),
+            dynamics::JointType::Prismatic(dynamics::Axis::Unit(Vector3::new(0.0, f64::NAN, 0.0))),
+            se3,
+            i,
+            "b",
+            "slide",
+        )
+        .unwrap_err();
+    assert!(e.to_string().contains("prismatic joint 'slide'"), "{e}");
     assert!(
         b.add_body(Some(0), dynamics::JointType::Fixed, se3, i, "a", "k")
             .is_err(),
