@@ -42,11 +42,14 @@ def _eps_abs(e: float) -> Dict[str, Dict[str, Any]]:
         "daqp": {"dual_tol": e, "primal_tol": e},
         "ecos": {"feastol": e},
         "highs": {"dual_feasibility_tolerance": e, "primal_feasibility_tolerance": e},
+        "jaxopt_osqp": {"tol": e},
         "kvxopt": {"feastol": e},
         "osqp": {"eps_abs": e},
         "piqp": {"eps_abs": e, "eps_duality_gap_abs": e},
         "proxqp": {"eps_abs": e, "eps_duality_gap_abs": e},
         "qpalm": {"eps_abs": e},
+        # qpbenchmark notes that qpax checks KKT residuals
+        "qpax": {"solver_tol": e},
         "scs": {"eps_abs": e},
         "sip": {"eps_abs": e},
     }

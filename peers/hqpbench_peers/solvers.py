@@ -878,9 +878,9 @@ class ViaQpsolvers(Adapter):
 
     ``rows_for_bounds``: give the finite bounds as G rows (for solvers whose
     qpsolvers wrapper would otherwise append every bound, infinite ones
-    included, as a row).  Times: qpsolvers' ``solution.solve_time`` is a
-    perf_counter around the solver's own call (conversions excluded); where a
-    wrapper sets none, a perf_counter around the whole ``solve_problem`` call.
+    included, as a row).  Times: qpsolvers' ``build_time`` and ``solve_time``
+    (perf_counter over its wrapper's conversions, then over the solver's call);
+    where a wrapper sets none, a perf_counter around the whole call.
     """
 
     def __init__(self, name, qps, backend, modules, dists, rows_for_bounds,
@@ -927,10 +927,15 @@ class ViaQpsolvers(Adapter):
         t0 = time.perf_counter()
         sol = qpsolvers.solve_problem(problem, solver=self.qpsolvers_name, verbose=False, **opts)
         wall = time.perf_counter() - t0
+        # qpsolvers times its wrapper in two parts with perf_counter: build_time
+        # (its conversions, and the solver's constructor where the wrapper
+        # builds one: QTQP, SIP) and solve_time (the solver's call).  Both are
+        # reported, so setup + solve is the whole call, as qpbenchmark times it.
         if sol.solve_time is not None:
             solve_time = float(sol.solve_time)
+            setup_time = float(sol.build_time) if sol.build_time is not None else 0.0
         else:
-            solve_time = wall
+            solve_time, setup_time = wall, 0.0
         status, detail = ("solved", "found") if sol.found else ("numerical_error", "not found")
         if self.status_fn is not None:
             status, detail = self.status_fn(sol)
@@ -955,7 +960,7 @@ class ViaQpsolvers(Adapter):
             z=z,
             z_box=z_box,
             iterations=iters,
-            setup_time=0.0,
+            setup_time=setup_time,
             solve_time=solve_time,
             wall_time=wall,
             clock="wall",
@@ -1013,6 +1018,44 @@ def _sip_iter(sol):
     return None if it is None else int(it)
 
 
+def _qpax_status(sol):
+    ex = sol.extras if isinstance(sol.extras, dict) else {}
+    conv = bool(ex.get("info", {}).get("converged", sol.found))
+    # qpax iterates until converged or max_iter: not converged = iteration limit
+    return ("solved", "converged") if conv else ("max_iterations", "not converged")
+
+
+def _qpax_iter(sol):
+    ex = sol.extras if isinstance(sol.extras, dict) else {}
+    it = ex.get("info", {}).get("iterations")
+    try:
+        return None if it is None else int(it)
+    except (TypeError, ValueError):
+        return None
+
+
+def _jaxopt_status(sol):
+    st = sol.extras.get("status") if isinstance(sol.extras, dict) else None
+    table = {1: "solved", 2: "dual_infeasible", 3: "primal_infeasible", 0: "max_iterations"}
+    names = {1: "SOLVED", 2: "DUAL_INFEASIBLE", 3: "PRIMAL_INFEASIBLE", 0: "UNSOLVED"}
+    if st is None:
+        return ("solved", "found") if sol.found else ("numerical_error", "no status")
+    return table.get(int(st), "numerical_error"), f"status {names.get(int(st), st)}"
+
+
+class ViaQpsolversJax(ViaQpsolvers):
+    """JAX back ends: computed in float64 (``jax_enable_x64``), as every other
+    solver here; JAX's default is float32, which qpbenchmark leaves as is.
+    The first solve of a problem shape includes JIT compilation (use
+    ``--repeat`` to time the compiled solver)."""
+
+    def run(self, prep, opts, time_limit):
+        import jax
+
+        jax.config.update("jax_enable_x64", True)
+        return super().run(prep, opts, time_limit)
+
+
 def _extras_iter(*keys):
     def get(sol):
         ex = sol.extras if isinstance(sol.extras, dict) else {}
@@ -1050,6 +1093,10 @@ def all_adapters() -> List[Adapter]:
                      _qtqp_status, None),
         ViaQpsolvers("py-sip", "sip", "sparse", ("sip_qp_python",), ("sip_qp_python",), True,
                      _sip_status, _sip_iter),
+        ViaQpsolversJax("py-qpax", "qpax", "dense", ("qpax", "jax"), ("qpax", "jax"), True,
+                        _qpax_status, _qpax_iter),
+        ViaQpsolversJax("py-jaxopt-osqp", "jaxopt_osqp", "dense", ("jaxopt", "jax"),
+                        ("jaxopt", "jax"), True, _jaxopt_status, _extras_iter("iter_num")),
     ]
 
 

@@ -21,8 +21,12 @@ import shutil
 import subprocess
 import sys
 
-import numpy as np
 import pytest
+
+_HINT = "run sh peers/setup.sh, then peers/.venv/bin/python -m pytest peers/tests"
+np = pytest.importorskip("numpy", reason=_HINT)
+pytest.importorskip("scipy", reason=_HINT)
+pytest.importorskip("qpsolvers", reason=_HINT)
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 PEERS = os.path.dirname(HERE)
@@ -88,14 +92,22 @@ INFEASIBLE_STATUS = {
     "py-qpmad": "primal_infeasible",
     "py-qtqp": "primal_infeasible",
     "py-sip": "numerical_error",      # SIP stops at its line-search iteration limit
+    "py-qpax": "max_iterations",      # qpax detects no infeasibility
+    "py-jaxopt-osqp": "max_iterations",
 }
+
+# qpax at 1e-9 stops at its iteration limit with the exact point: its
+# solver_tol bounds KKT residuals that float64 does not bring below 1e-9 here
+# (qpbenchmark issue 122 describes the same).  Such a solver is checked at mid.
+NOT_SOLVED_AT_HIGH = {"py-qpax": "max_iterations"}
 
 # Accuracy reached at the high profile on ``kkt``: most solvers reach 1e-7;
 # ECOS and CVXOPT/KVXOPT have only a feasibility tolerance in qpbenchmark's
 # settings (their gap tolerances keep their defaults), HiGHS's QP duals are
 # good to its internal 1e-7.
-X_TOL = {"py-cvxopt": 1e-4, "py-kvxopt": 1e-4, "py-ecos": 1e-5}
-DUAL_TOL = {"py-cvxopt": 1e-3, "py-kvxopt": 1e-3, "py-ecos": 1e-3, "py-highs": 1e-5}
+X_TOL = {"py-cvxopt": 1e-4, "py-kvxopt": 1e-4, "py-ecos": 1e-5, "py-qpax": 1e-4}
+DUAL_TOL = {"py-cvxopt": 1e-3, "py-kvxopt": 1e-3, "py-ecos": 1e-3, "py-highs": 1e-5,
+            "py-qpax": 1e-3}
 
 INSTALLED = [name for name, a in ADAPTERS.items() if a.unavailable() is None]
 
@@ -197,9 +209,12 @@ def test_known_solution(solver, all_lines):
     prob = problems()[0]
     for profile in PROFILES:
         r = lines[("kkt", solver, profile)]
+        if profile == "high" and solver in NOT_SOLVED_AT_HIGH:
+            assert r["status"] == NOT_SOLVED_AT_HIGH[solver], r["message"]
+            continue
         assert r["status"] == "solved", (profile, r["message"])
         assert r["x"] is not None and r["z"] is not None and r["y"] is not None
-    r = lines[("kkt", solver, "high")]
+    r = lines[("kkt", solver, "mid" if solver in NOT_SOLVED_AT_HIGH else "high")]
     x_tol = X_TOL.get(solver, 1e-7)
     d_tol = DUAL_TOL.get(solver, 1e-6)
     assert np.allclose(r["x"], X1, atol=x_tol), r["x"]
@@ -232,7 +247,7 @@ def test_inactive_infinite_row(solver, all_lines):
         pytest.skip(ADAPTERS[solver].unavailable())
     lines, _ = all_lines
     prob = problems()[2]
-    r = lines[("infrow", solver, "high")]
+    r = lines[("infrow", solver, "mid" if solver in NOT_SOLVED_AT_HIGH else "high")]
     assert r["status"] == "solved", r["message"]
     assert np.allclose(r["x"], X3, atol=X_TOL.get(solver, 1e-7))
     assert len(r["z"]) == 2 and r["z"][0] == 0.0
