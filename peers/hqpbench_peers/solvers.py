@@ -671,9 +671,10 @@ class Quadprog(Adapter):
         meq = prep.n_eq
         qp_G = np.array(prep.dense("P"), copy=True)  # quadprog overwrites nothing, but be safe
         qp_a = np.ascontiguousarray(-prep.q)
+        args = (qp_C, qp_b, meq) if qp_b.size else ()  # quadprog takes no empty C
         t0 = time.perf_counter()
         try:
-            x, _f, _xu, iters, lag, _iact = quadprog.solve_qp(qp_G, qp_a, qp_C, qp_b, meq, **opts)
+            x, _f, _xu, iters, lag, _iact = quadprog.solve_qp(qp_G, qp_a, *args, **opts)
         except ValueError as exn:
             wall = time.perf_counter() - t0
             msg = str(exn)
@@ -733,11 +734,14 @@ class SCS(Adapter):
             rhs.append(np.zeros(n))
             cone["bl"] = prep.lb_full
             cone["bu"] = prep.ub_full
-        if blocks:
-            As = spa.vstack(blocks, format="csc")
-            bs = np.concatenate(rhs)
-        else:
-            As, bs = spa.csc_matrix((0, n)), np.zeros(0)
+        if not blocks:
+            # SCS needs a cone: an unconstrained QP gets the void row 0ᵀx ≤ 1
+            # (qpsolvers would hand such a problem to SciPy instead of SCS).
+            blocks.append(spa.csc_matrix((1, n)))
+            rhs.append(np.ones(1))
+            cone["l"] = 1
+        As = spa.vstack(blocks, format="csc")
+        bs = np.concatenate(rhs)
         As.sort_indices()
         data = {"P": prep.P_triu, "A": As, "b": bs, "c": prep.q}
         kwargs = dict(opts)
@@ -990,6 +994,9 @@ def _cvxopt_status(sol):
 
 def _qtqp_status(sol):
     st = sol.extras.get("status") if isinstance(sol.extras, dict) else None
+    if st is None:
+        return "numerical_error", ("qpsolvers' qtqp wrapper ran no QTQP solve "
+                                   "(it needs inequality constraints)")
     name = str(getattr(st, "name", st))
     table = {"SOLVED": "solved", "INFEASIBLE": "primal_infeasible",
              "UNBOUNDED": "dual_infeasible", "HIT_MAX_ITER": "max_iterations"}

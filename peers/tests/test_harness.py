@@ -455,3 +455,41 @@ def test_qpbenchmark_module_any_file_name(tmp_path):
                          env=_qpbenchmark_env(tmp_path))
     assert res.returncode == 0, res.stderr[-3000:]
     assert res.stdout.split() == ["kkt", "infeas", "infrow"]
+
+
+# --- shapes at the edges: no constraints, bounds only, equalities only -------
+P_EDGE = np.array([[2.0, 0.5], [0.5, 1.0]])
+Q_EDGE = np.array([-1.0, 1.0])
+
+
+def edge_problems():
+    return [
+        make_problem("free", P_EDGE, Q_EDGE),
+        make_problem("boxonly", P_EDGE, Q_EDGE, lb=np.array([-INF, 0.0]),
+                     ub=np.array([0.2, INF])),
+        make_problem("eqonly", P_EDGE, Q_EDGE, A=np.array([[1.0, 1.0]]), b=np.array([1.0])),
+    ]
+
+
+# qpsolvers' QTQP wrapper runs QTQP only when there are inequalities.
+EDGE_NOT_SOLVED = {("py-qtqp", "free"), ("py-qtqp", "eqonly")}
+
+
+@pytest.mark.parametrize("solver", list(ADAPTERS))
+def test_edge_shapes(solver, tmp_path):
+    if solver not in INSTALLED:
+        pytest.skip(ADAPTERS[solver].unavailable())
+    d = str(tmp_path / "edge")
+    write_export(d, edge_problems())
+    out = str(tmp_path / "edge.jsonl")
+    profile = "mid" if solver in NOT_SOLVED_AT_HIGH else "high"
+    cli.run(d, [solver], [profile], out)
+    with open(out) as fh:
+        rows = {r["problem"]: r for r in map(strict_loads, fh)}
+    for prob in edge_problems():
+        r = rows[prob.name]
+        if (solver, prob.name) in EDGE_NOT_SOLVED:
+            assert r["status"] == "numerical_error", r["message"]
+            continue
+        assert r["status"] == "solved", (prob.name, r["message"])
+        assert dual_residual(prob, r) < DUAL_TOL.get(solver, 1e-6) * 10, (prob.name, r)
