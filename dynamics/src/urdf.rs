@@ -35,6 +35,11 @@
 //!   `Model::with_contact_point`.
 //!
 //! The XML is read with quick-xml into a small element tree (the private `xml` module).
+//!
+//! Checked against Pinocchio 4.1 (`dynamics/tests/pinocchio.rs`, reference data from
+//! `dynamics/fixtures/pinocchio/`): on all 68 valid URDFs of example-robot-data 6.0 the mass
+//! matrix, nonlinear effects, RNEA, A_G, b_G and COM agree to 1e-10 relative (about 1e-15 in
+//! practice); `ur3.urdf`, which holds no link, is rejected by both.
 
 mod xml;
 
