@@ -815,7 +815,7 @@ class Qpmad(Adapter):
         Aub = np.concatenate(up) if up else None
         lb = prep.lb_full.copy() if prep.has_bounds else None
         ub = prep.ub_full.copy() if prep.has_bounds else None
-        H = np.asfortranarray(prep.dense("P"), dtype=np.float64)  # factorised in place
+        H = np.array(prep.dense("P"), dtype=np.float64, order="F", copy=True)  # factorised in place
         x = np.zeros(n)
         params = pyqpmad.SolverParameters()
         for key, value in opts.items():

@@ -493,3 +493,75 @@ def test_edge_shapes(solver, tmp_path):
             continue
         assert r["status"] == "solved", (prob.name, r["message"])
         assert dual_residual(prob, r) < DUAL_TOL.get(solver, 1e-6) * 10, (prob.name, r)
+
+
+# --- the own-API adapters agree with qpsolvers' wrappers ---------------------
+OWN_API = {  # adapter -> (qpsolvers name, keyword arguments for solve_problem)
+    "py-piqp": ("piqp", {"backend": "sparse"}),
+    "py-piqp-dense": ("piqp", {"backend": "dense"}),
+    "py-proxqp": ("proxqp", {"backend": "dense"}),
+    "py-proxqp-sparse": ("proxqp", {"backend": "sparse"}),
+    "py-daqp": ("daqp", {}),
+    "py-quadprog": ("quadprog", {}),
+    "py-qpalm": ("qpalm", {}),
+    "py-highs": ("highs", {}),
+    "py-osqp": ("osqp", {}),
+    "py-clarabel": ("clarabel", {}),
+    "py-scs": ("scs", {}),
+    "py-qpmad": ("pyqpmad", {}),
+}
+
+
+@pytest.mark.parametrize("solver", list(OWN_API))
+def test_matches_qpsolvers(solver, all_lines):
+    if solver not in INSTALLED:
+        pytest.skip(ADAPTERS[solver].unavailable())
+    import warnings
+
+    import qpsolvers
+    import scipy.sparse as spa
+
+    lines, _ = all_lines
+    name, extra = OWN_API[solver]
+    prep = Prepared(problems()[0])
+    dense = ADAPTERS[solver].backend == "dense"
+    # C order: qpsolvers 4.13's pyqpmad wrapper factorises an F-ordered P in
+    # place (np.asfortranarray does not copy it) and then computes y from the
+    # Cholesky factor, so with scipy's toarray() (F order) its y is wrong.
+    conv = (lambda M: np.ascontiguousarray(M.toarray())) if dense else spa.csc_matrix
+    # the problem as qpbenchmark hands it over: h = +inf rows dropped, ±inf bounds kept
+    qp = qpsolvers.Problem(conv(prep.P), prep.q, conv(prep.G), prep.h, conv(prep.A), prep.b,
+                           prep.lb_full, prep.ub_full)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        sol = qpsolvers.solve_problem(qp, solver=name, **extra,
+                                      **solver_settings(name, "high", 60.0))
+    assert sol.found
+    ours = lines[("kkt", solver, "high")]
+    tol = 1e-6
+    assert np.allclose(ours["x"], sol.x, atol=tol)
+    assert np.allclose(ours["y"], sol.y, atol=tol * 10)
+    assert np.allclose(ours["z"][:2], sol.z, atol=tol * 10)
+    assert np.allclose(ours["z_box"], sol.z_box, atol=tol * 10)
+
+
+@pytest.mark.parametrize("solver", [s for s in ADAPTERS if s not in ("py-qpax", "py-jaxopt-osqp")])
+def test_inputs_not_modified(solver):
+    """The prepared arrays are shared by all solvers and repeats: none may write to them."""
+    if solver not in INSTALLED:
+        pytest.skip(ADAPTERS[solver].unavailable())
+    prep = Prepared(problems()[0])
+    keys = ("P", "G", "A")
+    for key in keys:
+        prep.dense(key)
+    dense = {k: prep.dense(k).copy() for k in keys}
+    sparse = {k: getattr(prep, k).toarray() for k in keys}
+    vecs = {k: getattr(prep, k).copy() for k in ("q", "h", "b", "lb_full", "ub_full")}
+    adapter = ADAPTERS[solver]
+    for _ in range(2):
+        adapter.run(prep, solver_settings(adapter.qpsolvers_name, "high", 10.0), 10.0)
+    for k in keys:
+        assert np.array_equal(dense[k], prep.dense(k)), k
+        assert np.array_equal(sparse[k], getattr(prep, k).toarray()), k
+    for k, v in vecs.items():
+        assert np.array_equal(v, getattr(prep, k)), k
