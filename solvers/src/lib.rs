@@ -21,6 +21,7 @@ mod active_set;
 mod admm;
 mod clarabel_adapter;
 mod csc;
+mod dual_active_set;
 pub mod hqp;
 mod ipm;
 mod kkt_pattern;
@@ -43,6 +44,7 @@ pub use active_set::{
 pub use admm::{AdmmSettings, AdmmSolver};
 pub use clarabel_adapter::ClarabelSolver;
 pub use csc::CscMatrix;
+pub use dual_active_set::{DualActiveSetSettings, DualActiveSetSolver};
 pub use ipm::{DrIpm, IpmSettings, IpmStart};
 pub use matfile::{MatArray, MatError, MatFile};
 pub use metrics::{compute_metrics, Metrics, MetricsWork, ToleranceProfile};
@@ -54,13 +56,21 @@ pub use solution::{Solution, SolverOutput, Status};
 pub use solver::{solve_once, Runner, Solver, SolverError, WarmStart};
 
 /// Names of the solvers [`solver_by_name`] knows, in report order.
-pub const SOLVER_NAMES: &[&str] = &["dr-ipm", "active-set", "admm", "clarabel", "osqp"];
+pub const SOLVER_NAMES: &[&str] = &[
+    "dr-ipm",
+    "active-set",
+    "active-set-dual",
+    "admm",
+    "clarabel",
+    "osqp",
+];
 
 /// A solver with its default settings, by name.
 pub fn solver_by_name(name: &str) -> Result<Box<dyn Solver>, SolverError> {
     match name {
         "dr-ipm" => Ok(Box::new(DrIpm::default())),
         "active-set" => Ok(Box::new(ActiveSetSolver::default())),
+        "active-set-dual" => Ok(Box::new(DualActiveSetSolver::default())),
         "admm" => Ok(Box::new(AdmmSolver::default())),
         "clarabel" => Ok(Box::new(ClarabelSolver::default())),
         "osqp" => Ok(Box::new(OsqpSolver::default())),

@@ -296,6 +296,8 @@ fn a_sequence_with_one_pattern_reuses_the_setup() {
                     < 1e-4 * (1.0 + cold.metrics.objective.abs())
             );
         }
+        // One setup for the whole sequence: every later problem was an update.
+        assert_eq!(runner.setups(), 1, "{name}");
     }
 }
 

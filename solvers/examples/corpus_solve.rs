@@ -1,0 +1,106 @@
+//! Solves corpus instances (their JSON files) with solvers of this crate, repeatedly, and
+//! prints the fastest setup + solve, the status and the metrics: a profiling harness that
+//! needs nothing but this crate (`perf record cargo run --release --example corpus_solve`).
+//!
+//! ```text
+//! cargo run --release -p hqp-solvers --example corpus_solve -- \
+//!     --solvers dr-ipm,active-set-dual --tol mid --repeat 20 FILE.json [FILE.json …]
+//! ```
+
+use std::time::Duration;
+
+use solvers::hqp::{Hqp, HqpCascade};
+use solvers::{solver_by_name, Qp, Runner, Settings, ToleranceProfile};
+
+fn main() {
+    let mut solvers = vec!["dr-ipm".to_string()];
+    let mut tol = ToleranceProfile::Mid;
+    let mut repeat = 1;
+    let mut files = Vec::new();
+    let mut args = std::env::args().skip(1);
+    while let Some(a) = args.next() {
+        match a.as_str() {
+            "--solvers" => {
+                solvers = args
+                    .next()
+                    .expect("--solvers needs a list")
+                    .split(',')
+                    .map(str::to_string)
+                    .collect()
+            }
+            "--tol" => {
+                tol = ToleranceProfile::from_name(&args.next().expect("--tol needs a name"))
+                    .expect("a tolerance profile")
+            }
+            "--repeat" => {
+                repeat = args
+                    .next()
+                    .and_then(|v| v.parse().ok())
+                    .expect("--repeat needs a count")
+            }
+            _ => files.push(a),
+        }
+    }
+    for f in &files {
+        let text = std::fs::read_to_string(f).expect("readable file");
+        let v: serde_json::Value = serde_json::from_str(&text).expect("JSON");
+        let problem = &v["instance"]["problem"];
+        let name = v["instance"]["id"].as_str().unwrap_or(f).to_string();
+        for s in &solvers {
+            let settings = Settings::for_profile(tol);
+            if let Some(qp) = problem.get("qp") {
+                let qp: Qp = serde_json::from_value(qp.clone()).expect("a QP");
+                let mut best = Duration::MAX;
+                let mut last = None;
+                for _ in 0..repeat {
+                    let mut r = Runner::new(solver_by_name(s).expect("a solver"), settings.clone());
+                    let sol = r.solve(&qp, None).expect("setup");
+                    best = best.min(sol.setup_time + sol.solve_time);
+                    last = Some(sol);
+                }
+                let sol = last.expect("one run");
+                println!(
+                    "{name:40} {s:16} {:16} ok {:5} it {:4} {:9.1} µs  p {:.1e} d {:.1e} g {:.1e} {}",
+                    sol.status.name(),
+                    tol.success(sol.status, &sol.metrics),
+                    sol.iterations,
+                    best.as_secs_f64() * 1e6,
+                    sol.metrics.primal_residual,
+                    sol.metrics.dual_residual,
+                    sol.metrics.duality_gap,
+                    sol.message.unwrap_or_default()
+                );
+            } else if let Some(h) = problem.get("hqp") {
+                let hqp: Hqp = serde_json::from_value(h.clone()).expect("an HQP");
+                let mut best = Duration::MAX;
+                let mut last = None;
+                for _ in 0..repeat {
+                    let mut c = HqpCascade::new(s, settings.clone()).expect("a solver");
+                    let sol = c.solve(&hqp);
+                    best = best.min(sol.solver_time);
+                    last = Some(sol);
+                }
+                let sol = last.expect("one run");
+                let levels: Vec<String> = sol
+                    .levels
+                    .iter()
+                    .map(|l| {
+                        format!(
+                            "{}:{}/{}it/{:.0}µs",
+                            l.name,
+                            l.status.name(),
+                            l.iterations,
+                            (l.setup_time + l.solve_time).as_secs_f64() * 1e6
+                        )
+                    })
+                    .collect();
+                println!(
+                    "{name:40} {s:16} {:16} {:9.1} µs  {}",
+                    sol.status.name(),
+                    best.as_secs_f64() * 1e6,
+                    levels.join(" ")
+                );
+            }
+        }
+    }
+}

@@ -1,0 +1,714 @@
+//! The factorisation of Goldfarb and Idnani (1983) in the space of the free variables.
+//!
+//! The variables are split into the free ones F and the ones fixed at an active bound B
+//! (eliminated: they are never part of the factorisation, see the module doc of
+//! [`super`]). With H_FF = L Lᵀ the Cholesky factor of the Hessian on F and N the normals of
+//! the q constraints of the working set restricted to F,
+//!
+//! ```text
+//! L⁻¹ N = Q [R; 0],   J = L⁻ᵀ Q = [J₁ J₂]   (J₁: q columns)
+//! ```
+//!
+//! so that H_FF⁻¹ = J Jᵀ, the primal step towards a new constraint n is z = J₂ J₂ᵀ n and the
+//! change of the working set's multipliers r = R⁻¹ J₁ᵀ n. Every change is an O(|F|²) update:
+//! adding a constraint (Givens rotations of the columns of J₂), dropping one (rotations that
+//! restore R's triangle), and freeing an eliminated variable (a new row of L, a new column of
+//! J, and the new row of L⁻¹N rotated into R). All matrices are dense, column-major, with a
+//! leading dimension of n (the capacity), allocated once.
+
+use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
+use faer::linalg::cholesky::llt::factor::{
+    cholesky_in_place, cholesky_in_place_scratch, LltParams, LltRegularization,
+};
+use faer::linalg::householder::{
+    apply_block_householder_sequence_on_the_right_in_place_scratch,
+    apply_block_householder_sequence_on_the_right_in_place_with_conj,
+};
+use faer::linalg::qr::col_pivoting::factor::{
+    qr_in_place as col_piv_qr_in_place, qr_in_place_scratch as col_piv_qr_in_place_scratch,
+    ColPivQrParams,
+};
+use faer::linalg::triangular_inverse::invert_lower_triangular;
+use faer::linalg::triangular_solve::solve_lower_triangular_in_place;
+use faer::{Conj, MatMut, MatRef, Par, Spec};
+
+/// Dense Goldfarb–Idnani factors over the free variables.
+pub(crate) struct Factor {
+    /// Capacity (number of variables of the problem).
+    cap: usize,
+    /// Free variables, by position.
+    pub free: Vec<usize>,
+    /// Position of each variable in `free` (`usize::MAX` when fixed).
+    pub pos: Vec<usize>,
+    /// Cholesky factor L of H_FF (lower, column-major, ld = cap).
+    l: Vec<f64>,
+    /// J = L⁻ᵀ Q (|F| × |F|, column-major, ld = cap).
+    j: Vec<f64>,
+    /// R (q × q upper triangular, column-major, ld = cap).
+    r: Vec<f64>,
+    /// Size of the working set.
+    pub q: usize,
+    /// Scratch.
+    tmp: Vec<f64>,
+    tmp2: Vec<f64>,
+    /// faer's scratch (Cholesky, QR, Householder products).
+    mem: MemBuffer,
+    /// Householder factors of the block QR (block × cap) and its block size.
+    hh: Vec<f64>,
+    block: usize,
+    /// Column permutation of the QR and its inverse.
+    perm: Vec<usize>,
+}
+
+const NONE: usize = usize::MAX;
+
+/// Block size of the Householder factors.
+const BLOCK: usize = 16;
+
+/// Why the factorisation could not be built.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum FactorError {
+    /// A pivot of the Cholesky factorisation was not positive.
+    NotPositiveDefinite,
+}
+
+impl Factor {
+    /// Buffers for `n` variables and up to `max_rows` constraints added in one block.
+    pub fn new(n: usize, max_rows: usize) -> Self {
+        let kmax = max_rows.max(n) + 1;
+        Self {
+            cap: n,
+            free: Vec::with_capacity(n),
+            pos: vec![NONE; n],
+            l: vec![0.0; n * n],
+            j: vec![0.0; n * n],
+            r: vec![0.0; n * n],
+            q: 0,
+            tmp: vec![0.0; kmax],
+            tmp2: vec![0.0; n + 1],
+            mem: MemBuffer::new(StackReq::any_of(&[
+                cholesky_in_place_scratch::<f64>(n, Par::Seq, Spec::<LltParams, f64>::default()),
+                col_piv_qr_in_place_scratch::<usize, f64>(
+                    n,
+                    kmax,
+                    BLOCK,
+                    Par::Seq,
+                    Spec::<ColPivQrParams, f64>::default(),
+                ),
+                apply_block_householder_sequence_on_the_right_in_place_scratch::<f64>(n, BLOCK, n),
+            ])),
+            hh: vec![0.0; BLOCK * n.max(1)],
+            block: BLOCK,
+            perm: vec![0; 2 * kmax],
+        }
+    }
+
+    /// Number of free variables.
+    pub fn nf(&self) -> usize {
+        self.free.len()
+    }
+
+    #[inline]
+    fn jc(&self, col: usize) -> &[f64] {
+        &self.j[col * self.cap..col * self.cap + self.free.len()]
+    }
+
+    /// J[row, col].
+    #[inline]
+    pub fn j_at(&self, row: usize, col: usize) -> f64 {
+        self.j[col * self.cap + row]
+    }
+
+    /// R[row, col].
+    #[inline]
+    pub fn r_at(&self, row: usize, col: usize) -> f64 {
+        self.r[col * self.cap + row]
+    }
+
+    /// Factors the Hessian on the free variables `free` (the working set empty): H_FF = L Lᵀ
+    /// with `h(i, j)` the Hessian's entry for variables i and j, J = L⁻ᵀ. With `diagonal`
+    /// (H_FF known to be diagonal) L and J are written directly; otherwise faer's blocked
+    /// Cholesky factorisation and triangular inverse do the work.
+    pub fn reset(
+        &mut self,
+        free: &[usize],
+        diagonal: bool,
+        h: impl Fn(usize, usize) -> f64,
+    ) -> Result<(), FactorError> {
+        let cap = self.cap;
+        for &v in &self.free {
+            self.pos[v] = NONE;
+        }
+        self.free.clear();
+        self.free.extend_from_slice(free);
+        for (k, &v) in free.iter().enumerate() {
+            self.pos[v] = k;
+        }
+        let nf = free.len();
+        self.q = 0;
+        for c in 0..nf {
+            self.l[c * cap..c * cap + nf]
+                .iter_mut()
+                .for_each(|v| *v = 0.0);
+            self.j[c * cap..c * cap + nf]
+                .iter_mut()
+                .for_each(|v| *v = 0.0);
+        }
+        if diagonal {
+            for c in 0..nf {
+                let d = h(free[c], free[c]);
+                if !positive(d) {
+                    return Err(FactorError::NotPositiveDefinite);
+                }
+                let s = d.sqrt();
+                self.l[c * cap + c] = s;
+                self.j[c * cap + c] = 1.0 / s;
+            }
+            return Ok(());
+        }
+        for c in 0..nf {
+            for rr in c..nf {
+                self.l[c * cap + rr] = h(free[rr], free[c]);
+            }
+        }
+        if nf == 0 {
+            return Ok(());
+        }
+        let stride = cap as isize;
+        let ok = cholesky_in_place(
+            MatMut::from_column_major_slice_with_stride_mut(&mut self.l, nf, nf, cap),
+            LltRegularization::default(),
+            Par::Seq,
+            MemStack::new(&mut self.mem),
+            Spec::<LltParams, f64>::default(),
+        )
+        .is_ok();
+        let _ = stride;
+        if !ok || (0..nf).any(|c| !positive(self.l[c * cap + c]))
+        {
+            return Err(FactorError::NotPositiveDefinite);
+        }
+        // J = L⁻ᵀ: L⁻¹ (lower) into J's block, then transposed in place.
+        invert_lower_triangular(
+            MatMut::from_column_major_slice_with_stride_mut(&mut self.j, nf, nf, cap),
+            MatRef::from_column_major_slice_with_stride(&self.l, nf, nf, cap),
+            Par::Seq,
+        );
+        for c in 0..nf {
+            for rr in c + 1..nf {
+                self.j[rr * cap + c] = self.j[c * cap + rr];
+                self.j[c * cap + rr] = 0.0;
+            }
+        }
+        Ok(())
+    }
+
+    /// L⁻¹ applied to the nf × k block `m` (column-major, leading dimension nf) in place.
+    pub fn solve_l_block(&self, m: &mut [f64], k: usize) {
+        let nf = self.nf();
+        if nf == 0 || k == 0 {
+            return;
+        }
+        solve_lower_triangular_in_place(
+            MatRef::from_column_major_slice_with_stride(&self.l, nf, nf, self.cap),
+            MatMut::from_column_major_slice_mut(&mut m[..nf * k], nf, k),
+            Par::Seq,
+        );
+    }
+
+    /// Adds k constraints at once to an empty working set, by a Householder QR with column
+    /// pivoting of `m` = L⁻¹N_F (nf × k, column-major with leading dimension nf, destroyed).
+    /// Columns whose residual after the ones before is below `dep_tol` times their norm are
+    /// dependent and left out. Writes into `kept` the indices (into the k columns) of the
+    /// constraints now in the working set, in their order, and returns how many.
+    pub fn add_block(
+        &mut self,
+        m: &mut [f64],
+        k: usize,
+        dep_tol: f64,
+        kept: &mut [usize],
+    ) -> usize {
+        let nf = self.nf();
+        let cap = self.cap;
+        debug_assert_eq!(self.q, 0);
+        if k == 0 || nf == 0 {
+            return 0;
+        }
+        let size = nf.min(k);
+        // Column norms before the factorisation (for the dependency test).
+        for c in 0..k {
+            self.tmp[c] = m[c * nf..(c + 1) * nf]
+                .iter()
+                .map(|v| v * v)
+                .sum::<f64>()
+                .sqrt();
+        }
+        let bs = self.block;
+        let half = self.perm.len() / 2;
+        let (perm, perm_inv) = self.perm.split_at_mut(half);
+        {
+            let a = MatMut::from_column_major_slice_mut(&mut m[..nf * k], nf, k);
+            let h = MatMut::from_column_major_slice_with_stride_mut(
+                &mut self.hh,
+                bs.min(size),
+                size,
+                bs,
+            );
+            col_piv_qr_in_place(
+                a,
+                h,
+                &mut perm[..k],
+                &mut perm_inv[..k],
+                Par::Seq,
+                MemStack::new(&mut self.mem),
+                Spec::<ColPivQrParams, f64>::default(),
+            );
+        }
+        // Rank: the pivoted columns with a residual above dep_tol · their norm.
+        let mut rank = 0;
+        while rank < size {
+            let rii = m[rank * nf + rank].abs();
+            let norm = self.tmp[perm[rank]];
+            if rii.is_nan() || rii <= dep_tol * norm.max(1e-300) {
+                break;
+            }
+            rank += 1;
+        }
+        // J ← J Q (J = L⁻ᵀ before), applying the Householder sequence from the right.
+        {
+            let basis = MatRef::from_column_major_slice(&m[..nf * k], nf, k);
+            let h = MatRef::from_column_major_slice_with_stride(&self.hh, bs.min(size), size, bs);
+            let j = MatMut::from_column_major_slice_with_stride_mut(&mut self.j, nf, nf, cap);
+            apply_block_householder_sequence_on_the_right_in_place_with_conj(
+                basis.subcols(0, size),
+                h,
+                Conj::No,
+                j,
+                Par::Seq,
+                MemStack::new(&mut self.mem),
+            );
+        }
+        // R: the leading rank × rank block, with a positive diagonal (J's columns flipped
+        // where a row of R is).
+        for c in 0..rank {
+            for i in 0..=c {
+                self.r[c * cap + i] = m[c * nf + i];
+            }
+        }
+        for i in 0..rank {
+            if self.r[i * cap + i] < 0.0 {
+                for c in i..rank {
+                    self.r[c * cap + i] = -self.r[c * cap + i];
+                }
+                for v in &mut self.j[i * cap..i * cap + nf] {
+                    *v = -*v;
+                }
+            }
+        }
+        for (o, &p) in kept.iter_mut().zip(&perm[..rank]) {
+            *o = p;
+        }
+        self.q = rank;
+        rank
+    }
+
+    /// d = Jᵀ n for a normal given by its entries on the variables (`entries(f)` calls f(v, nᵥ)
+    /// for each nonzero); entries on fixed variables are skipped.
+    pub fn jt_times(&mut self, entries: impl Fn(&mut dyn FnMut(usize, f64)), d: &mut [f64]) {
+        let nf = self.nf();
+        d[..nf].iter_mut().for_each(|v| *v = 0.0);
+        // The normal on the free variables, dense (positions), and its number of entries.
+        let mut count = 0;
+        let dense = &mut self.tmp;
+        dense[..nf].iter_mut().for_each(|v| *v = 0.0);
+        let pos = &self.pos;
+        entries(&mut |v, val| {
+            let p = pos[v];
+            if p != NONE {
+                dense[p] += val;
+                count += 1;
+            }
+        });
+        if count * 8 >= nf {
+            // Column dot products (contiguous).
+            for c in 0..nf {
+                let col = &self.j[c * self.cap..c * self.cap + nf];
+                d[c] = col.iter().zip(&dense[..nf]).map(|(a, b)| a * b).sum();
+            }
+        } else {
+            // Few entries: rows of J (strided).
+            for p in 0..nf {
+                let val = dense[p];
+                if val != 0.0 {
+                    for c in 0..nf {
+                        d[c] += val * self.j[c * self.cap + p];
+                    }
+                }
+            }
+        }
+    }
+
+    /// z = J₂ d₂ (the primal step direction on the free variables).
+    pub fn step_direction(&self, d: &[f64], z: &mut [f64]) {
+        let nf = self.nf();
+        z[..nf].iter_mut().for_each(|v| *v = 0.0);
+        for c in self.q..nf {
+            let dc = d[c];
+            if dc != 0.0 {
+                for (zi, ji) in z[..nf].iter_mut().zip(self.jc(c)) {
+                    *zi += dc * ji;
+                }
+            }
+        }
+    }
+
+    /// r = R⁻¹ d₁ (the change of the working set's multipliers).
+    pub fn dual_direction(&self, d: &[f64], r: &mut [f64]) {
+        let q = self.q;
+        for i in (0..q).rev() {
+            let mut s = d[i];
+            for k in i + 1..q {
+                s -= self.r_at(i, k) * r[k];
+            }
+            r[i] = s / self.r_at(i, i);
+        }
+    }
+
+    /// ‖d₂‖: zero when the normal lies in the span of the working set (in H's metric).
+    pub fn inactive_norm(&self, d: &[f64]) -> f64 {
+        d[self.q..self.nf()]
+            .iter()
+            .map(|v| v * v)
+            .sum::<f64>()
+            .sqrt()
+    }
+
+    /// Adds the constraint whose d = Jᵀn is `d` to the working set: rotates d₂ into its first
+    /// entry (and J₂'s columns with it) and appends [d₁; ‖d₂‖] as R's new column. `d` is
+    /// destroyed.
+    pub fn add(&mut self, d: &mut [f64]) {
+        let nf = self.nf();
+        let q = self.q;
+        let cap = self.cap;
+        for k in (q + 1..nf).rev() {
+            let (a, b) = (d[k - 1], d[k]);
+            if b == 0.0 {
+                continue;
+            }
+            let (c, s, rho) = givens(a, b);
+            d[k - 1] = rho;
+            d[k] = 0.0;
+            rotate_columns(&mut self.j, cap, nf, k - 1, k, c, s);
+        }
+        if q < nf && d[q] < 0.0 {
+            d[q] = -d[q];
+            for v in &mut self.j[q * cap..q * cap + nf] {
+                *v = -*v;
+            }
+        }
+        for i in 0..=q.min(nf.saturating_sub(1)) {
+            self.r[q * cap + i] = d[i];
+        }
+        self.q += 1;
+    }
+
+    /// Removes the working-set constraint at position `l` (R's column l), restoring R's
+    /// triangle by rotations applied to J's columns too.
+    pub fn drop(&mut self, l: usize) {
+        let q = self.q;
+        let cap = self.cap;
+        let nf = self.nf();
+        // Shift R's columns l+1.. left by one.
+        for c in l..q - 1 {
+            for i in 0..=c + 1 {
+                self.r[c * cap + i] = self.r[(c + 1) * cap + i];
+            }
+        }
+        // R is now upper Hessenberg in columns l..q−1: rotate rows (k, k+1).
+        for k in l..q - 1 {
+            let (a, b) = (self.r[k * cap + k], self.r[k * cap + k + 1]);
+            if b != 0.0 {
+                let (c, s, rho) = givens(a, b);
+                self.r[k * cap + k] = rho;
+                self.r[k * cap + k + 1] = 0.0;
+                for cc in k + 1..q - 1 {
+                    let (x, y) = (self.r[cc * cap + k], self.r[cc * cap + k + 1]);
+                    self.r[cc * cap + k] = c * x + s * y;
+                    self.r[cc * cap + k + 1] = -s * x + c * y;
+                }
+                rotate_columns(&mut self.j, cap, nf, k, k + 1, c, s);
+            }
+            if self.r[k * cap + k] < 0.0 {
+                for cc in k..q - 1 {
+                    self.r[cc * cap + k] = -self.r[cc * cap + k];
+                }
+                for v in &mut self.j[k * cap..k * cap + nf] {
+                    *v = -*v;
+                }
+            }
+        }
+        for i in 0..q {
+            self.r[(q - 1) * cap + i] = 0.0;
+        }
+        self.q -= 1;
+    }
+
+    /// Frees the fixed variable `v`: appends it to F. `h_col(u)` is the Hessian entry (u, v),
+    /// `h_vv` its diagonal, and `row(k)` the coefficient of v in the working set's k-th
+    /// normal. Returns false (and changes nothing) when the enlarged H_FF is not positive
+    /// definite.
+    pub fn free_variable(
+        &mut self,
+        v: usize,
+        h_col: impl Fn(usize) -> f64,
+        h_vv: f64,
+        row: impl Fn(usize) -> f64,
+    ) -> bool {
+        let nf = self.nf();
+        let cap = self.cap;
+        let q = self.q;
+        // hv = H_F,v into tmp2; w = L⁻¹ hv (forward substitution, column-oriented) into tmp.
+        let mut coupled = false;
+        for (k, &u) in self.free.iter().enumerate() {
+            let hv = h_col(u);
+            coupled |= hv != 0.0;
+            self.tmp2[k] = hv;
+        }
+        self.tmp[..nf].copy_from_slice(&self.tmp2[..nf]);
+        if coupled {
+            for k in 0..nf {
+                let wk = self.tmp[k] / self.l[k * cap + k];
+                self.tmp[k] = wk;
+                if wk != 0.0 {
+                    let col = &self.l[k * cap + k + 1..k * cap + nf];
+                    for (o, &lv) in self.tmp[k + 1..nf].iter_mut().zip(col) {
+                        *o -= lv * wk;
+                    }
+                }
+            }
+        }
+        let ww: f64 = self.tmp[..nf].iter().map(|x| x * x).sum();
+        let d = h_vv - ww;
+        if !positive(d) {
+            return false;
+        }
+        let lam = d.sqrt();
+        // New row of L: (wᵀ, λ).
+        for k in 0..nf {
+            self.l[k * cap + nf] = self.tmp[k];
+        }
+        self.l[nf * cap + nf] = lam;
+        // ρ = (c − (J₁ᵀ H_F,v)ᵀ R) / λ, with c the normals' coefficients of v.
+        // t = J₁ᵀ H_F,v.
+        // t = J₁ᵀ H_F,v into tmp (w is kept in L's new row); zero when v is uncoupled.
+        for k in 0..q {
+            self.tmp[k] = if coupled {
+                let col = &self.j[k * cap..k * cap + nf];
+                col.iter().zip(&self.tmp2[..nf]).map(|(a, b)| a * b).sum()
+            } else {
+                0.0
+            };
+        }
+        // ρ_k = (row(k) − Σ_i t_i R[i,k]) / λ, stored in tmp2[0..q].
+        for k in 0..q {
+            let mut s = row(k);
+            for i in 0..=k {
+                s -= self.tmp[i] * self.r_at(i, k);
+            }
+            self.tmp2[k] = s / lam;
+        }
+        // New column of J: [−L⁻ᵀ w / λ; 1/λ] — L⁻ᵀ w by back substitution with the old L.
+        // w is L's new row.
+        {
+            let col = nf * cap;
+            for i in 0..nf {
+                self.j[col + i] = self.l[i * cap + nf];
+            }
+            if coupled {
+                for i in (0..nf).rev() {
+                    let mut s = self.j[col + i];
+                    for k in i + 1..nf {
+                        s -= self.l[i * cap + k] * self.j[col + k];
+                    }
+                    self.j[col + i] = s / self.l[i * cap + i];
+                }
+                for i in 0..nf {
+                    self.j[col + i] = -self.j[col + i] / lam;
+                }
+            }
+            self.j[col + nf] = 1.0 / lam;
+            // The new variable's row is zero in the other columns.
+            for c in 0..nf {
+                self.j[c * cap + nf] = 0.0;
+            }
+        }
+        self.pos[v] = nf;
+        self.free.push(v);
+        let nf1 = nf + 1;
+        // Rotate the new row ρ (at the bottom, below R's zero block) into R: rotations of
+        // (row k of R, ρ) zeroing ρ_k, applied to J's columns k and nf.
+        for k in 0..q {
+            let (a, b) = (self.r_at(k, k), self.tmp2[k]);
+            if b == 0.0 {
+                continue;
+            }
+            let (c, s, h) = givens(a, b);
+            self.r[k * cap + k] = h;
+            self.tmp2[k] = 0.0;
+            for cc in k + 1..q {
+                let (x, y) = (self.r[cc * cap + k], self.tmp2[cc]);
+                self.r[cc * cap + k] = c * x + s * y;
+                self.tmp2[cc] = -s * x + c * y;
+            }
+            rotate_columns(&mut self.j, cap, nf1, k, nf, c, s);
+        }
+        // Keep J's column order [J₁ | J₂]: the new column (index nf) is inactive already.
+        true
+    }
+}
+
+/// Whether `v` is a positive finite number (false for NaN).
+#[inline]
+fn positive(v: f64) -> bool {
+    v > 0.0 && v.is_finite()
+}
+
+/// A Givens rotation (c, s) with [c s; −s c] [a; b] = [ρ; 0], ρ = hypot(a, b) ≥ 0.
+#[inline]
+fn givens(a: f64, b: f64) -> (f64, f64, f64) {
+    // sqrt(a² + b²) without hypot's care for overflow: the scaled problems stay far from it.
+    let rho = (a * a + b * b).sqrt();
+    if rho == 0.0 {
+        (1.0, 0.0, 0.0)
+    } else {
+        (a / rho, b / rho, rho)
+    }
+}
+
+/// Columns (x, y) ← (c x + s y, −s x + c y) of a column-major matrix.
+#[inline]
+fn rotate_columns(m: &mut [f64], ld: usize, rows: usize, i: usize, k: usize, c: f64, s: f64) {
+    debug_assert!(i != k);
+    let (lo, hi) = if i < k { (i, k) } else { (k, i) };
+    let (a, b) = m.split_at_mut(hi * ld);
+    let (ci, ck) = if i < k {
+        (&mut a[lo * ld..lo * ld + rows], &mut b[..rows])
+    } else {
+        (&mut b[..rows], &mut a[lo * ld..lo * ld + rows])
+    };
+    for (x, y) in ci.iter_mut().zip(ck.iter_mut()) {
+        let (xv, yv) = (*x, *y);
+        *x = c * xv + s * yv;
+        *y = -s * xv + c * yv;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn spd(n: usize) -> Vec<f64> {
+        // H = BᵀB + I with a fixed B.
+        let b: Vec<f64> = (0..n * n)
+            .map(|k| ((k * 7 + 3) % 11) as f64 / 5.0 - 1.0)
+            .collect();
+        let mut h = vec![0.0; n * n];
+        for i in 0..n {
+            for j in 0..n {
+                let mut s = if i == j { 1.0 } else { 0.0 };
+                for k in 0..n {
+                    s += b[k * n + i] * b[k * n + j];
+                }
+                h[j * n + i] = s;
+            }
+        }
+        h
+    }
+
+    /// Checks H_FF⁻¹ = J Jᵀ and J₁ᵀ N_F = R for the normals `normals` (dense, by variable).
+    fn check(f: &Factor, h: &[f64], n: usize, normals: &[Vec<f64>]) {
+        let nf = f.nf();
+        // (J Jᵀ) H_FF = I.
+        for a in 0..nf {
+            for b in 0..nf {
+                let mut s = 0.0;
+                for c in 0..nf {
+                    let jjt: f64 = (0..nf).map(|k| f.j_at(a, k) * f.j_at(c, k)).sum();
+                    s += jjt * h[f.free[b] * n + f.free[c]];
+                }
+                let want = if a == b { 1.0 } else { 0.0 };
+                assert!((s - want).abs() < 1e-9, "JJᵀH at ({a}, {b}) = {s}");
+            }
+        }
+        for (k, nk) in normals.iter().enumerate() {
+            for row in 0..nf {
+                let s: f64 = (0..nf).map(|p| f.j_at(p, row) * nk[f.free[p]]).sum();
+                let want = if row <= k { f.r_at(row, k) } else { 0.0 };
+                assert!(
+                    (s - want).abs() < 1e-9,
+                    "J₁ᵀN at ({row}, {k}) = {s}, want {want}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn adding_dropping_and_freeing_keep_the_factorisation_exact() {
+        let n = 6;
+        let h = spd(n);
+        let mut f = Factor::new(n, 3);
+        f.reset(&[0, 1, 2, 3], false, |i, j| h[j * n + i]).unwrap();
+        let normals = vec![
+            vec![1.0, 2.0, 0.0, -1.0, 0.5, 0.0],
+            vec![0.0, 1.0, 1.0, 1.0, 0.0, -2.0],
+            vec![3.0, 0.0, -1.0, 0.0, 1.0, 1.0],
+        ];
+        let mut d = vec![0.0; n + 1];
+        for nk in &normals {
+            f.jt_times(
+                |g: &mut dyn FnMut(usize, f64)| {
+                    for (v, &a) in nk.iter().enumerate() {
+                        if a != 0.0 {
+                            g(v, a);
+                        }
+                    }
+                },
+                &mut d,
+            );
+            f.add(&mut d);
+        }
+        check(&f, &h, n, &normals);
+        let hcopy = h.clone();
+        let ok = f.free_variable(4, |u| hcopy[4 * n + u], hcopy[4 * n + 4], |k| normals[k][4]);
+        assert!(ok);
+        check(&f, &h, n, &normals);
+        // The same three constraints in one block (after freeing 4): the same span.
+        let mut g = Factor::new(n, 3);
+        g.reset(&[0, 1, 2, 3, 4], false, |i, j| h[j * n + i])
+            .unwrap();
+        let nfg = g.nf();
+        let mut m = vec![0.0; nfg * 4];
+        for (c, nk) in normals.iter().chain([&normals[0]]).enumerate() {
+            for (p, &v) in g.free.clone().iter().enumerate() {
+                m[c * nfg + p] = nk[v];
+            }
+        }
+        g.solve_l_block(&mut m, 4);
+        let mut kept = vec![0; 4];
+        // Four columns, the last a copy of the first: rank 3.
+        let rank = g.add_block(&mut m, 4, 1e-10, &mut kept);
+        assert_eq!(rank, 3);
+        let mut in_order: Vec<Vec<f64>> = kept[..3]
+            .iter()
+            .map(|&c| [&normals[0], &normals[1], &normals[2], &normals[0]][c].clone())
+            .collect();
+        check(&g, &h, n, &in_order);
+        in_order.truncate(3);
+        f.drop(1);
+        let rest = vec![normals[0].clone(), normals[2].clone()];
+        check(&f, &h, n, &rest);
+        let ok = f.free_variable(5, |u| hcopy[5 * n + u], hcopy[5 * n + 5], |k| rest[k][5]);
+        assert!(ok);
+        check(&f, &h, n, &rest);
+    }
+}

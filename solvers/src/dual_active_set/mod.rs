@@ -1,0 +1,1327 @@
+//! `active-set-dual`: the dual active-set method of Goldfarb and Idnani (1983), the method of
+//! quadprog, eiquadprog (TSID) and, in a different factorisation, DAQP.
+//!
+//! Convex QP min ½xᵀHx + qᵀx with constraints written nᵀx ≥ b (equalities nᵀx = b). The
+//! method starts from the unconstrained minimiser, which is dual feasible, and adds violated
+//! constraints one at a time, each step keeping the iterate optimal for the constraints of
+//! the working set (a *dual* feasible point): a full step makes the entering constraint
+//! active; a partial step first drops the working constraint whose multiplier reaches zero.
+//! It ends at the first primal feasible point — the optimum — or with a proof of
+//! infeasibility (a violated constraint whose normal lies in the span of the working set and
+//! nothing left to drop). Equalities enter first and never leave.
+//!
+//! - **Factorisation** ([`factor`]): H = L Lᵀ (dense Cholesky) and L⁻¹N = Q [R; 0] with
+//!   J = L⁻ᵀQ, kept by Givens rotations on every change of the working set (O(n²) each).
+//! - **Bounds natively**: a variable at an active bound is *fixed* — eliminated from the
+//!   factorisation, which then lives on the free variables only — instead of carrying a row
+//!   eᵢ. The multiplier of a fixed bound is read from the gradient; when a partial step drives
+//!   it to zero, the variable is freed by an O(|F|²) update (a new row of L, a new column of
+//!   J). At a cold start every bound violated by the unconstrained minimiser is fixed at
+//!   once (dual feasible by construction when H is diagonal; otherwise bounds with a negative
+//!   multiplier are freed first). Bounds that become active later enter the working set as
+//!   rows. This is what makes the thesis-form wbc-qp cheap: its 256 slack variables sit at
+//!   their bound and never enter the factorisation, which is 98-dimensional, not 354.
+//! - **Semidefinite P**: when the Cholesky factorisation of the scaled P fails, P + εI is
+//!   factorised (ε = [`DualActiveSetSettings::regularization`] times the largest diagonal
+//!   entry) and proximal outer iterations (q ← q − εx_k, the working set kept) remove the
+//!   bias.
+//! - **Hot start**: from a working set — the one read from a warm start's multipliers, or the
+//!   last solve's — factorised directly; constraints with a negative multiplier are dropped
+//!   before the iteration continues (as DAQP and qpOASES start hot).
+//! - **Degeneracy**: the entering constraint is the most violated one (violation over the norm
+//!   of its normal); ties and degenerate steps (partial steps of length zero) switch to
+//!   Bland's least-index rule for both the entering and the leaving constraint until a step
+//!   moves. Redundant equalities (dependent and consistent) are skipped.
+//! - **Accuracy**: the final working set's KKT system is refined ([`DualActiveSetSettings::
+//!   refinement_steps`]) and the point judged by the suite's metrics with the shared relative
+//!   stopping test.
+
+mod factor;
+mod settings;
+
+pub use settings::DualActiveSetSettings;
+
+use std::time::Instant;
+
+use crate::layout::RowLayout;
+use crate::metrics::StopTest;
+use crate::scaling::ScaledQp;
+use crate::{
+    ActiveConstraint, CscMatrix, MetricsWork, Qp, Settings, Solver, SolverError, SolverOutput,
+    Status, WarmStart,
+};
+
+use factor::Factor;
+
+/// A constraint of the scaled problem, written nᵀx ≥ b (or = b).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Con {
+    /// Equality row r: n = σ aᵣ, b = σ bᵣ (σ the side it entered from).
+    Eq(usize),
+    /// Kept row k of G: n = −gₖ, b = −hₖ.
+    Ineq(usize),
+    /// xᵥ ≥ lbᵥ.
+    Lower(usize),
+    /// −xᵥ ≥ −ubᵥ.
+    Upper(usize),
+}
+
+/// How a variable stands.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Var {
+    Free,
+    /// Fixed at its lower bound (eliminated).
+    AtLower,
+    /// Fixed at its upper bound (eliminated).
+    AtUpper,
+    /// lb = ub: always fixed.
+    Fixed,
+}
+
+/// The dual active-set solver.
+pub struct DualActiveSetSolver {
+    settings: DualActiveSetSettings,
+    common: Settings,
+    state: Option<State>,
+    /// Working set handed over for the next solve.
+    warm_set: Vec<ActiveConstraint>,
+    has_warm: bool,
+}
+
+/// Scaled data and every buffer, sized at setup.
+struct State {
+    qp: Qp,
+    scaled: ScaledQp,
+    layout: RowLayout,
+    /// Rows of the scaled equalities and kept inequalities (columns of the transposes).
+    at: CscMatrix,
+    at_map: Vec<usize>,
+    gt: CscMatrix,
+    gt_map: Vec<usize>,
+    /// The scaled Hessian, dense column-major (empty when it is diagonal), its diagonal, and
+    /// whether it is diagonal.
+    hd: Vec<f64>,
+    hdiag: Vec<f64>,
+    diagonal: bool,
+    /// Regularisation in use (0 when P itself is positive definite).
+    eps: f64,
+    n: usize,
+    me: usize,
+    mg: usize,
+    /// Position of each original G row among the kept ones (usize::MAX if dropped).
+    g_kept: Vec<usize>,
+    factor: Factor,
+    x: Vec<f64>,
+    /// The working set (aligned with R's columns), the sides of its equalities, multipliers.
+    work: Vec<Con>,
+    sign: Vec<f64>,
+    u: Vec<f64>,
+    var: Vec<Var>,
+    /// Multiplier of each fixed variable's bound (GI sign: ≥ 0 at a bound).
+    ub_mult: Vec<f64>,
+    eq_state: Vec<EqState>,
+    /// Scratch.
+    d: Vec<f64>,
+    z: Vec<f64>,
+    r: Vec<f64>,
+    grad: Vec<f64>,
+    rate: Vec<f64>,
+    zf: Vec<f64>,
+    g_val: Vec<f64>,
+    center: Vec<f64>,
+    q_eff: Vec<f64>,
+    /// The start's block of constraints: candidates, L⁻¹N, and the ones kept.
+    cands: Vec<Con>,
+    mblock: Vec<f64>,
+    kept: Vec<usize>,
+    metrics: MetricsWork,
+    out: SolverOutput,
+    /// The working set at the end of the last solve (for hot starts).
+    last: Vec<ActiveConstraint>,
+    last_valid: bool,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum EqState {
+    Pending,
+    Active,
+    Redundant,
+}
+
+impl Default for DualActiveSetSolver {
+    fn default() -> Self {
+        Self::new(DualActiveSetSettings::default())
+    }
+}
+
+impl DualActiveSetSolver {
+    /// A solver with the given options.
+    pub fn new(settings: DualActiveSetSettings) -> Self {
+        Self {
+            settings,
+            common: Settings::default(),
+            state: None,
+            warm_set: Vec::new(),
+            has_warm: false,
+        }
+    }
+
+    /// The options.
+    pub fn settings(&self) -> &DualActiveSetSettings {
+        &self.settings
+    }
+
+    /// The active inequalities and bounds at the end of the last solve.
+    pub fn working_set(&self) -> &[ActiveConstraint] {
+        self.state.as_ref().map_or(&[], |s| &s.last)
+    }
+
+    /// Starts the next solve hot from the working set `set` (after setup).
+    pub fn warm_start_from_set(&mut self, set: &[ActiveConstraint]) -> bool {
+        if self.state.is_none() {
+            return false;
+        }
+        self.warm_set.clear();
+        self.warm_set.extend_from_slice(set);
+        self.has_warm = true;
+        true
+    }
+}
+
+impl Solver for DualActiveSetSolver {
+    fn name(&self) -> &'static str {
+        "active-set-dual"
+    }
+
+    fn setup(&mut self, qp: &Qp, settings: &Settings) -> Result<(), SolverError> {
+        settings.validate()?;
+        self.settings.validate()?;
+        self.common = settings.clone();
+        self.has_warm = false;
+        self.state = None;
+        self.state = Some(State::new(qp, &self.settings)?);
+        Ok(())
+    }
+
+    fn update(&mut self, qp: &Qp) -> Result<(), SolverError> {
+        let state = self.state.as_mut().ok_or(SolverError::NotSetUp)?;
+        if !state.qp.same_structure(qp) {
+            return Err(SolverError::PatternMismatch);
+        }
+        state
+            .qp
+            .copy_values_from(qp)
+            .map_err(|_| SolverError::PatternMismatch)?;
+        state.load(qp, &self.settings);
+        Ok(())
+    }
+
+    fn warm_start(&mut self, start: &WarmStart) -> bool {
+        let Some(state) = self.state.as_ref() else {
+            return false;
+        };
+        if !self.settings.hot_start {
+            return false;
+        }
+        // The working set of a previous solution: the constraints with a nonzero multiplier.
+        self.warm_set.clear();
+        let qp = &state.qp;
+        if let Some(z) = start.z.as_ref().filter(|z| z.len() == qp.n_ineq()) {
+            for (i, &v) in z.iter().enumerate() {
+                if v > 0.0 && state.g_kept[i] != usize::MAX {
+                    self.warm_set.push(ActiveConstraint::Inequality(i));
+                }
+            }
+        }
+        if let Some(zb) = start.z_box.as_ref().filter(|v| v.len() == qp.n()) {
+            for (i, &v) in zb.iter().enumerate() {
+                if state.var[i] == Var::Fixed {
+                    continue;
+                }
+                if v < 0.0 && qp.lb()[i].is_finite() {
+                    self.warm_set.push(ActiveConstraint::Lower(i));
+                } else if v > 0.0 && qp.ub()[i].is_finite() {
+                    self.warm_set.push(ActiveConstraint::Upper(i));
+                }
+            }
+        }
+        self.has_warm = true;
+        true
+    }
+
+    fn solve(&mut self, out: &mut SolverOutput) {
+        let Some(state) = self.state.as_mut() else {
+            out.set_not_set_up();
+            return;
+        };
+        let warm = std::mem::take(&mut self.has_warm);
+        let from_last = !warm && self.settings.hot_start && state.last_valid;
+        let hot = warm.then_some(self.warm_set.as_slice());
+        run(state, &self.settings, &self.common, hot, from_last);
+        out.copy_from(&state.out);
+    }
+}
+
+const NONE: usize = usize::MAX;
+
+impl State {
+    fn new(qp: &Qp, opts: &DualActiveSetSettings) -> Result<Self, SolverError> {
+        let n = qp.n();
+        let layout = RowLayout::new(qp);
+        let scaled = ScaledQp::new(qp, &layout, false, opts.scaling_iterations);
+        let (at, at_map) = scaled.a.matrix.transpose_with_map();
+        let (gt, gt_map) = scaled.g.matrix.transpose_with_map();
+        let me = scaled.a.matrix.nrows();
+        let mg = scaled.g.matrix.nrows();
+        let mut g_kept = vec![NONE; qp.n_ineq()];
+        for (k, &i) in layout.g_rows.iter().enumerate() {
+            g_kept[i] = k;
+        }
+        let var = (0..n)
+            .map(|i| {
+                if layout.fixed.contains(&i) {
+                    Var::Fixed
+                } else {
+                    Var::Free
+                }
+            })
+            .collect();
+        let diagonal = (0..n).all(|j| {
+            let p = qp.p();
+            (p.col_ptr()[j]..p.col_ptr()[j + 1]).all(|k| p.row_idx()[k] == j)
+        });
+        let mut s = Self {
+            qp: qp.clone(),
+            layout,
+            at,
+            at_map,
+            gt,
+            gt_map,
+            hd: if diagonal {
+                Vec::new()
+            } else {
+                vec![0.0; n * n]
+            },
+            hdiag: vec![0.0; n],
+            diagonal,
+            eps: 0.0,
+            n,
+            me,
+            mg,
+            g_kept,
+            factor: Factor::new(n, me + mg + 2 * n),
+            x: vec![0.0; n],
+            work: Vec::with_capacity(n),
+            sign: Vec::with_capacity(n),
+            u: Vec::with_capacity(n),
+            var,
+            ub_mult: vec![0.0; n],
+            eq_state: vec![EqState::Pending; me],
+            d: vec![0.0; n + 1],
+            z: vec![0.0; n + 1],
+            r: vec![0.0; n + 1],
+            grad: vec![0.0; n],
+            rate: vec![0.0; n],
+            zf: vec![0.0; n],
+            g_val: vec![0.0; mg],
+            center: vec![0.0; n],
+            q_eff: vec![0.0; n],
+            cands: Vec::with_capacity(me + mg),
+            mblock: Vec::new(),
+            kept: Vec::with_capacity(me + mg),
+            metrics: MetricsWork::new(qp),
+            out: SolverOutput {
+                x: vec![0.0; n],
+                y: vec![0.0; qp.n_eq()],
+                z: vec![0.0; qp.n_ineq()],
+                z_box: vec![0.0; n],
+                ..SolverOutput::default()
+            },
+            last: Vec::new(),
+            last_valid: false,
+            scaled,
+        };
+        s.fill_dense();
+        Ok(s)
+    }
+
+    /// Reloads the numbers of `qp` (same structure): scaled afresh, transposes and the dense
+    /// Hessian refilled in place.
+    fn load(&mut self, qp: &Qp, opts: &DualActiveSetSettings) {
+        self.scaled.refresh(qp, Some(opts.scaling_iterations));
+        self.scaled
+            .a
+            .matrix
+            .transpose_values_into(&self.at_map, &mut self.at);
+        self.scaled
+            .g
+            .matrix
+            .transpose_values_into(&self.gt_map, &mut self.gt);
+        self.fill_dense();
+    }
+
+    fn fill_dense(&mut self) {
+        let n = self.n;
+        let p = &self.scaled.p;
+        self.hdiag.iter_mut().for_each(|v| *v = 0.0);
+        for j in 0..n {
+            for k in p.col_ptr()[j]..p.col_ptr()[j + 1] {
+                let i = p.row_idx()[k];
+                if i == j {
+                    self.hdiag[j] = p.values()[k];
+                }
+                if !self.diagonal {
+                    self.hd[j * n + i] = p.values()[k];
+                }
+            }
+        }
+    }
+
+    /// Calls f(v, nᵥ) for the entries of the constraint's normal (sign σ for equalities).
+    #[inline]
+    fn for_normal(&self, c: Con, sigma: f64, f: impl FnMut(usize, f64)) {
+        normal_entries(&self.at, &self.gt, c, sigma, f)
+    }
+
+    fn rhs(&self, c: Con, sigma: f64) -> f64 {
+        match c {
+            Con::Eq(r) => sigma * self.scaled.b[r],
+            Con::Ineq(k) => -self.scaled.h[k],
+            Con::Lower(v) => self.scaled.lb[v],
+            Con::Upper(v) => -self.scaled.ub[v],
+        }
+    }
+
+    /// nᵀx − b (negative: violated).
+    fn slack(&self, c: Con, sigma: f64) -> f64 {
+        let mut s = 0.0;
+        self.for_normal(c, sigma, |v, a| s += a * self.x[v]);
+        s - self.rhs(c, sigma)
+    }
+
+    fn norm2(&self, c: Con) -> f64 {
+        let mut s = 0.0;
+        self.for_normal(c, 1.0, |_, a| s += a * a);
+        s
+    }
+
+    /// Scaled-space violation → unscaled units.
+    fn unscaled(&self, c: Con, s: f64) -> f64 {
+        let sc = &self.scaled.scaling;
+        match c {
+            Con::Eq(r) => s / sc.e[r],
+            Con::Ineq(k) => s / sc.f[k],
+            Con::Lower(v) | Con::Upper(v) => s * sc.d[v],
+        }
+    }
+
+    /// d = Jᵀ n for constraint `c`.
+    fn jt_normal(&mut self, c: Con, sigma: f64) {
+        let (at, gt) = (&self.at, &self.gt);
+        self.factor.jt_times(
+            |f: &mut dyn FnMut(usize, f64)| normal_entries(at, gt, c, sigma, f),
+            &mut self.d,
+        );
+    }
+
+    /// The full gradient H x + q_eff into `grad`.
+    fn gradient(&mut self) {
+        let n = self.n;
+        self.grad.copy_from_slice(&self.q_eff);
+        let p = &self.scaled.p;
+        for j in 0..n {
+            let xj = self.x[j];
+            if xj != 0.0 {
+                for k in p.col_ptr()[j]..p.col_ptr()[j + 1] {
+                    self.grad[p.row_idx()[k]] += p.values()[k] * xj;
+                }
+                self.grad[j] += self.eps * xj;
+            }
+        }
+    }
+
+    /// Multipliers of the fixed bounds from the gradient: u_v = σ_v (∇f − N u)_v.
+    fn fixed_multipliers(&mut self) {
+        self.gradient();
+        let mut g = std::mem::take(&mut self.grad);
+        for (k, &c) in self.work.iter().enumerate() {
+            let uk = self.u[k];
+            let sg = self.sign[k];
+            self.for_normal(c, sg, |v, a| g[v] -= a * uk);
+        }
+        for v in 0..self.n {
+            self.ub_mult[v] = match self.var[v] {
+                Var::AtLower | Var::Fixed => g[v],
+                Var::AtUpper => -g[v],
+                Var::Free => 0.0,
+            };
+        }
+        self.grad = g;
+    }
+
+    /// The optimum on the working set as equalities: x_F = J₁R⁻ᵀb̃ − J₂J₂ᵀ g_F and
+    /// u = R⁻¹(R⁻ᵀb̃ + J₁ᵀ g_F), with g = q + H x_B and b̃ = b − n_B x_B; then the fixed
+    /// bounds' multipliers.
+    fn eqp(&mut self) {
+        let nf = self.factor.nf();
+        let q = self.factor.q;
+        // x_B at the bounds, x_F = 0 for the gradient of the fixed part.
+        for v in 0..self.n {
+            self.x[v] = match self.var[v] {
+                Var::Free => 0.0,
+                Var::AtLower | Var::Fixed => self.scaled.lb[v],
+                Var::AtUpper => self.scaled.ub[v],
+            };
+        }
+        self.gradient();
+        // b̃ into r[0..q] (then v1 = R⁻ᵀ b̃ in place).
+        for k in 0..q {
+            let c = self.work[k];
+            let sg = self.sign[k];
+            let mut s = self.rhs(c, sg);
+            self.for_normal(c, sg, |v, a| {
+                if self.var[v] != Var::Free {
+                    s -= a * self.x[v];
+                }
+            });
+            self.r[k] = s;
+        }
+        for i in 0..q {
+            let mut s = self.r[i];
+            for k in 0..i {
+                s -= self.factor.r_at(k, i) * self.r[k];
+            }
+            self.r[i] = s / self.factor.r_at(i, i);
+        }
+        // d = Jᵀ g_F.
+        for c in 0..nf {
+            let mut s = 0.0;
+            for (p, &v) in self.factor.free.iter().enumerate() {
+                s += self.factor.j_at(p, c) * self.grad[v];
+            }
+            self.d[c] = s;
+        }
+        // x_F = J₁ v1 − J₂ d₂.
+        for p in 0..nf {
+            let mut s = 0.0;
+            for c in 0..q {
+                s += self.factor.j_at(p, c) * self.r[c];
+            }
+            for c in q..nf {
+                s -= self.factor.j_at(p, c) * self.d[c];
+            }
+            self.zf[p] = s;
+        }
+        for (p, &v) in self.factor.free.iter().enumerate() {
+            self.x[v] = self.zf[p];
+        }
+        // u = R⁻¹ (v1 + d₁).
+        for i in 0..q {
+            self.d[i] += self.r[i];
+        }
+        self.u.clear();
+        self.u.resize(q, 0.0);
+        for i in (0..q).rev() {
+            let mut s = self.d[i];
+            for k in i + 1..q {
+                s -= self.factor.r_at(i, k) * self.u[k];
+            }
+            self.u[i] = s / self.factor.r_at(i, i);
+        }
+        self.fixed_multipliers();
+    }
+
+    /// Factors the Hessian on the free variables; regularises it when that fails.
+    fn reset_factor(&mut self, opts: &DualActiveSetSettings) -> bool {
+        let free: Vec<usize> = (0..self.n).filter(|&v| self.var[v] == Var::Free).collect();
+        let scale = (0..self.n)
+            .map(|i| self.hdiag[i].abs())
+            .fold(1.0f64, f64::max);
+        let mut eps = self.eps;
+        for _ in 0..6 {
+            self.eps = eps;
+            let (e, diag, hdiag, hd, n) = (self.eps, self.diagonal, &self.hdiag, &self.hd, self.n);
+            let ok = self
+                .factor
+                .reset(&free, diag, |i, j| {
+                    let v = hess_entry(diag, hdiag, hd, n, i, j);
+                    if i == j {
+                        v + e
+                    } else {
+                        v
+                    }
+                })
+                .is_ok();
+            if ok {
+                return true;
+            }
+            eps = if eps == 0.0 {
+                opts.regularization * scale
+            } else {
+                eps * 100.0
+            };
+        }
+        false
+    }
+
+    /// Adds the working-set constraint `c` (side σ) with multiplier `u` — d must hold Jᵀn.
+    fn push_active(&mut self, c: Con, sigma: f64, u: f64) {
+        let mut d = std::mem::take(&mut self.d);
+        self.factor.add(&mut d);
+        self.d = d;
+        self.work.push(c);
+        self.sign.push(sigma);
+        self.u.push(u);
+        if let Con::Eq(r) = c {
+            self.eq_state[r] = EqState::Active;
+        }
+    }
+
+    fn drop_active(&mut self, l: usize) {
+        self.factor.drop(l);
+        self.work.remove(l);
+        self.sign.remove(l);
+        self.u.remove(l);
+    }
+
+    /// Frees the fixed variable v (its bound leaves the working set).
+    fn free_var(&mut self, v: usize) -> bool {
+        let n = self.n;
+        let eps = self.eps;
+        let work = std::mem::take(&mut self.work);
+        let sign = std::mem::take(&mut self.sign);
+        let mut coef = vec![0.0; work.len()];
+        for (k, &c) in work.iter().enumerate() {
+            self.for_normal(c, sign[k], |w, a| {
+                if w == v {
+                    coef[k] = a;
+                }
+            });
+        }
+        let (diag, hdiag, hd) = (self.diagonal, &self.hdiag, &self.hd);
+        let ok = self.factor.free_variable(
+            v,
+            |u| hess_entry(diag, hdiag, hd, n, u, v),
+            hess_entry(diag, hdiag, hd, n, v, v) + eps,
+            |k| coef[k],
+        );
+        self.work = work;
+        self.sign = sign;
+        if ok {
+            self.var[v] = Var::Free;
+            self.ub_mult[v] = 0.0;
+        }
+        ok
+    }
+}
+
+/// Calls f(v, nᵥ) for the entries of the normal of `c` (side σ for equalities), the rows
+/// being the columns of `at` (equalities) and `gt` (kept rows of G).
+#[inline]
+fn normal_entries(
+    at: &CscMatrix,
+    gt: &CscMatrix,
+    c: Con,
+    sigma: f64,
+    mut f: impl FnMut(usize, f64),
+) {
+    match c {
+        Con::Eq(r) => col_entries(at, r, |v, a| f(v, sigma * a)),
+        Con::Ineq(k) => col_entries(gt, k, |v, a| f(v, -a)),
+        Con::Lower(v) => f(v, 1.0),
+        Con::Upper(v) => f(v, -1.0),
+    }
+}
+
+/// The Hessian's entry (i, j) from its diagonal or its dense copy.
+#[inline]
+fn hess_entry(diagonal: bool, hdiag: &[f64], hd: &[f64], n: usize, i: usize, j: usize) -> f64 {
+    if diagonal {
+        if i == j {
+            hdiag[i]
+        } else {
+            0.0
+        }
+    } else {
+        hd[j * n + i]
+    }
+}
+
+fn col_entries(m: &CscMatrix, j: usize, mut f: impl FnMut(usize, f64)) {
+    for p in m.col_ptr()[j]..m.col_ptr()[j + 1] {
+        f(m.row_idx()[p], m.values()[p]);
+    }
+}
+
+/// What ended the GI loop.
+enum End {
+    Optimal,
+    Infeasible(Con, f64),
+    Limit(Status),
+    Numerical(&'static str),
+}
+
+/// One solve.
+fn run(
+    state: &mut State,
+    opts: &DualActiveSetSettings,
+    common: &Settings,
+    hot: Option<&[ActiveConstraint]>,
+    from_last: bool,
+) {
+    let start = Instant::now();
+    let test = StopTest::new(
+        common.eps_abs.unwrap_or(opts.default_eps_abs),
+        common.eps_rel.unwrap_or(opts.default_eps_rel),
+        &state.qp,
+    );
+    let max_iter = common.max_iterations.unwrap_or(opts.default_max_iterations);
+    state.out.message = None;
+    state.eps = 0.0;
+    state.q_eff.copy_from_slice(&state.scaled.q);
+    state.center.iter_mut().for_each(|v| *v = 0.0);
+    let last = std::mem::take(&mut state.last);
+    let set: Option<&[ActiveConstraint]> = match hot {
+        Some(s) => Some(s),
+        None if from_last => Some(&last),
+        None => None,
+    };
+    let started = start_point(state, opts, set);
+    state.last = last;
+    if !started {
+        return finish(
+            state,
+            Status::NumericalError,
+            0,
+            Some("the Hessian is not positive definite even after regularisation"),
+        );
+    }
+    let mut iterations = 0u32;
+    let mut outer = 0u32;
+    let end = loop {
+        let end = gi_loop(state, opts, common, &test, max_iter, &mut iterations, start);
+        if !matches!(end, End::Optimal) || state.eps == 0.0 {
+            break end;
+        }
+        // Proximal outer iteration: the bias ε(x − x_k) of the regularised gradient.
+        let moved = state
+            .x
+            .iter()
+            .zip(&state.center)
+            .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+        outer += 1;
+        if state.eps * moved <= 1e-3 * test.floor() || outer >= opts.max_proximal_iterations {
+            break end;
+        }
+        state.center.copy_from_slice(&state.x);
+        for i in 0..state.n {
+            state.q_eff[i] = state.scaled.q[i] - state.eps * state.center[i];
+        }
+        state.eqp();
+        if !restore_dual_feasibility(state) {
+            break End::Numerical("a freed variable broke the factorisation");
+        }
+    };
+    match end {
+        End::Optimal => {
+            refine(state, opts);
+            let accepted = write_point(state, &test);
+            if accepted {
+                finish(state, Status::Solved, iterations, None)
+            } else {
+                finish(
+                    state,
+                    Status::NumericalError,
+                    iterations,
+                    Some(
+                        "the working set is optimal but the point misses the tolerance (rounding)",
+                    ),
+                )
+            }
+        }
+        End::Infeasible(c, sigma) => {
+            certificate(state, c, sigma);
+            finish(state, Status::PrimalInfeasible, iterations, None)
+        }
+        End::Limit(status) => {
+            write_point(state, &test);
+            finish(state, status, iterations, None)
+        }
+        End::Numerical(why) => {
+            write_point(state, &test);
+            finish(state, Status::NumericalError, iterations, Some(why))
+        }
+    }
+}
+
+/// The starting working set: fixed variables always; then a hot set, or (cold) the bounds the
+/// unconstrained minimiser violates. Factorises and brings the start to dual feasibility.
+fn start_point(
+    state: &mut State,
+    opts: &DualActiveSetSettings,
+    hot: Option<&[ActiveConstraint]>,
+) -> bool {
+    let n = state.n;
+    for v in 0..n {
+        if state.var[v] != Var::Fixed {
+            state.var[v] = Var::Free;
+        }
+    }
+    state.work.clear();
+    state.sign.clear();
+    state.u.clear();
+    state
+        .eq_state
+        .iter_mut()
+        .for_each(|e| *e = EqState::Pending);
+    let mut general: Vec<Con> = Vec::new();
+    match hot {
+        Some(set) => {
+            for &a in set {
+                match a {
+                    ActiveConstraint::Lower(v)
+                        if v < n && state.var[v] == Var::Free && state.scaled.lb[v].is_finite() =>
+                    {
+                        state.var[v] = Var::AtLower
+                    }
+                    ActiveConstraint::Upper(v)
+                        if v < n && state.var[v] == Var::Free && state.scaled.ub[v].is_finite() =>
+                    {
+                        state.var[v] = Var::AtUpper
+                    }
+                    ActiveConstraint::Inequality(i)
+                        if i < state.g_kept.len() && state.g_kept[i] != NONE =>
+                    {
+                        general.push(Con::Ineq(state.g_kept[i]))
+                    }
+                    _ => {}
+                }
+            }
+        }
+        None if opts.eliminate_violated_bounds => {
+            // The unconstrained minimiser (on the variables not fixed), then fix the bounds it
+            // violates. With a diagonal Hessian it is −qᵥ/hᵥᵥ and needs no factorisation.
+            if state.diagonal && (0..n).all(|v| state.hdiag[v] > 0.0) {
+                for v in 0..n {
+                    state.x[v] = match state.var[v] {
+                        Var::Free => -state.q_eff[v] / state.hdiag[v],
+                        _ => state.scaled.lb[v],
+                    };
+                }
+            } else {
+                if !state.reset_factor(opts) {
+                    return false;
+                }
+                state.eqp();
+            }
+            for v in 0..n {
+                if state.var[v] != Var::Free {
+                    continue;
+                }
+                if state.x[v] < state.scaled.lb[v] {
+                    state.var[v] = Var::AtLower;
+                } else if state.x[v] > state.scaled.ub[v] {
+                    state.var[v] = Var::AtUpper;
+                }
+            }
+        }
+        None => {}
+    }
+    if !state.reset_factor(opts) {
+        return false;
+    }
+    // Equalities first (a hot start's general constraints after them), all at once by a
+    // pivoted QR of L⁻¹N; a dependent equality stays pending for the iteration, which skips
+    // it when it is consistent or frees a bound that makes it independent; a dependent hot
+    // constraint is left out.
+    state.cands.clear();
+    state.cands.extend((0..state.me).map(Con::Eq));
+    state.cands.extend(general);
+    let nf = state.factor.nf();
+    let k = state.cands.len();
+    state.mblock.clear();
+    state.mblock.resize(nf * k, 0.0);
+    for c in 0..k {
+        let con = state.cands[c];
+        let (at, gt, pos) = (&state.at, &state.gt, &state.factor.pos);
+        let col = &mut state.mblock[c * nf..(c + 1) * nf];
+        normal_entries(at, gt, con, 1.0, |v, a| {
+            if pos[v] != NONE {
+                col[pos[v]] += a;
+            }
+        });
+    }
+    state.factor.solve_l_block(&mut state.mblock, k);
+    state.kept.resize(k, 0);
+    let rank = state
+        .factor
+        .add_block(&mut state.mblock, k, opts.dependence_tol, &mut state.kept);
+    for i in 0..rank {
+        let con = state.cands[state.kept[i]];
+        state.work.push(con);
+        state.sign.push(1.0);
+        state.u.push(0.0);
+        if let Con::Eq(r) = con {
+            state.eq_state[r] = EqState::Active;
+        }
+    }
+    state.eqp();
+    restore_dual_feasibility(state)
+}
+
+/// Drops working inequalities and frees fixed bounds with a negative multiplier, the most
+/// negative first, until the point is dual feasible (recomputing the optimum on the working
+/// set after each change).
+fn restore_dual_feasibility(state: &mut State) -> bool {
+    loop {
+        let mut worst = 0.0;
+        let mut which: Option<(bool, usize)> = None;
+        for (k, &c) in state.work.iter().enumerate() {
+            if !matches!(c, Con::Eq(_)) && state.u[k] < worst {
+                worst = state.u[k];
+                which = Some((true, k));
+            }
+        }
+        for v in 0..state.n {
+            if matches!(state.var[v], Var::AtLower | Var::AtUpper) && state.ub_mult[v] < worst {
+                worst = state.ub_mult[v];
+                which = Some((false, v));
+            }
+        }
+        // Multipliers at rounding level are zero.
+        let scale = state
+            .u
+            .iter()
+            .chain(&state.ub_mult)
+            .fold(1.0f64, |m, v| m.max(v.abs()));
+        if worst >= -1e-13 * scale {
+            return true;
+        }
+        match which {
+            Some((true, k)) => state.drop_active(k),
+            Some((false, v)) => {
+                if !state.free_var(v) {
+                    return false;
+                }
+            }
+            None => return true,
+        }
+        state.eqp();
+    }
+}
+
+/// The Goldfarb–Idnani iteration from a dual feasible point.
+fn gi_loop(
+    state: &mut State,
+    opts: &DualActiveSetSettings,
+    common: &Settings,
+    test: &StopTest,
+    max_iter: u32,
+    iterations: &mut u32,
+    start: Instant,
+) -> End {
+    let n = state.n;
+    let primal_tol = 0.5 * test.floor();
+    let mut degenerate = false;
+    loop {
+        if *iterations >= max_iter {
+            return End::Limit(Status::MaxIterations);
+        }
+        if common.time_limit.is_some_and(|l| start.elapsed() >= l) {
+            return End::Limit(Status::TimeLimit);
+        }
+        // The entering constraint: a pending equality, else the most violated inequality.
+        let mut enter: Option<(Con, f64)> = None;
+        if let Some(r) = state.eq_state.iter().position(|e| *e == EqState::Pending) {
+            let s = state.slack(Con::Eq(r), 1.0);
+            let sigma = if s > 0.0 { -1.0 } else { 1.0 };
+            enter = Some((Con::Eq(r), sigma));
+        } else {
+            let mut best = 0.0;
+            // Rows of G (values for all kept rows at once).
+            state.g_val.iter_mut().for_each(|v| *v = 0.0);
+            for j in 0..n {
+                let xj = state.x[j];
+                if xj != 0.0 {
+                    for p in
+                        state.scaled.g.matrix.col_ptr()[j]..state.scaled.g.matrix.col_ptr()[j + 1]
+                    {
+                        state.g_val[state.scaled.g.matrix.row_idx()[p]] +=
+                            state.scaled.g.matrix.values()[p] * xj;
+                    }
+                }
+            }
+            let mut consider = |c: Con, s: f64, state: &State| {
+                if s >= 0.0 || -state.unscaled(c, s) <= primal_tol {
+                    return;
+                }
+                let key = if degenerate {
+                    // Bland: the first violated constraint.
+                    if enter.is_some() {
+                        return;
+                    }
+                    f64::INFINITY
+                } else {
+                    -s / state.norm2(c).sqrt().max(1e-300)
+                };
+                if key > best {
+                    best = key;
+                    enter = Some((c, 1.0));
+                }
+            };
+            for k in 0..state.mg {
+                let s = state.scaled.h[k] - state.g_val[k];
+                if s < 0.0 && !state.work.contains(&Con::Ineq(k)) {
+                    consider(Con::Ineq(k), s, state);
+                }
+            }
+            for v in 0..n {
+                if state.var[v] != Var::Free {
+                    continue;
+                }
+                let lo = state.x[v] - state.scaled.lb[v];
+                if lo < 0.0 && !state.work.contains(&Con::Lower(v)) {
+                    consider(Con::Lower(v), lo, state);
+                }
+                let up = state.scaled.ub[v] - state.x[v];
+                if up < 0.0 && !state.work.contains(&Con::Upper(v)) {
+                    consider(Con::Upper(v), up, state);
+                }
+            }
+        }
+        let Some((p, sigma)) = enter else {
+            // A skipped (redundant) equality was implied by the working set when it was met;
+            // later changes may have broken it: it is pending again if it no longer holds.
+            let mut reopened = false;
+            for r in 0..state.me {
+                if state.eq_state[r] == EqState::Redundant {
+                    let s = state.slack(Con::Eq(r), 1.0);
+                    if state.unscaled(Con::Eq(r), s).abs() > primal_tol {
+                        state.eq_state[r] = EqState::Pending;
+                        reopened = true;
+                    }
+                }
+            }
+            if reopened {
+                continue;
+            }
+            return End::Optimal;
+        };
+        *iterations += 1;
+        // Steps towards p until it is active.
+        let mut up = 0.0;
+        loop {
+            let s = state.slack(p, sigma);
+            state.jt_normal(p, sigma);
+            let nf = state.factor.nf();
+            let q = state.factor.q;
+            let dn = state.factor.inactive_norm(&state.d);
+            let full = state.d[..nf].iter().map(|v| v * v).sum::<f64>().sqrt();
+            let dependent = q >= nf || dn <= opts.dependence_tol * full.max(1e-300);
+            if dependent && up == 0.0 {
+                if let Con::Eq(r) = p {
+                    // A dependent equality that holds is redundant: skipped before any step
+                    // moves the multipliers on its behalf.
+                    if -state.unscaled(p, s) <= primal_tol {
+                        state.eq_state[r] = EqState::Redundant;
+                        break;
+                    }
+                }
+            }
+            {
+                let (d, z, r) = (&state.d, &mut state.z, &mut state.r);
+                if dependent {
+                    z[..nf].iter_mut().for_each(|v| *v = 0.0);
+                } else {
+                    state.factor.step_direction(d, z);
+                }
+                state.factor.dual_direction(d, r);
+            }
+            // Rates of the fixed bounds' multipliers along the step:
+            // σ_v (H_vF z + Σ_j r_j n_{j,v} − n_{p,v}).
+            state.rate.iter_mut().for_each(|v| *v = 0.0);
+            {
+                let p_m = &state.scaled.p;
+                for (pp, &v) in state.factor.free.iter().enumerate() {
+                    let zv = state.z[pp];
+                    if zv != 0.0 {
+                        for k in p_m.col_ptr()[v]..p_m.col_ptr()[v + 1] {
+                            state.rate[p_m.row_idx()[k]] += p_m.values()[k] * zv;
+                        }
+                    }
+                }
+            }
+            let mut rate = std::mem::take(&mut state.rate);
+            for k in 0..q {
+                let rk = state.r[k];
+                let c = state.work[k];
+                let sg = state.sign[k];
+                state.for_normal(c, sg, |v, a| rate[v] += a * rk);
+            }
+            state.for_normal(p, sigma, |v, a| rate[v] -= a);
+            // The ratio test: working inequalities with r_j > 0, fixed bounds whose
+            // multiplier falls.
+            let mut t1 = f64::INFINITY;
+            let mut block: Option<(bool, usize)> = None;
+            let rscale = state.r[..q]
+                .iter()
+                .fold(0.0f64, |m, v| m.max(v.abs()))
+                .max(1e-300);
+            for k in 0..q {
+                if matches!(state.work[k], Con::Eq(_)) {
+                    continue;
+                }
+                let rk = state.r[k];
+                if rk > 1e-12 * rscale {
+                    let t = state.u[k].max(0.0) / rk;
+                    if t < t1 || (degenerate && t == t1 && block.is_none()) {
+                        t1 = t;
+                        block = Some((true, k));
+                    }
+                }
+            }
+            let mut bscale = 0.0f64;
+            for v in 0..n {
+                if matches!(state.var[v], Var::AtLower | Var::AtUpper) {
+                    bscale = bscale.max(rate[v].abs());
+                }
+            }
+            for v in 0..n {
+                let sv = match state.var[v] {
+                    Var::AtLower => 1.0,
+                    Var::AtUpper => -1.0,
+                    _ => continue,
+                };
+                let dr = sv * rate[v];
+                if dr < -1e-12 * bscale.max(1e-300) {
+                    let t = state.ub_mult[v].max(0.0) / -dr;
+                    if t < t1 {
+                        t1 = t;
+                        block = Some((false, v));
+                    }
+                }
+            }
+            let t2 = if dependent {
+                f64::INFINITY
+            } else {
+                -s / (dn * dn)
+            };
+            if !t1.is_finite() && !t2.is_finite() {
+                state.rate = rate;
+                if let Con::Eq(r) = p {
+                    if -state.unscaled(p, s) <= primal_tol {
+                        state.eq_state[r] = EqState::Redundant;
+                        break;
+                    }
+                }
+                return End::Infeasible(p, sigma);
+            }
+            let t = t1.min(t2);
+            // The step.
+            for (pp, &v) in state.factor.free.iter().enumerate() {
+                state.x[v] += t * state.z[pp];
+            }
+            for k in 0..q {
+                state.u[k] -= t * state.r[k];
+            }
+            up += t;
+            for v in 0..n {
+                match state.var[v] {
+                    Var::AtLower | Var::Fixed => state.ub_mult[v] += t * rate[v],
+                    Var::AtUpper => state.ub_mult[v] -= t * rate[v],
+                    Var::Free => {}
+                }
+            }
+            state.rate = rate;
+            if t2 <= t1 {
+                // Full step: p enters.
+                state.push_active(p, sigma, up);
+                degenerate = false;
+                break;
+            }
+            degenerate = t1 == 0.0;
+            match block {
+                Some((true, k)) => state.drop_active(k),
+                Some((false, v)) => {
+                    if !state.free_var(v) {
+                        return End::Numerical("freeing a bound broke the factorisation");
+                    }
+                }
+                None => unreachable!("a finite partial step has a blocking constraint"),
+            }
+            *iterations += 1;
+            if *iterations >= max_iter {
+                return End::Limit(Status::MaxIterations);
+            }
+        }
+    }
+}
+
+/// Iterative refinement of the final working set's KKT system in the scaled space:
+/// (Δx, Δu) of the EQP with gradient r_d = (∇f − N u)_F and right-hand side −r_p.
+fn refine(state: &mut State, opts: &DualActiveSetSettings) {
+    for _ in 0..opts.refinement_steps {
+        let nf = state.factor.nf();
+        let q = state.factor.q;
+        state.gradient();
+        let mut g = std::mem::take(&mut state.grad);
+        for (k, &c) in state.work.iter().enumerate() {
+            let uk = state.u[k];
+            let sg = state.sign[k];
+            state.for_normal(c, sg, |v, a| g[v] -= a * uk);
+        }
+        // −r_p into r (then R⁻ᵀ in place).
+        for k in 0..q {
+            let c = state.work[k];
+            state.r[k] = -state.slack(c, state.sign[k]);
+        }
+        for i in 0..q {
+            let mut s = state.r[i];
+            for k in 0..i {
+                s -= state.factor.r_at(k, i) * state.r[k];
+            }
+            state.r[i] = s / state.factor.r_at(i, i);
+        }
+        for c in 0..nf {
+            let mut s = 0.0;
+            for (p, &v) in state.factor.free.iter().enumerate() {
+                s += state.factor.j_at(p, c) * g[v];
+            }
+            state.d[c] = s;
+        }
+        for p in 0..nf {
+            let mut s = 0.0;
+            for c in 0..q {
+                s += state.factor.j_at(p, c) * state.r[c];
+            }
+            for c in q..nf {
+                s -= state.factor.j_at(p, c) * state.d[c];
+            }
+            state.zf[p] = s;
+        }
+        for (p, &v) in state.factor.free.iter().enumerate() {
+            state.x[v] += state.zf[p];
+        }
+        for i in 0..q {
+            state.d[i] += state.r[i];
+        }
+        for i in (0..q).rev() {
+            let mut s = state.d[i];
+            for k in i + 1..q {
+                s -= state.factor.r_at(i, k) * state.z[k];
+            }
+            state.z[i] = s / state.factor.r_at(i, i);
+        }
+        for i in 0..q {
+            state.u[i] += state.z[i];
+        }
+        state.grad = g;
+    }
+    state.fixed_multipliers();
+}
+
+/// Writes the unscaled point and multipliers into `out`, remembers the working set, and
+/// returns whether the suite's stopping test accepts them.
+fn write_point(state: &mut State, test: &StopTest) -> bool {
+    let sc = &state.scaled.scaling;
+    let ic = 1.0 / sc.c;
+    let out = &mut state.out;
+    for i in 0..state.n {
+        out.x[i] = sc.d[i] * state.x[i];
+    }
+    out.y.iter_mut().for_each(|v| *v = 0.0);
+    out.z.iter_mut().for_each(|v| *v = 0.0);
+    out.z_box.iter_mut().for_each(|v| *v = 0.0);
+    state.last.clear();
+    for (k, &c) in state.work.iter().enumerate() {
+        let u = state.u[k];
+        match c {
+            Con::Eq(r) => out.y[r] = -state.sign[k] * u * sc.e[r] * ic,
+            Con::Ineq(kk) => {
+                let row = state.layout.g_rows[kk];
+                out.z[row] = u * sc.f[kk] * ic;
+                state.last.push(ActiveConstraint::Inequality(row));
+            }
+            Con::Lower(v) => {
+                out.z_box[v] = -u * ic / sc.d[v];
+                state.last.push(ActiveConstraint::Lower(v));
+            }
+            Con::Upper(v) => {
+                out.z_box[v] = u * ic / sc.d[v];
+                state.last.push(ActiveConstraint::Upper(v));
+            }
+        }
+    }
+    for v in 0..state.n {
+        let u = state.ub_mult[v];
+        match state.var[v] {
+            Var::AtLower => {
+                out.z_box[v] = -u * ic / sc.d[v];
+                state.last.push(ActiveConstraint::Lower(v));
+            }
+            Var::AtUpper => {
+                out.z_box[v] = u * ic / sc.d[v];
+                state.last.push(ActiveConstraint::Upper(v));
+            }
+            Var::Fixed => out.z_box[v] = -u * ic / sc.d[v],
+            Var::Free => {}
+        }
+    }
+    state.last_valid = true;
+    let m = state
+        .metrics
+        .evaluate(&state.qp, &out.x, &out.y, &out.z, &out.z_box);
+    test.accept(&m, &out.x)
+}
+
+/// A Farkas certificate: the dual ray (the working set's multipliers move by −r, the violated
+/// constraint's by +1, the fixed bounds' by their rates), normalised.
+fn certificate(state: &mut State, p: Con, sigma: f64) {
+    let q = state.factor.q;
+    for k in 0..q {
+        state.u[k] = -state.r[k];
+    }
+    let rate = std::mem::take(&mut state.rate);
+    for v in 0..state.n {
+        state.ub_mult[v] = match state.var[v] {
+            Var::AtLower | Var::Fixed => rate[v],
+            Var::AtUpper => -rate[v],
+            Var::Free => 0.0,
+        };
+    }
+    state.rate = rate;
+    // The violated constraint joins with multiplier 1 (its row is not in the factorisation).
+    state.work.push(p);
+    state.sign.push(sigma);
+    state.u.push(1.0);
+    let test = StopTest::new(1.0, 0.0, &state.qp);
+    write_point(state, &test);
+    state.work.pop();
+    state.sign.pop();
+    state.u.pop();
+    state.last_valid = false;
+    let out = &mut state.out;
+    let norm = out
+        .y
+        .iter()
+        .chain(&out.z)
+        .chain(&out.z_box)
+        .fold(0.0f64, |m, v| m.max(v.abs()));
+    if norm > 0.0 {
+        for v in out
+            .y
+            .iter_mut()
+            .chain(out.z.iter_mut())
+            .chain(out.z_box.iter_mut())
+        {
+            *v /= norm;
+        }
+    }
+}
+
+fn finish(state: &mut State, status: Status, iterations: u32, message: Option<&str>) {
+    state.out.status = Some(status);
+    state.out.iterations = iterations;
+    state.out.factorizations = 0;
+    state.out.message = message.map(str::to_string);
+}

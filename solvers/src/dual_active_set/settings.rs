@@ -1,0 +1,77 @@
+//! Settings of the dual active-set method.
+
+use serde::{Deserialize, Serialize};
+
+use crate::SolverError;
+
+/// Options of [`crate::DualActiveSetSolver`] beyond the common [`crate::Settings`].
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct DualActiveSetSettings {
+    /// Absolute tolerance when the common settings leave it to the solver.
+    pub default_eps_abs: f64,
+    /// Relative tolerance when the common settings leave it to the solver (the same relative
+    /// test as dr-ipm's, [`crate::metrics`]'s `StopTest`).
+    pub default_eps_rel: f64,
+    /// Iteration limit (working-set changes) when the common settings leave it to the solver.
+    pub default_max_iterations: u32,
+    /// Ruiz equilibration passes (0: no scaling).
+    pub scaling_iterations: usize,
+    /// Start with every bound that the unconstrained minimiser violates fixed (eliminated from
+    /// the factorisation). With a diagonal Hessian this start is dual feasible by
+    /// construction; otherwise the bounds with a negative multiplier are freed first.
+    pub eliminate_violated_bounds: bool,
+    /// Relative regularisation ε (of the largest diagonal entry of the scaled Hessian) added
+    /// when the Hessian is not positive definite; its bias is removed by proximal outer
+    /// iterations (the cost ½xᵀ(P + εI)x + (q − εx_k)ᵀx, x_k the last solution).
+    pub regularization: f64,
+    /// Most proximal outer iterations when the Hessian was regularised.
+    pub max_proximal_iterations: u32,
+    /// A normal whose component outside the span of the working set (in the Hessian's
+    /// metric) is below this fraction of its norm is linearly dependent.
+    pub dependence_tol: f64,
+    /// Iterative-refinement passes on the final working set's KKT system.
+    pub refinement_steps: u32,
+    /// Use the warm start handed over (its working set, read from the multipliers), or the
+    /// working set of the last solve of the same structure when none is handed over.
+    pub hot_start: bool,
+}
+
+impl Default for DualActiveSetSettings {
+    fn default() -> Self {
+        Self {
+            default_eps_abs: 1e-8,
+            default_eps_rel: 1e-8,
+            default_max_iterations: 100_000,
+            scaling_iterations: 10,
+            eliminate_violated_bounds: true,
+            regularization: 1e-9,
+            max_proximal_iterations: 100,
+            dependence_tol: 1e-11,
+            refinement_steps: 2,
+            hot_start: true,
+        }
+    }
+}
+
+impl DualActiveSetSettings {
+    /// Checks the values.
+    pub fn validate(&self) -> Result<(), SolverError> {
+        let bad = |why: &str| Err(SolverError::InvalidSettings(why.to_string()));
+        if !(self.default_eps_abs > 0.0 && self.default_eps_abs.is_finite()) {
+            return bad("default_eps_abs must be positive");
+        }
+        if !(self.default_eps_rel.is_finite() && self.default_eps_rel >= 0.0) {
+            return bad("default_eps_rel must be finite and non-negative");
+        }
+        if self.default_max_iterations == 0 || self.max_proximal_iterations == 0 {
+            return bad("iteration limits must be positive");
+        }
+        if !(self.regularization > 0.0 && self.regularization < 1.0) {
+            return bad("regularization must lie in (0, 1)");
+        }
+        if !(self.dependence_tol > 0.0 && self.dependence_tol < 1.0) {
+            return bad("dependence_tol must lie in (0, 1)");
+        }
+        Ok(())
+    }
+}
