@@ -42,8 +42,13 @@ fn main() {
         }
     }
     for f in &files {
-        let text = std::fs::read_to_string(f).expect("readable file");
-        let v: serde_json::Value = serde_json::from_str(&text).expect("JSON");
+        let v: serde_json::Value = if f.ends_with(".mat") {
+            let p = solvers::maros::load(std::path::Path::new(f)).expect("a Maros–Meszaros file");
+            serde_json::json!({"instance": {"id": p.name, "problem": {"qp": p.qp}}})
+        } else {
+            let text = std::fs::read_to_string(f).expect("readable file");
+            serde_json::from_str(&text).expect("JSON")
+        };
         let problem = &v["instance"]["problem"];
         let name = v["instance"]["id"].as_str().unwrap_or(f).to_string();
         for s in &solvers {
