@@ -306,3 +306,154 @@ fn a_fallback_retries_a_level_the_first_attempt_did_not_solve() {
         assert_eq!(l.message.as_deref(), Some("retry"));
     }
 }
+
+/// Panics unless the two problems have the same pattern and the same bits everywhere.
+fn assert_same_qp(what: &str, a: &solvers::Qp, b: &solvers::Qp) {
+    fn bits(v: &[f64]) -> Vec<u64> {
+        v.iter().map(|x| x.to_bits()).collect()
+    }
+    for (m, (x, y)) in [
+        ("P", (a.p(), b.p())),
+        ("A", (a.a(), b.a())),
+        ("G", (a.g(), b.g())),
+    ] {
+        assert!(x.same_pattern(y), "{what}: pattern of {m}");
+        assert_eq!(bits(x.values()), bits(y.values()), "{what}: values of {m}");
+    }
+    for (v, (x, y)) in [
+        ("q", (a.q(), b.q())),
+        ("b", (a.b(), b.b())),
+        ("h", (a.h(), b.h())),
+        ("lb", (a.lb(), b.lb())),
+        ("ub", (a.ub(), b.ub())),
+    ] {
+        assert_eq!(bits(x), bits(y), "{what}: {v}");
+    }
+}
+
+/// A three-level stack with every kind of row: soft inequalities (violated at some values, not
+/// at others), a rank-deficient equality level, hard inequalities and a bound.
+fn mixed_stack(t: f64) -> Hqp {
+    Hqp::with_bounds(
+        3,
+        vec![
+            HqpLevel {
+                name: "limits".into(),
+                a: CscMatrix::zeros(0, 3),
+                b: vec![],
+                g: m(2, 3, &[1.0, 0.0, 0.0, -1.0, 0.0, 0.0]),
+                h: vec![-1.0 + t, f64::INFINITY],
+            },
+            HqpLevel::equalities(
+                "redundant",
+                m(2, 3, &[1.0, 1.0 + t, 0.0, 2.0, 2.0 + 2.0 * t, 0.0]),
+                vec![1.0, 2.0 + t],
+            ),
+            HqpLevel::equalities("target", CscMatrix::identity(3), vec![2.0, -t, 3.0]),
+        ],
+        vec![f64::NEG_INFINITY, f64::NEG_INFINITY, -0.5],
+        vec![f64::INFINITY, 4.0, f64::INFINITY],
+    )
+    .unwrap()
+    .with_hard_inequalities(m(1, 3, &[0.0, 1.0, 1.0]), vec![5.0 + t])
+    .unwrap()
+}
+
+/// Moves the values of `hqp` to those of `mixed_stack(t)` through the value setters.
+fn move_to(hqp: &mut Hqp, t: f64) {
+    let target = mixed_stack(t);
+    for (k, l) in target.levels().iter().enumerate() {
+        hqp.set_level_a_values(k, l.a.values()).unwrap();
+        hqp.set_level_b(k, &l.b).unwrap();
+        hqp.set_level_g_values(k, l.g.values()).unwrap();
+        hqp.set_level_h(k, &l.h).unwrap();
+    }
+    hqp.set_hard_g_values(target.hard_g().values()).unwrap();
+    hqp.set_hard_h(target.hard_h()).unwrap();
+    assert_eq!(hqp, &target);
+}
+
+#[test]
+fn kept_level_problems_are_the_ones_built_afresh_and_their_setups_are_reused() {
+    for solver in ["dr-ipm", "clarabel", "active-set"] {
+        let mut hqp = mixed_stack(0.0);
+        let id = hqp.pattern_id();
+        let mut cascade = HqpCascade::new(solver, settings_for(solver)).unwrap();
+        let mut out = solvers::hqp::HqpSolution::empty();
+        for (tick, t) in [0.0, 0.3, -0.2, 1.5, 0.05].into_iter().enumerate() {
+            move_to(&mut hqp, t);
+            assert_eq!(hqp.pattern_id(), id, "the setters keep the pattern id");
+            cascade.solve_into(&hqp, &mut out);
+            assert_eq!(out.status, Status::Solved, "{solver}, tick {tick}");
+            assert_eq!(out.levels.len(), 3);
+            let mut previous = vec![0.0; 3];
+            for k in 0..3 {
+                let fresh = solvers::hqp::level_problem(&hqp, k, &previous, 1e-8).unwrap();
+                let kept = cascade.level_qp(k).unwrap();
+                assert_same_qp(&format!("{solver}, tick {tick}, level {k}"), kept, &fresh);
+                assert_eq!(
+                    cascade.level_setups(k),
+                    Some(1),
+                    "{solver}: one setup per level"
+                );
+                previous.copy_from_slice(&cascade.level_solution(k).unwrap().x[..3]);
+            }
+            assert_eq!(out.x, previous);
+            // The same answer as a cascade that builds everything afresh.
+            let again = HqpCascade::new(solver, settings_for(solver))
+                .unwrap()
+                .solve(&hqp);
+            for (a, b) in out.x.iter().zip(&again.x) {
+                assert!((a - b).abs() < 1e-6, "{solver}, tick {tick}: {a} vs {b}");
+            }
+            for (l, r) in out.levels.iter().zip(&again.levels) {
+                assert_eq!(l.name, r.name);
+                assert_eq!(
+                    (l.n_variables, l.n_eq, l.n_ineq),
+                    (r.n_variables, r.n_eq, r.n_ineq)
+                );
+            }
+        }
+        // A separately built HQP of the same structure is refilled too; another structure is
+        // built anew (and solved right).
+        cascade.solve_into(&mixed_stack(0.7), &mut out);
+        assert_eq!(out.status, Status::Solved);
+        let fresh = solvers::hqp::level_problem(
+            &mixed_stack(0.7),
+            1,
+            &cascade.level_solution(0).unwrap().x[..3],
+            1e-8,
+        )
+        .unwrap();
+        assert_same_qp(
+            "same structure, new id",
+            cascade.level_qp(1).unwrap(),
+            &fresh,
+        );
+        let (_, other, x, _) = stacks().remove(2);
+        cascade.solve_into(&other, &mut out);
+        assert_eq!(out.status, Status::Solved, "{solver}");
+        assert_eq!(out.levels.len(), 2);
+        for (a, e) in out.x.iter().zip(&x) {
+            assert!((a - e).abs() < 1e-5, "{solver}: {:?}", out.x);
+        }
+        assert_eq!(cascade.level_qp(0).unwrap().n(), 3 + 2);
+    }
+}
+
+#[test]
+fn structure_changes_are_refused_by_the_hqp_setters() {
+    let mut hqp = mixed_stack(0.0);
+    // h[1] of level 0 is +∞: it cannot become finite, nor a finite one infinite.
+    assert!(hqp.set_level_h(0, &[0.0, 1.0]).is_err());
+    assert!(hqp.set_level_h(0, &[f64::INFINITY, f64::INFINITY]).is_err());
+    assert!(hqp.set_level_b(1, &[1.0]).is_err());
+    assert!(hqp.set_level_b(1, &[1.0, f64::NAN]).is_err());
+    assert!(hqp.set_level_a_values(5, &[]).is_err());
+    assert!(hqp.set_hard_h(&[f64::NEG_INFINITY]).is_err());
+    assert_eq!(hqp, mixed_stack(0.0), "a refused change leaves the values");
+    assert!(hqp.same_structure(&mixed_stack(2.0)));
+    assert!(!hqp.same_structure(&stacks().remove(2).1));
+    assert_ne!(hqp.pattern_id(), mixed_stack(0.0).pattern_id());
+    assert_eq!(hqp.clone().pattern_id(), hqp.pattern_id());
+}

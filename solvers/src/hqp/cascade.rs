@@ -90,16 +90,37 @@ impl HqpSolution {
 /// Default Tikhonov term of the level QPs.
 pub const DEFAULT_REGULARIZATION: f64 = 1e-8;
 
-/// A cascade over one solver. It keeps one [`Runner`] per level, so a sequence of HQPs with
-/// the same structure (a controller's ticks) reuses each level's setup.
+/// A cascade over one solver.
+///
+/// It keeps, per level, the level's QP (4.21), a map from its stored values to the HQP's, a
+/// [`Runner`] and a [`Solution`]: a sequence of HQPs with the same structure (a controller's
+/// ticks; [`Hqp::same_structure`], always true for HQPs with one pattern id) refills each
+/// level QP in place through its value setters — the task values, the held earlier levels'
+/// right-hand sides at the point reached, the bounds — and its runner takes it as a numeric
+/// update of the same pattern. Nothing is allocated in [`HqpCascade::solve_into`] once the
+/// structure is known (the solver's own update and solve aside). With compressed holds
+/// ([`HqpCascade::with_compressed_holds`], whose number of held rows depends on the values)
+/// and for fallbacks, the level QPs are built anew each time.
 pub struct HqpCascade {
     name: String,
     factory: Box<dyn Fn() -> Box<dyn Solver>>,
     settings: Settings,
-    runners: Vec<Runner>,
+    levels: Vec<KeptLevel>,
+    /// The HQP whose structure the kept level QPs have (its values are stale).
+    structure: Option<Hqp>,
     regularization: f64,
     compress: bool,
     fallbacks: Vec<Fallback>,
+    /// Scratch of the slack norms.
+    work: Vec<f64>,
+}
+
+/// What the cascade keeps of one level between solves.
+struct KeptLevel {
+    runner: Runner,
+    sol: Solution,
+    /// The level QP and its value map, for the structure of [`HqpCascade::structure`].
+    qp: Option<LevelQp>,
 }
 
 /// A second attempt at a level the cascade's solver did not solve: the same level, held the
@@ -136,10 +157,12 @@ impl HqpCascade {
             name: name.to_string(),
             factory,
             settings,
-            runners: Vec::new(),
+            levels: Vec::new(),
+            structure: None,
             regularization: DEFAULT_REGULARIZATION,
             compress: false,
             fallbacks: Vec::new(),
+            work: Vec::new(),
         }
     }
 
@@ -209,90 +232,365 @@ impl HqpCascade {
         &self.name
     }
 
-    /// Solves `hqp` level by level.
+    /// Solves `hqp` level by level (see [`HqpCascade::solve_into`]) into a new solution.
     pub fn solve(&mut self, hqp: &Hqp) -> HqpSolution {
+        let mut out = HqpSolution::empty();
+        self.solve_into(hqp, &mut out);
+        out
+    }
+
+    /// The QP of level `k` as last solved by the cascade with the plain holds (4.21) (`None`
+    /// before the first solve, with compressed holds, or when the level was not reached).
+    pub fn level_qp(&self, k: usize) -> Option<&Qp> {
+        self.levels.get(k)?.qp.as_ref().map(|l| &l.qp)
+    }
+
+    /// The solution of level `k`'s QP as last solved by the cascade's own runner (the point
+    /// the next level holds is its first n entries when it was solved).
+    pub fn level_solution(&self, k: usize) -> Option<&Solution> {
+        self.levels.get(k).map(|l| &l.sol)
+    }
+
+    /// How many full setups the runner of level `k` has made (its updates not counted).
+    pub fn level_setups(&self, k: usize) -> Option<u32> {
+        self.levels.get(k).map(|l| l.runner.setups())
+    }
+
+    /// Solves `hqp` level by level into `out`, reusing its buffers and the kept level QPs
+    /// (see [`HqpCascade`]).
+    pub fn solve_into(&mut self, hqp: &Hqp, out: &mut HqpSolution) {
         let start = Instant::now();
         let n = hqp.n();
-        let mut x = vec![0.0; n];
-        let mut levels = Vec::new();
-        let mut status = Status::Solved;
-        let mut solver_time = Duration::ZERO;
-        while self.runners.len() < hqp.levels().len() {
-            self.runners
-                .push(Runner::new((self.factory)(), self.settings.clone()));
+        out.x.clear();
+        out.x.resize(n, 0.0);
+        out.status = Status::Solved;
+        out.solver_time = Duration::ZERO;
+        while self.levels.len() < hqp.levels().len() {
+            self.levels.push(KeptLevel {
+                runner: Runner::new((self.factory)(), self.settings.clone()),
+                sol: Solution::empty(),
+                qp: None,
+            });
         }
+        if !self.compress {
+            self.keep_structure(hqp);
+        }
+        let mut reached = 0;
         for (k, level) in hqp.levels().iter().enumerate() {
-            let qp = match level_problem_with(hqp, k, &x, self.regularization, self.compress) {
-                Ok(qp) => qp,
-                Err(e) => {
-                    status = Status::NumericalError;
-                    levels.push(HqpLevelResult::failed(&level.name, e.to_string()));
-                    break;
+            let kept = &mut self.levels[k];
+            // The level QP: refilled in place, or built anew (compressed holds).
+            let mut fresh = None;
+            let loaded = if self.compress {
+                level_problem_with(hqp, k, &out.x, self.regularization, true).map(|qp| {
+                    fresh = Some(qp);
+                })
+            } else {
+                match kept.qp.as_mut() {
+                    Some(l) => l.refill(hqp, k, &out.x),
+                    None => level_problem_with(hqp, k, &out.x, self.regularization, false)
+                        .and_then(|qp| LevelQp::new(hqp, k, qp, self.regularization))
+                        .map(|l| {
+                            kept.qp = Some(l);
+                        }),
                 }
             };
-            let mut sol = match self.runners[k].solve(&qp, None) {
-                Ok(sol) => sol,
-                Err(e) => Solution::setup_error(&e),
+            if let Err(e) = loaded {
+                // A structure that could not be refilled is built afresh next time.
+                kept.qp = None;
+                self.structure = None;
+                out.status = Status::NumericalError;
+                let failed = HqpLevelResult::failed(&level.name, e.to_string());
+                record(&mut out.levels, reached, &failed);
+                reached += 1;
+                break;
+            }
+            let qp: &Qp = match (&fresh, &kept.qp) {
+                (Some(qp), _) => qp,
+                (None, Some(l)) => &l.qp,
+                (None, None) => unreachable!("a level QP was loaded above"),
             };
-            let mut qp = qp;
-            let solved =
-                |s: &crate::Solution, qp: &Qp| s.status == Status::Solved && s.x.len() == qp.n();
-            if !solved(&sol, &qp) {
+            if let Err(e) = kept.runner.solve_into(qp, None, &mut kept.sol) {
+                kept.sol = Solution::setup_error(&e);
+            }
+            let solved = |s: &Solution, qp: &Qp| s.status == Status::Solved && s.x.len() == qp.n();
+            let mut retried: Option<(Solution, Qp)> = None;
+            if !solved(&kept.sol, qp) {
+                let first = &kept.sol;
+                let (mut setup, mut solve, mut iterations) =
+                    (first.setup_time, first.solve_time, first.iterations);
                 for f in &self.fallbacks {
                     let Ok(retry_qp) =
-                        level_problem_with(hqp, k, &x, self.regularization, f.compress)
+                        level_problem_with(hqp, k, &out.x, self.regularization, f.compress)
                     else {
                         continue;
                     };
                     let mut retry = Runner::new((self.factory)(), f.settings.clone())
                         .solve(&retry_qp, None)
                         .unwrap_or_else(|e| Solution::setup_error(&e));
-                    retry.setup_time += sol.setup_time;
-                    retry.solve_time += sol.solve_time;
-                    retry.iterations += sol.iterations;
+                    retry.setup_time += setup;
+                    retry.solve_time += solve;
+                    retry.iterations += iterations;
                     if solved(&retry, &retry_qp) {
                         retry.message = Some(f.label.clone());
-                        sol = retry;
-                        qp = retry_qp;
+                        retried = Some((retry, retry_qp));
                         break;
                     }
-                    sol.setup_time = retry.setup_time;
-                    sol.solve_time = retry.solve_time;
-                    sol.iterations = retry.iterations;
+                    (setup, solve, iterations) =
+                        (retry.setup_time, retry.solve_time, retry.iterations);
+                }
+                if retried.is_none() {
+                    let first = &mut kept.sol;
+                    (first.setup_time, first.solve_time, first.iterations) =
+                        (setup, solve, iterations);
                 }
             }
-            solver_time += sol.setup_time + sol.solve_time;
-            let ok = solved(&sol, &qp);
-            let xk: &[f64] = if ok { &sol.x[..n] } else { &x };
-            let (eq, ineq) = level.slack_norms(xk);
-            levels.push(HqpLevelResult {
-                name: level.name.clone(),
-                status: sol.status,
-                iterations: sol.iterations,
-                setup_time: sol.setup_time,
-                solve_time: sol.solve_time,
-                eq_slack_norm: eq,
-                ineq_slack_norm: ineq,
-                violation: 0.5 * (eq * eq + ineq * ineq),
-                metrics: sol.metrics,
-                n_variables: qp.n(),
-                n_eq: qp.n_eq(),
-                n_ineq: qp.n_ineq(),
-                message: sol.message.clone(),
-            });
+            let (sol, qp): (&Solution, &Qp) = match &retried {
+                Some((s, q)) => (s, q),
+                None => (&kept.sol, qp),
+            };
+            out.solver_time += sol.setup_time + sol.solve_time;
+            let ok = solved(sol, qp);
+            let xk: &[f64] = if ok { &sol.x[..n] } else { &out.x };
+            let (eq, ineq) = level.slack_norms_with(xk, &mut self.work);
+            let result = LevelRecord {
+                name: &level.name,
+                sol,
+                qp,
+                eq,
+                ineq,
+            };
+            result.write(&mut out.levels, reached);
+            reached += 1;
             if !ok {
-                status = sol.status;
+                out.status = sol.status;
                 break;
             }
-            x.copy_from_slice(&sol.x[..n]);
+            out.x.copy_from_slice(&sol.x[..n]);
         }
-        HqpSolution {
-            x,
-            status,
-            levels,
-            solver_time,
-            wall_time: start.elapsed(),
+        out.levels.truncate(reached);
+        out.wall_time = start.elapsed();
+    }
+
+    /// Drops the kept level QPs when `hqp` does not have their structure.
+    fn keep_structure(&mut self, hqp: &Hqp) {
+        let same = self
+            .structure
+            .as_ref()
+            .is_some_and(|s| s.same_structure(hqp))
+            && self
+                .levels
+                .iter()
+                .take(hqp.levels().len())
+                .all(|l| match &l.qp {
+                    Some(q) => q.epsilon.to_bits() == self.regularization.to_bits(),
+                    None => true,
+                });
+        if same {
+            return;
         }
+        for l in &mut self.levels {
+            l.qp = None;
+        }
+        self.structure = Some(hqp.clone());
+    }
+}
+
+impl HqpSolution {
+    /// A solution without levels, to be filled by [`HqpCascade::solve_into`].
+    pub fn empty() -> Self {
+        Self {
+            x: Vec::new(),
+            status: Status::NumericalError,
+            levels: Vec::new(),
+            solver_time: Duration::ZERO,
+            wall_time: Duration::ZERO,
+        }
+    }
+}
+
+/// Writes a level's result into entry `k` of `levels`, reusing its strings.
+fn record(levels: &mut Vec<HqpLevelResult>, k: usize, r: &HqpLevelResult) {
+    if k < levels.len() {
+        levels[k].clone_from(r);
+    } else {
+        levels.push(r.clone());
+    }
+}
+
+/// What a solved (or failed) level reports, before it is written into the solution.
+struct LevelRecord<'a> {
+    name: &'a str,
+    sol: &'a Solution,
+    qp: &'a Qp,
+    eq: f64,
+    ineq: f64,
+}
+
+impl LevelRecord<'_> {
+    /// Writes into entry `k` of `levels` (reusing the strings of an entry already there).
+    fn write(&self, levels: &mut Vec<HqpLevelResult>, k: usize) {
+        if k == levels.len() {
+            levels.push(HqpLevelResult::failed(self.name, String::new()));
+        }
+        let l = &mut levels[k];
+        l.name.clear();
+        l.name.push_str(self.name);
+        l.status = self.sol.status;
+        l.iterations = self.sol.iterations;
+        l.setup_time = self.sol.setup_time;
+        l.solve_time = self.sol.solve_time;
+        l.eq_slack_norm = self.eq;
+        l.ineq_slack_norm = self.ineq;
+        l.violation = 0.5 * (self.eq * self.eq + self.ineq * self.ineq);
+        l.metrics = self.sol.metrics;
+        l.n_variables = self.qp.n();
+        l.n_eq = self.qp.n_eq();
+        l.n_ineq = self.qp.n_ineq();
+        l.message.clone_from(&self.sol.message);
+    }
+}
+
+/// Where a stored value of a level QP's A or G comes from: entry `index` of the stored values
+/// of level `level`'s A (for A) or G (for G), or of the hard inequalities ([`HARD`]).
+#[derive(Clone, Copy, Debug)]
+struct Link {
+    dst: usize,
+    level: usize,
+    index: usize,
+}
+
+/// [`Link::level`] of the hard inequalities.
+const HARD: usize = usize::MAX;
+
+/// A level QP (4.21) built once for a structure, with the maps that refill it.
+struct LevelQp {
+    qp: Qp,
+    /// The Tikhonov term it was built with (its P).
+    epsilon: f64,
+    a_links: Vec<Link>,
+    g_links: Vec<Link>,
+    /// Scratch of the refills (sized at construction).
+    a_values: Vec<f64>,
+    g_values: Vec<f64>,
+    b: Vec<f64>,
+    h: Vec<f64>,
+    lb: Vec<f64>,
+    ub: Vec<f64>,
+}
+
+impl LevelQp {
+    /// The maps of `qp`, level `k`'s QP of `hqp` as [`level_problem`] builds it.
+    fn new(hqp: &Hqp, k: usize, qp: Qp, epsilon: f64) -> Result<Self, QpError> {
+        let n = hqp.n();
+        let level = &hqp.levels()[k];
+        let (me, mg) = (level.n_eq(), level.n_ineq());
+        let find = |m: &CscMatrix, i: usize, j: usize| -> Result<usize, QpError> {
+            let (lo, hi) = (m.col_ptr()[j], m.col_ptr()[j + 1]);
+            m.row_idx()[lo..hi]
+                .binary_search(&i)
+                .map(|p| lo + p)
+                .map_err(|_| QpError::StructureChange(format!("no entry ({i}, {j}) in a level QP")))
+        };
+        let mut a_links = Vec::new();
+        let mut row = 0;
+        for (l, src) in std::iter::once((k, level)).chain(hqp.levels()[..k].iter().enumerate()) {
+            for (index, (i, j, _)) in src.a.iter().enumerate() {
+                a_links.push(Link {
+                    dst: find(qp.a(), row + i, j)?,
+                    level: l,
+                    index,
+                });
+            }
+            row += src.n_eq();
+        }
+        let mut g_links = Vec::new();
+        let mut row = 0;
+        for (l, src) in std::iter::once((k, level)).chain(hqp.levels()[..k].iter().enumerate()) {
+            for (index, (i, j, _)) in src.g.iter().enumerate() {
+                g_links.push(Link {
+                    dst: find(qp.g(), row + i, j)?,
+                    level: l,
+                    index,
+                });
+            }
+            row += src.n_ineq();
+        }
+        for (index, (i, j, _)) in hqp.hard_g().iter().enumerate() {
+            g_links.push(Link {
+                dst: find(qp.g(), row + i, j)?,
+                level: HARD,
+                index,
+            });
+        }
+        debug_assert_eq!(
+            me + hqp.levels()[..k].iter().map(|l| l.n_eq()).sum::<usize>(),
+            qp.n_eq()
+        );
+        debug_assert_eq!(qp.n(), n + me + mg);
+        Ok(Self {
+            epsilon,
+            a_values: qp.a().values().to_vec(),
+            g_values: qp.g().values().to_vec(),
+            b: qp.b().to_vec(),
+            h: qp.h().to_vec(),
+            lb: qp.lb().to_vec(),
+            ub: qp.ub().to_vec(),
+            a_links,
+            g_links,
+            qp,
+        })
+    }
+
+    /// Writes the values of level `k` of `hqp` (an HQP of the structure this was built for),
+    /// with the earlier levels held at `previous`, into the level QP: what
+    /// [`level_problem`] builds, in place.
+    fn refill(&mut self, hqp: &Hqp, k: usize, previous: &[f64]) -> Result<(), QpError> {
+        let levels = hqp.levels();
+        let level = &levels[k];
+        for l in &self.a_links {
+            self.a_values[l.dst] = levels[l.level].a.values()[l.index];
+        }
+        for l in &self.g_links {
+            let src = if l.level == HARD {
+                hqp.hard_g()
+            } else {
+                &levels[l.level].g
+            };
+            self.g_values[l.dst] = src.values()[l.index];
+        }
+        // Equalities: b_k, then A_j x̄ (j < k).
+        let me = level.n_eq();
+        self.b[..me].copy_from_slice(&level.b);
+        let mut row = me;
+        for l in &levels[..k] {
+            let ax = &mut self.b[row..row + l.n_eq()];
+            ax.iter_mut().for_each(|v| *v = 0.0);
+            l.a.mul_add(1.0, previous, ax);
+            row += l.n_eq();
+        }
+        // Inequalities: h_k, then h_j + (G_j x̄ − h_j)⁺ (j < k), then the hard ones.
+        let mg = level.n_ineq();
+        self.h[..mg].copy_from_slice(&level.h);
+        let mut row = mg;
+        for l in &levels[..k] {
+            let gx = &mut self.h[row..row + l.n_ineq()];
+            gx.iter_mut().for_each(|v| *v = 0.0);
+            l.g.mul_add(1.0, previous, gx);
+            for (g, &hi) in gx.iter_mut().zip(&l.h) {
+                *g = if hi.is_finite() { hi.max(*g) } else { hi };
+            }
+            row += l.n_ineq();
+        }
+        self.h[row..].copy_from_slice(hqp.hard_h());
+        let n = hqp.n();
+        self.lb[..n].copy_from_slice(hqp.lb());
+        self.ub[..n].copy_from_slice(hqp.ub());
+        self.qp.set_a_values(&self.a_values)?;
+        self.qp.set_g_values(&self.g_values)?;
+        self.qp.set_b(&self.b)?;
+        self.qp.set_h(&self.h)?;
+        self.qp.set_bounds(&self.lb, &self.ub)?;
+        Ok(())
     }
 }
 

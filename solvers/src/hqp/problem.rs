@@ -26,6 +26,14 @@ pub enum HqpError {
     /// The hard inequalities are inconsistent.
     #[error("hard inequalities: {0}")]
     Hard(QpError),
+    /// A value setter named a level the HQP does not have.
+    #[error("no level {level} (the HQP has {levels})")]
+    NoLevel {
+        /// The index asked for.
+        level: usize,
+        /// How many levels there are.
+        levels: usize,
+    },
 }
 
 /// One priority level: equality tasks A x = b and inequality tasks G x ≤ h, all soft.
@@ -123,27 +131,104 @@ impl HqpLevel {
 
     /// ‖A x − b‖₂ and ‖(G x − h)⁺‖₂ at x.
     pub fn slack_norms(&self, x: &[f64]) -> (f64, f64) {
-        let mut r = self.b.iter().map(|v| -v).collect::<Vec<_>>();
-        self.a.mul_add(1.0, x, &mut r);
-        let mut s = self.h.iter().map(|v| -v).collect::<Vec<_>>();
-        self.g.mul_add(1.0, x, &mut s);
-        s.iter_mut().for_each(|v| *v = v.max(0.0));
-        (dot(&r, &r).sqrt(), dot(&s, &s).sqrt())
+        self.slack_norms_with(x, &mut Vec::new())
+    }
+
+    /// [`HqpLevel::slack_norms`] with a caller's scratch buffer (reused: nothing is allocated
+    /// once it has the size of the level's larger block).
+    pub fn slack_norms_with(&self, x: &[f64], work: &mut Vec<f64>) -> (f64, f64) {
+        work.clear();
+        work.extend(self.b.iter().map(|v| -v));
+        self.a.mul_add(1.0, x, work);
+        let eq = dot(work, work).sqrt();
+        work.clear();
+        work.extend(self.h.iter().map(|v| -v));
+        self.g.mul_add(1.0, x, work);
+        work.iter_mut().for_each(|v| *v = v.max(0.0));
+        (eq, dot(work, work).sqrt())
+    }
+}
+
+/// A fresh pattern id of an HQP.
+fn next_id() -> u64 {
+    use std::sync::atomic::{AtomicU64, Ordering};
+    static NEXT: AtomicU64 = AtomicU64::new(1);
+    NEXT.fetch_add(1, Ordering::Relaxed)
+}
+
+/// Checks the length of a replacement vector and that every entry passes `ok` (the checks of
+/// the [`crate::Qp`] value setters).
+fn check_vector(
+    what: &'static str,
+    v: &[f64],
+    len: usize,
+    ok: impl Fn(f64) -> bool,
+) -> Result<(), QpError> {
+    if v.len() != len {
+        return Err(QpError::DimensionMismatch(format!(
+            "{what} has {} entries, expected {len}",
+            v.len()
+        )));
+    }
+    match v.iter().position(|&x| !ok(x)) {
+        Some(index) => Err(QpError::NonFinite { what, index }),
+        None => Ok(()),
+    }
+}
+
+/// The error of a level's setter, naming the level (its name is copied only on failure).
+fn level_check(k: usize, l: &HqpLevel, r: Result<(), QpError>) -> Result<(), HqpError> {
+    r.map_err(|source| HqpError::Level {
+        level: k,
+        name: l.name.clone(),
+        source,
+    })
+}
+
+fn not_nan_or_minus_inf(x: f64) -> bool {
+    !x.is_nan() && x != f64::NEG_INFINITY
+}
+
+/// A replacement bound vector must be finite where the old one was, and only there.
+fn same_finiteness(what: &str, old: &[f64], new: &[f64]) -> Result<(), QpError> {
+    match (0..new.len()).find(|&i| new[i].is_finite() != old[i].is_finite()) {
+        Some(i) => Err(QpError::StructureChange(format!(
+            "{what}[{i}] changes between finite and infinite"
+        ))),
+        None => Ok(()),
     }
 }
 
 /// A hierarchical QP over `n` variables: levels in priority order (0 first), and hard
 /// constraints that hold at every level: bounds lb ≤ x ≤ ub and inequalities G x ≤ h (a
 /// friction pyramid, say).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+///
+/// Like a [`crate::Qp`], an HQP carries a *pattern id*: HQPs built separately get different
+/// ids, a clone and an HQP changed through the value setters ([`Hqp::set_level_a_values`],
+/// [`Hqp::set_level_b`], …) keep theirs, so that a cascade holding the level QPs of one HQP
+/// takes another with the same id as a numeric update (see [`crate::hqp::HqpCascade`]). The id
+/// is not part of the value: equality compares the data only.
+#[derive(Clone, Debug, Serialize, Deserialize)]
 #[serde(try_from = "HqpRaw", into = "HqpRaw")]
 pub struct Hqp {
+    id: u64,
     n: usize,
     levels: Vec<HqpLevel>,
     lb: Vec<f64>,
     ub: Vec<f64>,
     hard_g: CscMatrix,
     hard_h: Vec<f64>,
+}
+
+impl PartialEq for Hqp {
+    fn eq(&self, o: &Self) -> bool {
+        self.n == o.n
+            && self.levels == o.levels
+            && self.lb == o.lb
+            && self.ub == o.ub
+            && self.hard_g == o.hard_g
+            && self.hard_h == o.hard_h
+    }
 }
 
 /// Serialised HQP: infinite bounds as `null`; reading validates again.
@@ -271,6 +356,7 @@ impl Hqp {
             }
         }
         Ok(Self {
+            id: next_id(),
             n,
             levels,
             lb,
@@ -306,7 +392,99 @@ impl Hqp {
         }
         self.hard_g = g;
         self.hard_h = h;
+        self.id = next_id();
         Ok(self)
+    }
+
+    /// The pattern id (see [`Hqp`]).
+    pub fn pattern_id(&self) -> u64 {
+        self.id
+    }
+
+    /// Whether `other` has the same structure: the same number of variables and levels, the
+    /// same sparsity patterns of every task matrix and of the hard inequalities, the same rows
+    /// of h (of every level and the hard ones) finite, and the same finite and fixed bounds —
+    /// everything the cascade's level QPs (4.21) take their structure from.
+    pub fn same_structure(&self, other: &Hqp) -> bool {
+        fn same_finite(a: &[f64], b: &[f64]) -> bool {
+            a.len() == b.len() && a.iter().zip(b).all(|(x, y)| x.is_finite() == y.is_finite())
+        }
+        if self.id == other.id {
+            return true;
+        }
+        self.n == other.n
+            && self.levels.len() == other.levels.len()
+            && self.levels.iter().zip(&other.levels).all(|(l, m)| {
+                l.a.same_pattern(&m.a) && l.g.same_pattern(&m.g) && same_finite(&l.h, &m.h)
+            })
+            && self.hard_g.same_pattern(&other.hard_g)
+            && same_finite(&self.hard_h, &other.hard_h)
+            && same_finite(&self.lb, &other.lb)
+            && same_finite(&self.ub, &other.ub)
+            && self
+                .lb
+                .iter()
+                .zip(&self.ub)
+                .zip(other.lb.iter().zip(&other.ub))
+                .all(|((l1, u1), (l2, u2))| (l1 == u1) == (l2 == u2))
+    }
+
+    fn level_mut(&mut self, k: usize) -> Result<&mut HqpLevel, HqpError> {
+        let levels = self.levels.len();
+        self.levels
+            .get_mut(k)
+            .ok_or(HqpError::NoLevel { level: k, levels })
+    }
+
+    /// Replaces the stored values of level k's A (its pattern, CSC order), all finite.
+    pub fn set_level_a_values(&mut self, k: usize, values: &[f64]) -> Result<(), HqpError> {
+        let l = self.level_mut(k)?;
+        level_check(k, l, check_vector("A", values, l.a.nnz(), f64::is_finite))?;
+        l.a.values_mut().copy_from_slice(values);
+        Ok(())
+    }
+
+    /// Replaces level k's equality targets b (same length, finite).
+    pub fn set_level_b(&mut self, k: usize, b: &[f64]) -> Result<(), HqpError> {
+        let l = self.level_mut(k)?;
+        level_check(k, l, check_vector("b", b, l.b.len(), f64::is_finite))?;
+        l.b.copy_from_slice(b);
+        Ok(())
+    }
+
+    /// Replaces the stored values of level k's G (its pattern, CSC order), all finite.
+    pub fn set_level_g_values(&mut self, k: usize, values: &[f64]) -> Result<(), HqpError> {
+        let l = self.level_mut(k)?;
+        level_check(k, l, check_vector("G", values, l.g.nnz(), f64::is_finite))?;
+        l.g.values_mut().copy_from_slice(values);
+        Ok(())
+    }
+
+    /// Replaces level k's inequality bounds h: same length, and finite exactly where they
+    /// were (a row that starts or stops binding changes the structure).
+    pub fn set_level_h(&mut self, k: usize, h: &[f64]) -> Result<(), HqpError> {
+        let l = self.level_mut(k)?;
+        let checked = check_vector("h", h, l.h.len(), not_nan_or_minus_inf)
+            .and_then(|()| same_finiteness("h", &l.h, h));
+        level_check(k, l, checked)?;
+        l.h.copy_from_slice(h);
+        Ok(())
+    }
+
+    /// Replaces the stored values of the hard inequality matrix (its pattern), all finite.
+    pub fn set_hard_g_values(&mut self, values: &[f64]) -> Result<(), HqpError> {
+        check_vector("G", values, self.hard_g.nnz(), f64::is_finite).map_err(HqpError::Hard)?;
+        self.hard_g.values_mut().copy_from_slice(values);
+        Ok(())
+    }
+
+    /// Replaces the hard inequality bounds: same length, finite exactly where they were.
+    pub fn set_hard_h(&mut self, h: &[f64]) -> Result<(), HqpError> {
+        check_vector("h", h, self.hard_h.len(), not_nan_or_minus_inf)
+            .and_then(|()| same_finiteness("h", &self.hard_h, h))
+            .map_err(HqpError::Hard)?;
+        self.hard_h.copy_from_slice(h);
+        Ok(())
     }
 
     /// Hard inequality matrix.
