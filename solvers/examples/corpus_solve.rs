@@ -17,6 +17,7 @@ fn main() {
     let mut tol = ToleranceProfile::Mid;
     let mut repeat = 1;
     let mut files = Vec::new();
+    let mut dense_only = false;
     let mut args = std::env::args().skip(1);
     while let Some(a) = args.next() {
         match a.as_str() {
@@ -38,12 +39,16 @@ fn main() {
                     .and_then(|v| v.parse().ok())
                     .expect("--repeat needs a count")
             }
+            "--dense-only" => dense_only = true,
             _ => files.push(a),
         }
     }
     for f in &files {
         let v: serde_json::Value = if f.ends_with(".mat") {
             let p = solvers::maros::load(std::path::Path::new(f)).expect("a Maros–Meszaros file");
+            if dense_only && !solvers::maros::Subset::Dense.contains(&p.qp) {
+                continue;
+            }
             serde_json::json!({"instance": {"id": p.name, "problem": {"qp": p.qp}}})
         } else {
             let text = std::fs::read_to_string(f).expect("readable file");

@@ -264,9 +264,18 @@ impl Solver for DualActiveSetSolver {
 
 const NONE: usize = usize::MAX;
 
+/// Largest problem the dense factorisation takes (three n × n matrices: 216 MB at this size).
+pub const MAX_DENSE_VARIABLES: usize = 3000;
+
 impl State {
     fn new(qp: &Qp, opts: &DualActiveSetSettings) -> Result<Self, SolverError> {
         let n = qp.n();
+        if n > MAX_DENSE_VARIABLES {
+            return Err(SolverError::SetupFailed(format!(
+                "{n} variables: the dense factorisation of this method holds three n × n \
+                 matrices, and it is limited to {MAX_DENSE_VARIABLES} variables"
+            )));
+        }
         let layout = RowLayout::new(qp);
         let scaled = ScaledQp::new(qp, &layout, false, opts.scaling_iterations);
         let (at, at_map) = scaled.a.matrix.transpose_with_map();
