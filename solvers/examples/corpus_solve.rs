@@ -12,6 +12,37 @@ use std::time::Duration;
 use solvers::hqp::{Hqp, HqpCascade};
 use solvers::{solver_by_name, Qp, Runner, Settings, ToleranceProfile};
 
+/// The solver `name`; dr-ipm's refinement limit and singleton elimination can be set by the
+/// environment (IPM_REFINE, IPM_ELIMINATE=0) for experiments.
+fn make(name: &str) -> Box<dyn solvers::Solver> {
+    if name == "dr-ipm" {
+        let mut o = solvers::IpmSettings::default();
+        if let Some(r) = std::env::var("IPM_REFINE")
+            .ok()
+            .and_then(|v| v.parse().ok())
+        {
+            o.refinement_max = r;
+        }
+        if let Some(r) = std::env::var("IPM_PRED_REFINE")
+            .ok()
+            .and_then(|v| v.parse().ok())
+        {
+            o.predictor_refinement_max = r;
+        }
+        if let Some(r) = std::env::var("IPM_REFINE_FRACTION")
+            .ok()
+            .and_then(|v| v.parse().ok())
+        {
+            o.refinement_fraction = r;
+        }
+        if std::env::var("IPM_ELIMINATE").is_ok_and(|v| v == "0") {
+            o.eliminate_singletons = false;
+        }
+        return Box::new(solvers::DrIpm::new(o));
+    }
+    solver_by_name(name).expect("a solver")
+}
+
 fn main() {
     let mut solvers = vec!["dr-ipm".to_string()];
     let mut tol = ToleranceProfile::Mid;
@@ -61,20 +92,25 @@ fn main() {
             if let Some(qp) = problem.get("qp") {
                 let qp: Qp = serde_json::from_value(qp.clone()).expect("a QP");
                 let mut best = Duration::MAX;
+                let (mut best_setup, mut best_solve) = (Duration::MAX, Duration::MAX);
                 let mut last = None;
                 for _ in 0..repeat {
-                    let mut r = Runner::new(solver_by_name(s).expect("a solver"), settings.clone());
+                    let mut r = Runner::new(make(s), settings.clone());
                     let sol = r.solve(&qp, None).expect("setup");
                     best = best.min(sol.setup_time + sol.solve_time);
+                    best_setup = best_setup.min(sol.setup_time);
+                    best_solve = best_solve.min(sol.solve_time);
                     last = Some(sol);
                 }
                 let sol = last.expect("one run");
                 println!(
-                    "{name:40} {s:16} {:16} ok {:5} it {:4} {:9.1} µs  p {:.1e} d {:.1e} g {:.1e} {}",
+                    "{name:40} {s:16} {:16} ok {:5} it {:4} {:9.1} µs (setup {:.1}, solve {:.1})  p {:.1e} d {:.1e} g {:.1e} {}",
                     sol.status.name(),
                     tol.success(sol.status, &sol.metrics),
                     sol.iterations,
                     best.as_secs_f64() * 1e6,
+                    best_setup.as_secs_f64() * 1e6,
+                    best_solve.as_secs_f64() * 1e6,
                     sol.metrics.primal_residual,
                     sol.metrics.dual_residual,
                     sol.metrics.duality_gap,

@@ -157,6 +157,11 @@ impl KktPattern {
         }
     }
 
+    /// The current value of diagonal entry `d`.
+    pub fn diag_value(&self, d: usize) -> f64 {
+        self.upper.values()[self.diag[d]]
+    }
+
     /// Writes diagonal entry `d` (for d < n the caller adds P's diagonal itself).
     pub fn set_diag(&mut self, d: usize, v: f64) {
         let pos = self.diag[d];

@@ -3,7 +3,8 @@
 
 use solvers::random::{RandomQpSpec, Rng};
 use solvers::{
-    solve_once, solver_by_name, CscMatrix, Qp, Runner, Settings, Solution, Status, ToleranceProfile,
+    solve_once, solver_by_name, CscMatrix, Qp, Runner, Settings, Solution, Solver, Status,
+    ToleranceProfile,
 };
 
 const INF: f64 = f64::INFINITY;
@@ -339,5 +340,68 @@ fn the_default_profile_is_relative_to_the_data_scale() {
         for (a, b) in sol.x.iter().zip(&reference.x) {
             assert!((a - b).abs() <= 1e-6, "{name}: x {a} against {b}");
         }
+    }
+}
+
+/// An elastic QP in the thesis's form (3.31): A x − b + u − v = 0, u, v ≥ 0, cost ½‖x‖² +
+/// γ eᵀ(u + v) + ½δ‖(u, v)‖². dr-ipm eliminates the 2m slack variables (each in one row, with
+/// a diagonal cost and a bound) before factorising, and finds what it finds without doing so.
+#[test]
+fn dr_ipm_eliminates_the_elastic_slacks_and_solves_the_same_problem() {
+    let (base, _) = RandomQpSpec::strictly_convex(12).generate(&mut Rng::new(31));
+    // Every x variable in two rows (not eliminable), every slack in one.
+    let (n, m) = (base.n(), 4);
+    let mut rng = Rng::new(7);
+    let mut rows = Vec::new();
+    let mut cols = Vec::new();
+    let mut vals = Vec::new();
+    for r in 0..m {
+        for j in 0..n {
+            if (r + j) % 2 == 0 {
+                rows.push(r);
+                cols.push(j);
+                vals.push(rng.range(-1.0, 1.0));
+            }
+        }
+        rows.extend([r, r]);
+        cols.extend([n + r, n + m + r]);
+        vals.extend([1.0, -1.0]);
+    }
+    let nt = n + 2 * m;
+    let a = solvers::CscMatrix::from_triplets(m, nt, &rows, &cols, &vals).unwrap();
+    let b: Vec<f64> = (0..m).map(|_| rng.range(-1.0, 1.0)).collect();
+    let mut pd = vec![1.0; nt];
+    pd[n..].iter_mut().for_each(|v| *v = 1e-6);
+    let idx: Vec<usize> = (0..nt).collect();
+    let p = solvers::CscMatrix::from_triplets(nt, nt, &idx, &idx, &pd).unwrap();
+    let mut q = vec![0.0; nt];
+    q[n..].iter_mut().for_each(|v| *v = 1e3);
+    let mut lb = vec![f64::NEG_INFINITY; nt];
+    lb[n..].iter_mut().for_each(|v| *v = 0.0);
+    let qp = Qp::builder(p, q)
+        .equalities(a, b)
+        .bounds(lb, vec![f64::INFINITY; nt])
+        .build()
+        .unwrap();
+    let settings = Settings::for_profile(ToleranceProfile::High);
+    let mut with = solvers::DrIpm::default();
+    with.setup(&qp, &settings).unwrap();
+    assert_eq!(with.eliminated_variables(), Some(2 * m));
+    let mut out = solvers::SolverOutput::default();
+    with.solve(&mut out);
+    let mut without = solvers::DrIpm::new(solvers::IpmSettings {
+        eliminate_singletons: false,
+        ..solvers::IpmSettings::default()
+    });
+    without.setup(&qp, &settings).unwrap();
+    assert_eq!(without.eliminated_variables(), Some(0));
+    let mut out0 = solvers::SolverOutput::default();
+    without.solve(&mut out0);
+    assert_eq!(out.status, Some(Status::Solved));
+    assert_eq!(out0.status, Some(Status::Solved));
+    let m1 = solvers::compute_metrics(&qp, &out.x, &out.y, &out.z, &out.z_box);
+    assert!(m1.within(1e-9), "{m1:?}");
+    for (a, b) in out.x.iter().zip(&out0.x) {
+        assert!((a - b).abs() < 1e-7, "{a} vs {b}");
     }
 }

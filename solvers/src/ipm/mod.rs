@@ -113,6 +113,12 @@ impl DrIpm {
         &self.settings
     }
 
+    /// How many variables the last setup eliminated before factorising (see
+    /// [`IpmSettings::eliminate_singletons`]).
+    pub fn eliminated_variables(&self) -> Option<usize> {
+        self.state.as_ref().map(|s| s.kkt.eliminated())
+    }
+
     /// Whether the last setup chose the dense factorisation.
     pub fn uses_dense(&self) -> Option<bool> {
         self.state.as_ref().map(|s| s.kkt.is_dense())
@@ -138,6 +144,7 @@ impl Solver for DrIpm {
                 epsilon: self.settings.dynamic_eps,
                 delta: self.settings.dynamic_delta,
             },
+            self.settings.eliminate_singletons,
         )
         .map_err(SolverError::SetupFailed)?;
         let it = Iterate::new(&data, kkt.dim);

@@ -38,8 +38,19 @@ pub struct IpmSettings {
     pub dynamic_delta: f64,
     /// Iterative-refinement steps against the unregularised Newton matrix (at most).
     pub refinement_max: u32,
-    /// Refinement stops when the residual falls below this relative tolerance.
+    /// Refinement stops when the residual falls below this relative tolerance…
     pub refinement_tol: f64,
+    /// … or below this fraction of the iterate's own residuals (the largest of the scaled
+    /// dual, equality and inequality residuals and μ): a Newton direction needs to be accurate
+    /// only relative to what it corrects.
+    pub refinement_fraction: f64,
+    /// Refinement steps of the predictor (affine) direction, which only steers the centring
+    /// σ (0: one solve).
+    pub predictor_refinement_max: u32,
+    /// Eliminate before factorising the variables whose column of P is only its (positive)
+    /// diagonal and that appear in at most one row (the thesis form's slack variables): the
+    /// factorised system loses one row per such variable (see `ipm/kkt.rs`).
+    pub eliminate_singletons: bool,
     /// Ruiz equilibration passes (0: no scaling).
     pub scaling_iterations: usize,
     /// Factorisation backend (dense below a size, sparse above).
@@ -66,6 +77,9 @@ impl Default for IpmSettings {
             dynamic_delta: 2e-7,
             refinement_max: 10,
             refinement_tol: 1e-14,
+            refinement_fraction: 1e-8,
+            predictor_refinement_max: 0,
+            eliminate_singletons: true,
             scaling_iterations: 10,
             backend: LdlBackend::Auto(crate::ipm::DENSE_LIMIT),
             start: IpmStart::Warm,

@@ -229,11 +229,23 @@ impl Iterate {
             ry[r] = -self.re[r];
         }
         rz.copy_from_slice(&self.t[..mg]);
+        // The predictor only steers σ: one solve, no refinement. The corrector is refined until
+        // its residual is a small fraction of the iterate's own residuals (or of μ).
+        let (max_refine, abs_tol) = if corrector {
+            let scale = norm_inf(&self.rd)
+                .max(norm_inf(&self.re))
+                .max(norm_inf(&self.ri))
+                .max(self.mu());
+            (opts.refinement_max, opts.refinement_fraction * scale)
+        } else {
+            (opts.predictor_refinement_max, 0.0)
+        };
         kkt.solve(
             data,
             &mut self.rhs,
-            opts.refinement_max,
+            max_refine,
             opts.refinement_tol,
+            abs_tol,
         );
         self.dx.copy_from_slice(&self.rhs[..n]);
         self.dy.copy_from_slice(&self.rhs[n..n + me]);
