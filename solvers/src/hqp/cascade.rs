@@ -113,6 +113,9 @@ pub struct HqpCascade {
     fallbacks: Vec<Fallback>,
     /// Scratch of the slack norms.
     work: Vec<f64>,
+    /// Level results a shorter solve took out of a solution, kept with their strings for the
+    /// next longer one (so that a solve after a failed level allocates nothing either).
+    spare: Vec<HqpLevelResult>,
 }
 
 /// What the cascade keeps of one level between solves.
@@ -163,6 +166,7 @@ impl HqpCascade {
             compress: false,
             fallbacks: Vec::new(),
             work: Vec::new(),
+            spare: Vec::new(),
         }
     }
 
@@ -300,7 +304,11 @@ impl HqpCascade {
                 self.structure = None;
                 out.status = Status::NumericalError;
                 let failed = HqpLevelResult::failed(&level.name, e.to_string());
-                record(&mut out.levels, reached, &failed);
+                if reached == out.levels.len() {
+                    out.levels.push(failed);
+                } else {
+                    out.levels[reached] = failed;
+                }
                 reached += 1;
                 break;
             }
@@ -359,7 +367,14 @@ impl HqpCascade {
                 eq,
                 ineq,
             };
-            result.write(&mut out.levels, reached);
+            if reached == out.levels.len() {
+                let entry = self
+                    .spare
+                    .pop()
+                    .unwrap_or_else(|| HqpLevelResult::failed(&level.name, String::new()));
+                out.levels.push(entry);
+            }
+            result.write(&mut out.levels[reached]);
             reached += 1;
             if !ok {
                 out.status = sol.status;
@@ -367,7 +382,10 @@ impl HqpCascade {
             }
             out.x.copy_from_slice(&sol.x[..n]);
         }
-        out.levels.truncate(reached);
+        if out.levels.len() > reached {
+            self.spare.reserve(out.levels.len() - reached);
+            self.spare.extend(out.levels.drain(reached..));
+        }
         out.wall_time = start.elapsed();
     }
 
@@ -408,15 +426,6 @@ impl HqpSolution {
     }
 }
 
-/// Writes a level's result into entry `k` of `levels`, reusing its strings.
-fn record(levels: &mut Vec<HqpLevelResult>, k: usize, r: &HqpLevelResult) {
-    if k < levels.len() {
-        levels[k].clone_from(r);
-    } else {
-        levels.push(r.clone());
-    }
-}
-
 /// What a solved (or failed) level reports, before it is written into the solution.
 struct LevelRecord<'a> {
     name: &'a str,
@@ -427,12 +436,8 @@ struct LevelRecord<'a> {
 }
 
 impl LevelRecord<'_> {
-    /// Writes into entry `k` of `levels` (reusing the strings of an entry already there).
-    fn write(&self, levels: &mut Vec<HqpLevelResult>, k: usize) {
-        if k == levels.len() {
-            levels.push(HqpLevelResult::failed(self.name, String::new()));
-        }
-        let l = &mut levels[k];
+    /// Writes into `l`, reusing its strings.
+    fn write(&self, l: &mut HqpLevelResult) {
         l.name.clear();
         l.name.push_str(self.name);
         l.status = self.sol.status;
