@@ -174,13 +174,13 @@ fn a_failed_solve_keeps_the_last_torques_and_is_counted() {
         assert!(r.torques.iter().any(|t| t.abs() > 1.0));
         if let Some(p) = &previous {
             if r.failed {
-                assert_eq!(&r.torques, p, "tick {k} keeps the last torques");
+                assert_eq!(r.torques, &p[..], "tick {k} keeps the last torques");
                 assert!(r.planned_forces.is_empty());
             } else {
-                assert_ne!(&r.torques, p, "tick {k} has new torques");
+                assert_ne!(r.torques, &p[..], "tick {k} has new torques");
             }
         }
-        previous = Some(r.torques.clone());
+        previous = Some(r.torques.to_vec());
     }
     assert_eq!(calls.get(), 6);
 

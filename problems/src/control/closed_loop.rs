@@ -245,6 +245,15 @@ pub struct Summary {
     pub acceptance: String,
     /// Solver setup + solve time per tick (µs).
     pub solve_time_us: Stats,
+    /// The solver's setup (numeric update) part of `solve_time_us` per tick (µs).
+    #[serde(default)]
+    pub solver_update_time_us: Stats,
+    /// The controller's dynamics time per tick (µs; [`super::TickResult::dynamics_time`]).
+    #[serde(default)]
+    pub dynamics_time_us: Stats,
+    /// The controller's problem-update time per tick (µs; [`super::TickResult::update_time`]).
+    #[serde(default)]
+    pub update_time_us: Stats,
     /// Controller tick time per tick (µs).
     pub tick_time_us: Stats,
     /// Simulator step time (µs).
@@ -376,6 +385,9 @@ pub fn run_closed_loop(
             super::Acceptance::Residuals(t) => format!("residuals {t:e}"),
         },
         solve_time_us: Stats::default(),
+        solver_update_time_us: Stats::default(),
+        dynamics_time_us: Stats::default(),
+        update_time_us: Stats::default(),
         tick_time_us: Stats::default(),
         sim_time_us: Stats::default(),
         iterations: Stats::default(),
@@ -385,6 +397,7 @@ pub fn run_closed_loop(
     };
     let (mut solve, mut tick, mut simt, mut iters) =
         (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+    let (mut solver_update, mut dynamics_time, mut update) = (Vec::new(), Vec::new(), Vec::new());
     let mut sq_err = 0.0;
     let mut streak = 0;
     let mut state = RobotState {
@@ -435,7 +448,7 @@ pub fn run_closed_loop(
         };
         let push = sim.active_external_force();
         let s0 = Instant::now();
-        let stepped = sim.step(&result.torques);
+        let stepped = sim.step(result.torques);
         let sim_time = s0.elapsed();
         let info = match stepped {
             Ok(info) => info,
@@ -514,6 +527,9 @@ pub fn run_closed_loop(
         summary.max_penetration = summary.max_penetration.max(rec.max_penetration);
         summary.max_slip_speed = summary.max_slip_speed.max(rec.max_slip_speed);
         solve.push(rec.solve_time_us);
+        solver_update.push(us(result.solver_update_time));
+        dynamics_time.push(us(result.dynamics_time));
+        update.push(us(result.update_time));
         tick.push(rec.tick_time_us);
         simt.push(rec.sim_time_us);
         iters.push(f64::from(rec.iterations));
@@ -529,6 +545,9 @@ pub fn run_closed_loop(
         summary.rms_com_error = (sq_err / summary.steps_run as f64).sqrt();
     }
     summary.solve_time_us = Stats::of(&solve);
+    summary.solver_update_time_us = Stats::of(&solver_update);
+    summary.dynamics_time_us = Stats::of(&dynamics_time);
+    summary.update_time_us = Stats::of(&update);
     summary.tick_time_us = Stats::of(&tick);
     summary.sim_time_us = Stats::of(&simt);
     summary.iterations = Stats::of(&iters);

@@ -138,12 +138,14 @@ pub struct BuiltInstance {
     pub tasks: Vec<(String, CscMatrix)>,
 }
 
-/// What a controller tick gives.
+/// What a controller tick gives. The torques and the planned forces are the controller's own
+/// buffers, borrowed until the next tick: a steady-state tick allocates nothing (an instance
+/// is only copied when asked for, a message only made on failure).
 #[derive(Clone, Debug)]
-pub struct TickResult {
+pub struct TickResult<'a> {
     /// The torques to apply (actuated joints): the new ones, or the last good ones when the
     /// solve failed (zero before the first success).
-    pub torques: Vec<f64>,
+    pub torques: &'a [f64],
     /// Status of the solve (for the cascade: `solved` when every level was, else the first
     /// failure's).
     pub status: Status,
@@ -157,10 +159,19 @@ pub struct TickResult {
     pub iterations: u32,
     /// Setup (or update) plus solve time of the solver calls, the suite's clock.
     pub solve_time: Duration,
-    /// The whole tick: building the instance, solving, computing the torques.
+    /// The solver's setup (or numeric update) part of `solve_time` (summed over the levels).
+    pub solver_update_time: Duration,
+    /// Computing the robot quantities at the state (M, h, J, J̇q̇, A_G, b_G; for the wbc-hqp
+    /// controller also the RNEA torques of the solution).
+    pub dynamics_time: Duration,
+    /// Writing the instance's values into the held problem (for the wbc-hqp controller also the
+    /// cascade's refill of its level QPs; building a structure, at the first tick or for a new
+    /// contact set, counts here too).
+    pub update_time: Duration,
+    /// The whole tick: dynamics, problem update, solving, the torques.
     pub tick_time: Duration,
     /// The contact forces of the solution (3 per contact, world), empty when it failed.
-    pub planned_forces: Vec<f64>,
+    pub planned_forces: &'a [f64],
     /// The instance, when asked for.
     pub instance: Option<BuiltInstance>,
     /// The solver's message on failure.
@@ -178,7 +189,7 @@ pub trait Controller {
     fn com_gains(&self) -> (f64, f64);
     /// One tick. Errors only when the instance cannot be built (a state the model rejects);
     /// a failed solve is a [`TickResult`] with `failed` set.
-    fn tick(&mut self, input: &TickInput) -> Result<TickResult, ProblemError>;
+    fn tick(&mut self, input: &TickInput) -> Result<TickResult<'_>, ProblemError>;
     /// Sets which solves are used; returns false when the controller only supports
     /// [`Acceptance::Status`] (the wbc-hqp controller).
     fn set_acceptance(&mut self, acceptance: Acceptance) -> bool;

@@ -1,16 +1,19 @@
-//! The chapter 4 controller: the hierarchy of table 4.2 built every tick over [q̈, λ], solved
-//! by the lexicographic cascade (4.21) over any solver (one runner per level, kept across
-//! ticks), the torques afterwards by RNEA with the contact forces as external forces.
+//! The chapter 4 controller: the hierarchy of table 4.2 over [q̈, λ], its structure built once
+//! per contact set ([`WbcHqpBuilder`]) and refilled in place every tick, solved by the
+//! lexicographic cascade (4.21) over any solver (which keeps each level's QP and runner across
+//! ticks), the torques afterwards by RNEA with the contact forces as external forces. A
+//! steady-state tick allocates nothing of its own.
 
-use std::time::Instant;
+use std::time::{Duration, Instant};
 
+use dynamics::spatial::Force;
 use dynamics::{Data, Model};
-use solvers::hqp::HqpCascade;
+use solvers::hqp::{HqpCascade, HqpSolution};
 use solvers::{Settings, SolverError, Status};
 
 use super::{usable, Acceptance, BuiltInstance, Controller, ControllerKind, TickInput, TickResult};
 use crate::corpus::Problem;
-use crate::wbc_hqp::{build_wbc_hqp, torques_from_solution, WbcHqpParams};
+use crate::wbc_hqp::{torques_from_solution_into, WbcHqpBuilder, WbcHqpParams};
 use crate::ProblemError;
 
 /// The chapter 4 balance controller over the cascade of any solver.
@@ -20,7 +23,14 @@ pub struct WbcHqpController {
     cascade: HqpCascade,
     params: WbcHqpParams,
     solver: String,
+    /// The structure of the contact set of the last tick.
+    builder: Option<WbcHqpBuilder>,
+    sol: HqpSolution,
     torques: Vec<f64>,
+    /// The RNEA torques of the last solution, before they are checked.
+    tau: Vec<f64>,
+    fext: Vec<Force>,
+    planned: Vec<f64>,
 }
 
 impl WbcHqpController {
@@ -41,13 +51,19 @@ impl WbcHqpController {
 
     /// A controller over a cascade made elsewhere (another Tikhonov term, a solver factory).
     pub fn with_cascade(model: &Model, cascade: HqpCascade, params: WbcHqpParams) -> Self {
+        let na = model.nv().saturating_sub(6);
         Self {
             model: model.clone(),
             data: Data::new(model),
             solver: cascade.solver_name().to_string(),
             cascade,
             params,
-            torques: vec![0.0; model.nv().saturating_sub(6)],
+            builder: None,
+            sol: HqpSolution::empty(),
+            torques: vec![0.0; na],
+            tau: vec![0.0; na],
+            fext: vec![Force::zero(); model.nbodies()],
+            planned: Vec::new(),
         }
     }
 }
@@ -69,54 +85,79 @@ impl Controller for WbcHqpController {
         acceptance == Acceptance::Status
     }
 
-    fn tick(&mut self, input: &TickInput) -> Result<TickResult, ProblemError> {
+    fn tick(&mut self, input: &TickInput) -> Result<TickResult<'_>, ProblemError> {
         let t0 = Instant::now();
-        let w = build_wbc_hqp(
-            &self.model,
-            &mut self.data,
-            input.state,
-            input.contacts,
-            input.refs,
-            &self.params,
-        )?;
-        let sol = self.cascade.solve(&w.hqp);
-        let mut ok = sol.status == Status::Solved && usable(&sol.x, w.hqp.n());
-        let mut planned = Vec::new();
-        let mut message = sol.levels.iter().find_map(|l| l.message.clone());
+        let mut update_time = Duration::ZERO;
+        let current = matches!(&self.builder, Some(b) if b.contacts() == input.contacts);
+        if !current {
+            self.builder = Some(WbcHqpBuilder::new(
+                &self.model,
+                input.contacts,
+                self.params.clone(),
+            )?);
+            update_time += t0.elapsed();
+        }
+        let builder = self.builder.as_mut().expect("made above");
+        let t1 = Instant::now();
+        builder.compute_terms(&self.model, &mut self.data, input.state)?;
+        let t2 = Instant::now();
+        let mut dynamics_time = t2 - t1;
+        builder.write_values(input.state, input.refs)?;
+        update_time += t2.elapsed();
+        let builder = &*builder;
+        let hqp = builder.hqp();
+        self.cascade.solve_into(hqp, &mut self.sol);
+        let sol = &self.sol;
+        // The cascade's time outside the solver calls is its refill of the level QPs.
+        update_time += sol.wall_time.saturating_sub(sol.solver_time);
+        let mut ok = sol.status == Status::Solved && usable(&sol.x, hqp.n());
+        let mut message = None;
+        self.planned.clear();
         if ok {
-            let (tau, _) = torques_from_solution(
+            let t3 = Instant::now();
+            torques_from_solution_into(
                 &self.model,
                 &mut self.data,
                 input.state,
                 input.contacts,
                 &sol.x,
+                &mut self.fext,
+                &mut self.tau,
             )?;
-            if tau.iter().all(|v| v.is_finite()) {
-                self.torques.copy_from_slice(&tau);
-                planned = sol.x[w.layout.nv..].to_vec();
+            dynamics_time += t3.elapsed();
+            if self.tau.iter().all(|v| v.is_finite()) {
+                self.torques.copy_from_slice(&self.tau);
+                self.planned
+                    .extend_from_slice(&sol.x[builder.layout().nv..]);
             } else {
                 ok = false;
-                message = Some("the RNEA torques are not finite".into());
+                message = Some("the RNEA torques are not finite".to_string());
             }
         }
+        if !ok && message.is_none() {
+            message = sol.levels.iter().find_map(|l| l.message.clone());
+        }
         let instance = input.keep_instance.then(|| {
-            let tasks = w.task_matrices();
+            let w = builder.instance();
             BuiltInstance {
-                problem: Problem::Hqp(w.hqp.clone()),
-                tasks,
+                tasks: w.task_matrices(),
+                problem: Problem::Hqp(w.hqp),
             }
         });
         Ok(TickResult {
-            torques: self.torques.clone(),
+            torques: &self.torques,
             status: sol.status,
             failed: !ok,
             accepted_unsolved: false,
             iterations: sol.iterations(),
             solve_time: sol.solver_time,
+            solver_update_time: sol.levels.iter().map(|l| l.setup_time).sum(),
+            dynamics_time,
+            update_time,
             tick_time: t0.elapsed(),
-            planned_forces: planned,
+            planned_forces: &self.planned,
             instance,
-            message: if ok { None } else { message },
+            message,
         })
     }
 }

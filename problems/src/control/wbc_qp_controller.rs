@@ -1,15 +1,16 @@
-//! The chapter 3 controller: the elastic whole-body QP (3.31) built every tick, solved by one
-//! [`Runner`] (so that the symbolic work of the solver is reused from tick to tick, the
-//! structure being the same), the torques read from its solution.
+//! The chapter 3 controller: the elastic whole-body QP (3.31), its structure built once per
+//! contact set ([`WbcQpBuilder`]) and refilled in place every tick, solved by one [`Runner`]
+//! (which takes each tick's problem as a numeric update of the same pattern), the torques read
+//! from its solution. A steady-state tick allocates nothing of its own.
 
-use std::time::Instant;
+use std::time::{Duration, Instant};
 
 use dynamics::{Data, Model};
-use solvers::{solver_by_name, Runner, Settings, Solver, SolverError, Status, WarmStart};
+use solvers::{solver_by_name, Runner, Settings, Solution, Solver, SolverError, Status, WarmStart};
 
 use super::{usable, Acceptance, BuiltInstance, Controller, ControllerKind, TickInput, TickResult};
 use crate::corpus::Problem;
-use crate::wbc_qp::{build_wbc_qp, WbcQpParams};
+use crate::wbc_qp::{WbcQpBuilder, WbcQpParams};
 use crate::ProblemError;
 
 /// The chapter 3 balance controller over any solver.
@@ -19,8 +20,14 @@ pub struct WbcQpController {
     runner: Runner,
     params: WbcQpParams,
     solver: String,
+    /// The structure of the contact set of the last tick.
+    builder: Option<WbcQpBuilder>,
+    sol: Solution,
+    warm: WarmStart,
+    /// Whether `warm` holds the last tick's (good) solution.
+    has_warm: bool,
     torques: Vec<f64>,
-    warm: Option<WarmStart>,
+    planned: Vec<f64>,
     acceptance: Acceptance,
 }
 
@@ -56,8 +63,12 @@ impl WbcQpController {
             runner: Runner::new(solver, settings),
             params,
             solver: name,
+            builder: None,
+            sol: Solution::empty(),
+            warm: WarmStart::default(),
+            has_warm: false,
             torques: vec![0.0; model.nv().saturating_sub(6)],
-            warm: None,
+            planned: Vec::new(),
             acceptance: Acceptance::Status,
         }
     }
@@ -81,20 +92,33 @@ impl Controller for WbcQpController {
         true
     }
 
-    fn tick(&mut self, input: &TickInput) -> Result<TickResult, ProblemError> {
+    fn tick(&mut self, input: &TickInput) -> Result<TickResult<'_>, ProblemError> {
         let t0 = Instant::now();
-        let w = build_wbc_qp(
-            &self.model,
-            &mut self.data,
-            input.state,
-            input.contacts,
-            input.refs,
-            &self.params,
-        )?;
-        let sol = self
-            .runner
-            .solve(&w.qp, self.warm.as_ref())
-            .unwrap_or_else(|e| solvers::Solution::setup_error(&e));
+        let mut update_time = Duration::ZERO;
+        let current = matches!(&self.builder, Some(b) if b.contacts() == input.contacts);
+        if !current {
+            self.builder = Some(WbcQpBuilder::new(
+                &self.model,
+                input.contacts,
+                self.params.clone(),
+            )?);
+            self.has_warm = false;
+            update_time += t0.elapsed();
+        }
+        let builder = self.builder.as_mut().expect("made above");
+        let t1 = Instant::now();
+        builder.compute_terms(&self.model, &mut self.data, input.state, input.refs)?;
+        let t2 = Instant::now();
+        let dynamics_time = t2 - t1;
+        builder.write_values(input.state, input.refs)?;
+        update_time += t2.elapsed();
+        let builder = &*builder;
+        let qp = builder.qp();
+        let warm = self.has_warm.then_some(&self.warm);
+        if let Err(e) = self.runner.solve_into(qp, warm, &mut self.sol) {
+            self.sol = Solution::setup_error(&e);
+        }
+        let sol = &self.sol;
         let solved = sol.status == Status::Solved;
         let close = match self.acceptance {
             Acceptance::Status => false,
@@ -105,30 +129,33 @@ impl Controller for WbcQpController {
                     && m.duality_gap <= tol * m.objective.abs().max(1.0)
             }
         };
-        let ok = (solved || close) && usable(&sol.x, w.qp.n());
-        let mut planned = Vec::new();
+        let ok = (solved || close) && usable(&sol.x, qp.n());
+        let layout = builder.layout();
+        self.planned.clear();
         if ok {
-            self.torques.copy_from_slice(w.layout.torques(&sol.x));
-            planned = w.layout.forces(&sol.x).to_vec();
-            self.warm = Some(WarmStart::from_solution(&sol));
-        } else {
-            self.warm = None;
+            self.torques.copy_from_slice(layout.torques(&sol.x));
+            self.planned.extend_from_slice(layout.forces(&sol.x));
+            self.warm.copy_from_solution(sol);
         }
+        self.has_warm = ok;
         let instance = input.keep_instance.then(|| BuiltInstance {
-            problem: Problem::Qp(w.qp.clone()),
-            tasks: w.tasks.clone(),
+            problem: Problem::Qp(qp.clone()),
+            tasks: builder.tasks(),
         });
         Ok(TickResult {
-            torques: self.torques.clone(),
+            torques: &self.torques,
             status: sol.status,
             failed: !ok,
             accepted_unsolved: ok && !solved,
             iterations: sol.iterations,
             solve_time: sol.setup_time + sol.solve_time,
+            solver_update_time: sol.setup_time,
+            dynamics_time,
+            update_time,
             tick_time: t0.elapsed(),
-            planned_forces: planned,
+            planned_forces: &self.planned,
             instance,
-            message: if ok { None } else { sol.message },
+            message: if ok { None } else { sol.message.clone() },
         })
     }
 }
