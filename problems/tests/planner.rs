@@ -76,7 +76,7 @@ fn the_kinematic_plan_meets_the_feet_first_and_the_com_before_the_posture() {
 #[test]
 fn the_plan_does_not_depend_on_the_solver() {
     let (_, a) = run("ch5-2", 20, "dr-ipm", 2);
-    for solver in ["clarabel", "active-set"] {
+    for solver in ["clarabel", "active-set-primal"] {
         let (_, b) = run("ch5-2", 20, solver, 2);
         assert_eq!(a.outer.len(), b.outer.len(), "{solver}");
         for (p, q) in a.points.iter().zip(&b.points) {

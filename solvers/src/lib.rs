@@ -58,19 +58,23 @@ pub use solver::{solve_once, Runner, Solver, SolverError, WarmStart};
 /// Names of the solvers [`solver_by_name`] knows, in report order.
 pub const SOLVER_NAMES: &[&str] = &[
     "dr-ipm",
-    "active-set",
     "active-set-dual",
+    "active-set-primal",
     "admm",
     "clarabel",
     "osqp",
 ];
 
+/// Names [`solver_by_name`] also takes for a solver of [`SOLVER_NAMES`]: `active-set` is the
+/// better of the two active-set methods on the suite's problems, the dual one.
+pub const SOLVER_ALIASES: &[(&str, &str)] = &[("active-set", "active-set-dual")];
+
 /// A solver with its default settings, by name.
 pub fn solver_by_name(name: &str) -> Result<Box<dyn Solver>, SolverError> {
     match name {
         "dr-ipm" => Ok(Box::new(DrIpm::default())),
-        "active-set" => Ok(Box::new(ActiveSetSolver::default())),
-        "active-set-dual" => Ok(Box::new(DualActiveSetSolver::default())),
+        "active-set-primal" => Ok(Box::new(ActiveSetSolver::default())),
+        "active-set-dual" | "active-set" => Ok(Box::new(DualActiveSetSolver::default())),
         "admm" => Ok(Box::new(AdmmSolver::default())),
         "clarabel" => Ok(Box::new(ClarabelSolver::default())),
         "osqp" => Ok(Box::new(OsqpSolver::default())),

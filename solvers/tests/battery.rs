@@ -106,7 +106,8 @@ fn hand_made_problems_are_solved_by_every_solver() {
         for (solver, profile, tol) in [
             ("dr-ipm", ToleranceProfile::High, 1e-7),
             ("clarabel", ToleranceProfile::High, 1e-7),
-            ("active-set", ToleranceProfile::High, 1e-7),
+            ("active-set-primal", ToleranceProfile::High, 1e-7),
+            ("active-set-dual", ToleranceProfile::High, 1e-7),
             ("osqp", ToleranceProfile::Mid, 1e-4),
             ("admm", ToleranceProfile::Mid, 1e-4),
         ] {
@@ -139,14 +140,28 @@ fn hand_made_problems_are_solved_by_every_solver() {
 fn multipliers_follow_the_qpsolvers_signs() {
     // Box case: upper bound active on x0 (z_box > 0), lower on x1 (z_box < 0).
     let case = &cases()[1];
-    for solver in ["dr-ipm", "active-set", "admm", "clarabel", "osqp"] {
+    for solver in [
+        "dr-ipm",
+        "active-set-dual",
+        "active-set-primal",
+        "admm",
+        "clarabel",
+        "osqp",
+    ] {
         let s = run(solver, &case.qp, ToleranceProfile::Mid);
         assert!((s.z_box[0] - 1.0).abs() < 1e-4, "{solver}: {:?}", s.z_box);
         assert!((s.z_box[1] + 2.0).abs() < 1e-4, "{solver}: {:?}", s.z_box);
     }
     // Equality-only: y = −1.
     let case = &cases()[0];
-    for solver in ["dr-ipm", "active-set", "admm", "clarabel", "osqp"] {
+    for solver in [
+        "dr-ipm",
+        "active-set-dual",
+        "active-set-primal",
+        "admm",
+        "clarabel",
+        "osqp",
+    ] {
         let s = run(solver, &case.qp, ToleranceProfile::Mid);
         assert!((s.y[0] + 1.0).abs() < 1e-4, "{solver}: {:?}", s.y);
     }
@@ -239,7 +254,13 @@ fn infeasible_and_unbounded_problems_are_recognised() {
         (&contradictory, Status::PrimalInfeasible),
         (&unbounded, Status::DualInfeasible),
     ] {
-        for solver in ["dr-ipm", "active-set", "admm", "clarabel"] {
+        for solver in [
+            "dr-ipm",
+            "active-set-dual",
+            "active-set-primal",
+            "admm",
+            "clarabel",
+        ] {
             let s = run(solver, qp, ToleranceProfile::Mid);
             assert_eq!(s.status, expected, "{solver}: {:?}", s.message);
             assert!(!ToleranceProfile::Low.success(s.status, &s.metrics));
@@ -330,7 +351,7 @@ fn the_default_profile_is_relative_to_the_data_scale() {
     let reference = run("clarabel", &simplex(1.0), ToleranceProfile::High);
     assert!(ToleranceProfile::High.success(reference.status, &reference.metrics));
     let scaled = simplex(1e10);
-    for name in ["dr-ipm", "active-set", "clarabel"] {
+    for name in ["dr-ipm", "active-set-dual", "active-set-primal", "clarabel"] {
         let sol = run(name, &scaled, ToleranceProfile::Default);
         assert_eq!(sol.status, Status::Solved, "{name}: {:?}", sol.message);
         assert!(

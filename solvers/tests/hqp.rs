@@ -375,7 +375,7 @@ fn move_to(hqp: &mut Hqp, t: f64) {
 
 #[test]
 fn kept_level_problems_are_the_ones_built_afresh_and_their_setups_are_reused() {
-    for solver in ["dr-ipm", "clarabel", "active-set"] {
+    for solver in ["dr-ipm", "clarabel", "active-set-primal"] {
         let mut hqp = mixed_stack(0.0);
         let id = hqp.pattern_id();
         let mut cascade = HqpCascade::new(solver, settings_for(solver)).unwrap();

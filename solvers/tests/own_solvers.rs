@@ -240,7 +240,7 @@ fn degenerate_and_rank_deficient_problems_are_solved() {
                 "{name} reference"
             ),
         }
-        let s = solve_once(solver_by_name("active-set").unwrap(), &qp, &high()).unwrap();
+        let s = solve_once(solver_by_name("active-set-primal").unwrap(), &qp, &high()).unwrap();
         assert_matches(
             &format!("active-set on {name}"),
             &s,
@@ -465,7 +465,7 @@ fn infeasibility_certificates_are_valid() {
         .unwrap();
     // ADMM's certificate is the last δy, exact to its infeasibility tolerance (1e-4).
     for (name, settings, tol) in [
-        ("active-set", high(), 1e-8),
+        ("active-set-primal", high(), 1e-8),
         ("admm", admm_settings(), 1e-4),
     ] {
         let s = solve_once(solver_by_name(name).unwrap(), &qp, &settings).unwrap();
@@ -495,7 +495,7 @@ fn unbounded_directions_are_rays() {
         .bounds(vec![-INF, -INF, 0.0], vec![INF, INF, INF])
         .build()
         .unwrap();
-    for (name, settings) in [("active-set", high()), ("admm", admm_settings())] {
+    for (name, settings) in [("active-set-primal", high()), ("admm", admm_settings())] {
         let s = solve_once(solver_by_name(name).unwrap(), &qp, &settings).unwrap();
         assert_eq!(s.status, Status::DualInfeasible, "{name}: {:?}", s.message);
         let d = &s.x;
@@ -531,7 +531,12 @@ fn bad_settings_and_non_convex_costs_are_setup_errors() {
         .bounds(vec![-1.0; 2], vec![1.0; 2])
         .build()
         .unwrap();
-    let e = solve_once(solver_by_name("active-set").unwrap(), &concave, &high()).unwrap_err();
+    let e = solve_once(
+        solver_by_name("active-set-primal").unwrap(),
+        &concave,
+        &high(),
+    )
+    .unwrap_err();
     assert!(matches!(e, SolverError::SetupFailed(_)), "{e}");
     assert!(e.to_string().contains("semidefinite"));
 }
@@ -569,7 +574,7 @@ fn a_given_working_set_warm_starts_the_active_set_solver() {
     assert!(solver.warm_start_from(&first.x, &set));
     let mut warm = SolverOutput::default();
     solver.solve(&mut warm);
-    let cold = solve_once(solver_by_name("active-set").unwrap(), &next, &high()).unwrap();
+    let cold = solve_once(solver_by_name("active-set-primal").unwrap(), &next, &high()).unwrap();
     assert_eq!(warm.status, Some(Status::Solved));
     assert!(
         warm.iterations < cold.iterations / 2,
@@ -603,7 +608,7 @@ fn updates_with_new_vectors_or_new_matrices_stay_right() {
         .set_q(&q.iter().map(|v| v - 0.2).collect::<Vec<_>>())
         .unwrap();
     for (name, settings, profile, tol) in [
-        ("active-set", high(), ToleranceProfile::High, 1e-8),
+        ("active-set-primal", high(), ToleranceProfile::High, 1e-8),
         ("admm", admm_settings(), ToleranceProfile::Mid, 1e-5),
     ] {
         let mut runner = Runner::new(solver_by_name(name).unwrap(), settings.clone());

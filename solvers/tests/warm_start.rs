@@ -93,12 +93,12 @@ fn warm_started_sequences_give_the_cold_solutions() {
 #[test]
 fn warm_started_active_set_takes_fewer_iterations() {
     let seq = drifting_sequence(30, 60, 12);
-    let (settings, _, _) = settings_for("active-set");
-    let cold: u32 = run(solver("active-set", false), &settings, &seq, false)
+    let (settings, _, _) = settings_for("active-set-primal");
+    let cold: u32 = run(solver("active-set-primal", false), &settings, &seq, false)
         .iter()
         .map(|s| s.iterations)
         .sum();
-    let warm: u32 = run(solver("active-set", true), &settings, &seq, true)
+    let warm: u32 = run(solver("active-set-primal", true), &settings, &seq, true)
         .iter()
         .map(|s| s.iterations)
         .sum();

@@ -179,7 +179,7 @@ fn not_convex(_: DataError) -> SolverError {
 
 impl Solver for ActiveSetSolver {
     fn name(&self) -> &'static str {
-        "active-set"
+        "active-set-primal"
     }
 
     fn setup(&mut self, qp: &Qp, settings: &Settings) -> Result<(), SolverError> {

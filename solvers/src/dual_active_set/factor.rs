@@ -184,8 +184,7 @@ impl Factor {
         )
         .is_ok();
         let _ = stride;
-        if !ok || (0..nf).any(|c| !positive(self.l[c * cap + c]))
-        {
+        if !ok || (0..nf).any(|c| !positive(self.l[c * cap + c])) {
             return Err(FactorError::NotPositiveDefinite);
         }
         // J = L⁻ᵀ: L⁻¹ (lower) into J's block, then transposed in place.

@@ -299,6 +299,14 @@ impl State {
             let p = qp.p();
             (p.col_ptr()[j]..p.col_ptr()[j + 1]).all(|k| p.row_idx()[k] == j)
         });
+        // A negative diagonal entry of P proves it is not semidefinite (the full test is the
+        // Cholesky factorisation, at the first solve).
+        if let Some(j) = (0..n).find(|&j| qp.p().get(j, j) < 0.0) {
+            return Err(SolverError::SetupFailed(format!(
+                "P is not positive semidefinite: P[{j},{j}] = {} < 0",
+                qp.p().get(j, j)
+            )));
+        }
         let mut s = Self {
             qp: qp.clone(),
             layout,
@@ -668,6 +676,8 @@ enum End {
     Infeasible(Con, f64),
     Limit(Status),
     Numerical(&'static str),
+    /// The last proximal step is an unbounded ray (in `state.rate`).
+    Unbounded,
 }
 
 /// One solve.
@@ -719,6 +729,12 @@ fn run(
             .zip(&state.center)
             .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
         outer += 1;
+        // A step x − x_k along which the cost falls without bound (P d = 0, A d = 0,
+        // G d ≤ 0, the bounds open, qᵀd < 0) proves dual infeasibility: each proximal
+        // iteration then moves by O(1/ε) along it.
+        if outer > 1 && unbounded_step(state) {
+            break End::Unbounded;
+        }
         if state.eps * moved <= 1e-3 * test.floor() || outer >= opts.max_proximal_iterations {
             break end;
         }
@@ -755,6 +771,22 @@ fn run(
         End::Limit(status) => {
             write_point(state, &test);
             finish(state, status, iterations, None)
+        }
+        End::Unbounded => {
+            let sc = &state.scaled.scaling;
+            let out = &mut state.out;
+            for i in 0..state.n {
+                out.x[i] = sc.d[i] * state.rate[i];
+            }
+            let norm = out.x.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            if norm > 0.0 {
+                out.x.iter_mut().for_each(|v| *v /= norm);
+            }
+            out.y.iter_mut().for_each(|v| *v = 0.0);
+            out.z.iter_mut().for_each(|v| *v = 0.0);
+            out.z_box.iter_mut().for_each(|v| *v = 0.0);
+            state.last_valid = false;
+            finish(state, Status::DualInfeasible, iterations, None)
         }
         End::Numerical(why) => {
             write_point(state, &test);
@@ -1164,6 +1196,45 @@ fn gi_loop(
             }
         }
     }
+}
+
+/// Whether d = x − x_k (left in `state.rate`) is a ray of unbounded descent of the scaled
+/// problem, relative to ‖d‖∞.
+fn unbounded_step(state: &mut State) -> bool {
+    let n = state.n;
+    let tol = 1e-8;
+    for i in 0..n {
+        state.rate[i] = state.x[i] - state.center[i];
+    }
+    let d = &state.rate;
+    let nd = d.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    if nd.is_nan() || nd <= 0.0 || !nd.is_finite() {
+        return false;
+    }
+    let qd: f64 = state.scaled.q.iter().zip(d).map(|(a, b)| a * b).sum();
+    if qd >= -tol * nd {
+        return false;
+    }
+    state.zf.iter_mut().for_each(|v| *v = 0.0);
+    state.scaled.p.mul_add(1.0, d, &mut state.zf);
+    if state.zf.iter().any(|v| v.abs() > tol * nd) {
+        return false;
+    }
+    let a = &state.scaled.a.matrix;
+    let mut ad = vec![0.0; a.nrows()];
+    a.mul_add(1.0, d, &mut ad);
+    if ad.iter().any(|v| v.abs() > tol * nd) {
+        return false;
+    }
+    let mut gd = vec![0.0; state.mg];
+    state.scaled.g.matrix.mul_add(1.0, d, &mut gd);
+    if gd.iter().any(|&v| v > tol * nd) {
+        return false;
+    }
+    (0..n).all(|i| {
+        (!state.scaled.lb[i].is_finite() || d[i] >= -tol * nd)
+            && (!state.scaled.ub[i].is_finite() || d[i] <= tol * nd)
+    })
 }
 
 /// Iterative refinement of the final working set's KKT system in the scaled space:

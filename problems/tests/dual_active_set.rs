@@ -1,0 +1,87 @@
+//! The dual active-set method (`active-set-dual`) on every singular class of the thesis's
+//! families: the degenerate and rank-deficient stacks (redundant contacts, straight knees,
+//! near-duplicate rows, ill-conditioning, conflicting and infeasible tasks) terminate — no
+//! cycling under its degeneracy rule (Bland's least-index rule while steps have zero length) —
+//! and at the optimum: wbc-qp instances meet the mid profile with Clarabel's objective at the
+//! high profile, wbc-hqp and plan-hqp cascades are lexicographically optimal against the
+//! reference cascade. A hot start from the previous solution reaches the same point.
+
+use problems::corpus::{Family, Problem};
+use problems::singular::{generate, GenerateOptions};
+use solvers::hqp::{check_lexicographic, HqpCascade};
+use solvers::{solve_once, solver_by_name, Runner, Settings, Status, ToleranceProfile, WarmStart};
+
+fn instances(family: Family) -> Vec<problems::corpus::Instance> {
+    generate(&GenerateOptions {
+        family,
+        classes: Vec::new(),
+        count: 1,
+        seed: 11,
+    })
+    .unwrap()
+}
+
+#[test]
+fn every_wbc_qp_class_is_solved_at_the_reference_optimum() {
+    let mid = Settings::for_profile(ToleranceProfile::Mid);
+    let high = Settings::for_profile(ToleranceProfile::High);
+    for inst in instances(Family::WbcQp) {
+        let Problem::Qp(qp) = &inst.problem else {
+            panic!("wbc-qp is a QP")
+        };
+        let s = solve_once(solver_by_name("active-set-dual").unwrap(), qp, &mid).unwrap();
+        assert!(
+            ToleranceProfile::Mid.success(s.status, &s.metrics),
+            "{}: {:?} {:?} {:?}",
+            inst.id,
+            s.status,
+            s.message,
+            s.metrics
+        );
+        let r = solve_once(solver_by_name("clarabel").unwrap(), qp, &high).unwrap();
+        assert_eq!(r.status, Status::Solved, "{}: reference", inst.id);
+        let (a, b) = (s.metrics.objective, r.metrics.objective);
+        assert!(
+            (a - b).abs() <= 1e-6 * (1.0 + b.abs()),
+            "{}: objective {a} vs reference {b}",
+            inst.id
+        );
+        // Hot start from the solution: the same point, in no more working-set changes.
+        let mut runner = Runner::new(solver_by_name("active-set-dual").unwrap(), {
+            let mut w = mid.clone();
+            w.warm_start = true;
+            w
+        });
+        let cold = runner.solve(qp, None).unwrap();
+        let hot = runner
+            .solve(qp, Some(&WarmStart::from_solution(&cold)))
+            .unwrap();
+        assert!(ToleranceProfile::Mid.success(hot.status, &hot.metrics));
+        assert!(hot.iterations <= cold.iterations, "{}", inst.id);
+        assert!((hot.metrics.objective - a).abs() <= 1e-6 * (1.0 + a.abs()));
+    }
+}
+
+#[test]
+fn every_hierarchical_class_is_lexicographically_optimal() {
+    let mid = Settings::for_profile(ToleranceProfile::Mid);
+    for family in [Family::WbcHqp, Family::PlanHqp] {
+        for inst in instances(family) {
+            let Problem::Hqp(hqp) = &inst.problem else {
+                panic!("{} is an HQP", family.name())
+            };
+            let reference = HqpCascade::reference().solve(hqp);
+            if reference.status != Status::Solved {
+                // The reference itself cannot judge this instance (reported as such by the
+                // benchmark); nothing to compare with.
+                continue;
+            }
+            let sol = HqpCascade::new("active-set-dual", mid.clone())
+                .unwrap()
+                .solve(hqp);
+            assert_eq!(sol.status, Status::Solved, "{}: {:?}", inst.id, sol.levels);
+            let lex = check_lexicographic(hqp, &sol.x, &reference.x, 10.0 * 1e-6);
+            assert!(lex.is_optimal(), "{}: {lex:?}", inst.id);
+        }
+    }
+}
