@@ -64,3 +64,32 @@ fn the_interior_point_allocates_nothing_after_setup() {
         }
     }
 }
+
+/// The dual active-set method allocates nothing either, once its buffers have their sizes: a
+/// numeric update and a hot-started solve of the next problem of a sequence.
+#[test]
+fn the_dual_active_set_method_allocates_nothing_after_setup() {
+    use solvers::DualActiveSetSolver;
+    let (qp, _) = RandomQpSpec::strictly_convex(30).generate(&mut Rng::new(3));
+    let mut solver = DualActiveSetSolver::default();
+    let settings = Settings::for_profile(ToleranceProfile::High);
+    solver.setup(&qp, &settings).unwrap();
+    let mut out = SolverOutput::default();
+    solver.solve(&mut out);
+    assert_eq!(out.status, Some(solvers::Status::Solved));
+    let mut next = qp.clone();
+    let mut q = qp.q().to_vec();
+    for step in 0..3 {
+        q.iter_mut().for_each(|v| *v += 0.01);
+        next.set_q(&q).unwrap();
+        let before = ALLOCATIONS.load(Ordering::Relaxed);
+        solver.update(&next).unwrap();
+        solver.solve(&mut out);
+        let count = ALLOCATIONS.load(Ordering::Relaxed) - before;
+        assert_eq!(out.status, Some(solvers::Status::Solved));
+        // The first hot solve may grow the working-set buffers once.
+        if step > 0 {
+            assert_eq!(count, 0, "{count} allocations in an update and a hot solve");
+        }
+    }
+}

@@ -134,6 +134,8 @@ struct State {
     cands: Vec<Con>,
     mblock: Vec<f64>,
     kept: Vec<usize>,
+    free_list: Vec<usize>,
+    coef: Vec<f64>,
     metrics: MetricsWork,
     out: SolverOutput,
     /// The working set at the end of the last solve (for hot starts).
@@ -346,6 +348,8 @@ impl State {
             cands: Vec::with_capacity(me + mg),
             mblock: Vec::new(),
             kept: Vec::with_capacity(me + mg),
+            free_list: Vec::with_capacity(n),
+            coef: Vec::with_capacity(n),
             metrics: MetricsWork::new(qp),
             out: SolverOutput {
                 x: vec![0.0; n],
@@ -550,7 +554,9 @@ impl State {
 
     /// Factors the Hessian on the free variables; regularises it when that fails.
     fn reset_factor(&mut self, opts: &DualActiveSetSettings) -> bool {
-        let free: Vec<usize> = (0..self.n).filter(|&v| self.var[v] == Var::Free).collect();
+        let mut free = std::mem::take(&mut self.free_list);
+        free.clear();
+        free.extend((0..self.n).filter(|&v| self.var[v] == Var::Free));
         let scale = (0..self.n)
             .map(|i| self.hdiag[i].abs())
             .fold(1.0f64, f64::max);
@@ -570,6 +576,7 @@ impl State {
                 })
                 .is_ok();
             if ok {
+                self.free_list = free;
                 return true;
             }
             eps = if eps == 0.0 {
@@ -578,6 +585,7 @@ impl State {
                 eps * 100.0
             };
         }
+        self.free_list = free;
         false
     }
 
@@ -607,7 +615,9 @@ impl State {
         let eps = self.eps;
         let work = std::mem::take(&mut self.work);
         let sign = std::mem::take(&mut self.sign);
-        let mut coef = vec![0.0; work.len()];
+        let mut coef = std::mem::take(&mut self.coef);
+        coef.clear();
+        coef.resize(work.len(), 0.0);
         for (k, &c) in work.iter().enumerate() {
             self.for_normal(c, sign[k], |w, a| {
                 if w == v {
@@ -624,6 +634,7 @@ impl State {
         );
         self.work = work;
         self.sign = sign;
+        self.coef = coef;
         if ok {
             self.var[v] = Var::Free;
             self.ub_mult[v] = 0.0;
@@ -815,7 +826,9 @@ fn start_point(
         .eq_state
         .iter_mut()
         .for_each(|e| *e = EqState::Pending);
-    let mut general: Vec<Con> = Vec::new();
+    // The hot start's general constraints go to the end of `cands` (after the equalities).
+    state.cands.clear();
+    state.cands.extend((0..state.me).map(Con::Eq));
     match hot {
         Some(set) => {
             for &a in set {
@@ -833,7 +846,7 @@ fn start_point(
                     ActiveConstraint::Inequality(i)
                         if i < state.g_kept.len() && state.g_kept[i] != NONE =>
                     {
-                        general.push(Con::Ineq(state.g_kept[i]))
+                        state.cands.push(Con::Ineq(state.g_kept[i]))
                     }
                     _ => {}
                 }
@@ -875,9 +888,6 @@ fn start_point(
     // pivoted QR of L⁻¹N; a dependent equality stays pending for the iteration, which skips
     // it when it is consistent or frees a bound that makes it independent; a dependent hot
     // constraint is left out.
-    state.cands.clear();
-    state.cands.extend((0..state.me).map(Con::Eq));
-    state.cands.extend(general);
     let nf = state.factor.nf();
     let k = state.cands.len();
     state.mblock.clear();
