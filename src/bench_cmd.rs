@@ -11,7 +11,8 @@ use solvers::{solver_by_name, ToleranceProfile, SOLVER_NAMES};
 
 use crate::problem_run::{item_of, run_item, settings as run_settings, Item};
 
-use crate::report::{write_report, ReportContext};
+use crate::environment::Environment;
+use crate::report::{display_path, write_report, ReportContext};
 use crate::results::{done_keys, read_rows, ResultRow, ResultsWriter};
 use crate::solve_cmd::{parse_profile, parse_time_limit};
 
@@ -50,6 +51,11 @@ pub struct BenchArgs {
     /// Ignore and replace an existing results.csv instead of resuming it.
     #[arg(long)]
     fresh: bool,
+    /// Published qpbenchmark results to show beside the suite's, per profile: a qpbenchmark
+    /// results CSV (its report `.md` of the same stem beside it gives the run's machine and
+    /// versions) or a qpbenchmark report `.md`.
+    #[arg(long)]
+    qpbenchmark: Option<PathBuf>,
 }
 
 /// The repository's copy of the test set.
@@ -66,8 +72,19 @@ fn split_list(s: &str) -> Vec<String> {
         .collect()
 }
 
+/// The subset and title of a test-set name.
+pub fn parse_set(set: &str) -> Result<(Subset, &'static str), String> {
+    match set {
+        "maros-meszaros" => Ok((Subset::All, "Maros–Meszaros test set")),
+        "maros-meszaros-dense" => Ok((Subset::Dense, "Maros–Meszaros dense subset")),
+        other => Err(format!(
+            "unknown test set {other:?} (expected maros-meszaros or maros-meszaros-dense)"
+        )),
+    }
+}
+
 /// Loads the items of a Maros–Meszaros subset.
-fn test_set_items(
+pub fn test_set_items(
     data: &Path,
     subset: Subset,
     only: Option<&Vec<String>>,
@@ -107,7 +124,7 @@ fn test_set_items(
 }
 
 /// Loads the items of a corpus folder (a damaged instance is reported and skipped).
-fn corpus_items(dir: &Path, only: Option<&Vec<String>>) -> Result<(Vec<Item>, usize), String> {
+pub fn corpus_items(dir: &Path, only: Option<&Vec<String>>) -> Result<(Vec<Item>, usize), String> {
     let paths = corpus::instance_paths(dir).map_err(|e| e.to_string())?;
     let mut items = Vec::new();
     for p in &paths {
@@ -122,15 +139,11 @@ fn corpus_items(dir: &Path, only: Option<&Vec<String>>) -> Result<(Vec<Item>, us
 
 /// Runs `hqpbench bench`.
 pub fn run(args: BenchArgs) -> Result<(), String> {
-    let (subset, title) = match args.set.as_str() {
-        "maros-meszaros" => (Subset::All, "Maros–Meszaros test set"),
-        "maros-meszaros-dense" => (Subset::Dense, "Maros–Meszaros dense subset"),
-        other => {
-            return Err(format!(
-                "unknown test set {other:?} (expected maros-meszaros or maros-meszaros-dense)"
-            ))
-        }
-    };
+    let (subset, title) = parse_set(&args.set)?;
+    if let Some(q) = &args.qpbenchmark {
+        // Read it now, so a wrong file fails before the run rather than in the report.
+        crate::qpbenchmark::Published::load(&q.to_string_lossy())?;
+    }
     let solvers = split_list(&args.solvers);
     if solvers.is_empty() {
         return Err("no solver given".into());
@@ -147,12 +160,16 @@ pub fn run(args: BenchArgs) -> Result<(), String> {
     let (items, available, source) = match &args.corpus {
         Some(dir) => {
             let (items, n) = corpus_items(dir, only.as_ref())?;
-            (items, n, format!("corpus `{}`", dir.display()))
+            (items, n, format!("corpus `{}`", display_path(dir)))
         }
         None => {
             let data = args.data.clone().unwrap_or_else(default_maros_dir);
             let (items, n) = test_set_items(&data, subset, only.as_ref())?;
-            (items, n, format!("{} of `{}`", args.set, data.display()))
+            (
+                items,
+                n,
+                format!("{} of `{}`", args.set, display_path(&data)),
+            )
         }
     };
     if items.is_empty() {
@@ -225,17 +242,13 @@ pub fn run(args: BenchArgs) -> Result<(), String> {
         format!(
             "Command: `hqpbench bench {} --solvers {} --tol {} --time-limit {} --out {}`",
             match &args.corpus {
-                Some(d) => format!("--corpus {}", d.display()),
+                Some(d) => format!("--corpus {}", display_path(d)),
                 None => format!("--set {}", args.set),
             },
             args.solvers,
             args.tol,
             args.time_limit,
-            args.out.display()
-        ),
-        format!(
-            "Machine: {} logical CPUs; release build; solvers run one at a time.",
-            std::thread::available_parallelism().map_or(0, |n| n.get())
+            display_path(&args.out)
         ),
     ];
     // The report covers the problems of this run only (the CSV may hold more).
@@ -244,19 +257,53 @@ pub fn run(args: BenchArgs) -> Result<(), String> {
         .into_iter()
         .filter(|r| names.contains(r.problem.as_str()))
         .collect();
+    let mut problem_names: Vec<String> = items.iter().map(|i| i.name.clone()).collect();
+    problem_names.sort();
+    // Peers judged into a resumed folder stay in its report while their rows are there.
+    let mut solvers = solvers;
+    let mut peers = Vec::new();
+    if let Ok(Some(previous)) = ReportContext::load(&args.out) {
+        for run in previous.peers {
+            let kept: Vec<String> = run
+                .solvers
+                .iter()
+                .filter(|s| selected.iter().any(|r| &&r.solver == s))
+                .cloned()
+                .collect();
+            if kept.is_empty() {
+                continue;
+            }
+            for s in &kept {
+                if !solvers.contains(s) {
+                    solvers.push(s.clone());
+                }
+            }
+            peers.push(crate::report::PeerRun {
+                solvers: kept,
+                ..run
+            });
+        }
+    }
     write_report(
         &args.out,
         &selected,
         &ReportContext {
             title: if args.corpus.is_some() {
-                "hqpbench corpus"
+                "hqpbench corpus".into()
             } else {
-                title
+                title.into()
             },
             time_limit_s: args.time_limit,
-            solvers: &solvers,
-            profiles: &profiles,
-            notes: &notes,
+            solvers,
+            profiles,
+            notes,
+            problems: problem_names,
+            environment: Environment::current(),
+            peers,
+            qpbenchmark: args
+                .qpbenchmark
+                .as_ref()
+                .map(|q| q.to_string_lossy().into_owned()),
         },
     )?;
     eprintln!(

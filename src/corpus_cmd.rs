@@ -6,7 +6,9 @@ use indicatif::{ProgressBar, ProgressStyle};
 use problems::corpus::{instance_paths, read_manifest, write_corpus, Family, Instance, Problem};
 use problems::npz::export_qp;
 use problems::singular::{generate, GenerateOptions, StackClass};
-use solvers::hqp::{level_problem, level_problem_with, HqpCascade};
+
+use crate::peers_export::{check_module_name, write_qpbenchmark_module};
+use crate::reference_levels::reference_level_qps;
 
 /// Arguments of `hqpbench corpus`.
 #[derive(clap::Args)]
@@ -52,12 +54,19 @@ enum CorpusCmd {
         #[arg(long, default_value = "unilateral", requires = "from_sim")]
         contact_model: String,
     },
-    /// Export a corpus for Python: every QP as `<id>.npz` (qpsolvers.Problem.load reads it);
-    /// every HQP as the QPs of its levels along the reference cascade, `<id>.level<k>.npz`.
+    /// Export a corpus for Python. `npz`: every QP as `<id>.npz` (qpsolvers.Problem.load reads
+    /// it), every HQP as the QPs of its levels held at the reference cascade's points,
+    /// `<id>.level<k>.npz`. `qpbenchmark`: the same problems in the peers layout
+    /// (manifest.json, problems/) with a qpbenchmark test-set module, `OUT/<module>.py`, so
+    /// that `qpbenchmark OUT/<module>.py run` benchmarks the corpus.
     Export {
-        /// Format (npz).
+        /// Format: npz or qpbenchmark.
         #[arg(long, default_value = "npz")]
         format: String,
+        /// With --format qpbenchmark: the module's name (qpbenchmark imports `<module>.py` and
+        /// takes the class `module.title().replace("_", "")`, which the module defines).
+        #[arg(long, default_value = "hqpbench_corpus")]
+        module: String,
         /// Corpus folder.
         dir: PathBuf,
         /// Output folder.
@@ -147,86 +156,37 @@ pub fn run(args: CorpusArgs) -> Result<(), String> {
             eprintln!("wrote {} instances to {}", insts.len(), out.display());
             Ok(())
         }
-        CorpusCmd::Export { format, dir, out } => {
-            if format != "npz" {
-                return Err(format!("unknown export format {format:?} (expected npz)"));
-            }
-            std::fs::create_dir_all(&out).map_err(|e| format!("{}: {e}", out.display()))?;
-            let paths = instance_paths(&dir).map_err(|e| e.to_string())?;
-            let bar = ProgressBar::new(paths.len() as u64).with_style(
-                ProgressStyle::with_template("export {bar:40} {pos}/{len} {msg}")
-                    .expect("valid template"),
-            );
-            let mut files = 0;
-            let mut index = String::from("file,instance,family,class,level\n");
-            for p in &paths {
-                bar.inc(1);
-                let inst = match Instance::load(p) {
-                    Ok(i) => i,
-                    Err(e) => {
-                        bar.println(format!("warning: skipping {e}"));
-                        continue;
-                    }
-                };
-                bar.set_message(inst.id.clone());
-                match &inst.problem {
-                    Problem::Qp(qp) => {
-                        let f = format!("{}.npz", inst.id);
-                        export_qp(qp, &out.join(&f)).map_err(|e| e.to_string())?;
-                        index.push_str(&format!(
-                            "{f},{},{},{},\n",
-                            inst.id,
-                            inst.family.name(),
-                            inst.class
-                        ));
-                        files += 1;
-                    }
-                    Problem::Hqp(hqp) => {
-                        // Level k's QP as the plain cascade poses it, held at the reference
-                        // (tight Clarabel) point after level k − 1.
-                        let eps = HqpCascade::reference().regularization();
-                        let mut previous = vec![0.0; hqp.n()];
-                        for (k, level) in hqp.levels().iter().enumerate() {
-                            let qp =
-                                level_problem(hqp, k, &previous, eps).map_err(|e| e.to_string())?;
-                            let f = format!("{}.level{k}.npz", inst.id);
-                            export_qp(&qp, &out.join(&f)).map_err(|e| e.to_string())?;
-                            index.push_str(&format!(
-                                "{f},{},{},{},{}\n",
-                                inst.id,
-                                inst.family.name(),
-                                inst.class,
-                                level.name
-                            ));
-                            files += 1;
-                            if k + 1 < hqp.levels().len() {
-                                // The reference point comes from the compressed (well-posed)
-                                // form of the same level, as the reference cascade solves it.
-                                let compressed = level_problem_with(hqp, k, &previous, eps, true)
-                                    .map_err(|e| e.to_string())?;
-                                match reference_solve(&compressed, hqp.n(), k) {
-                                    Ok(x) => previous = x,
-                                    Err(e) => {
-                                        bar.println(format!(
-                                            "warning: {}: {e}; its later levels are not exported",
-                                            inst.id
-                                        ));
-                                        break;
-                                    }
-                                }
-                            }
-                        }
-                    }
+        CorpusCmd::Export {
+            format,
+            module,
+            dir,
+            out,
+        } => match format.as_str() {
+            "npz" => export_npz(&dir, &out),
+            "qpbenchmark" => {
+                check_module_name(&module)?;
+                let (items, _) = crate::bench_cmd::corpus_items(&dir, None)?;
+                if items.is_empty() {
+                    return Err(format!("{}: no instance to export", dir.display()));
                 }
+                let source = format!("corpus `{}`", crate::report::display_path(&dir));
+                let s = crate::peers_export::export(&items, &out, &source)?;
+                let name = module.clone();
+                let module = write_qpbenchmark_module(&out, &module)?;
+                eprintln!(
+                    "wrote {} problems and {}; run it with\n  mkdir -p {results} && qpbenchmark {} \
+                     --results-path {results}/{name}.csv run --author NAME",
+                    s.problems,
+                    module.display(),
+                    module.display(),
+                    results = out.join("results").display(),
+                );
+                Ok(())
             }
-            bar.finish_and_clear();
-            std::fs::write(out.join("index.csv"), index).map_err(|e| e.to_string())?;
-            eprintln!(
-                "wrote {files} .npz files and index.csv to {}",
-                out.display()
-            );
-            Ok(())
-        }
+            other => Err(format!(
+                "unknown export format {other:?} (expected npz or qpbenchmark)"
+            )),
+        },
         CorpusCmd::List { dir } => {
             let m = read_manifest(&dir).map_err(|e| e.to_string())?;
             println!("{} instances ({})", m.instances.len(), m.generator);
@@ -247,20 +207,63 @@ pub fn run(args: CorpusArgs) -> Result<(), String> {
     }
 }
 
-/// The reference (Clarabel at the high profile) solution of a level QP, restricted to x.
-fn reference_solve(qp: &solvers::Qp, n: usize, k: usize) -> Result<Vec<f64>, String> {
-    let settings = solvers::Settings::for_profile(solvers::ToleranceProfile::High);
-    let s = solvers::solve_once(
-        solvers::solver_by_name("clarabel").map_err(|e| e.to_string())?,
-        qp,
-        &settings,
-    )
-    .map_err(|e| e.to_string())?;
-    if s.status != solvers::Status::Solved {
-        return Err(format!(
-            "the reference solve of level {k} failed: {}",
-            s.status
-        ));
+/// `corpus export --format npz`: qpsolvers' archives, the HQP levels held at the reference
+/// cascade's points.
+fn export_npz(dir: &std::path::Path, out: &std::path::Path) -> Result<(), String> {
+    std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
+    let paths = instance_paths(dir).map_err(|e| e.to_string())?;
+    let bar = ProgressBar::new(paths.len() as u64).with_style(
+        ProgressStyle::with_template("export {bar:40} {pos}/{len} {msg}").expect("valid template"),
+    );
+    let mut files = 0;
+    let mut index = String::from("file,instance,family,class,level\n");
+    for p in &paths {
+        bar.inc(1);
+        let inst = match Instance::load(p) {
+            Ok(i) => i,
+            Err(e) => {
+                bar.println(format!("warning: skipping {e}"));
+                continue;
+            }
+        };
+        bar.set_message(inst.id.clone());
+        match &inst.problem {
+            Problem::Qp(qp) => {
+                let f = format!("{}.npz", inst.id);
+                export_qp(qp, &out.join(&f)).map_err(|e| e.to_string())?;
+                index.push_str(&format!(
+                    "{f},{},{},{},\n",
+                    inst.id,
+                    inst.family.name(),
+                    inst.class
+                ));
+                files += 1;
+            }
+            Problem::Hqp(hqp) => {
+                let levels = reference_level_qps(hqp).map_err(|e| format!("{}: {e}", inst.id))?;
+                for (k, qp) in levels.qps.iter().enumerate() {
+                    let f = format!("{}.level{k}.npz", inst.id);
+                    export_qp(qp, &out.join(&f)).map_err(|e| e.to_string())?;
+                    index.push_str(&format!(
+                        "{f},{},{},{},{}\n",
+                        inst.id,
+                        inst.family.name(),
+                        inst.class,
+                        hqp.levels()[k].name
+                    ));
+                    files += 1;
+                }
+                if let Some(why) = levels.failure {
+                    bar.println(format!("warning: {}: {why}", inst.id));
+                }
+            }
+        }
     }
-    Ok(s.x[..n].to_vec())
+    bar.finish_and_clear();
+    std::fs::write(out.join("index.csv"), index).map_err(|e| e.to_string())?;
+    eprintln!(
+        "wrote {files} .npz files and index.csv to {}",
+        out.display()
+    );
+    Ok(())
 }

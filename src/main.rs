@@ -2,10 +2,16 @@
 
 mod bench_cmd;
 mod corpus_cmd;
+mod environment;
+mod judge;
 mod model_cmd;
+mod peers_cmd;
+mod peers_export;
 mod plan_cmd;
 mod plots;
 mod problem_run;
+mod qpbenchmark;
+mod reference_levels;
 mod report;
 mod results;
 mod sim_cmd;
@@ -42,6 +48,9 @@ enum Command {
     Model(model_cmd::ModelArgs),
     /// Closed-loop balance scenarios: a controller over a solver against the contact simulator.
     Sim(sim_cmd::SimArgs),
+    /// The field's solvers (the Python harness in peers/): export problems for it, judge its
+    /// solutions into a benchmark folder.
+    Peers(peers_cmd::PeersArgs),
 }
 
 fn main() -> ExitCode {
@@ -63,6 +72,7 @@ fn main() -> ExitCode {
         }
         Command::Model(args) => model_cmd::run(args),
         Command::Sim(args) => sim_cmd::run(args),
+        Command::Peers(args) => peers_cmd::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -263,6 +263,22 @@ fn matrix_report(
          *posture slack*: the largest slack of the lowest level. Times are wall times in a release build.\n",
         args.scenario, args.solver, args.horizon, args.tol, args.max_outer, args.tolerance, args.relaxation
     );
+    let mut solvers: Vec<&str> = Vec::new();
+    for (_, _, s, _) in rows {
+        if !solvers.contains(&s.as_str()) {
+            solvers.push(s);
+        }
+    }
+    let _ = writeln!(
+        md,
+        "Machine: {}; release build.  \nSolver versions: {}.\n",
+        crate::environment::Environment::current().describe(),
+        solvers
+            .iter()
+            .map(|s| format!("{s}: {}", crate::environment::builtin_version(s)))
+            .collect::<Vec<_>>()
+            .join("; ")
+    );
     let _ = writeln!(md, "| scenario | N | solver | outer | converged | last plan-qp | failed IK | residual | total time (ms) | per outer (ms) | COM err (m) | vel err (m/s) | tracking (m) | feet (m) | posture slack |");
     let _ = writeln!(
         md,

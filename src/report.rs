@@ -7,9 +7,16 @@ use std::fmt::Write as _;
 use std::path::Path;
 
 use plotters::prelude::*;
+use serde::{Deserialize, Serialize};
 use solvers::ToleranceProfile;
 
-use crate::results::ResultRow;
+use crate::environment::{builtin_version, Environment};
+use crate::qpbenchmark::Published;
+use crate::results::{ResultRow, SUITE_CLOCK};
+
+/// The file beside `REPORT.md` that keeps its [`ReportContext`], so that the report can be
+/// written again with more rows (`hqpbench peers judge`).
+pub const CONTEXT_FILE: &str = "report.json";
 
 /// qpbenchmark's shift.
 pub const SHIFT: f64 = 10.0;
@@ -24,28 +31,101 @@ pub fn shifted_geometric_mean(values: &[f64], shift: f64) -> f64 {
     shift * mean.exp_m1()
 }
 
-/// How the report was produced, stated in it.
-pub struct ReportContext<'a> {
+/// How the report was produced, stated in it; kept in [`CONTEXT_FILE`].
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct ReportContext {
     /// Title (test set name).
-    pub title: &'a str,
+    pub title: String,
     /// Time limit per solve (s).
     pub time_limit_s: f64,
     /// Solvers in column order.
-    pub solvers: &'a [String],
+    pub solvers: Vec<String>,
     /// Profiles reported.
-    pub profiles: &'a [ToleranceProfile],
-    /// Free text lines added under the title (machine, command…).
-    pub notes: &'a [String],
+    pub profiles: Vec<ToleranceProfile>,
+    /// Free text lines added under the title (problems, command…).
+    pub notes: Vec<String>,
+    /// The problems the report covers (the results file may hold more).
+    pub problems: Vec<String>,
+    /// Where the built-in solvers ran.
+    pub environment: Environment,
+    /// The peers' solutions judged into the results, one record per solutions file.
+    #[serde(default)]
+    pub peers: Vec<PeerRun>,
+    /// Published qpbenchmark results shown beside the suite's (a results CSV or report `.md`
+    /// of qpbenchmark), as a path relative to the working directory or the repository.
+    #[serde(default)]
+    pub qpbenchmark: Option<String>,
 }
 
-struct Summary {
-    success: f64,
-    runtime: f64,
-    primal: f64,
-    dual: f64,
-    gap: f64,
-    median_iterations: Option<f64>,
-    solved: usize,
+/// Peers' solutions judged into a report.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PeerRun {
+    /// The solutions file, as given to `hqpbench peers judge`.
+    pub solutions: String,
+    /// The peers it holds.
+    pub solvers: Vec<String>,
+    /// Where the judge ran (the peers ran there too in `./run main`).
+    pub environment: Environment,
+}
+
+impl ReportContext {
+    /// Reads the context kept beside a report.
+    pub fn load(dir: &Path) -> Result<Option<Self>, String> {
+        let path = dir.join(CONTEXT_FILE);
+        if !path.exists() {
+            return Ok(None);
+        }
+        let text =
+            std::fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+        serde_json::from_str(&text)
+            .map(Some)
+            .map_err(|e| format!("{}: {e}", path.display()))
+    }
+}
+
+/// A path as a report may show it: relative to the working directory or to the repository
+/// when it is inside one of them, else its last two components (a report names no absolute
+/// path of the machine that wrote it).
+pub fn display_path(path: &Path) -> String {
+    let repo = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let cwd = std::env::current_dir().ok();
+    let candidates = [cwd.as_deref(), Some(repo)];
+    if path.is_relative() {
+        return path.display().to_string();
+    }
+    for base in candidates.into_iter().flatten() {
+        let base = base.canonicalize().unwrap_or_else(|_| base.to_path_buf());
+        let p = path.canonicalize().unwrap_or_else(|_| path.to_path_buf());
+        if let Ok(rel) = p.strip_prefix(&base) {
+            let rel = rel.display().to_string();
+            return if rel.is_empty() { ".".into() } else { rel };
+        }
+    }
+    let tail: Vec<String> = path
+        .components()
+        .rev()
+        .take(2)
+        .map(|c| c.as_os_str().to_string_lossy().into_owned())
+        .collect();
+    format!("…/{}", tail.into_iter().rev().collect::<Vec<_>>().join("/"))
+}
+
+/// A solver's aggregates over a set of rows.
+pub(crate) struct Summary {
+    /// Success rate (%).
+    pub success: f64,
+    /// Shifted geometric mean of the runtime (s), failures at the time limit.
+    pub runtime: f64,
+    /// shm of the primal residual, failures at the tolerance.
+    pub primal: f64,
+    /// shm of the dual residual.
+    pub dual: f64,
+    /// shm of the duality gap.
+    pub gap: f64,
+    /// Median iterations of the successes.
+    pub median_iterations: Option<f64>,
+    /// Successes.
+    pub solved: usize,
 }
 
 fn median(v: &mut [f64]) -> Option<f64> {
@@ -84,7 +164,7 @@ fn common_problems(rows: &[ResultRow], solvers: &[String], profile: &str) -> BTr
     common.unwrap_or_default()
 }
 
-fn summarise(rows: &[&ResultRow], tol: f64, time_limit: f64) -> Summary {
+pub(crate) fn summarise(rows: &[&ResultRow], tol: f64, time_limit: f64) -> Summary {
     let n = rows.len().max(1) as f64;
     let pick = |r: &&ResultRow, v: Option<f64>, fail: f64| {
         if r.success {
@@ -120,11 +200,71 @@ fn summarise(rows: &[&ResultRow], tol: f64, time_limit: f64) -> Summary {
     }
 }
 
-/// Writes `REPORT.md` (and `performance_<profile>.svg`) into `dir` from `rows`.
+/// The clocks of a solver's rows, as the report's *times* column shows them.
+fn clock_label(rows: &[&ResultRow]) -> String {
+    let clocks: BTreeSet<&str> = rows.iter().map(|r| r.clock()).collect();
+    clocks
+        .iter()
+        .map(|c| match *c {
+            SUITE_CLOCK => "suite",
+            "solver" => "own",
+            other => other,
+        })
+        .collect::<Vec<_>>()
+        .join("/")
+}
+
+/// Whether a row is a peer's (judged from the peers harness's solutions).
+fn is_peer(r: &ResultRow) -> bool {
+    r.clock() != SUITE_CLOCK
+}
+
+/// The header lines: where it ran, and every solver's version.
+fn header_lines(rows: &[ResultRow], ctx: &ReportContext) -> Vec<String> {
+    let mut out = vec![format!(
+        "Machine: {}; release build; solvers run one at a time.",
+        ctx.environment.describe()
+    )];
+    for run in &ctx.peers {
+        let mut line = format!(
+            "Peers: {} — their solutions `{}` judged by `hqpbench peers judge`",
+            run.solvers.join(", "),
+            run.solutions
+        );
+        if run.environment != ctx.environment {
+            let _ = write!(line, ", on {}", run.environment.describe());
+        }
+        out.push(line + ".");
+    }
+    let mut versions: Vec<String> = Vec::new();
+    for s in &ctx.solvers {
+        let vs: BTreeSet<&str> = rows
+            .iter()
+            .filter(|r| &r.solver == s && !r.version.is_empty())
+            .map(|r| r.version.as_str())
+            .collect();
+        let v = if !vs.is_empty() {
+            vs.into_iter().collect::<Vec<_>>().join(" and ")
+        } else if rows.iter().any(|r| &r.solver == s && !is_peer(r)) {
+            format!(
+                "{} (this binary's; the rows record none)",
+                builtin_version(s)
+            )
+        } else {
+            "not recorded".into()
+        };
+        versions.push(format!("{s}: {v}"));
+    }
+    out.push(format!("Solver versions: {}.", versions.join("; ")));
+    out
+}
+
+/// Writes `REPORT.md` (and `performance_<profile>.svg`) into `dir` from `rows`, and keeps
+/// `ctx` in [`CONTEXT_FILE`].
 pub fn write_report(dir: &Path, rows: &[ResultRow], ctx: &ReportContext) -> Result<(), String> {
     let mut md = String::new();
     let _ = writeln!(md, "# {}\n", ctx.title);
-    for line in ctx.notes {
+    for line in ctx.notes.iter().chain(&header_lines(rows, ctx)) {
         let _ = writeln!(md, "{line}  ");
     }
     let _ = writeln!(
@@ -132,7 +272,7 @@ pub fn write_report(dir: &Path, rows: &[ResultRow], ctx: &ReportContext) -> Resu
         "\nSolvers are compared by qpbenchmark's rules. *Success*: the solver reports `solved` and the \
          primal residual, dual residual and duality gap (DESIGN.md's definitions, computed by one \
          function for every solver) are all within the profile's tolerance. *Runtime*: setup plus \
-         solve time measured by the suite's clock, in **seconds**; a failure counts as the time limit \
+         solve time, in **seconds**; a failure counts as the time limit \
          of **{} s**. Every column is a shifted geometric mean (shm) with shift **sh = {}** (in the \
          unit of the column), normalised by the best solver (1.0 is the best); a failure counts as \
          the profile's tolerance in the residual columns. With shift 10 and values far below it, the \
@@ -140,23 +280,66 @@ pub fn write_report(dir: &Path, rows: &[ResultRow], ctx: &ReportContext) -> Resu
          that profile's table.\n",
         ctx.time_limit_s, SHIFT
     );
-    for &profile in ctx.profiles {
+    if rows.iter().any(is_peer) {
+        let _ = writeln!(
+            md,
+            "Solvers named `py-…` are the field's solvers run by the peers harness (`peers/`, through \
+             their Python packages) on the problems exported by `hqpbench peers export`; the harness \
+             writes their solutions and this suite judges them with the same metrics function and \
+             tolerances as the built-in solvers. *Times*: whose clock the runtime is — `suite`: the \
+             suite's clock around a built-in solver's setup and solve; `own`: the peer's own setup and \
+             solve clocks; `wall`: wall time (perf_counter) around the peer's call, where the solver \
+             has no clock of its own (see `peers/README.md` for each).\n"
+        );
+        let peer_hqp = rows.iter().any(|r| {
+            is_peer(r)
+                && problems::corpus::Family::from_name(&r.family)
+                    .is_some_and(|f| f.is_hierarchical())
+        });
+        if peer_hqp {
+            let _ = writeln!(
+                md,
+                "**HQPs are judged differently for the two kinds of solver.** A built-in solver runs \
+                 the cascade (4.21) itself and succeeds when every level is solved and its result is \
+                 lexicographically optimal against the reference cascade. A peer solves each level's \
+                 QP with the earlier levels *held at the reference cascade's point* (the exported \
+                 levels), so its row for an HQP is a success when it succeeds on every level by the \
+                 QP rule above; its status is `solved` only when every level is, its times and \
+                 iterations are summed over the levels. Where the reference cascade fails on a level, \
+                 the later levels are not exported and the peer's row is not a success (optimality \
+                 cannot be judged), as for the built-in solvers.\n"
+            );
+        }
+    }
+    let published = match &ctx.qpbenchmark {
+        None => None,
+        Some(p) => match Published::load(p) {
+            Ok(x) => Some(x),
+            Err(e) => {
+                let _ = writeln!(md, "Published qpbenchmark results could not be read: {e}\n");
+                None
+            }
+        },
+    };
+    for &profile in &ctx.profiles {
         let pname = profile.name();
-        let problems = common_problems(rows, ctx.solvers, pname);
+        let problems = common_problems(rows, &ctx.solvers, pname);
         if problems.is_empty() {
             continue;
         }
         let tol = profile.tolerance();
         let mut sums = Vec::new();
-        for s in ctx.solvers {
+        for s in &ctx.solvers {
             let rs: Vec<&ResultRow> = rows
                 .iter()
                 .filter(|r| r.profile == pname && &r.solver == s && problems.contains(&r.problem))
                 .collect();
-            sums.push((s, summarise(&rs, tol, ctx.time_limit_s)));
+            sums.push((s, summarise(&rs, tol, ctx.time_limit_s), clock_label(&rs)));
         }
         let best = |f: &dyn Fn(&Summary) -> f64| {
-            sums.iter().map(|(_, x)| f(x)).fold(f64::INFINITY, f64::min)
+            sums.iter()
+                .map(|(_, x, _)| f(x))
+                .fold(f64::INFINITY, f64::min)
         };
         let (br, bp, bd, bg) = (
             best(&|x| x.runtime),
@@ -173,14 +356,14 @@ pub fn write_report(dir: &Path, rows: &[ResultRow], ctx: &ReportContext) -> Resu
         );
         let _ = writeln!(
             md,
-            "| solver | success rate (%) | solved | runtime (shm) | primal residual (shm) | dual residual (shm) | duality gap (shm) | median iterations (solved) |"
+            "| solver | success rate (%) | solved | runtime (shm) | primal residual (shm) | dual residual (shm) | duality gap (shm) | median iterations (solved) | times |"
         );
-        let _ = writeln!(md, "|:--|--:|--:|--:|--:|--:|--:|--:|");
-        for (s, x) in &sums {
+        let _ = writeln!(md, "|:--|--:|--:|--:|--:|--:|--:|--:|:--|");
+        for (s, x, clock) in &sums {
             let ratio = |v: f64, b: f64| if b > 0.0 { v / b } else { f64::NAN };
             let _ = writeln!(
                 md,
-                "| {} | {:.1} | {} | {:.1} | {:.1} | {:.1} | {:.1} | {} |",
+                "| {} | {:.1} | {} | {:.1} | {:.1} | {:.1} | {:.1} | {} | {clock} |",
                 s,
                 x.success,
                 x.solved,
@@ -196,10 +379,13 @@ pub fn write_report(dir: &Path, rows: &[ResultRow], ctx: &ReportContext) -> Resu
             md,
             "\nAbsolute shm runtime (s, shift {SHIFT}): {}\n",
             sums.iter()
-                .map(|(s, x)| format!("{s} {:.3e}", x.runtime))
+                .map(|(s, x, _)| format!("{s} {:.3e}", x.runtime))
                 .collect::<Vec<_>>()
                 .join(", ")
         );
+        if let Some(p) = &published {
+            md.push_str(&p.section(profile, &problems, ctx.time_limit_s));
+        }
         // Per family and class (corpus runs).
         let groups: BTreeSet<(String, String)> = rows
             .iter()
@@ -211,7 +397,7 @@ pub fn write_report(dir: &Path, rows: &[ResultRow], ctx: &ReportContext) -> Resu
             let _ = writeln!(md, "| family | class | solver | instances | success rate (%) | runtime (shm, s) | median iterations (solved) |");
             let _ = writeln!(md, "|:--|:--|:--|--:|--:|--:|--:|");
             for (family, class) in &groups {
-                for s in ctx.solvers {
+                for s in &ctx.solvers {
                     let rs: Vec<&ResultRow> = rows
                         .iter()
                         .filter(|r| {
@@ -240,7 +426,7 @@ pub fn write_report(dir: &Path, rows: &[ResultRow], ctx: &ReportContext) -> Resu
             let _ = writeln!(md);
         }
         let svg = format!("performance_{pname}.svg");
-        if performance_profile(&dir.join(&svg), rows, ctx.solvers, pname, &problems).is_ok() {
+        if performance_profile(&dir.join(&svg), rows, &ctx.solvers, pname, &problems).is_ok() {
             let _ = writeln!(md, "![performance profile, {pname}]({svg})\n");
             let _ = writeln!(
                 md,
@@ -253,8 +439,8 @@ pub fn write_report(dir: &Path, rows: &[ResultRow], ctx: &ReportContext) -> Resu
     let _ = writeln!(md, "## Statuses\n");
     let _ = writeln!(md, "| solver | profile | solved & within tolerance | solved, outside tolerance | other statuses |");
     let _ = writeln!(md, "|:--|:--|--:|--:|:--|");
-    for s in ctx.solvers {
-        for &profile in ctx.profiles {
+    for s in &ctx.solvers {
+        for &profile in &ctx.profiles {
             let rs: Vec<&ResultRow> = rows
                 .iter()
                 .filter(|r| &r.solver == s && r.profile == profile.name())
@@ -283,7 +469,10 @@ pub fn write_report(dir: &Path, rows: &[ResultRow], ctx: &ReportContext) -> Resu
             );
         }
     }
-    std::fs::write(dir.join("REPORT.md"), md).map_err(|e| format!("{}: {e}", dir.display()))
+    std::fs::write(dir.join("REPORT.md"), md).map_err(|e| format!("{}: {e}", dir.display()))?;
+    let context = serde_json::to_string_pretty(ctx).map_err(|e| e.to_string())?;
+    std::fs::write(dir.join(CONTEXT_FILE), context + "\n")
+        .map_err(|e| format!("{}: {e}", dir.display()))
 }
 
 /// Dolan–Moré performance profile of successful runtimes, as an SVG.
@@ -366,6 +555,18 @@ fn performance_profile(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn displayed_paths_are_never_absolute() {
+        let repo = Path::new(env!("CARGO_MANIFEST_DIR"));
+        assert_eq!(
+            display_path(&repo.join("data/maros_meszaros")),
+            "data/maros_meszaros"
+        );
+        assert_eq!(display_path(Path::new("out/mm")), "out/mm");
+        let elsewhere = Path::new("/nonexistent-root-xyz/some/where/results");
+        assert_eq!(display_path(elsewhere), "…/where/results");
+    }
 
     #[test]
     fn shifted_geometric_mean_matches_its_definition() {

@@ -11,6 +11,62 @@ use solvers::ToleranceProfile;
 
 use crate::problem_run::{Item, Outcome};
 
+/// The clock of the built-in solvers' rows.
+pub const SUITE_CLOCK: &str = "suite";
+
+/// The header of a results file, in [`ResultRow`]'s field order.
+pub fn header() -> String {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    // A row of defaults serialises with its header line first.
+    let _ = w.serialize(ResultRow {
+        problem: String::new(),
+        family: String::new(),
+        class: String::new(),
+        solver: String::new(),
+        profile: String::new(),
+        status: String::new(),
+        success: false,
+        iterations: 0,
+        setup_time_s: 0.0,
+        solve_time_s: 0.0,
+        runtime_s: 0.0,
+        primal_residual: None,
+        dual_residual: None,
+        duality_gap: None,
+        objective: None,
+        n: 0,
+        n_eq: 0,
+        n_ineq: 0,
+        message: String::new(),
+        clock: String::new(),
+        version: String::new(),
+    });
+    let bytes = w.into_inner().unwrap_or_default();
+    String::from_utf8_lossy(&bytes)
+        .lines()
+        .next()
+        .unwrap_or_default()
+        .to_string()
+}
+
+/// Writes `rows` as the whole of a results file (through a temporary file and a rename, so a
+/// kill leaves the old file or the new one).
+pub fn write_rows(path: &Path, rows: &[ResultRow]) -> Result<(), String> {
+    let tmp = path.with_extension("csv.tmp");
+    {
+        let mut w = csv::Writer::from_path(&tmp).map_err(|e| format!("{}: {e}", tmp.display()))?;
+        for r in rows {
+            w.serialize(r).map_err(|e| e.to_string())?;
+        }
+        if rows.is_empty() {
+            w.write_record(header().split(','))
+                .map_err(|e| e.to_string())?;
+        }
+        w.flush().map_err(|e| format!("{}: {e}", tmp.display()))?;
+    }
+    std::fs::rename(&tmp, path).map_err(|e| format!("{}: {e}", path.display()))
+}
+
 /// One result row.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct ResultRow {
@@ -52,6 +108,15 @@ pub struct ResultRow {
     pub n_ineq: usize,
     /// Solver message.
     pub message: String,
+    /// Whose clock the times are: `suite` (the suite's clock around a built-in solver's setup
+    /// and solve), `solver` (a peer's own clock) or `wall` (a peer timed by the harness's
+    /// perf_counter). Empty in results files written before the column existed (`suite`).
+    #[serde(default)]
+    pub clock: String,
+    /// The solver's version (see [`crate::environment::builtin_version`]; a peer's is the
+    /// harness's `version` field). Empty in results files written before the column existed.
+    #[serde(default)]
+    pub version: String,
 }
 
 impl ResultRow {
@@ -79,6 +144,17 @@ impl ResultRow {
             n_eq,
             n_ineq,
             message: o.message.clone().unwrap_or_default(),
+            clock: SUITE_CLOCK.into(),
+            version: crate::environment::builtin_version(solver),
+        }
+    }
+
+    /// The clock of the row's times, `suite` for rows from before the column existed.
+    pub fn clock(&self) -> &str {
+        if self.clock.is_empty() {
+            SUITE_CLOCK
+        } else {
+            &self.clock
         }
     }
 
@@ -118,8 +194,18 @@ pub struct ResultsWriter {
 }
 
 impl ResultsWriter {
-    /// Opens `path` for appending.
+    /// Opens `path` for appending. A file written before the current columns existed is first
+    /// rewritten with them (its rows kept, the new columns empty).
     pub fn open(path: &Path) -> Result<Self, String> {
+        if path.exists() {
+            let text =
+                std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
+            let first = text.lines().next().unwrap_or_default();
+            if !first.is_empty() && first != header() {
+                let (rows, _) = read_rows(path)?;
+                write_rows(path, &rows)?;
+            }
+        }
         let fresh = !path.exists()
             || std::fs::metadata(path)
                 .map(|m| m.len() == 0)
@@ -152,4 +238,42 @@ impl ResultsWriter {
 /// Keys of the rows already present.
 pub fn done_keys(rows: &[ResultRow]) -> HashSet<(String, String, String)> {
     rows.iter().map(ResultRow::key).collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn old_results_files_are_read_and_upgraded_before_appending() {
+        let dir = std::env::temp_dir().join(format!("hqpbench-results-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("results.csv");
+        // A file from before the clock and version columns.
+        let old = "problem,family,class,solver,profile,status,success,iterations,setup_time_s,\
+                   solve_time_s,runtime_s,primal_residual,dual_residual,duality_gap,objective,n,\
+                   n_eq,n_ineq,message\n\
+                   HS21,maros-meszaros,,dr-ipm,high,solved,true,9,0.001,0.002,0.003,1e-12,,\
+                   1e-10,-99.96,2,0,1,\n";
+        std::fs::write(&path, old).unwrap();
+        let (rows, bad) = read_rows(&path).unwrap();
+        assert_eq!((rows.len(), bad), (1, 0));
+        assert_eq!(rows[0].clock(), "suite");
+        assert_eq!(rows[0].dual_residual, None);
+        let mut w = ResultsWriter::open(&path).unwrap();
+        let mut peer = rows[0].clone();
+        peer.solver = "py-piqp".into();
+        peer.clock = "solver".into();
+        peer.version = "piqp 0.7.0".into();
+        w.write(&peer).unwrap();
+        drop(w);
+        let text = std::fs::read_to_string(&path).unwrap();
+        assert_eq!(text.lines().next().unwrap(), header());
+        assert!(header().ends_with("message,clock,version"));
+        let (rows, bad) = read_rows(&path).unwrap();
+        assert_eq!((rows.len(), bad), (2, 0));
+        assert_eq!(rows[1], peer);
+        assert_eq!(rows[0].version, "");
+        std::fs::remove_dir_all(&dir).ok();
+    }
 }

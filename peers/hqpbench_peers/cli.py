@@ -118,7 +118,8 @@ def record(prob_name: str, solver: str, profile: str, out: Outcome, prep: Option
         "y": _arr(y),
         "z": _arr(z),
         "z_box": _arr(z_box),
-        "iterations": None if out.iterations is None else int(out.iterations),
+        # HiGHS reports -1 after an error: no count.
+        "iterations": None if out.iterations is None or out.iterations < 0 else int(out.iterations),
         "setup_time_s": _num(out.setup_time),
         "solve_time_s": _num(out.solve_time),
         "clock": out.clock,

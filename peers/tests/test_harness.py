@@ -457,6 +457,51 @@ def test_qpbenchmark_module_any_file_name(tmp_path):
     assert res.stdout.split() == ["kkt", "infeas", "infrow"]
 
 
+@pytest.mark.slow
+def test_qpbenchmark_runs_on_a_corpus_exported_by_hqpbench(tmp_path):
+    """hqpbench writes the test set (`corpus export --format qpbenchmark`), qpbenchmark runs
+    it, and hqpbench reads qpbenchmark's CSV back into its report (qpbenchmark both ways)."""
+    exe = os.environ.get("HQPBENCH_BIN")
+    if not exe:
+        pytest.skip("HQPBENCH_BIN is not set (./run test sets it to the hqpbench binary)")
+    corpus, out, bench = tmp_path / "corpus", tmp_path / "qpb", tmp_path / "bench"
+
+    def hqpbench(*args):
+        res = subprocess.run([exe, *map(str, args)], capture_output=True, text=True,
+                             timeout=300, stdin=subprocess.DEVNULL)
+        assert res.returncode == 0, res.stderr[-3000:]
+        return res
+
+    hqpbench("corpus", "generate", "--family", "wbc-qp", "--classes",
+             "redundant-contacts,conflicting-tasks", "--count", "1", "--seed", "5",
+             "--out", corpus)
+    hqpbench("corpus", "export", "--format", "qpbenchmark", "--module", "wbc_set", corpus, out)
+    module = out / "wbc_set.py"
+    assert module.read_text() == open(os.path.join(PEERS, "qpbenchmark_testset.py")).read()
+    names = [e["name"] for e in read_manifest(str(out))]
+    assert names == ["wbc-qp-redundant-contacts-0000", "wbc-qp-conflicting-tasks-0000"]
+    (out / "results").mkdir()
+    csv = out / "results" / "wbc_set.csv"
+    qpb = os.path.join(os.path.dirname(sys.executable), "qpbenchmark")
+    res = subprocess.run([qpb, str(module), "--results-path", str(csv), "run", "--solver",
+                          "clarabel", "--author", "hqpbench-tests"], capture_output=True,
+                         text=True, timeout=300, stdin=subprocess.DEVNULL,
+                         env=_qpbenchmark_env(tmp_path))
+    assert res.returncode == 0, res.stderr[-3000:]
+    lines = csv.read_text().splitlines()
+    assert len(lines) == 1 + 2 * 4
+    found = {(r[0], r[2]): r[4] for r in (line.split(",") for line in lines[1:])}
+    assert found[("wbc-qp-redundant-contacts-0000", "mid_accuracy")] == "True"
+    # qpbenchmark's CSV (with its report beside it) read back into hqpbench's report.
+    hqpbench("bench", "--corpus", corpus, "--solvers", "clarabel", "--tol", "high,mid",
+             "--qpbenchmark", csv, "--out", bench)
+    report = (bench / "REPORT.md").read_text()
+    assert "qpbenchmark results at this profile (`mid_accuracy`)" in report
+    assert "| clarabel | 2 |" in report
+    assert "separate qpbenchmark run" in report
+    assert str(tmp_path) not in report
+
+
 # --- shapes at the edges: no constraints, bounds only, equalities only -------
 P_EDGE = np.array([[2.0, 0.5], [0.5, 1.0]])
 Q_EDGE = np.array([-1.0, 1.0])
