@@ -285,7 +285,21 @@ pub fn run(args: SimArgs) -> Result<(), String> {
     }
     bar.finish_and_clear();
     writer.finish().map_err(|e| e.to_string())?;
-    let text = serde_json::to_string_pretty(&summary).map_err(|e| e.to_string())?;
+    // The summary, with where it ran and what the solver is (reports/sim/table.py puts them in
+    // its report's header).
+    let mut record = serde_json::to_value(&summary).map_err(|e| e.to_string())?;
+    if let Some(obj) = record.as_object_mut() {
+        obj.insert(
+            "environment".into(),
+            serde_json::to_value(crate::environment::Environment::current())
+                .map_err(|e| e.to_string())?,
+        );
+        obj.insert(
+            "solver_version".into(),
+            crate::environment::builtin_version(&args.solver).into(),
+        );
+    }
+    let text = serde_json::to_string_pretty(&record).map_err(|e| e.to_string())?;
     std::fs::write(out.join("summary.json"), text + "\n")
         .map_err(|e| format!("{}: {e}", out.display()))?;
     if !args.no_plots {
@@ -294,7 +308,7 @@ pub fn run(args: SimArgs) -> Result<(), String> {
     if args.json {
         println!(
             "{}",
-            serde_json::to_string(&summary).map_err(|e| e.to_string())?
+            serde_json::to_string(&record).map_err(|e| e.to_string())?
         );
     } else {
         print_summary(&summary);
