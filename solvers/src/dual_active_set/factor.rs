@@ -28,6 +28,7 @@ use faer::linalg::qr::col_pivoting::factor::{
     qr_in_place as col_piv_qr_in_place, qr_in_place_scratch as col_piv_qr_in_place_scratch,
     ColPivQrParams,
 };
+use faer::linalg::qr::no_pivoting::factor::{qr_in_place, qr_in_place_scratch, QrParams};
 use faer::linalg::triangular_inverse::invert_lower_triangular;
 use faer::linalg::triangular_solve::solve_lower_triangular_in_place;
 use faer::{Conj, MatMut, MatRef, Par, Spec};
@@ -58,6 +59,8 @@ pub(crate) struct Factor {
     block: usize,
     /// Column permutation of the QR and its inverse.
     perm: Vec<usize>,
+    /// A copy of the block for the pivoted retry.
+    copy: Vec<f64>,
 }
 
 const NONE: usize = usize::MAX;
@@ -88,6 +91,13 @@ impl Factor {
             tmp2: vec![0.0; n + 1],
             mem: MemBuffer::new(StackReq::any_of(&[
                 cholesky_in_place_scratch::<f64>(n, Par::Seq, Spec::<LltParams, f64>::default()),
+                qr_in_place_scratch::<f64>(
+                    n,
+                    kmax,
+                    BLOCK,
+                    Par::Seq,
+                    Spec::<QrParams, f64>::default(),
+                ),
                 col_piv_qr_in_place_scratch::<usize, f64>(
                     n,
                     kmax,
@@ -100,6 +110,7 @@ impl Factor {
             hh: vec![0.0; BLOCK * n.max(1)],
             block: BLOCK,
             perm: vec![0; 2 * kmax],
+            copy: Vec::new(),
         }
     }
 
@@ -244,8 +255,40 @@ impl Factor {
         }
         let bs = self.block;
         let half = self.perm.len() / 2;
+        // First without pivoting (blocked, faster), which is the answer when every column is
+        // independent of those before it — the usual case of a hot start; otherwise again
+        // with column pivoting from a copy.
+        let mut pivoted = k > nf;
+        if !pivoted {
+            self.copy.clear();
+            self.copy.extend_from_slice(&m[..nf * k]);
+            qr_in_place(
+                MatMut::from_column_major_slice_mut(&mut m[..nf * k], nf, k),
+                MatMut::from_column_major_slice_with_stride_mut(
+                    &mut self.hh,
+                    bs.min(size),
+                    size,
+                    bs,
+                ),
+                Par::Seq,
+                MemStack::new(&mut self.mem),
+                Spec::<QrParams, f64>::default(),
+            );
+            let independent = (0..size).all(|i| {
+                let rii = m[i * nf + i].abs();
+                !rii.is_nan() && rii > dep_tol * self.tmp[i].max(1e-300)
+            });
+            if independent {
+                for (c, p) in self.perm[..k].iter_mut().enumerate() {
+                    *p = c;
+                }
+            } else {
+                m[..nf * k].copy_from_slice(&self.copy);
+                pivoted = true;
+            }
+        }
         let (perm, perm_inv) = self.perm.split_at_mut(half);
-        {
+        if pivoted {
             let a = MatMut::from_column_major_slice_mut(&mut m[..nf * k], nf, k);
             let h = MatMut::from_column_major_slice_with_stride_mut(
                 &mut self.hh,

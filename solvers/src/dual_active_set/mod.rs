@@ -369,7 +369,10 @@ impl State {
     /// Reloads the numbers of `qp` (same structure): scaled afresh, transposes and the dense
     /// Hessian refilled in place.
     fn load(&mut self, qp: &Qp, opts: &DualActiveSetSettings) {
-        self.scaled.refresh(qp, Some(opts.scaling_iterations));
+        // A sequence keeps the scaling of its first problem (as OSQP's updates do): the
+        // numbers drift, and the Ruiz passes would cost more than the hot solve.
+        let rescale = (!opts.hot_start).then_some(opts.scaling_iterations);
+        self.scaled.refresh(qp, rescale);
         self.scaled
             .a
             .matrix
