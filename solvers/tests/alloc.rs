@@ -25,6 +25,10 @@ unsafe impl GlobalAlloc for Counting {
 #[global_allocator]
 static GLOBAL: Counting = Counting;
 
+/// The counter is global: the tests of this file take turns (the test harness runs them on
+/// parallel threads otherwise, and one would count the other's allocations).
+static SERIAL: std::sync::Mutex<()> = std::sync::Mutex::new(());
+
 fn allocations_of_a_solve(backend: LdlBackend, iterations: u32) -> (usize, u32) {
     let (qp, _) = RandomQpSpec::semidefinite(40).generate(&mut Rng::new(11));
     let mut solver = DrIpm::new(IpmSettings {
@@ -50,6 +54,7 @@ fn allocations_of_a_solve(backend: LdlBackend, iterations: u32) -> (usize, u32) 
 
 #[test]
 fn the_interior_point_allocates_nothing_after_setup() {
+    let _turn = SERIAL.lock().unwrap_or_else(|e| e.into_inner());
     for backend in [LdlBackend::Sparse, LdlBackend::Dense] {
         for iterations in [2, 6] {
             let (count, it) = allocations_of_a_solve(backend, iterations);
@@ -69,6 +74,7 @@ fn the_interior_point_allocates_nothing_after_setup() {
 /// numeric update and a hot-started solve of the next problem of a sequence.
 #[test]
 fn the_dual_active_set_method_allocates_nothing_after_setup() {
+    let _turn = SERIAL.lock().unwrap_or_else(|e| e.into_inner());
     use solvers::DualActiveSetSolver;
     let (qp, _) = RandomQpSpec::strictly_convex(30).generate(&mut Rng::new(3));
     let mut solver = DualActiveSetSolver::default();
