@@ -26,6 +26,10 @@ pub struct SolveArgs {
     /// Let the solver print its iterations (to stderr).
     #[arg(long)]
     verbose: bool,
+    /// Solve this many times, each from a fresh setup, and report the fastest run (setup +
+    /// solve); the reference cascade of an HQP is computed once.
+    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..))]
+    repeat: u32,
     /// Problem file: a Maros–Meszaros `.mat` file or a corpus instance `.json` (HQPs run
     /// through the cascade over the solver and are checked against the reference cascade).
     file: PathBuf,
@@ -118,7 +122,31 @@ pub fn run(args: SolveArgs) -> Result<(), String> {
         settings.time_limit = Some(parse_time_limit(t)?);
     }
     let item = load_item(&args.file)?;
-    let outcome = run_item(&item, &args.solver, profile, settings, None)?;
+    let reference = match &item.problem {
+        problems::corpus::Problem::Hqp(hqp) if args.repeat > 1 => {
+            Some(solvers::hqp::HqpCascade::reference().solve(hqp))
+        }
+        _ => None,
+    };
+    let mut outcome = run_item(
+        &item,
+        &args.solver,
+        profile,
+        settings.clone(),
+        reference.as_ref(),
+    )?;
+    for _ in 1..args.repeat {
+        let o = run_item(
+            &item,
+            &args.solver,
+            profile,
+            settings.clone(),
+            reference.as_ref(),
+        )?;
+        if o.setup_time + o.solve_time < outcome.setup_time + outcome.solve_time {
+            outcome = o;
+        }
+    }
     let record = outcome_json(&item, &args.solver, profile, &outcome);
     if args.json {
         println!("{record}");

@@ -271,16 +271,18 @@ fn run(state: &mut State, opts: &IpmSettings, common: &Settings, warm: Option<&W
     let mut since_best = 0;
     let mut stalled_steps = 0;
     let mut k = 0;
+    let mut last_alpha = f64::NAN;
     let (status, message) = loop {
         let m = evaluate(qp, data, it, metrics, out);
         if common.verbose {
             eprintln!(
-                "dr-ipm {k:4} primal {:9.3e} dual {:9.3e} gap {:9.3e} mu {:9.3e} delta {:8.1e}",
+                "dr-ipm {k:4} primal {:9.3e} dual {:9.3e} gap {:9.3e} mu {:9.3e} delta {:8.1e} step {:8.2e}",
                 m.primal_residual,
                 m.dual_residual,
                 m.duality_gap,
                 it.mu(),
-                kkt.delta
+                kkt.delta,
+                last_alpha
             );
         }
         let score = m.primal_residual.max(m.dual_residual).max(m.duality_gap);
@@ -327,6 +329,7 @@ fn run(state: &mut State, opts: &IpmSettings, common: &Settings, warm: Option<&W
             break (Status::NumericalError, "the KKT factorisation failed");
         }
         let alpha = it.mehrotra_step(data, kkt, opts);
+        last_alpha = alpha;
         if !alpha.is_finite() {
             break (Status::NumericalError, "the Newton direction is not finite");
         }
