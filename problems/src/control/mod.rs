@@ -2,11 +2,13 @@
 //! scenarios of DESIGN.md, and the loop that runs a controller against the contact simulator
 //! of the dynamics crate ([`dynamics::sim`]).
 //!
-//! - [`Controller`]: one control tick — build the instance at the simulated state, solve it,
-//!   turn the solution into joint torques. A failed solve keeps the last torques and is
-//!   counted. Implementations: [`WbcQpController`] (chapter 3, (3.31) through one
-//!   [`solvers::Runner`]) and [`WbcHqpController`] (chapter 4, table 4.2 through the
-//!   [`solvers::hqp::HqpCascade`], torques by RNEA).
+//! - [`Controller`]: one control tick — fill the instance's values at the simulated state into
+//!   the structure built once for the contact set ([`crate::wbc_qp::WbcQpBuilder`],
+//!   [`crate::wbc_hqp::WbcHqpBuilder`]), solve it, turn the solution into joint torques; a
+//!   steady-state tick allocates nothing ([`TickResult`] borrows the controller's buffers). A
+//!   failed solve keeps the last torques and is counted. Implementations: [`WbcQpController`]
+//!   (chapter 3, (3.31) through one [`solvers::Runner`]) and [`WbcHqpController`] (chapter 4,
+//!   table 4.2 through the [`solvers::hqp::HqpCascade`], torques by RNEA).
 //! - [`Scenario`]: the world, pushes, references and initial state of `ch3-0` … `ch4-4`
 //!   ([`scenario`], [`SCENARIO_NAMES`]).
 //! - [`run_closed_loop`]: the loop, one controller tick per simulation step, a [`TickRecord`]
