@@ -112,6 +112,32 @@ pub fn locked_version(package: &str) -> Option<&'static str> {
     None
 }
 
+/// The version of the OSQP C library built (the vendored osqp-sys's `version.h`).
+fn osqp_c_version() -> Option<&'static str> {
+    let header: &'static str = include_str!("../vendor/osqp-sys/osqp/include/private/version.h");
+    let line = header
+        .lines()
+        .find(|l| l.trim_start().starts_with("#define OSQP_VERSION"))?;
+    line.split('"').nth(1)
+}
+
+/// The version of the QDLDL sources vendored beside osqp-sys (their CMakeLists.txt).
+fn qdldl_version() -> Option<String> {
+    let cmake: &'static str = include_str!("../vendor/osqp-sys/qdldl/CMakeLists.txt");
+    let part = |name: &str| {
+        cmake
+            .lines()
+            .find(|l| l.contains(&format!("set(QDLDL_VERSION_{name} ")))
+            .and_then(|l| l.split('"').nth(1))
+    };
+    Some(format!(
+        "{}.{}.{}",
+        part("MAJOR")?,
+        part("MINOR")?,
+        part("PATCH")?
+    ))
+}
+
 /// What a built-in solver is, with its version: the solvers written here carry the version of
 /// this repository's solvers crate; Clarabel and OSQP the versions of the crates that wrap them.
 pub fn builtin_version(solver: &str) -> String {
@@ -119,9 +145,11 @@ pub fn builtin_version(solver: &str) -> String {
     match solver {
         "clarabel" => format!("clarabel crate {} (Clarabel.rs)", v("clarabel")),
         "osqp" => format!(
-            "osqp crate {} (OSQP {} C library, osqp-sys)",
+            "osqp crate {} (OSQP {} C library, osqp-sys {} with QDLDL {} vendored)",
             v("osqp"),
-            v("osqp-sys")
+            osqp_c_version().unwrap_or("?"),
+            v("osqp-sys"),
+            qdldl_version().as_deref().unwrap_or("?")
         ),
         _ => format!("hqp-solvers {} (this repository)", v("hqp-solvers")),
     }
@@ -148,7 +176,10 @@ mod tests {
     fn versions_come_from_the_lock_file() {
         assert!(locked_version("clarabel").is_some_and(|v| v.starts_with("0.")));
         assert_eq!(locked_version("no-such-package"), None);
-        assert!(builtin_version("osqp").contains("osqp crate 0.6"));
+        assert_eq!(
+            builtin_version("osqp"),
+            "osqp crate 1.0.1 (OSQP 1.0.0 C library, osqp-sys 1.0.1 with QDLDL 0.1.9 vendored)"
+        );
         assert!(builtin_version("dr-ipm").starts_with("hqp-solvers "));
     }
 }

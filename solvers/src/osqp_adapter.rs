@@ -1,9 +1,21 @@
-//! Adapter for OSQP 0.6 (crate `osqp`).
+//! Adapter for OSQP 1.x (crate `osqp` 1.0, OSQP 1.0.0; its QDLDL built from the sources in
+//! `vendor/osqp-sys`, see the workspace's `[patch.crates-io]`).
 //!
 //! OSQP solves min ½xᵀPx + qᵀx s.t. l ≤ Cx ≤ u. The rows are those of the shared two-sided
 //! layout ([`crate::layout`]): A (l = u = b), the rows of G with finite h (l = −∞, u = h), and
 //! one identity row per variable with a finite bound (l = lb, u = ub); OSQP's multiplier of a row is positive at its upper side and negative at
 //! its lower side, which is exactly the sign convention of z and z_box.
+//!
+//! Settings as OSQP 1.x names them: `eps_abs`/`eps_rel` from the common settings, `max_iter`,
+//! `time_limit`, `warm_starting` (on by default in OSQP 1.x, which then starts each solve from
+//! the last one's iterates; here it follows [`Settings::warm_start`], so a solve without a warm
+//! start is a cold start, and a hot one — after an `update` — keeps the factorisation only),
+//! `polishing` (off, OSQP's default; [`OsqpSolver::with_polishing`] turns it on, and the
+//! message then says how it went). Statuses: `OSQP_SOLVED` → solved; `OSQP_SOLVED_INACCURATE`
+//! (the relaxed tolerances met at the iteration limit) → max iterations, as the peers harness
+//! maps it; the two infeasibilities, inaccurate or not → primal/dual infeasible; time limit;
+//! `OSQP_NON_CVX` → numerical error. The crate asserts on OSQP's return codes; the [`crate::Runner`]
+//! turns such a panic into a setup error or a numerical error.
 
 use osqp::{CscMatrix as OsqpCsc, Problem, Settings as OsqpSettings, Status as OsqpStatus};
 use std::borrow::Cow;
@@ -19,6 +31,17 @@ const OSQP_INFTY: f64 = 1e30;
 pub struct OsqpSolver {
     state: Option<State>,
     has_warm: bool,
+    polishing: bool,
+}
+
+impl OsqpSolver {
+    /// OSQP with its solution polishing on or off (off by default, as OSQP 1.x sets it).
+    pub fn with_polishing(polishing: bool) -> Self {
+        Self {
+            polishing,
+            ..Self::default()
+        }
+    }
 }
 
 struct State {
@@ -26,6 +49,8 @@ struct State {
     rows: Vec<Row>,
     stacked: Stacked,
     p_upper: CscMatrix,
+    /// The constraint matrix OSQP holds (to skip unchanged updates).
+    a_sent: CscMatrix,
     l: Vec<f64>,
     u: Vec<f64>,
     warm_x: Vec<f64>,
@@ -56,8 +81,10 @@ fn sides(qp: &Qp, rows: &[Row], l: &mut [f64], u: &mut [f64]) {
     }
 }
 
-fn settings_for(common: &Settings) -> OsqpSettings {
-    let mut s = OsqpSettings::default().verbose(common.verbose);
+fn settings_for(common: &Settings, polishing: bool) -> OsqpSettings {
+    let mut s = OsqpSettings::default()
+        .verbose(common.verbose)
+        .polishing(polishing);
     if let Some(eps) = common.eps_abs {
         s = s.eps_abs(eps).eps_rel(common.eps_rel.unwrap_or(0.0));
     }
@@ -67,7 +94,12 @@ fn settings_for(common: &Settings) -> OsqpSettings {
     if let Some(t) = common.time_limit {
         s = s.time_limit(Some(t));
     }
-    s.warm_start(common.warm_start)
+    s.warm_starting(common.warm_start)
+}
+
+/// Whether `new` holds other values than `old` (same pattern).
+fn changed(old: &CscMatrix, new: &CscMatrix) -> bool {
+    old.values() != new.values()
 }
 
 impl Solver for OsqpSolver {
@@ -90,7 +122,7 @@ impl Solver for OsqpSolver {
             to_osqp(&stacked.matrix),
             &l,
             &u,
-            &settings_for(settings),
+            &settings_for(settings, self.polishing),
         )
         .map_err(|e| SolverError::SetupFailed(format!("osqp: {e:?}")))?;
         self.state = Some(State {
@@ -98,6 +130,7 @@ impl Solver for OsqpSolver {
             warm_x: vec![0.0; qp.n()],
             warm_y: vec![0.0; rows.len()],
             rows,
+            a_sent: stacked.matrix.clone(),
             stacked,
             p_upper,
             l,
@@ -114,12 +147,18 @@ impl Solver for OsqpSolver {
         }
         state.stacked.refill(qp);
         sides(qp, &state.rows, &mut state.l, &mut state.u);
-        state.p_upper = qp.p().upper_triangle();
+        let p_upper = qp.p().upper_triangle();
         state.problem.update_lin_cost(qp.q());
         state.problem.update_bounds(&state.l, &state.u);
-        state
-            .problem
-            .update_P_A(to_osqp(&state.p_upper), to_osqp(&state.stacked.matrix));
+        // OSQP 1.x refactorises on every matrix update: only the matrices that changed are sent.
+        if changed(&state.p_upper, &p_upper) {
+            state.problem.update_P(to_osqp(&p_upper));
+            state.p_upper = p_upper;
+        }
+        if changed(&state.a_sent, &state.stacked.matrix) {
+            state.problem.update_A(to_osqp(&state.stacked.matrix));
+            state.a_sent.clone_from(&state.stacked.matrix);
+        }
         state
             .qp
             .copy_values_from(qp)
@@ -158,10 +197,9 @@ impl Solver for OsqpSolver {
         let result = state.problem.solve();
         out.iterations = result.iter();
         out.factorizations = 0;
-        out.message = None;
         let (status, sol) = match &result {
             OsqpStatus::Solved(s) => (Status::Solved, Some(s)),
-            OsqpStatus::SolvedInaccurate(s) => (Status::NumericalError, Some(s)),
+            OsqpStatus::SolvedInaccurate(s) => (Status::MaxIterations, Some(s)),
             OsqpStatus::MaxIterationsReached(s) => (Status::MaxIterations, Some(s)),
             OsqpStatus::TimeLimitReached(s) => (Status::TimeLimit, Some(s)),
             OsqpStatus::PrimalInfeasible(_) | OsqpStatus::PrimalInfeasibleInaccurate(_) => {
@@ -172,9 +210,20 @@ impl Solver for OsqpSolver {
             }
             _ => (Status::NumericalError, None),
         };
-        if let OsqpStatus::SolvedInaccurate(_) = result {
-            out.message = Some("osqp: solved inaccurate".into());
-        }
+        out.message = match &result {
+            OsqpStatus::SolvedInaccurate(_) => Some("osqp: OSQP_SOLVED_INACCURATE".into()),
+            OsqpStatus::PrimalInfeasibleInaccurate(_) => {
+                Some("osqp: OSQP_PRIMAL_INFEASIBLE_INACCURATE".into())
+            }
+            OsqpStatus::DualInfeasibleInaccurate(_) => {
+                Some("osqp: OSQP_DUAL_INFEASIBLE_INACCURATE".into())
+            }
+            OsqpStatus::NonConvex(_) => Some("osqp: OSQP_NON_CVX".into()),
+            OsqpStatus::Solved(s) if self.polishing => {
+                Some(format!("osqp: polishing {:?}", s.polish_status()))
+            }
+            _ => None,
+        };
         let qp = &state.qp;
         out.y.resize(qp.n_eq(), 0.0);
         out.z.resize(qp.n_ineq(), 0.0);
@@ -199,5 +248,92 @@ impl Solver for OsqpSolver {
             }
         }
         out.status = Some(status);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::random::drifting_sequence;
+    use crate::{Runner, ToleranceProfile};
+
+    fn runner(warm: bool) -> Runner {
+        let mut settings = Settings::for_profile(ToleranceProfile::Mid);
+        settings.warm_start = warm;
+        Runner::new(Box::new(OsqpSolver::default()), settings)
+    }
+
+    /// OSQP 1.x warm-starts every solve from the last one's iterates unless told not to. With
+    /// `warm_start` off, a second solve of the same problem (an update: the factorisation and
+    /// the adapted ρ kept) starts from zero again; from the solution it stops at once.
+    #[test]
+    fn cold_solves_after_an_update_start_cold_and_warm_ones_do_not() {
+        let seq = drifting_sequence(12, 2, 3);
+        let mut cold = runner(false);
+        let first = cold.solve(&seq[0], None).unwrap();
+        let again = cold.solve(&seq[0], None).unwrap();
+        assert_eq!(first.status, Status::Solved);
+        assert_eq!(again.status, Status::Solved);
+        assert_eq!(cold.setups(), 1);
+        let mut warm = runner(true);
+        let sol = warm.solve(&seq[0], None).unwrap();
+        assert_eq!(sol.iterations, first.iterations);
+        let start = WarmStart::from_solution(&sol);
+        let warmed = warm.solve(&seq[0], Some(&start)).unwrap();
+        assert_eq!(warmed.status, Status::Solved);
+        assert!(ToleranceProfile::Mid.success(warmed.status, &warmed.metrics));
+        // OSQP checks termination every 25 iterations: a start at the solution ends at the
+        // first check, a cold start cannot.
+        assert_eq!(warmed.iterations, 25);
+        assert!(
+            again.iterations > 25,
+            "cold re-solve took {}",
+            again.iterations
+        );
+    }
+
+    /// Updates with a changed q and h (matrices unchanged, so no refactorisation is sent)
+    /// solve to the point of fresh setups within the profile's tolerance.
+    #[test]
+    fn updated_problems_solve_as_fresh_ones() {
+        let seq = drifting_sequence(10, 4, 11);
+        let mut hot = runner(false);
+        for qp in &seq {
+            let a = hot.solve(qp, None).unwrap();
+            let b = runner(false).solve(qp, None).unwrap();
+            assert!(ToleranceProfile::Mid.success(a.status, &a.metrics));
+            assert!(ToleranceProfile::Mid.success(b.status, &b.metrics));
+            let d =
+                a.x.iter()
+                    .zip(&b.x)
+                    .map(|(u, v)| (u - v).abs())
+                    .fold(0.0, f64::max);
+            assert!(d < 1e-4, "hot and fresh differ by {d}");
+        }
+        assert_eq!(hot.setups(), 1);
+    }
+
+    #[test]
+    fn infeasible_bounds_against_an_equality_are_primal_infeasible() {
+        let p = CscMatrix::identity(2);
+        let a = CscMatrix::from_rows(2, &[vec![1.0, 1.0]]).unwrap();
+        let qp = Qp::builder(p, vec![0.0, 0.0])
+            .equalities(a, vec![5.0])
+            .bounds(vec![-1.0, -1.0], vec![1.0, 1.0])
+            .build()
+            .unwrap();
+        let sol = runner(false).solve(&qp, None).unwrap();
+        assert_eq!(sol.status, Status::PrimalInfeasible);
+    }
+
+    #[test]
+    fn polishing_reports_its_outcome() {
+        let seq = drifting_sequence(8, 1, 5);
+        let settings = Settings::for_profile(ToleranceProfile::Mid);
+        let mut r = Runner::new(Box::new(OsqpSolver::with_polishing(true)), settings);
+        let sol = r.solve(&seq[0], None).unwrap();
+        assert_eq!(sol.status, Status::Solved);
+        let msg = sol.message.unwrap_or_default();
+        assert!(msg.starts_with("osqp: polishing "), "{msg}");
     }
 }
