@@ -35,6 +35,9 @@ fn make(name: &str) -> Box<dyn solvers::Solver> {
         {
             o.refinement_fraction = r;
         }
+        if let Some(r) = std::env::var("IPM_DELTA").ok().and_then(|v| v.parse().ok()) {
+            o.delta = r;
+        }
         if std::env::var("IPM_ELIMINATE").is_ok_and(|v| v == "0") {
             o.eliminate_singletons = false;
         }
@@ -88,7 +91,8 @@ fn main() {
         let problem = &v["instance"]["problem"];
         let name = v["instance"]["id"].as_str().unwrap_or(f).to_string();
         for s in &solvers {
-            let settings = Settings::for_profile(tol);
+            let mut settings = Settings::for_profile(tol);
+            settings.verbose = std::env::var("VERBOSE").is_ok();
             if let Some(qp) = problem.get("qp") {
                 let qp: Qp = serde_json::from_value(qp.clone()).expect("a QP");
                 let mut best = Duration::MAX;

@@ -53,10 +53,14 @@ pub(crate) fn data_scale(qp: &Qp) -> f64 {
 }
 
 /// The stopping test of the solvers written here, on the suite's metrics: each metric within
-/// eps_abs + eps_rel · max(1, its scale) — the primal residual against the right-hand sides
-/// (finite b, h and bounds) and ‖x‖∞, the dual residual against ‖q‖∞, the duality gap against
-/// |objective| — as Clarabel and OSQP scale theirs. With eps_rel = 0 (every tolerance profile)
-/// it is qpbenchmark's absolute test, [`Metrics::within`].
+/// eps_abs + eps_rel · max(1, its scale). The scale of each metric is the largest of the terms
+/// it sums — the level at which rounding alone leaves it: the primal residual against ‖Ax‖,
+/// ‖b‖, ‖Gx‖, ‖h‖ (finite rows), the finite bounds and ‖x‖; the dual residual against ‖Px‖,
+/// ‖q‖, ‖Aᵀy‖, ‖Gᵀz‖ and ‖z_box‖; the duality gap against |xᵀPx|, |qᵀx|, |bᵀy|, |hᵀz| and the
+/// bound terms (as Clarabel and OSQP scale their residuals). The elastic wbc-qp shows why the
+/// gap needs it: its objective is 1e5 while bᵀy is far larger, and a point whose gap is at
+/// the rounding level of bᵀy was refused by a test relative to |objective|. With eps_rel = 0
+/// (every tolerance profile) it is qpbenchmark's absolute test, [`Metrics::within`].
 #[derive(Clone, Debug)]
 pub(crate) struct StopTest {
     abs: f64,
@@ -84,16 +88,15 @@ impl StopTest {
         }
     }
 
-    /// Whether `m`, the metrics of the point `x`, passes.
-    pub(crate) fn accept(&self, m: &Metrics, x: &[f64]) -> bool {
+    /// Whether `m`, the metrics `work` computed last, passes.
+    pub(crate) fn accept(&self, m: &Metrics, work: &MetricsWork) -> bool {
         if self.rel == 0.0 {
             return m.within(self.abs);
         }
-        let x_norm = x.iter().fold(0.0f64, |a, v| a.max(v.abs()));
         let t = |scale: f64| self.abs + self.rel * scale.max(1.0);
-        m.primal_residual <= t(self.rhs_norm.max(x_norm))
-            && m.dual_residual <= t(self.q_norm)
-            && m.duality_gap <= t(m.objective.abs())
+        m.primal_residual <= t(self.rhs_norm.max(work.primal_scale))
+            && m.dual_residual <= t(self.q_norm.max(work.dual_scale))
+            && m.duality_gap <= t(m.objective.abs().max(work.gap_scale))
     }
 
     /// The smallest tolerance any metric is held to.
@@ -168,6 +171,10 @@ pub struct MetricsWork {
     eq: Vec<f64>,
     /// After evaluate: G x − h (rows with h = +∞ hold −∞).
     ineq: Vec<f64>,
+    /// After evaluate: the largest term each metric sums (see `StopTest`).
+    primal_scale: f64,
+    dual_scale: f64,
+    gap_scale: f64,
 }
 
 impl MetricsWork {
@@ -177,6 +184,9 @@ impl MetricsWork {
             dual: vec![0.0; qp.n()],
             eq: vec![0.0; qp.n_eq()],
             ineq: vec![0.0; qp.n_ineq()],
+            primal_scale: 0.0,
+            dual_scale: 0.0,
+            gap_scale: 0.0,
         }
     }
 
@@ -205,14 +215,19 @@ impl MetricsWork {
         if self.dual.len() != n || self.eq.len() != qp.n_eq() || self.ineq.len() != qp.n_ineq() {
             *self = Self::new(qp);
         }
+        let inf = |v: &[f64]| v.iter().fold(0.0f64, |m, x| m.max(x.abs()));
         let mut primal: f64 = 0.0;
-        // Equalities.
+        let mut pscale = inf(x);
+        // Equalities (the residual as always; ‖Ax‖ read back from it, to rounding, as a scale).
         self.eq
             .iter_mut()
             .zip(qp.b())
             .for_each(|(ri, bi)| *ri = -bi);
         qp.a().mul_add(1.0, x, &mut self.eq);
         primal = self.eq.iter().fold(primal, |m, v| m.max(v.abs()));
+        for (r, b) in self.eq.iter().zip(qp.b()) {
+            pscale = pscale.max((r + b).abs()).max(b.abs());
+        }
         // Inequalities.
         self.ineq
             .iter_mut()
@@ -222,6 +237,7 @@ impl MetricsWork {
         for (r, &h) in self.ineq.iter().zip(qp.h()) {
             if h.is_finite() {
                 primal = primal.max(*r);
+                pscale = pscale.max((r + h).abs()).max(h.abs());
             }
         }
         // Bounds.
@@ -232,30 +248,53 @@ impl MetricsWork {
         let d = &mut self.dual;
         d.iter_mut().for_each(|v| *v = 0.0);
         qp.p().mul_add(1.0, x, d);
+        let mut dscale = inf(d).max(inf(qp.q())).max(inf(z_box));
         let xpx = dot(x, d);
         let qx = dot(qp.q(), x);
         for i in 0..n {
             d[i] += qp.q()[i] + z_box[i];
         }
+        // ‖Aᵀy‖ and ‖Gᵀz‖ are bounded by their terms; their largest entries stand for them
+        // (the products themselves would need two more passes).
+        let ty = qp
+            .a()
+            .iter()
+            .fold(0.0f64, |m, (i, _, v)| m.max((v * y[i]).abs()));
+        let tz = qp
+            .g()
+            .iter()
+            .fold(0.0f64, |m, (i, _, v)| m.max((v * z[i]).abs()));
+        dscale = dscale.max(ty).max(tz);
         qp.a().tmul_add(1.0, y, d);
         qp.g().tmul_add(1.0, z, d);
         let dual = d.iter().fold(0.0f64, |m, v| m.max(v.abs()));
         // Duality gap.
-        let mut gap = xpx + qx + dot(qp.b(), y);
+        let by = dot(qp.b(), y);
+        let mut gap = xpx + qx + by;
+        let mut gscale = xpx.abs().max(qx.abs()).max(by.abs());
+        let mut hz = 0.0;
         for (&h, &zi) in qp.h().iter().zip(z) {
             if h.is_finite() {
-                gap += h * zi;
+                hz += h * zi;
             }
         }
+        gap += hz;
+        gscale = gscale.max(hz.abs());
+        let mut bz = 0.0;
         for i in 0..n {
             let zb = z_box[i];
             if zb < 0.0 && qp.lb()[i].is_finite() {
-                gap += qp.lb()[i] * zb;
+                bz += qp.lb()[i] * zb;
             }
             if zb > 0.0 && qp.ub()[i].is_finite() {
-                gap += qp.ub()[i] * zb;
+                bz += qp.ub()[i] * zb;
             }
         }
+        gap += bz;
+        gscale = gscale.max(bz.abs());
+        self.primal_scale = pscale;
+        self.dual_scale = dscale;
+        self.gap_scale = gscale;
         let nan_to_inf = |v: f64| if v.is_nan() { f64::INFINITY } else { v };
         Metrics {
             primal_residual: nan_to_inf(primal),

@@ -426,3 +426,25 @@ fn dr_ipm_eliminates_the_elastic_slacks_and_solves_the_same_problem() {
         assert!((a - b).abs() < 1e-7, "{a} vs {b}");
     }
 }
+
+/// A closed-loop instance (tests/data/README.md) on which a fixed δ leaves the primal residual
+/// at δ's floor: dr-ipm lowers δ when the primal residual stalls and solves it at its default
+/// profile; held at δ = 1e-8 (delta_min = delta) it stalls.
+#[test]
+fn dr_ipm_lowers_delta_when_the_primal_residual_stalls_at_its_floor() {
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/data/ch3-1-t445-wbc-qp.json"
+    ))
+    .unwrap();
+    let qp: Qp = serde_json::from_str(&text).unwrap();
+    let settings = Settings::for_profile(ToleranceProfile::Default);
+    let s = solve_once(Box::new(solvers::DrIpm::default()), &qp, &settings).unwrap();
+    assert_eq!(s.status, Status::Solved, "{:?} {:?}", s.message, s.metrics);
+    let fixed = solvers::IpmSettings {
+        delta_min: solvers::IpmSettings::default().delta,
+        ..solvers::IpmSettings::default()
+    };
+    let s = solve_once(Box::new(solvers::DrIpm::new(fixed)), &qp, &settings).unwrap();
+    assert_ne!(s.status, Status::Solved, "{:?}", s.metrics);
+}

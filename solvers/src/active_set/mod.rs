@@ -611,7 +611,7 @@ fn phase_two(
             Inner::TimeLimit => return (Status::TimeLimit, ""),
             Inner::Failed => return (Status::NumericalError, "the step is not finite"),
         }
-        if target.accept(&m, &out.x) {
+        if target.accept(&m, metrics) {
             return (Status::Solved, "");
         }
         if unbounded_ray(data, work, tmp, opts.infeasibility_tol) {

@@ -272,6 +272,13 @@ fn run(state: &mut State, opts: &IpmSettings, common: &Settings, warm: Option<&W
     let mut stalled_steps = 0;
     let mut k = 0;
     let mut last_alpha = f64::NAN;
+    // The primal residual's floor set by δ (a full step leaves A Δx − b = δ Δy): when it
+    // stops falling while μ has gone below it (and it is not the dual residual that lags), δ is
+    // lowered tenfold (down to `IpmSettings::delta_min`). Seen on trajectory instances of the elastic wbc-qp whose
+    // redundant contact rows are consistent only to rounding: δ = 1e-8 left the primal residual
+    // at 6e-9 and the gap at 3e-3 (γ = 1e6 times it), and the solve stalled.
+    let mut best_primal = f64::INFINITY;
+    let mut primal_stall = 0;
     let (status, message) = loop {
         let m = evaluate(qp, data, it, metrics, out);
         if common.verbose {
@@ -289,9 +296,20 @@ fn run(state: &mut State, opts: &IpmSettings, common: &Settings, warm: Option<&W
         if !score.is_finite() {
             break (Status::NumericalError, "the iterate is not finite");
         }
-        if tol.accept(&m, &out.x) {
+        if tol.accept(&m, metrics) {
             best.copy_point(out, k);
             break (Status::Solved, "");
+        }
+        if m.primal_residual < 0.5 * best_primal {
+            best_primal = m.primal_residual;
+            primal_stall = 0;
+        } else if it.mu() < m.primal_residual && m.primal_residual >= 0.1 * m.dual_residual {
+            primal_stall += 1;
+            if primal_stall >= 2 && kkt.delta > opts.delta_min {
+                kkt.delta = (kkt.delta / 10.0).max(opts.delta_min);
+                primal_stall = 0;
+                best_primal = m.primal_residual;
+            }
         }
         if score < 0.99 * best_score {
             best_score = score;

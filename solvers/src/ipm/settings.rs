@@ -32,6 +32,9 @@ pub struct IpmSettings {
     /// Dual regularisation δ of the Newton matrix (thesis (3.2)–(3.5)): +δ on the primal
     /// block, −δ on the dual blocks, so that the matrix is quasi-definite.
     pub delta: f64,
+    /// Smallest δ the iteration lowers δ to when the primal residual stalls at the floor δ
+    /// sets (see `ipm/mod.rs`).
+    pub delta_min: f64,
     /// Pivots below this magnitude (or of the wrong sign) are replaced during factorisation.
     pub dynamic_eps: f64,
     /// Value given to a replaced pivot.
@@ -73,6 +76,7 @@ impl Default for IpmSettings {
             default_eps_rel: 1e-8,
             default_max_iterations: 200,
             delta: 1e-8,
+            delta_min: 1e-11,
             dynamic_eps: 1e-13,
             dynamic_delta: 2e-7,
             refinement_max: 10,
@@ -95,6 +99,9 @@ impl IpmSettings {
         let bad = |why: &str| Err(SolverError::InvalidSettings(why.to_string()));
         if !(self.delta > 0.0 && self.delta < 1.0) {
             return bad("delta must lie in (0, 1)");
+        }
+        if !(self.delta_min > 0.0 && self.delta_min <= self.delta) {
+            return bad("delta_min must lie in (0, delta]");
         }
         if self.default_eps_abs.is_nan() || self.default_eps_abs <= 0.0 {
             return bad("default_eps_abs must be positive");
