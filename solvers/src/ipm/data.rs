@@ -56,9 +56,11 @@ impl IpmData {
         d
     }
 
-    /// Reloads the numbers of `qp` (same structure), equilibrating afresh.
-    pub fn refresh(&mut self, qp: &Qp) {
-        self.scaled.refresh(qp, Some(self.scaling_iterations));
+    /// Reloads the numbers of `qp` (same structure), equilibrating afresh with `rescale`, or
+    /// keeping the scaling of the last setup.
+    pub fn refresh(&mut self, qp: &Qp, rescale: bool) {
+        self.scaled
+            .refresh(qp, rescale.then_some(self.scaling_iterations));
         self.fill_h_hat();
     }
 

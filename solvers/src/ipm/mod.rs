@@ -172,7 +172,7 @@ impl Solver for DrIpm {
         if !state.qp.same_structure(qp) {
             return Err(SolverError::PatternMismatch);
         }
-        state.data.refresh(qp);
+        state.data.refresh(qp, self.settings.rescale_on_update);
         state.kkt.reload(&state.data);
         state
             .qp

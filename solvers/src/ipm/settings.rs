@@ -54,6 +54,10 @@ pub struct IpmSettings {
     /// diagonal and that appear in at most one row (the thesis form's slack variables): the
     /// factorised system loses one row per such variable (see `ipm/kkt.rs`).
     pub eliminate_singletons: bool,
+    /// Equilibrate afresh on every numeric update (`false`: a sequence of one structure keeps
+    /// the scaling of its first problem, as OSQP's updates do; the Ruiz passes cost about as
+    /// much as two iterations on wbc-qp).
+    pub rescale_on_update: bool,
     /// Ruiz equilibration passes (0: no scaling).
     pub scaling_iterations: usize,
     /// Factorisation backend (dense below a size, sparse above).
@@ -84,6 +88,7 @@ impl Default for IpmSettings {
             refinement_fraction: 1e-8,
             predictor_refinement_max: 0,
             eliminate_singletons: true,
+            rescale_on_update: false,
             scaling_iterations: 10,
             backend: LdlBackend::Auto(crate::ipm::DENSE_LIMIT),
             start: IpmStart::Warm,
