@@ -14,6 +14,8 @@ mod qpbenchmark;
 mod reference_levels;
 mod report;
 mod results;
+mod sequences_cmd;
+mod sequences_report;
 mod sim_cmd;
 mod solve_cmd;
 
@@ -51,6 +53,9 @@ enum Command {
     /// The field's solvers (the Python harness in peers/): export problems for it, judge its
     /// solutions into a benchmark folder.
     Peers(peers_cmd::PeersArgs),
+    /// Warm, hot and cold starts over closed-loop QP sequences: replay (every solver on one
+    /// recorded sequence) and rollout (each solver drives its own loop).
+    Sequences(sequences_cmd::SequencesArgs),
 }
 
 fn main() -> ExitCode {
@@ -73,6 +78,7 @@ fn main() -> ExitCode {
         Command::Model(args) => model_cmd::run(args),
         Command::Sim(args) => sim_cmd::run(args),
         Command::Peers(args) => peers_cmd::run(args),
+        Command::Sequences(args) => sequences_cmd::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
