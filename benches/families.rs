@@ -18,7 +18,7 @@ use std::time::Duration;
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use problems::corpus::{Family, Instance, Problem};
 use problems::singular::{generate, GenerateOptions};
-use solvers::hqp::{check_lexicographic, HqpCascade};
+use solvers::hqp::{judge_hqp, HqpCascade};
 use solvers::{solve_once, solver_by_name, Settings, Status, ToleranceProfile, SOLVER_NAMES};
 
 fn instances(family: Family) -> Vec<Instance> {
@@ -52,9 +52,7 @@ fn record(inst: &Instance, solver: &str) -> (Status, u32, bool) {
                 .expect("registered")
                 .solve(h);
             let reference = HqpCascade::reference().solve(h);
-            let ok = sol.status == Status::Solved
-                && reference.status == Status::Solved
-                && check_lexicographic(h, &sol.x, &reference.x, 1e-5).is_optimal();
+            let ok = judge_hqp(h, &sol, &reference, ToleranceProfile::Mid).success;
             (sol.status, sol.iterations(), ok)
         }
     }

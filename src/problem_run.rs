@@ -5,9 +5,7 @@ use std::path::Path;
 use std::time::Duration;
 
 use problems::corpus::{Instance, Problem};
-use solvers::hqp::{
-    check_lexicographic, HqpCascade, HqpLevelResult, HqpSolution, LexicographicReport,
-};
+use solvers::hqp::{judge_hqp, HqpCascade, HqpLevelResult, HqpSolution, LexicographicReport};
 use solvers::{
     maros, solver_by_name, Metrics, Runner, Settings, Solution, Status, ToleranceProfile,
 };
@@ -84,11 +82,6 @@ pub fn settings(profile: ToleranceProfile, time_limit: Option<Duration>) -> Sett
     s
 }
 
-/// Tolerance of the lexicographic check at a profile.
-pub fn lexicographic_tolerance(profile: ToleranceProfile) -> f64 {
-    10.0 * profile.tolerance()
-}
-
 fn qp_outcome(profile: ToleranceProfile, s: Solution) -> Outcome {
     Outcome {
         status: s.status,
@@ -131,8 +124,7 @@ pub fn run_item(
                     &owned
                 }
             };
-            let lex =
-                check_lexicographic(hqp, &sol.x, &reference.x, lexicographic_tolerance(profile));
+            let verdict = judge_hqp(hqp, &sol, reference, profile);
             let worst = |f: &dyn Fn(&Metrics) -> f64| {
                 sol.levels.iter().map(|l| f(&l.metrics)).fold(0.0, f64::max)
             };
@@ -142,43 +134,16 @@ pub fn run_item(
                 duality_gap: worst(&|m| m.duality_gap),
                 objective: sol.levels.last().map_or(f64::NAN, |l| l.violation),
             };
-            let success = sol.status == Status::Solved
-                && reference.status == Status::Solved
-                && lex.is_optimal();
-            let message = if reference.status != Status::Solved {
-                let at = reference
-                    .levels
-                    .iter()
-                    .find(|l| l.status != Status::Solved)
-                    .map(|l| {
-                        format!(
-                            " at level {} ({}{})",
-                            l.name,
-                            l.status,
-                            l.message
-                                .as_deref()
-                                .map(|m| format!(": {m}"))
-                                .unwrap_or_default()
-                        )
-                    })
-                    .unwrap_or_default();
-                Some(format!(
-                    "the reference cascade failed ({}){at}: optimality cannot be judged",
-                    reference.status
-                ))
-            } else {
-                sol.levels.iter().find_map(|l| l.message.clone())
-            };
             Ok(Outcome {
                 status: sol.status,
-                success,
+                success: verdict.success,
                 iterations: sol.iterations(),
                 setup_time: sol.levels.iter().map(|l| l.setup_time).sum(),
                 solve_time: sol.levels.iter().map(|l| l.solve_time).sum(),
                 metrics,
                 levels: Some(sol.levels.clone()),
-                lexicographic: Some(lex),
-                message,
+                lexicographic: Some(verdict.lexicographic),
+                message: verdict.message,
             })
         }
     }

@@ -3,7 +3,8 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::Hqp;
+use super::{Hqp, HqpSolution};
+use crate::{Status, ToleranceProfile};
 
 /// The level-by-level comparison of a candidate with a reference.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -63,5 +64,71 @@ pub fn check_lexicographic(
         bound_violation,
         worse_at,
         better_at,
+    }
+}
+
+/// The benchmark's verdict on an HQP result (DESIGN.md, README "The corpus"), one rule for the
+/// program, the Criterion benches and the exports.
+#[derive(Clone, Debug, PartialEq)]
+pub struct HqpVerdict {
+    /// Every level solved, the reference solved, and the result lexicographically optimal
+    /// against it within [`lexicographic_tolerance`].
+    pub success: bool,
+    /// The level-by-level comparison.
+    pub lexicographic: LexicographicReport,
+    /// Why it cannot be judged (the reference failed, and at which level), or the first
+    /// level's message.
+    pub message: Option<String>,
+}
+
+/// Tolerance of the lexicographic comparison at a profile: ten times the profile's.
+pub fn lexicographic_tolerance(profile: ToleranceProfile) -> f64 {
+    10.0 * profile.tolerance()
+}
+
+/// Judges `solution` of `hqp` against the reference cascade's `reference` at `profile`.
+pub fn judge_hqp(
+    hqp: &Hqp,
+    solution: &HqpSolution,
+    reference: &HqpSolution,
+    profile: ToleranceProfile,
+) -> HqpVerdict {
+    let lexicographic = check_lexicographic(
+        hqp,
+        &solution.x,
+        &reference.x,
+        lexicographic_tolerance(profile),
+    );
+    let success = solution.status == Status::Solved
+        && reference.status == Status::Solved
+        && lexicographic.is_optimal();
+    let message = if reference.status != Status::Solved {
+        let at = reference
+            .levels
+            .iter()
+            .find(|l| l.status != Status::Solved)
+            .map(|l| {
+                format!(
+                    " at level {} ({}{})",
+                    l.name,
+                    l.status,
+                    l.message
+                        .as_deref()
+                        .map(|m| format!(": {m}"))
+                        .unwrap_or_default()
+                )
+            })
+            .unwrap_or_default();
+        Some(format!(
+            "the reference cascade failed ({}){at}: optimality cannot be judged",
+            reference.status
+        ))
+    } else {
+        solution.levels.iter().find_map(|l| l.message.clone())
+    };
+    HqpVerdict {
+        success,
+        lexicographic,
+        message,
     }
 }

@@ -11,6 +11,8 @@ pub use cascade::{
     level_problem, level_problem_with, Fallback, HqpCascade, HqpLevelResult, HqpSolution,
     DEFAULT_REGULARIZATION,
 };
-pub use lexicographic::{check_lexicographic, LexicographicReport};
+pub use lexicographic::{
+    check_lexicographic, judge_hqp, lexicographic_tolerance, HqpVerdict, LexicographicReport,
+};
 pub use problem::{Hqp, HqpError, HqpLevel};
 pub use weighted::weighted_qp;
