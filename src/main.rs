@@ -1,5 +1,8 @@
 //! `hqpbench`: the command-line program of the benchmark suite.
 
+mod battery_cmd;
+mod battery_gen;
+mod battery_report;
 mod bench_cmd;
 mod corpus_cmd;
 mod environment;
@@ -56,6 +59,9 @@ enum Command {
     /// Warm, hot and cold starts over closed-loop QP sequences: replay (every solver on one
     /// recorded sequence) and rollout (each solver drives its own loop).
     Sequences(sequences_cmd::SequencesArgs),
+    /// A robustness battery of seeded random QPs, the built-in solvers judged against the
+    /// peers' consensus.
+    Battery(battery_cmd::BatteryArgs),
 }
 
 fn main() -> ExitCode {
@@ -79,6 +85,7 @@ fn main() -> ExitCode {
         Command::Sim(args) => sim_cmd::run(args),
         Command::Peers(args) => peers_cmd::run(args),
         Command::Sequences(args) => sequences_cmd::run(args),
+        Command::Battery(args) => battery_cmd::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -1,0 +1,491 @@
+//! `hqpbench battery`: a robustness battery of seeded random QPs ([`crate::battery_gen`]),
+//! every built-in solver on each, judged against the peers' consensus.
+//!
+//! Steps: the built-in solvers solve every problem (rows appended to `OUT/battery.csv` as they
+//! go; a rerun skips the (problem, solver) pairs already there); `--export DIR` writes the
+//! problems for the peers harness (`peers/run_peers.py DIR --profiles <tol> …`), and
+//! `--peers SOLUTIONS` judges its lines with the suite's metrics ([`crate::judge::judge`]) into
+//! `OUT/peers.csv`. `OUT/REPORT.md` is written from the two files.
+//!
+//! **Consensus** of a problem, from the peers that solved it (their statuses and the suite's
+//! judgement of their points at the profile):
+//! - `solved` when at least two peers succeed (status solved, the three metrics within the
+//!   tolerance) and all the succeeding peers' objectives agree:
+//!   |f_i − f_j| ≤ 10⁻⁵ · max(1, |f_i|, |f_j|); the reference objective f* is their median;
+//! - `primal_infeasible` (`dual_infeasible`) when no peer succeeds, at least two peers report
+//!   that status and more report it than the other infeasibility;
+//! - otherwise undecided, and the problem is left out of the comparison.
+//!
+//! A built-in solver **agrees** with a `solved` consensus when it succeeds and its objective is
+//! within the same tolerance of f*, with an infeasible consensus when it reports that status.
+//! A **wrong infeasibility claim** is a primal or dual infeasible status where the consensus is
+//! `solved` or the other infeasibility; a **wrong "solved" claim** is status `solved` where the
+//! suite's metrics are outside the tolerance (on any problem) or where the consensus is
+//! infeasible. A **panic** is a solver panic the [`solvers::Runner`] caught.
+
+use std::collections::{BTreeMap, HashMap, HashSet};
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use indicatif::{ProgressBar, ProgressStyle};
+use problems::corpus::Problem;
+use serde::{Deserialize, Serialize};
+use solvers::{solve_once, solver_by_name, Settings, Solution, Status, ToleranceProfile};
+
+use crate::battery_gen::{battery_qp, BatteryQp, CLASSES};
+use crate::peers_export::export;
+use crate::problem_run::Item;
+use crate::sequences_cmd::{parse_solvers, read_csv, write_csv, Appender};
+use crate::solve_cmd::{parse_profile, parse_time_limit};
+
+#[derive(clap::Args)]
+pub struct BatteryArgs {
+    /// Problems.
+    #[arg(long, default_value_t = 10_000)]
+    count: usize,
+    /// Seed.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Built-in solvers, comma-separated, or `all`.
+    #[arg(long, default_value = "all")]
+    solvers: String,
+    /// Tolerance profile.
+    #[arg(long, default_value = "mid")]
+    tol: String,
+    /// Time limit of one solve (s).
+    #[arg(long, default_value_t = 1.0)]
+    time_limit: f64,
+    /// Write the problems for the peers harness into this folder.
+    #[arg(long)]
+    export: Option<PathBuf>,
+    /// Solutions of `peers/run_peers.py` on the `--export` folder: judged into `OUT/peers.csv`.
+    #[arg(long, requires = "export")]
+    peers: Option<PathBuf>,
+    /// Start over instead of resuming.
+    #[arg(long)]
+    fresh: bool,
+    /// Output folder.
+    #[arg(long)]
+    out: PathBuf,
+}
+
+/// One solve (`battery.csv`, `peers.csv`).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct BatteryRow {
+    /// Problem.
+    pub problem: String,
+    /// Class.
+    pub class: String,
+    /// Status its construction implies.
+    pub expected: String,
+    /// Solver.
+    pub solver: String,
+    /// Status.
+    pub status: String,
+    /// Success at the profile.
+    pub success: bool,
+    /// Objective at the point (empty without one).
+    pub objective: Option<f64>,
+    /// Iterations.
+    pub iterations: u32,
+    /// Setup plus solve, µs.
+    pub total_us: f64,
+    /// Whether the solver panicked (caught).
+    pub panicked: bool,
+    /// Message.
+    pub message: String,
+}
+
+/// What the peers agree a problem is.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Consensus {
+    /// Solved, with the reference objective.
+    Solved(f64),
+    /// Primal infeasible.
+    PrimalInfeasible,
+    /// Dual infeasible.
+    DualInfeasible,
+    /// No consensus.
+    Undecided,
+}
+
+/// Relative agreement of two objectives.
+pub fn objectives_agree(a: f64, b: f64) -> bool {
+    (a - b).abs() <= 1e-5 * 1f64.max(a.abs()).max(b.abs())
+}
+
+/// The consensus of the peers' rows of one problem (see the module doc).
+pub fn consensus(rows: &[&BatteryRow]) -> Consensus {
+    let mut objs: Vec<f64> = rows
+        .iter()
+        .filter(|r| r.success)
+        .filter_map(|r| r.objective)
+        .collect();
+    if objs.len() >= 2 {
+        let all = objs
+            .iter()
+            .all(|a| objs.iter().all(|b| objectives_agree(*a, *b)));
+        if !all {
+            return Consensus::Undecided;
+        }
+        objs.sort_by(|a, b| a.total_cmp(b));
+        return Consensus::Solved(objs[objs.len() / 2]);
+    }
+    if !objs.is_empty() {
+        return Consensus::Undecided;
+    }
+    let count = |s: &str| rows.iter().filter(|r| r.status == s).count();
+    let (p, d) = (count("primal_infeasible"), count("dual_infeasible"));
+    if p >= 2 && p > d {
+        Consensus::PrimalInfeasible
+    } else if d >= 2 && d > p {
+        Consensus::DualInfeasible
+    } else {
+        Consensus::Undecided
+    }
+}
+
+/// How a built-in solver's row compares with a consensus.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Verdict {
+    /// It agrees.
+    Agrees,
+    /// It claims an infeasibility the consensus does not have.
+    WrongInfeasible,
+    /// It claims solved where the consensus is infeasible.
+    WrongSolved,
+    /// It failed (limit, numerical error) or found another objective on a solvable problem.
+    Missed,
+}
+
+/// The verdict of `row` against `c` (`None` when `c` is undecided).
+pub fn verdict(row: &BatteryRow, c: &Consensus) -> Option<Verdict> {
+    let infeasible = |s: &str| s == "primal_infeasible" || s == "dual_infeasible";
+    Some(match c {
+        Consensus::Undecided => return None,
+        Consensus::Solved(f) => {
+            if row.success && row.objective.is_some_and(|o| objectives_agree(o, *f)) {
+                Verdict::Agrees
+            } else if infeasible(&row.status) {
+                Verdict::WrongInfeasible
+            } else {
+                Verdict::Missed
+            }
+        }
+        Consensus::PrimalInfeasible | Consensus::DualInfeasible => {
+            let want = if *c == Consensus::PrimalInfeasible {
+                "primal_infeasible"
+            } else {
+                "dual_infeasible"
+            };
+            if row.status == want {
+                Verdict::Agrees
+            } else if infeasible(&row.status) {
+                Verdict::WrongInfeasible
+            } else if row.status == "solved" {
+                Verdict::WrongSolved
+            } else {
+                Verdict::Missed
+            }
+        }
+    })
+}
+
+fn status_name(s: Status) -> String {
+    s.name().to_string()
+}
+
+fn row_of(b: &BatteryQp, solver: &str, sol: &Solution, profile: ToleranceProfile) -> BatteryRow {
+    let message = sol.message.clone().unwrap_or_default();
+    BatteryRow {
+        problem: b.name.clone(),
+        class: b.class.into(),
+        expected: status_name(b.expected),
+        solver: solver.into(),
+        status: status_name(sol.status),
+        success: profile.success(sol.status, &sol.metrics),
+        objective: (!sol.x.is_empty())
+            .then_some(sol.metrics.objective)
+            .filter(|o| o.is_finite()),
+        iterations: sol.iterations,
+        total_us: (sol.setup_time + sol.solve_time).as_secs_f64() * 1e6,
+        panicked: message.contains("panicked"),
+        message,
+    }
+}
+
+/// Solves problem `b` with `solver`; a setup error is a row with its message, a panic anywhere
+/// (the runner catches the solver's) a `numerical_error` row marked as a panic.
+pub fn solve_row(
+    b: &BatteryQp,
+    solver: &str,
+    settings: &Settings,
+    profile: ToleranceProfile,
+) -> BatteryRow {
+    let run = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+        let s = solver_by_name(solver).map_err(|e| e.to_string())?;
+        solve_once(s, &b.qp, settings).map_err(|e| e.to_string())
+    }));
+    match run {
+        Ok(Ok(sol)) => row_of(b, solver, &sol, profile),
+        Ok(Err(e)) => BatteryRow {
+            problem: b.name.clone(),
+            class: b.class.into(),
+            expected: status_name(b.expected),
+            solver: solver.into(),
+            status: status_name(Status::NumericalError),
+            success: false,
+            objective: None,
+            iterations: 0,
+            total_us: 0.0,
+            panicked: e.contains("panicked"),
+            message: e,
+        },
+        Err(_) => BatteryRow {
+            problem: b.name.clone(),
+            class: b.class.into(),
+            expected: status_name(b.expected),
+            solver: solver.into(),
+            status: status_name(Status::NumericalError),
+            success: false,
+            objective: None,
+            iterations: 0,
+            total_us: 0.0,
+            panicked: true,
+            message: "panicked outside the solver's calls".into(),
+        },
+    }
+}
+
+/// Runs `hqpbench battery`.
+pub fn run(args: BatteryArgs) -> Result<(), String> {
+    let t0 = Instant::now();
+    if args.count == 0 {
+        return Err("--count must be at least 1".into());
+    }
+    let solvers = parse_solvers(&args.solvers)?;
+    let profile = parse_profile(&args.tol)?;
+    let settings =
+        Settings::for_profile(profile).with_time_limit(parse_time_limit(args.time_limit)?);
+    let out = &args.out;
+    if args.fresh {
+        for f in ["battery.csv", "peers.csv", "battery.json"] {
+            let _ = std::fs::remove_file(out.join(f));
+        }
+    }
+    std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
+    let spec = serde_json::json!({"count": args.count, "seed": args.seed, "tol": args.tol,
+                                  "time_limit_s": args.time_limit});
+    let spec_path = out.join("battery.json");
+    if let Ok(text) = std::fs::read_to_string(&spec_path) {
+        let old: serde_json::Value = serde_json::from_str(&text).unwrap_or_default();
+        if old != spec {
+            return Err(format!(
+                "{} holds a battery with other arguments ({old}); give --fresh to start over",
+                out.display()
+            ));
+        }
+    } else {
+        std::fs::write(&spec_path, spec.to_string() + "\n")
+            .map_err(|e| format!("{}: {e}", spec_path.display()))?;
+    }
+    let problems: Vec<BatteryQp> = (0..args.count)
+        .map(|k| battery_qp(args.seed, k))
+        .collect::<Result<_, _>>()?;
+
+    // The built-in solvers, resuming.
+    let path = out.join("battery.csv");
+    let old: Vec<BatteryRow> = read_csv(&path)?;
+    let done: HashSet<(String, String)> = old
+        .iter()
+        .map(|r| (r.problem.clone(), r.solver.clone()))
+        .collect();
+    write_csv(&path, &old)?;
+    let mut app = Appender::open(&path)?;
+    let todo = problems.len() * solvers.len() - done.len().min(problems.len() * solvers.len());
+    let bar = ProgressBar::new(todo as u64).with_style(
+        ProgressStyle::with_template(
+            "battery {bar:40} {pos}/{len} solves [{elapsed_precise} < {eta_precise}] {msg}",
+        )
+        .expect("valid template"),
+    );
+    let mut solved_now = 0;
+    for b in &problems {
+        for s in &solvers {
+            if done.contains(&(b.name.clone(), s.clone())) {
+                continue;
+            }
+            bar.set_message(format!("{} {s}", b.name));
+            app.push(&solve_row(b, s, &settings, profile))?;
+            bar.inc(1);
+            solved_now += 1;
+        }
+    }
+    bar.finish_and_clear();
+    eprintln!(
+        "battery: {solved_now} solves now, {} already in {}, {:.1} s",
+        done.len(),
+        path.display(),
+        t0.elapsed().as_secs_f64()
+    );
+
+    if let Some(dir) = &args.export {
+        if !dir.join(crate::peers_export::MANIFEST).exists() {
+            let items: Vec<Item> = problems
+                .iter()
+                .map(|b| Item {
+                    name: b.name.clone(),
+                    family: "battery".into(),
+                    class: b.class.into(),
+                    problem: Problem::Qp(b.qp.clone()),
+                })
+                .collect();
+            export(
+                &items,
+                dir,
+                &format!(
+                    "robustness battery, seed {}, {} problems",
+                    args.seed, args.count
+                ),
+            )?;
+            eprintln!("exported {} problems to {}", items.len(), dir.display());
+        }
+        if let Some(sol) = &args.peers {
+            judge_peers(sol, dir, &problems, out)?;
+        }
+    }
+    crate::battery_report::write(out, &problems, &args.tol, args.seed, args.time_limit)?;
+    eprintln!(
+        "wrote {} in {:.1} s",
+        out.join("REPORT.md").display(),
+        t0.elapsed().as_secs_f64()
+    );
+    Ok(())
+}
+
+fn judge_peers(
+    solutions: &Path,
+    export_dir: &Path,
+    problems: &[BatteryQp],
+    out: &Path,
+) -> Result<(), String> {
+    let by_name: HashMap<&str, &BatteryQp> =
+        problems.iter().map(|b| (b.name.as_str(), b)).collect();
+    let j = crate::judge::judge(solutions, export_dir)?;
+    let mut rows = Vec::new();
+    let mut versions = BTreeMap::new();
+    for r in j.rows {
+        let Some(b) = by_name.get(r.problem.as_str()) else {
+            return Err(format!(
+                "{}: problem {} is not in this battery",
+                solutions.display(),
+                r.problem
+            ));
+        };
+        versions.insert(r.solver.clone(), r.version.clone());
+        rows.push(BatteryRow {
+            problem: r.problem.clone(),
+            class: b.class.into(),
+            expected: status_name(b.expected),
+            solver: r.solver,
+            status: r.status,
+            success: r.success,
+            objective: r.objective,
+            iterations: r.iterations,
+            total_us: r.runtime_s * 1e6,
+            panicked: false,
+            message: r.message,
+        });
+    }
+    eprintln!("judged {} peer solves", rows.len());
+    let text = serde_json::to_string_pretty(&versions).map_err(|e| e.to_string())?;
+    std::fs::write(out.join("peers_versions.json"), text + "\n")
+        .map_err(|e| format!("{}: {e}", out.display()))?;
+    write_csv(&out.join("peers.csv"), &rows)
+}
+
+/// Classes in report order.
+pub fn classes() -> &'static [&'static str] {
+    &CLASSES
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn row(status: &str, success: bool, objective: Option<f64>) -> BatteryRow {
+        BatteryRow {
+            problem: "p".into(),
+            class: "feasible".into(),
+            expected: "solved".into(),
+            solver: "s".into(),
+            status: status.into(),
+            success,
+            objective,
+            iterations: 0,
+            total_us: 0.0,
+            panicked: false,
+            message: String::new(),
+        }
+    }
+
+    #[test]
+    fn consensus_needs_two_agreeing_peers() {
+        let a = row("solved", true, Some(1.0));
+        let b = row("solved", true, Some(1.0 + 1e-7));
+        let c = row("solved", true, Some(2.0));
+        let inf = row("primal_infeasible", false, None);
+        assert_eq!(consensus(&[&a, &b, &inf]), Consensus::Solved(1.0 + 1e-7));
+        assert_eq!(consensus(&[&a, &c]), Consensus::Undecided);
+        assert_eq!(consensus(&[&a, &inf, &inf]), Consensus::Undecided);
+        assert_eq!(consensus(&[&inf, &inf]), Consensus::PrimalInfeasible);
+        let dual = row("dual_infeasible", false, None);
+        assert_eq!(consensus(&[&inf, &dual]), Consensus::Undecided);
+        assert_eq!(consensus(&[&dual, &dual, &inf]), Consensus::DualInfeasible);
+        // A "solved" status the metrics reject is no vote for solved.
+        let bad = row("solved", false, Some(1.0));
+        assert_eq!(consensus(&[&bad, &a]), Consensus::Undecided);
+    }
+
+    #[test]
+    fn verdicts() {
+        let solved = Consensus::Solved(1.0);
+        assert_eq!(
+            verdict(&row("solved", true, Some(1.0)), &solved),
+            Some(Verdict::Agrees)
+        );
+        assert_eq!(
+            verdict(&row("solved", true, Some(1.1)), &solved),
+            Some(Verdict::Missed)
+        );
+        assert_eq!(
+            verdict(&row("dual_infeasible", false, None), &solved),
+            Some(Verdict::WrongInfeasible)
+        );
+        assert_eq!(
+            verdict(
+                &row("solved", true, Some(1.0)),
+                &Consensus::PrimalInfeasible
+            ),
+            Some(Verdict::WrongSolved)
+        );
+        assert_eq!(
+            verdict(
+                &row("dual_infeasible", false, None),
+                &Consensus::PrimalInfeasible
+            ),
+            Some(Verdict::WrongInfeasible)
+        );
+        assert_eq!(
+            verdict(
+                &row("max_iterations", false, None),
+                &Consensus::DualInfeasible
+            ),
+            Some(Verdict::Missed)
+        );
+        assert_eq!(
+            verdict(&row("solved", true, Some(1.0)), &Consensus::Undecided),
+            None
+        );
+    }
+}
