@@ -38,6 +38,12 @@ fn make(name: &str) -> Box<dyn solvers::Solver> {
         if let Some(r) = std::env::var("IPM_DELTA").ok().and_then(|v| v.parse().ok()) {
             o.delta = r;
         }
+        if std::env::var("IPM_FIXED_DELTA").is_ok() {
+            o.delta_min = o.delta;
+        }
+        if std::env::var("IPM_KEEP_SCALING").is_ok() {
+            o.rescale_on_update = false;
+        }
         if std::env::var("IPM_ELIMINATE").is_ok_and(|v| v == "0") {
             o.eliminate_singletons = false;
         }
@@ -52,6 +58,7 @@ fn main() {
     let mut repeat = 1;
     let mut files = Vec::new();
     let mut dense_only = false;
+    let mut sequence = false;
     let mut args = std::env::args().skip(1);
     while let Some(a) = args.next() {
         match a.as_str() {
@@ -74,9 +81,12 @@ fn main() {
                     .expect("--repeat needs a count")
             }
             "--dense-only" => dense_only = true,
+            // One cascade (HQPs) kept across the files, in order, as a controller keeps it.
+            "--sequence" => sequence = true,
             _ => files.push(a),
         }
     }
+    let mut kept: Option<HqpCascade> = None;
     for f in &files {
         let v: serde_json::Value = if f.ends_with(".mat") {
             let p = solvers::maros::load(std::path::Path::new(f)).expect("a Maros–Meszaros file");
@@ -125,8 +135,21 @@ fn main() {
                 let mut best = Duration::MAX;
                 let mut last = None;
                 for _ in 0..repeat {
-                    let mut c = HqpCascade::new(s, settings.clone()).expect("a solver");
-                    let sol = c.solve(&hqp);
+                    let sol = if sequence {
+                        let c = kept.get_or_insert_with(|| {
+                            let name = s.clone();
+                            HqpCascade::with_factory(
+                                s,
+                                Box::new(move || make(&name)),
+                                settings.clone(),
+                            )
+                        });
+                        c.solve(&hqp)
+                    } else {
+                        let name = s.clone();
+                        HqpCascade::with_factory(s, Box::new(move || make(&name)), settings.clone())
+                            .solve(&hqp)
+                    };
                     best = best.min(sol.solver_time);
                     last = Some(sol);
                 }

@@ -61,25 +61,29 @@ struct BestPoint {
     z: Vec<f64>,
     z_box: Vec<f64>,
     iteration: u32,
+    /// The internal (scaled) iterate it came from, to restart there.
+    inner: variables::Snapshot,
 }
 
 impl BestPoint {
-    fn new(out: &SolverOutput) -> Self {
+    fn new(out: &SolverOutput, it: &Iterate) -> Self {
         Self {
             x: out.x.clone(),
             y: out.y.clone(),
             z: out.z.clone(),
             z_box: out.z_box.clone(),
             iteration: 0,
+            inner: it.snapshot(),
         }
     }
 
-    fn copy_point(&mut self, out: &SolverOutput, iteration: u32) {
+    fn copy_point(&mut self, out: &SolverOutput, it: &Iterate, iteration: u32) {
         self.x.copy_from_slice(&out.x);
         self.y.copy_from_slice(&out.y);
         self.z.copy_from_slice(&out.z);
         self.z_box.copy_from_slice(&out.z_box);
         self.iteration = iteration;
+        it.save(&mut self.inner);
     }
 
     fn restore_into(&self, out: &mut SolverOutput) {
@@ -160,8 +164,8 @@ impl Solver for DrIpm {
             metrics: MetricsWork::new(qp),
             data,
             kkt,
+            best: BestPoint::new(&out, &it),
             it,
-            best: BestPoint::new(&out),
             out,
         });
         Ok(())
@@ -216,6 +220,9 @@ fn evaluate(
     it.residuals(data, qp, metrics, out);
     m
 }
+
+/// Restarts from the best iterate after a divergence, per solve.
+const MAX_RESTARTS: u32 = 3;
 
 /// Iterations without a 1 % improvement of the best residual after which the solve stops.
 const STALL_ITERATIONS: u32 = 10;
@@ -279,6 +286,7 @@ fn run(state: &mut State, opts: &IpmSettings, common: &Settings, warm: Option<&W
     // at 6e-9 and the gap at 3e-3 (γ = 1e6 times it), and the solve stalled.
     let mut best_primal = f64::INFINITY;
     let mut primal_stall = 0;
+    let mut restarts = 0;
     let (status, message) = loop {
         let m = evaluate(qp, data, it, metrics, out);
         if common.verbose {
@@ -297,7 +305,7 @@ fn run(state: &mut State, opts: &IpmSettings, common: &Settings, warm: Option<&W
             break (Status::NumericalError, "the iterate is not finite");
         }
         if tol.accept(&m, metrics) {
-            best.copy_point(out, k);
+            best.copy_point(out, it, k);
             break (Status::Solved, "");
         }
         if m.primal_residual < 0.5 * best_primal {
@@ -314,18 +322,35 @@ fn run(state: &mut State, opts: &IpmSettings, common: &Settings, warm: Option<&W
         if score < 0.99 * best_score {
             best_score = score;
             since_best = 0;
-            best.copy_point(out, k);
+            best.copy_point(out, it, k);
         } else {
             since_best += 1;
         }
+        // Endgame divergence (seen on the flat levels of the wbc-hqp cascade: the residuals grow
+        // fivefold per iteration once μ has collapsed, δ being of the order of the level's
+        // curvature ε): back to the best iterate with δ ten times larger, at most
+        // `MAX_RESTARTS` times.
+        if score > 100.0 * best_score
+            && it.mu() < target
+            && restarts < MAX_RESTARTS
+            && kkt.delta < 1e-6
+        {
+            restarts += 1;
+            kkt.delta *= 10.0;
+            it.restore(&best.inner);
+            since_best = 0;
+            primal_stall = 0;
+            k += 1;
+            continue;
+        }
         if m.primal_residual > target && it.primal_infeasible(data, opts.infeasibility_tol) {
             it.certificate_primal(data, out);
-            best.copy_point(out, k);
+            best.copy_point(out, it, k);
             break (Status::PrimalInfeasible, "");
         }
         if it.dual_infeasible(data, opts.infeasibility_tol) {
             it.certificate_dual(data, out);
-            best.copy_point(out, k);
+            best.copy_point(out, it, k);
             break (Status::DualInfeasible, "");
         }
         if k == max_iter {

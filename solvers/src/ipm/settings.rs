@@ -54,9 +54,10 @@ pub struct IpmSettings {
     /// diagonal and that appear in at most one row (the thesis form's slack variables): the
     /// factorised system loses one row per such variable (see `ipm/kkt.rs`).
     pub eliminate_singletons: bool,
-    /// Equilibrate afresh on every numeric update (`false`: a sequence of one structure keeps
-    /// the scaling of its first problem, as OSQP's updates do; the Ruiz passes cost about as
-    /// much as two iterations on wbc-qp).
+    /// Equilibrate afresh on every numeric update (the default), or keep the scaling of the
+    /// setup (`false`, as OSQP's updates do: the Ruiz passes cost about as much as two
+    /// iterations on wbc-qp). Kept scaling made the flat momentum level of the wbc-hqp cascade
+    /// diverge in closed loop: 681 failed cascades of 16000 on ch4-1, against 48 with it.
     pub rescale_on_update: bool,
     /// Ruiz equilibration passes (0: no scaling).
     pub scaling_iterations: usize,
@@ -88,7 +89,7 @@ impl Default for IpmSettings {
             refinement_fraction: 1e-8,
             predictor_refinement_max: 0,
             eliminate_singletons: true,
-            rescale_on_update: false,
+            rescale_on_update: true,
             scaling_iterations: 10,
             backend: LdlBackend::Auto(crate::ipm::DENSE_LIMIT),
             start: IpmStart::Warm,

@@ -41,7 +41,41 @@ pub(crate) struct Iterate {
     tmp_e: Vec<f64>,
 }
 
+/// A copy of (x, y, s, z).
+pub(crate) struct Snapshot {
+    x: Vec<f64>,
+    y: Vec<f64>,
+    s: Vec<f64>,
+    z: Vec<f64>,
+}
+
 impl Iterate {
+    /// A copy of the iterate (allocated: at setup).
+    pub fn snapshot(&self) -> Snapshot {
+        Snapshot {
+            x: self.x.clone(),
+            y: self.y.clone(),
+            s: self.s.clone(),
+            z: self.z.clone(),
+        }
+    }
+
+    /// Copies the iterate into `snap` (no allocation).
+    pub fn save(&self, snap: &mut Snapshot) {
+        snap.x.copy_from_slice(&self.x);
+        snap.y.copy_from_slice(&self.y);
+        snap.s.copy_from_slice(&self.s);
+        snap.z.copy_from_slice(&self.z);
+    }
+
+    /// Goes back to `snap`.
+    pub fn restore(&mut self, snap: &Snapshot) {
+        self.x.copy_from_slice(&snap.x);
+        self.y.copy_from_slice(&snap.y);
+        self.s.copy_from_slice(&snap.s);
+        self.z.copy_from_slice(&snap.z);
+    }
+
     pub fn new(data: &IpmData, dim: usize) -> Self {
         let (n, me, m) = (data.n, data.me, data.m);
         Self {
