@@ -88,15 +88,38 @@ impl StopTest {
         }
     }
 
-    /// Whether `m`, the metrics `work` computed last, passes.
-    pub(crate) fn accept(&self, m: &Metrics, work: &MetricsWork) -> bool {
+    /// Whether `m`, the metrics `work` computed last for the point (y, z) of `qp`, passes.
+    pub(crate) fn accept(
+        &self,
+        m: &Metrics,
+        work: &MetricsWork,
+        qp: &Qp,
+        y: &[f64],
+        z: &[f64],
+    ) -> bool {
         if self.rel == 0.0 {
             return m.within(self.abs);
         }
         let t = |scale: f64| self.abs + self.rel * scale.max(1.0);
-        m.primal_residual <= t(self.rhs_norm.max(work.primal_scale))
-            && m.dual_residual <= t(self.q_norm.max(work.dual_scale))
-            && m.duality_gap <= t(m.objective.abs().max(work.gap_scale))
+        if m.primal_residual > t(self.rhs_norm.max(work.primal_scale))
+            || m.duality_gap > t(m.objective.abs().max(work.gap_scale))
+        {
+            return false;
+        }
+        if m.dual_residual <= t(self.q_norm.max(work.dual_scale)) {
+            return true;
+        }
+        // ‖Aᵀy‖ and ‖Gᵀz‖ are bounded by their largest terms, which stand for them (computed
+        // only when the other scales do not settle it).
+        let ty = qp
+            .a()
+            .iter()
+            .fold(0.0f64, |m, (i, _, v)| m.max((v * y[i]).abs()));
+        let tz = qp
+            .g()
+            .iter()
+            .fold(0.0f64, |m, (i, _, v)| m.max((v * z[i]).abs()));
+        m.dual_residual <= t(self.q_norm.max(work.dual_scale).max(ty).max(tz))
     }
 
     /// The smallest tolerance any metric is held to.
@@ -248,23 +271,12 @@ impl MetricsWork {
         let d = &mut self.dual;
         d.iter_mut().for_each(|v| *v = 0.0);
         qp.p().mul_add(1.0, x, d);
-        let mut dscale = inf(d).max(inf(qp.q())).max(inf(z_box));
+        let dscale = inf(d).max(inf(qp.q())).max(inf(z_box));
         let xpx = dot(x, d);
         let qx = dot(qp.q(), x);
         for i in 0..n {
             d[i] += qp.q()[i] + z_box[i];
         }
-        // ‖Aᵀy‖ and ‖Gᵀz‖ are bounded by their terms; their largest entries stand for them
-        // (the products themselves would need two more passes).
-        let ty = qp
-            .a()
-            .iter()
-            .fold(0.0f64, |m, (i, _, v)| m.max((v * y[i]).abs()));
-        let tz = qp
-            .g()
-            .iter()
-            .fold(0.0f64, |m, (i, _, v)| m.max((v * z[i]).abs()));
-        dscale = dscale.max(ty).max(tz);
         qp.a().tmul_add(1.0, y, d);
         qp.g().tmul_add(1.0, z, d);
         let dual = d.iter().fold(0.0f64, |m, v| m.max(v.abs()));

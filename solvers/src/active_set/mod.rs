@@ -611,7 +611,7 @@ fn phase_two(
             Inner::TimeLimit => return (Status::TimeLimit, ""),
             Inner::Failed => return (Status::NumericalError, "the step is not finite"),
         }
-        if target.accept(&m, metrics) {
+        if target.accept(&m, metrics, qp, &out.y, &out.z) {
             return (Status::Solved, "");
         }
         if unbounded_ray(data, work, tmp, opts.infeasibility_tol) {

@@ -1364,7 +1364,7 @@ fn write_point(state: &mut State, test: &StopTest) -> bool {
     let m = state
         .metrics
         .evaluate(&state.qp, &out.x, &out.y, &out.z, &out.z_box);
-    test.accept(&m, &state.metrics)
+    test.accept(&m, &state.metrics, &state.qp, &out.y, &out.z)
 }
 
 /// A Farkas certificate: the dual ray (the working set's multipliers move by −r, the violated

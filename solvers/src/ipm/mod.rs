@@ -304,7 +304,7 @@ fn run(state: &mut State, opts: &IpmSettings, common: &Settings, warm: Option<&W
         if !score.is_finite() {
             break (Status::NumericalError, "the iterate is not finite");
         }
-        if tol.accept(&m, metrics) {
+        if tol.accept(&m, metrics, qp, &out.y, &out.z) {
             best.copy_point(out, it, k);
             break (Status::Solved, "");
         }
