@@ -59,7 +59,7 @@ pub struct SequencesArgs {
     /// Built-in solvers, comma-separated, or `all`.
     #[arg(long, default_value = "all")]
     solvers: String,
-    /// `replay`, `rollout` or `both`.
+    /// `replay`, `rollout`, `both`, or `report` (write the report from the files, solve nothing).
     #[arg(long, default_value = "both")]
     mode: String,
     /// Tolerance profile of every solve (and of the success judgement).
@@ -582,9 +582,11 @@ pub fn run(args: SequencesArgs) -> Result<(), String> {
         "replay" => (true, false),
         "rollout" => (false, true),
         "both" => (true, true),
+        // The report of what the files hold (and --peers judged), nothing solved.
+        "report" => (false, false),
         other => {
             return Err(format!(
-                "unknown mode {other:?} (expected replay, rollout or both)"
+                "unknown mode {other:?} (expected replay, rollout, both or report)"
             ))
         }
     };
@@ -793,6 +795,23 @@ fn judge_peers(solutions: &Path, seq_dir: &Path, out: &Path) -> Result<(), Strin
         });
     }
     rows.sort_by(|a, b| (&a.solver, &a.mode, a.tick).cmp(&(&b.solver, &b.mode, b.tick)));
+    // Only (peer, mode) groups that cover the whole sequence (a run still going is left out).
+    let mut counts: std::collections::HashMap<(String, String), usize> = Default::default();
+    for r in &rows {
+        *counts
+            .entry((r.solver.clone(), r.mode.clone()))
+            .or_default() += 1;
+    }
+    for ((s, m), c) in &counts {
+        if *c != manifest.problems.len() {
+            eprintln!(
+                "warning: {s}/{m}: {c} of {} ticks in {}; left out",
+                manifest.problems.len(),
+                solutions.display()
+            );
+        }
+    }
+    rows.retain(|r| counts[&(r.solver.clone(), r.mode.clone())] == manifest.problems.len());
     // Each peer's version, as its lines give it.
     let mut versions = std::collections::BTreeMap::new();
     let text =
