@@ -82,6 +82,14 @@ fn every_hierarchical_class_is_lexicographically_optimal() {
             assert_eq!(sol.status, Status::Solved, "{}: {:?}", inst.id, sol.levels);
             let lex = check_lexicographic(hqp, &sol.x, &reference.x, 10.0 * 1e-6);
             assert!(lex.is_optimal(), "{}: {lex:?}", inst.id);
+            // Each level started hot from the one above: the same lexicographic optimum.
+            let hot = HqpCascade::new("active-set-dual", mid.clone())
+                .unwrap()
+                .with_level_warm_starts(true)
+                .solve(hqp);
+            assert_eq!(hot.status, Status::Solved, "{}: hot levels", inst.id);
+            let lex = check_lexicographic(hqp, &hot.x, &reference.x, 10.0 * 1e-6);
+            assert!(lex.is_optimal(), "{}: hot levels {lex:?}", inst.id);
         }
     }
 }

@@ -148,6 +148,7 @@ fn main() {
                     } else {
                         let name = s.clone();
                         HqpCascade::with_factory(s, Box::new(move || make(&name)), settings.clone())
+                            .with_level_warm_starts(std::env::var("LEVEL_WARM").is_ok())
                             .solve(&hqp)
                     };
                     best = best.min(sol.solver_time);

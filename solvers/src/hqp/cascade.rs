@@ -8,7 +8,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::{
     solver_by_name, CscMatrix, Metrics, Qp, QpError, Runner, Settings, Solution, Solver,
-    SolverError, Status,
+    SolverError, Status, WarmStart,
 };
 
 use super::{Hqp, HqpLevel};
@@ -116,6 +116,10 @@ pub struct HqpCascade {
     /// Level results a shorter solve took out of a solution, kept with their strings for the
     /// next longer one (so that a solve after a failed level allocates nothing either).
     spare: Vec<HqpLevelResult>,
+    /// Start each level from the previous level's solution (see
+    /// [`HqpCascade::with_level_warm_starts`]), and its buffer.
+    level_warm: bool,
+    warm: WarmStart,
 }
 
 /// What the cascade keeps of one level between solves.
@@ -167,7 +171,21 @@ impl HqpCascade {
             fallbacks: Vec::new(),
             work: Vec::new(),
             spare: Vec::new(),
+            level_warm: false,
+            warm: WarmStart::default(),
         }
+    }
+
+    /// Starts each level k ≥ 1 from level k − 1's solution: its x, the multipliers of the rows
+    /// level k holds (level k − 1's own rows become level k's held rows of that level, the held
+    /// and hard rows stay), zero for level k's own rows; its slacks from level k's residuals
+    /// at that x. An active-set method then starts hot from the constraints that were active
+    /// one level up (the "inside the HQP cascade, from the previous level's"); an
+    /// interior point takes it as a warm start. Off by default (the benchmark's cascade).
+    pub fn with_level_warm_starts(mut self, on: bool) -> Self {
+        self.level_warm = on;
+        self.levels.clear();
+        self
     }
 
     /// Retries, in order, of a level the solver did not solve (none by default: the benchmark
@@ -270,8 +288,10 @@ impl HqpCascade {
         out.status = Status::Solved;
         out.solver_time = Duration::ZERO;
         while self.levels.len() < hqp.levels().len() {
+            let mut settings = self.settings.clone();
+            settings.warm_start |= self.level_warm;
             self.levels.push(KeptLevel {
-                runner: Runner::new((self.factory)(), self.settings.clone()),
+                runner: Runner::new((self.factory)(), settings),
                 sol: Solution::empty(),
                 qp: None,
             });
@@ -281,6 +301,11 @@ impl HqpCascade {
         }
         let mut reached = 0;
         for (k, level) in hqp.levels().iter().enumerate() {
+            let warm = self.level_warm
+                && !self.compress
+                && k > 0
+                && reached == k
+                && level_warm_start(hqp, k, &self.levels[k - 1].sol, &out.x, &mut self.warm);
             let kept = &mut self.levels[k];
             // The level QP: refilled in place, or built anew (compressed holds).
             let mut fresh = None;
@@ -317,7 +342,8 @@ impl HqpCascade {
                 (None, Some(l)) => &l.qp,
                 (None, None) => unreachable!("a level QP was loaded above"),
             };
-            if let Err(e) = kept.runner.solve_into(qp, None, &mut kept.sol) {
+            let warm = warm.then_some(&self.warm);
+            if let Err(e) = kept.runner.solve_into(qp, warm, &mut kept.sol) {
                 kept.sol = Solution::setup_error(&e);
             }
             let solved = |s: &Solution, qp: &Qp| s.status == Status::Solved && s.x.len() == qp.n();
@@ -424,6 +450,65 @@ impl HqpSolution {
             wall_time: Duration::ZERO,
         }
     }
+}
+
+/// Fills `warm` for level `k` (plain holds) from level k − 1's solution `prev` and the point
+/// `x` the cascade reached (see [`HqpCascade::with_level_warm_starts`]); false when `prev` does
+/// not have level k − 1's sizes.
+fn level_warm_start(hqp: &Hqp, k: usize, prev: &Solution, x: &[f64], warm: &mut WarmStart) -> bool {
+    let n = hqp.n();
+    let levels = hqp.levels();
+    let (pl, l) = (&levels[k - 1], &levels[k]);
+    let held_eq: usize = levels[..k - 1].iter().map(|l| l.n_eq()).sum();
+    let held_in: usize = levels[..k - 1].iter().map(|l| l.n_ineq()).sum();
+    let hard = hqp.hard_h().len();
+    let prev_n = n + pl.n_eq() + pl.n_ineq();
+    if prev.x.len() != prev_n
+        || prev.y.len() != pl.n_eq() + held_eq
+        || prev.z.len() != pl.n_ineq() + held_in + hard
+        || prev.z_box.len() != prev_n
+    {
+        return false;
+    }
+    fn buf(v: &mut Option<Vec<f64>>) -> &mut Vec<f64> {
+        let b = v.get_or_insert_with(Vec::new);
+        b.clear();
+        b
+    }
+    // x, and the slacks u = A_k x − b_k, v = (G_k x − h_k)⁺ (zero on rows that never bind).
+    let wx = buf(&mut warm.x);
+    wx.extend_from_slice(x);
+    let base = wx.len();
+    wx.resize(base + l.n_eq() + l.n_ineq(), 0.0);
+    l.a.mul_add(1.0, x, &mut wx[base..base + l.n_eq()]);
+    for (u, b) in wx[base..base + l.n_eq()].iter_mut().zip(&l.b) {
+        *u -= b;
+    }
+    let vs = base + l.n_eq();
+    l.g.mul_add(1.0, x, &mut wx[vs..vs + l.n_ineq()]);
+    for (v, h) in wx[vs..vs + l.n_ineq()].iter_mut().zip(&l.h) {
+        *v = if h.is_finite() {
+            (*v - h).max(0.0)
+        } else {
+            0.0
+        };
+    }
+    // y: own rows 0; held rows of levels < k − 1 as before; level k − 1's own rows now held.
+    let wy = buf(&mut warm.y);
+    wy.resize(l.n_eq(), 0.0);
+    wy.extend_from_slice(&prev.y[pl.n_eq()..]);
+    wy.extend_from_slice(&prev.y[..pl.n_eq()]);
+    // z: the same shift, the hard rows last.
+    let wz = buf(&mut warm.z);
+    wz.resize(l.n_ineq(), 0.0);
+    wz.extend_from_slice(&prev.z[pl.n_ineq()..pl.n_ineq() + held_in]);
+    wz.extend_from_slice(&prev.z[..pl.n_ineq()]);
+    wz.extend_from_slice(&prev.z[pl.n_ineq() + held_in..]);
+    // z_box: the bounds on x; the slacks have none.
+    let wb = buf(&mut warm.z_box);
+    wb.extend_from_slice(&prev.z_box[..n]);
+    wb.resize(n + l.n_eq() + l.n_ineq(), 0.0);
+    true
 }
 
 /// What a solved (or failed) level reports, before it is written into the solution.
