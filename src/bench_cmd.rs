@@ -1,6 +1,9 @@
 //! `hqpbench bench`: a test set × solvers × tolerance profiles, written to `results.csv` as it
-//! goes (and resumed from it), summarised in `REPORT.md`.
+//! goes (and resumed from it), summarised in `REPORT.md`; or one deterministic slice of that
+//! matrix (`--shard K/N`), several slices at once in local processes (`--jobs J`), and the merge
+//! of slices (`bench merge`).
 
+use std::ffi::OsString;
 use std::path::{Path, PathBuf};
 
 use indicatif::{ProgressBar, ProgressStyle};
@@ -9,16 +12,21 @@ use solvers::hqp::HqpCascade;
 use solvers::maros::{self, Subset};
 use solvers::{solver_by_name, ToleranceProfile, SOLVER_NAMES};
 
-use crate::problem_run::{item_of, run_item, settings as run_settings, Item};
-
+use crate::bench_inflight::{self as inflight, InFlight};
+use crate::bench_matrix::{finish, CellKey, Csv, MatrixInfo};
 use crate::environment::Environment;
-use crate::report::{display_path, write_report, ReportContext};
+use crate::problem_run::{item_of, run_item, settings as run_settings, Item};
+use crate::report::display_path;
 use crate::results::{done_keys, read_rows, ResultRow, ResultsWriter};
+use crate::shard::{self, Manifest, ShardSpec, MANIFEST_FORMAT};
 use crate::solve_cmd::{parse_profile, parse_time_limit};
 
 /// Arguments of `hqpbench bench`.
 #[derive(clap::Args)]
+#[command(args_conflicts_with_subcommands = true, subcommand_negates_reqs = true)]
 pub struct BenchArgs {
+    #[command(subcommand)]
+    action: Option<BenchAction>,
     /// Test set: maros-meszaros or maros-meszaros-dense.
     #[arg(
         long,
@@ -36,9 +44,9 @@ pub struct BenchArgs {
     /// Comma-separated tolerance profiles.
     #[arg(long, default_value = "high,mid,low,default")]
     tol: String,
-    /// Output folder (results.csv, REPORT.md, SVG plots).
-    #[arg(long)]
-    out: PathBuf,
+    /// Output folder (results.csv, REPORT.md, SVG plots; a shard's rows and shard.json).
+    #[arg(long, required = true)]
+    out: Option<PathBuf>,
     /// Folder of the Maros–Meszaros .mat files (default: the copy in this repository).
     #[arg(long)]
     data: Option<PathBuf>,
@@ -56,6 +64,101 @@ pub struct BenchArgs {
     /// versions) or a qpbenchmark report `.md`.
     #[arg(long)]
     qpbenchmark: Option<PathBuf>,
+    /// Add to the report a table of the problems that each solver is the only one to solve.
+    #[arg(long)]
+    unique_solves: bool,
+    /// Run only the K-th of N slices of the problem × solver × profile matrix (balanced by an
+    /// estimate of each cell's cost); writes the slice's rows and shard.json to --out, for
+    /// `hqpbench bench merge`.
+    #[arg(long, value_name = "K/N", conflicts_with = "jobs")]
+    shard: Option<String>,
+    /// Run the matrix as J slices in J local processes at the same time (folders
+    /// OUT/shards/K-of-J, logs in them), then merge them into --out.
+    #[arg(long, value_name = "J", value_parser = clap::value_parser!(u32).range(1..=256))]
+    jobs: Option<u32>,
+}
+
+#[derive(clap::Subcommand)]
+enum BenchAction {
+    /// Merge the folders of `hqpbench bench --shard K/N` runs into one results.csv and
+    /// REPORT.md: the rows in the order the unsharded run writes them.
+    Merge(crate::shard_merge::MergeArgs),
+}
+
+impl BenchArgs {
+    /// The command line of the same matrix for a child process: shard `spec`, output `out`,
+    /// started over when `fresh`.
+    pub fn child_args(&self, spec: ShardSpec, out: &Path, fresh: bool) -> Vec<OsString> {
+        let mut a: Vec<OsString> = vec!["bench".into()];
+        let mut push = |k: &str, v: OsString| {
+            a.push(k.into());
+            a.push(v);
+        };
+        match &self.corpus {
+            Some(c) => push("--corpus", c.into()),
+            None => push("--set", self.set.clone().into()),
+        }
+        push("--solvers", self.solvers.clone().into());
+        push("--tol", self.tol.clone().into());
+        push("--time-limit", self.time_limit.to_string().into());
+        if let Some(d) = &self.data {
+            push("--data", d.into());
+        }
+        if let Some(p) = &self.problems {
+            push("--problems", p.clone().into());
+        }
+        if let Some(q) = &self.qpbenchmark {
+            push("--qpbenchmark", q.into());
+        }
+        push("--shard", spec.to_string().into());
+        push("--out", out.into());
+        if self.unique_solves {
+            a.push("--unique-solves".into());
+        }
+        if fresh {
+            a.push("--fresh".into());
+        }
+        a
+    }
+
+    /// The output folder (clap requires it unless a subcommand is given).
+    pub fn out(&self) -> Result<&Path, String> {
+        self.out
+            .as_deref()
+            .ok_or_else(|| "--out is required".to_string())
+    }
+
+    /// Whether to start over.
+    pub fn fresh(&self) -> bool {
+        self.fresh
+    }
+
+    /// The unsharded command of this matrix, without `--out`.
+    fn command(&self) -> String {
+        let mut c = format!(
+            "hqpbench bench {} --solvers {} --tol {} --time-limit {}",
+            match &self.corpus {
+                Some(d) => format!("--corpus {}", display_path(d)),
+                None => format!("--set {}", self.set),
+            },
+            self.solvers,
+            self.tol,
+            self.time_limit
+        );
+        if let Some(d) = &self.data {
+            c += &format!(" --data {}", display_path(d));
+        }
+        if let Some(p) = &self.problems {
+            c += &format!(" --problems {p}");
+        }
+        if let Some(q) = &self.qpbenchmark {
+            c += &format!(" --qpbenchmark {}", display_path(q));
+        }
+        if self.unique_solves {
+            c += " --unique-solves";
+        }
+        c
+    }
 }
 
 /// The repository's copy of the test set.
@@ -137,8 +240,43 @@ pub fn corpus_items(dir: &Path, only: Option<&Vec<String>>) -> Result<(Vec<Item>
     Ok((items, paths.len()))
 }
 
-/// Runs `hqpbench bench`.
-pub fn run(args: BenchArgs) -> Result<(), String> {
+/// A bench run's problems, loaded, and the matrix they make with its solvers and profiles.
+pub struct Plan {
+    /// The problems, in matrix order.
+    pub items: Vec<Item>,
+    /// The matrix.
+    pub info: MatrixInfo,
+}
+
+impl Plan {
+    /// The problem, solver and profile of cell `c` (matrix order).
+    fn cell(&self, c: usize) -> (usize, &str, ToleranceProfile) {
+        let (s, p) = (self.info.solvers.len(), self.info.profiles.len());
+        (
+            c / (s * p),
+            self.info.solvers[(c / p) % s].as_str(),
+            self.info.profiles[c % p],
+        )
+    }
+
+    /// Number of cells.
+    fn len(&self) -> usize {
+        self.items.len() * self.info.solvers.len() * self.info.profiles.len()
+    }
+
+    /// The key of cell `c`.
+    fn key(&self, c: usize) -> CellKey {
+        let (i, s, p) = self.cell(c);
+        (
+            self.items[i].name.clone(),
+            s.to_string(),
+            p.name().to_string(),
+        )
+    }
+}
+
+/// Checks the arguments and loads the problems.
+pub fn prepare(args: &BenchArgs) -> Result<Plan, String> {
     let (subset, title) = parse_set(&args.set)?;
     if let Some(q) = &args.qpbenchmark {
         // Read it now, so a wrong file fails before the run rather than in the report.
@@ -148,14 +286,25 @@ pub fn run(args: BenchArgs) -> Result<(), String> {
     if solvers.is_empty() {
         return Err("no solver given".into());
     }
-    for s in &solvers {
+    for (k, s) in solvers.iter().enumerate() {
         solver_by_name(s).map_err(|e| format!("{e} (known: {})", SOLVER_NAMES.join(", ")))?;
+        if solvers[..k].contains(s) {
+            return Err(format!("solver {s} is given twice in --solvers"));
+        }
     }
     let profiles: Vec<ToleranceProfile> = split_list(&args.tol)
         .iter()
         .map(|p| parse_profile(p))
         .collect::<Result<_, _>>()?;
-    let time_limit = parse_time_limit(args.time_limit)?;
+    if profiles.is_empty() {
+        return Err("no tolerance profile given".into());
+    }
+    for (k, p) in profiles.iter().enumerate() {
+        if profiles[..k].contains(p) {
+            return Err(format!("profile {} is given twice in --tol", p.name()));
+        }
+    }
+    parse_time_limit(args.time_limit)?;
     let only: Option<Vec<String>> = args.problems.as_deref().map(split_list);
     let (items, available, source) = match &args.corpus {
         Some(dir) => {
@@ -175,10 +324,148 @@ pub fn run(args: BenchArgs) -> Result<(), String> {
     if items.is_empty() {
         return Err("no problem was selected".into());
     }
-    std::fs::create_dir_all(&args.out).map_err(|e| format!("{}: {e}", args.out.display()))?;
-    let csv_path = args.out.join("results.csv");
-    if args.fresh && csv_path.exists() {
-        std::fs::remove_file(&csv_path).map_err(|e| format!("{}: {e}", csv_path.display()))?;
+    let info = MatrixInfo {
+        problems: items.iter().map(|i| i.name.clone()).collect(),
+        solvers,
+        profiles,
+        time_limit_s: args.time_limit,
+        title: if args.corpus.is_some() {
+            "hqpbench corpus".into()
+        } else {
+            title.into()
+        },
+        source,
+        available,
+        command: args.command(),
+        qpbenchmark: args
+            .qpbenchmark
+            .as_ref()
+            .map(|q| q.to_string_lossy().into_owned()),
+        unique_solves: args.unique_solves,
+    };
+    Ok(Plan { items, info })
+}
+
+/// Runs `hqpbench bench`.
+pub fn run(args: BenchArgs) -> Result<(), String> {
+    if let Some(BenchAction::Merge(m)) = &args.action {
+        return crate::shard_merge::run(m);
+    }
+    if let Some(jobs) = args.jobs {
+        return crate::shard_jobs::run(&args, jobs as usize);
+    }
+    let shard = args.shard.as_deref().map(ShardSpec::parse).transpose()?;
+    let out = args.out()?.to_path_buf();
+    let plan = prepare(&args)?;
+    std::fs::create_dir_all(&out).map_err(|e| format!("{}: {e}", out.display()))?;
+    match shard {
+        None => {
+            let cells: Vec<usize> = (0..plan.len()).collect();
+            let rows = run_cells(&plan, &cells, &out, args.fresh)?;
+            finish(
+                &out,
+                &plan.info,
+                rows,
+                Environment::current(),
+                Vec::new(),
+                Csv::AsWritten,
+            )
+        }
+        Some(spec) => run_shard(&plan, spec, &out, args.fresh),
+    }
+}
+
+/// Estimated seconds of every cell of the plan (see [`shard::estimated_seconds`]).
+fn cell_costs(plan: &Plan) -> Vec<f64> {
+    let per_item = plan.info.solvers.len() * plan.info.profiles.len();
+    plan.items
+        .iter()
+        .flat_map(|item| {
+            let c = shard::estimated_seconds(
+                shard::problem_nonzeros(&item.problem),
+                plan.info.time_limit_s,
+            );
+            std::iter::repeat_n(c, per_item)
+        })
+        .collect()
+}
+
+/// The cells (matrix indices, ascending) of shard `spec` and the manifest of its folder.
+pub fn shard_cells(plan: &Plan, spec: ShardSpec) -> (Vec<usize>, Manifest) {
+    let costs = cell_costs(plan);
+    let assignment = shard::assign(&costs, spec.count);
+    let mine: Vec<usize> = (0..plan.len())
+        .filter(|&c| assignment[c] == spec.index - 1)
+        .collect();
+    let manifest = Manifest {
+        format: MANIFEST_FORMAT.into(),
+        shard: spec,
+        matrix: plan.info.clone(),
+        environment: Environment::current(),
+        estimated_s: mine.iter().map(|&c| costs[c]).sum(),
+        matrix_estimated_s: costs.iter().sum(),
+        cells: mine.iter().map(|&c| plan.key(c)).collect(),
+    };
+    (mine, manifest)
+}
+
+/// Runs shard `spec` of the plan into `out` (its rows and shard.json), resuming a folder of the
+/// same shard.
+fn run_shard(plan: &Plan, spec: ShardSpec, out: &Path, fresh: bool) -> Result<(), String> {
+    let (mine, mut manifest) = shard_cells(plan, spec);
+    if !fresh && out.join(shard::MANIFEST_FILE).exists() {
+        let old = Manifest::load(out)?;
+        if old.shard != spec {
+            return Err(format!(
+                "{} holds shard {} of a run, not {spec}: use another --out, or --fresh to start it over",
+                out.display(),
+                old.shard
+            ));
+        }
+        if let Some(d) = old.difference(&manifest) {
+            return Err(format!(
+                "{} holds shard {spec} of another matrix ({d}): use another --out, or --fresh to \
+                 start it over",
+                out.display()
+            ));
+        }
+        manifest.environment = old.environment;
+    }
+    manifest.save(out)?;
+    let rows = run_cells(plan, &mine, out, fresh)?;
+    let done = done_keys(&rows);
+    let missing = manifest.cells.iter().filter(|k| !done.contains(*k)).count();
+    if missing > 0 {
+        return Err(format!("shard {spec}: {missing} cell(s) have no row"));
+    }
+    eprintln!(
+        "shard {spec}: {} of the matrix's {} cells (estimated {:.1} s of {:.1} s) in {}; \
+         merge the {} shards' folders with `hqpbench bench merge DIR… --out DIR`",
+        mine.len(),
+        plan.len(),
+        manifest.estimated_s,
+        manifest.matrix_estimated_s,
+        out.join("results.csv").display(),
+        spec.count
+    );
+    Ok(())
+}
+
+/// Runs the cells `cells` (matrix indices, ascending) of the plan that `out/results.csv` does not
+/// hold yet, appending each row as it is made; returns every row of the file. A cell that killed
+/// the process before is retried once, then recorded as a failure ([`inflight`]).
+fn run_cells(
+    plan: &Plan,
+    cells: &[usize],
+    out: &Path,
+    fresh: bool,
+) -> Result<Vec<ResultRow>, String> {
+    let csv_path = out.join("results.csv");
+    if fresh {
+        if csv_path.exists() {
+            std::fs::remove_file(&csv_path).map_err(|e| format!("{}: {e}", csv_path.display()))?;
+        }
+        inflight::clear(out)?;
     }
     let (previous, bad) = read_rows(&csv_path)?;
     if bad > 0 {
@@ -188,128 +475,69 @@ pub fn run(args: BenchArgs) -> Result<(), String> {
         );
     }
     let done = done_keys(&previous);
+    let left_by_crash = inflight::read(out);
+    let time_limit = parse_time_limit(plan.info.time_limit_s)?;
 
-    let total = items.len() * solvers.len() * profiles.len();
-    let bar = ProgressBar::new(total as u64).with_style(
+    let bar = ProgressBar::new(cells.len() as u64).with_style(
         ProgressStyle::with_template("{elapsed_precise} {bar:40} {pos}/{len} {msg}")
             .expect("valid template"),
     );
     let mut writer = ResultsWriter::open(&csv_path)?;
     let mut rows = previous;
-    for item in &items {
-        // The reference cascade of an HQP, once per instance and outside every solver's timing.
-        let mut reference = None;
-        for s in &solvers {
-            for &profile in &profiles {
-                bar.set_message(format!("{} {s} {}", item.name, profile.name()));
-                let key = (item.name.clone(), s.clone(), profile.name().to_string());
-                if done.contains(&key) {
-                    bar.inc(1);
-                    continue;
+    // The reference cascade of an HQP, once per instance and outside every solver's timing.
+    let mut reference = None;
+    for &c in cells {
+        let (i, solver, profile) = plan.cell(c);
+        let item = &plan.items[i];
+        let key = plan.key(c);
+        if done.contains(&key) {
+            bar.inc(1);
+            continue;
+        }
+        bar.set_message(format!("{} {solver} {}", item.name, profile.name()));
+        let outcome = match inflight::decide(left_by_crash.as_ref(), &key) {
+            Err(message) => {
+                // (suspend, not println: a hidden bar, as in a log file, prints nothing)
+                bar.suspend(|| {
+                    eprintln!(
+                        "warning: {} {solver} {}: {message}",
+                        item.name,
+                        profile.name()
+                    )
+                });
+                inflight::crashed(message)
+            }
+            Ok(attempt) => {
+                inflight::write(
+                    out,
+                    &InFlight {
+                        problem: key.0.clone(),
+                        solver: key.1.clone(),
+                        profile: key.2.clone(),
+                        attempt,
+                        cause: None,
+                    },
+                )?;
+                if let Problem::Hqp(h) = &item.problem {
+                    if !matches!(&reference, Some((j, _)) if *j == i) {
+                        reference = Some((i, HqpCascade::reference().solve(h)));
+                    }
                 }
-                if let (Problem::Hqp(h), None) = (&item.problem, &reference) {
-                    reference = Some(HqpCascade::reference().solve(h));
-                }
-                let outcome = run_item(
+                run_item(
                     item,
-                    s,
+                    solver,
                     profile,
                     run_settings(profile, Some(time_limit)),
-                    reference.as_ref(),
-                )?;
-                let row = ResultRow::new(item, s, profile, &outcome);
-                writer.write(&row)?;
-                rows.push(row);
-                bar.inc(1);
+                    reference.as_ref().map(|(_, r)| r),
+                )?
             }
-        }
+        };
+        let row = ResultRow::new(item, solver, profile, &outcome);
+        writer.write(&row)?;
+        rows.push(row);
+        inflight::clear(out)?;
+        bar.inc(1);
     }
     bar.finish_and_clear();
-    let notes = vec![
-        format!(
-            "Problems: {} ({source}, {available} available)",
-            items.len()
-        ),
-        format!(
-            "Solvers: {}; profiles: {}",
-            solvers.join(", "),
-            profiles
-                .iter()
-                .map(|p| p.name())
-                .collect::<Vec<_>>()
-                .join(", ")
-        ),
-        format!(
-            "Command: `hqpbench bench {} --solvers {} --tol {} --time-limit {} --out {}`",
-            match &args.corpus {
-                Some(d) => format!("--corpus {}", display_path(d)),
-                None => format!("--set {}", args.set),
-            },
-            args.solvers,
-            args.tol,
-            args.time_limit,
-            display_path(&args.out)
-        ),
-    ];
-    // The report covers the problems of this run only (the CSV may hold more).
-    let names: std::collections::HashSet<&str> = items.iter().map(|i| i.name.as_str()).collect();
-    let selected: Vec<ResultRow> = rows
-        .into_iter()
-        .filter(|r| names.contains(r.problem.as_str()))
-        .collect();
-    let mut problem_names: Vec<String> = items.iter().map(|i| i.name.clone()).collect();
-    problem_names.sort();
-    // Peers judged into a resumed folder stay in its report while their rows are there.
-    let mut solvers = solvers;
-    let mut peers = Vec::new();
-    if let Ok(Some(previous)) = ReportContext::load(&args.out) {
-        for run in previous.peers {
-            let kept: Vec<String> = run
-                .solvers
-                .iter()
-                .filter(|s| selected.iter().any(|r| &&r.solver == s))
-                .cloned()
-                .collect();
-            if kept.is_empty() {
-                continue;
-            }
-            for s in &kept {
-                if !solvers.contains(s) {
-                    solvers.push(s.clone());
-                }
-            }
-            peers.push(crate::report::PeerRun {
-                solvers: kept,
-                ..run
-            });
-        }
-    }
-    write_report(
-        &args.out,
-        &selected,
-        &ReportContext {
-            title: if args.corpus.is_some() {
-                "hqpbench corpus".into()
-            } else {
-                title.into()
-            },
-            time_limit_s: args.time_limit,
-            solvers,
-            profiles,
-            notes,
-            problems: problem_names,
-            environment: Environment::current(),
-            peers,
-            qpbenchmark: args
-                .qpbenchmark
-                .as_ref()
-                .map(|q| q.to_string_lossy().into_owned()),
-        },
-    )?;
-    eprintln!(
-        "wrote {} and {}",
-        csv_path.display(),
-        args.out.join("REPORT.md").display()
-    );
-    Ok(())
+    Ok(rows)
 }

@@ -174,6 +174,7 @@ fn judge_cmd(
                 environment: Environment::current(),
                 peers: Vec::new(),
                 qpbenchmark: None,
+                unique_solves: false,
             }
         }
     };

@@ -55,6 +55,10 @@ pub struct ReportContext {
     /// of qpbenchmark), as a path relative to the working directory or the repository.
     #[serde(default)]
     pub qpbenchmark: Option<String>,
+    /// Whether the report lists the problems each solver is the only one to solve
+    /// (`bench --unique-solves`, [`crate::report_unique`]).
+    #[serde(default)]
+    pub unique_solves: bool,
 }
 
 /// Peers' solutions judged into a report.
@@ -142,7 +146,11 @@ fn median(v: &mut [f64]) -> Option<f64> {
 }
 
 /// Problems that every solver has a row for, at `profile`.
-fn common_problems(rows: &[ResultRow], solvers: &[String], profile: &str) -> BTreeSet<String> {
+pub(crate) fn common_problems(
+    rows: &[ResultRow],
+    solvers: &[String],
+    profile: &str,
+) -> BTreeSet<String> {
     let mut by_solver: BTreeMap<&str, BTreeSet<&str>> = BTreeMap::new();
     for r in rows.iter().filter(|r| r.profile == profile) {
         by_solver
@@ -434,6 +442,13 @@ pub fn write_report(dir: &Path, rows: &[ResultRow], ctx: &ReportContext) -> Resu
                  τ of the fastest successful solver on that problem.\n"
             );
         }
+    }
+    if ctx.unique_solves {
+        md.push_str(&crate::report_unique::section(
+            rows,
+            &ctx.solvers,
+            &ctx.profiles,
+        ));
     }
     // Failures by status.
     let _ = writeln!(md, "## Statuses\n");
