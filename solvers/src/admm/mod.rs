@@ -7,15 +7,25 @@
 //!   [`crate::ldl::Ldl`] (faer's sparse LDLᵀ, ordering once) and refactorised only when ρ changes
 //!   ([`kkt`]).
 //! - **Adaptive ρ**: every `adaptive_rho_interval` iterations ρ ← ρ √(r̂_prim / r̂_dual)
-//!   (normalised residuals), applied when it moves by more than `adaptive_rho_tolerance`.
+//!   (normalised residuals), applied when it moves by more than `adaptive_rho_tolerance` —
+//!   one ρ for the rows of G and one for the bound rows, each balancing its own primal and
+//!   dual residuals ([`residuals::group_balance`]), the equality rows at `rho_eq_scale` times
+//!   their own balance against the whole dual residual but never below the other two; or
+//!   OSQP's single ρ (`adaptive_rho_groups = false`).
+//! - **Active rows**: the inequality and bound rows of the guessed active set, once the guess
+//!   has stopped changing, get `rho_active_scale` times their ρ — treated like equality rows,
+//!   as they are at the solution.
 //! - **Certificates**: primal infeasibility from δy, dual infeasibility from δx
-//!   ([`infeasibility`]).
-//! - **Stopping**: OSQP's test on the unscaled residuals, confirmed by the suite's metrics
-//!   ([`MetricsWork::evaluate`], which also judges the duality gap); when the confirmation
-//!   fails the internal tolerance is tightened tenfold and the iteration goes on.
-//! - **Polishing** ([`polish`]), tried when the residuals first reach each decade.
-//! - **Warm start**: x, y, z (and z = Cx), in the scaled problem's units; ρ persists across a
-//!   sequence of problems of one structure, as in OSQP.
+//!   ([`infeasibility`]), each counted when it holds at two checks in a row with one ρ.
+//! - **Stopping**: when OSQP's test on the unscaled residuals passes, or the residuals are
+//!   within the suite's tolerance, the point is judged by the suite's metrics
+//!   ([`MetricsWork::evaluate`], which also judges the duality gap).
+//! - **Polishing** ([`polish`]): tried when the guessed active set has stopped changing (each
+//!   failure doubles the stability asked of the next guess) and when the residuals first reach
+//!   each decade; a failed polish is retried without the rows whose multiplier came out with
+//!   the wrong sign (`polish_corrections` times).
+//! - **Warm start**: x, y, z (and z = Cx), in the scaled problem's units; the ρ of each group
+//!   and the active rows' ρ persist across a sequence of problems of one structure.
 
 // Index loops over several parallel arrays read as the formulas they implement.
 #![allow(clippy::needless_range_loop)]
@@ -40,8 +50,8 @@ use crate::{
 use crate::layout::{gather_duals, scatter_duals};
 use data::AdmmData;
 use kkt::AdmmKkt;
-use residuals::{residuals, ResidualWork};
-use variables::Iterate;
+use residuals::{group_balance, residuals, ResidualWork};
+use variables::{Iterate, GROUPS};
 
 /// The operator-splitting (ADMM) solver.
 pub struct AdmmSolver {
@@ -57,13 +67,21 @@ struct State {
     data: AdmmData,
     kkt: AdmmKkt,
     it: Iterate,
-    rho: f64,
+    /// ρ of the equality rows (before `rho_eq_scale`), of the rows of G, of the bound rows.
+    rho: [f64; GROUPS],
     res_work: ResidualWork,
     metrics: MetricsWork,
     out: SolverOutput,
     /// Scratch (n and m).
     /// The last polishing factorisation.
     polish: Option<polish::PolishCache>,
+    /// The guessed active set at the last check, the one before, the last one polished.
+    side: Vec<i8>,
+    side_prev: Vec<i8>,
+    side_polished: Vec<i8>,
+    /// The guessed active set whose rows carry `rho_active_scale` in ρ (kept across solves,
+    /// with ρ).
+    rho_side: Vec<i8>,
     tmp_n: Vec<f64>,
     tmp_m: Vec<f64>,
 }
@@ -91,20 +109,28 @@ impl AdmmSolver {
         &self.settings
     }
 
-    /// The step size ρ in use (after a solve: the adapted one).
-    pub fn rho(&self) -> Option<f64> {
+    /// The step sizes ρ in use (after a solve: the adapted ones) of the equality rows (before
+    /// `rho_eq_scale`), of the rows of G and of the bound rows.
+    pub fn rho(&self) -> Option<[f64; 3]> {
         self.state.as_ref().map(|s| s.rho)
     }
 }
 
 impl State {
     fn new(qp: &Qp, opts: &AdmmSettings) -> Result<Self, SolverError> {
-        let rho = opts.rho;
+        let rho = [opts.rho; GROUPS];
         let data = AdmmData::new(qp, opts.scaling_iterations);
         let kkt =
             AdmmKkt::new(&data, opts.sigma, opts.backend).map_err(SolverError::SetupFailed)?;
         let mut it = Iterate::new(&data);
-        it.set_rho(&data, rho, opts.rho_eq_scale);
+        let rho_side = vec![0; data.m];
+        it.set_rho(
+            &data,
+            &rho,
+            opts.rho_eq_scale,
+            &rho_side,
+            opts.rho_active_scale,
+        );
         Ok(Self {
             res_work: ResidualWork::new(&data),
             metrics: MetricsWork::new(qp),
@@ -116,6 +142,10 @@ impl State {
                 ..SolverOutput::default()
             },
             polish: None,
+            side: vec![0; data.m],
+            side_prev: vec![0; data.m],
+            side_polished: vec![0; data.m],
+            rho_side,
             tmp_n: vec![0.0; data.n],
             tmp_m: vec![0.0; data.m],
             qp: qp.clone(),
@@ -263,6 +293,10 @@ fn run(state: &mut State, opts: &AdmmSettings, common: &Settings, warm: Option<&
         metrics,
         out,
         polish,
+        side,
+        side_prev,
+        side_polished,
+        rho_side,
         tmp_n,
         tmp_m,
     } = state;
@@ -275,14 +309,19 @@ fn run(state: &mut State, opts: &AdmmSettings, common: &Settings, warm: Option<&
             "the KKT factorisation failed",
         );
     }
-    let (mut int_abs, mut int_rel) = (eps_abs, eps_rel);
     let mut polish_level = 1e-3;
+    let mut stable: u32 = 0;
+    let mut polish_wait = opts.polish_stable_checks.max(1);
+    let mut refactor = false;
+    let (mut prim_inf, mut dual_inf) = (0u32, 0u32);
+    side_polished.iter_mut().for_each(|v| *v = i8::MIN);
     let mut k: u32 = 0;
     let (status, message) = loop {
         if k >= max_iter {
             write_point(data, &it.x, &it.y, out);
             // A last polish: the active set is often right long before the residuals are.
-            if opts.polish && try_polish(data, it, opts, qp, metrics, out, target, polish) {
+            polish::guess(data, it, side);
+            if opts.polish && try_polish(data, side, opts, qp, metrics, out, target, polish) {
                 break (Status::Solved, "");
             }
             break (Status::MaxIterations, "");
@@ -309,11 +348,13 @@ fn run(state: &mut State, opts: &AdmmSettings, common: &Settings, warm: Option<&
         if check {
             if common.verbose {
                 eprintln!(
-                    "admm {k:6} prim {:9.3e} dual {:9.3e} rho {:8.2e}",
-                    r.prim, r.dual, *rho
+                    "admm {k:6} prim {:9.3e} dual {:9.3e} rho {:8.2e} {:8.2e} {:8.2e}",
+                    r.prim, r.dual, rho[0], rho[1], rho[2]
                 );
             }
-            let converged = r.converged(int_abs, int_rel);
+            // A candidate: OSQP's test passes, or the residuals are within the suite's
+            // tolerance; the suite's metrics (the gap too) decide.
+            let converged = r.converged(eps_abs, eps_rel) || (r.prim <= target && r.dual <= target);
             if converged {
                 write_point(data, &it.x, &it.y, out);
                 let m = metrics.evaluate(qp, &out.x, &out.y, &out.z, &out.z_box);
@@ -321,38 +362,116 @@ fn run(state: &mut State, opts: &AdmmSettings, common: &Settings, warm: Option<&
                     break (Status::Solved, "");
                 }
             }
-            if opts.polish && (converged || r.relative() <= polish_level) {
-                polish_level = polish_level.min(r.relative()) / 10.0;
-                if try_polish(data, it, opts, qp, metrics, out, target, polish) {
-                    break (Status::Solved, "");
+            // The guessed active set: polished, and given `rho_active_scale` in ρ, once it
+            // has stopped changing.
+            polish::guess(data, it, side);
+            if side == side_prev {
+                stable += 1;
+            } else {
+                stable = 0;
+                side_prev.copy_from_slice(side);
+            }
+            let settled = stable >= opts.polish_stable_checks.max(1);
+            if settled && opts.rho_active_scale != 1.0 && side != rho_side {
+                rho_side.copy_from_slice(side);
+                refactor = true;
+            }
+            if opts.polish {
+                let decade = r.relative() <= polish_level;
+                if decade {
+                    polish_level = polish_level.min(r.relative()) / 10.0;
+                }
+                let new_guess = side != side_polished;
+                // A guess that failed asks for twice the stability from the next one, so that
+                // a guess that keeps moving is polished a logarithmic number of times.
+                let settled_long = opts.polish_stable_checks > 0 && stable >= polish_wait;
+                if (settled_long && new_guess) || decade {
+                    side_polished.copy_from_slice(side);
+                    if try_polish(data, side, opts, qp, metrics, out, target, polish) {
+                        break (Status::Solved, "");
+                    }
+                    if settled_long {
+                        polish_wait = polish_wait.saturating_mul(2);
+                    }
                 }
             }
-            if converged {
-                // The metrics (the gap especially) are not met yet: ask ADMM for more.
-                int_abs = (int_abs / 10.0).max(1e-15);
-                int_rel /= 10.0;
-            }
-            if infeasibility::primal_infeasible(data, &it.dy, tmp_n, opts.eps_prim_inf) {
+            // A certificate counts when it holds at two checks in a row with one ρ: right
+            // after a change of ρ, δx and δy are jumps, not the iteration's limit directions.
+            prim_inf = if infeasibility::primal_infeasible(data, &it.dy, tmp_n, opts.eps_prim_inf) {
+                prim_inf + 1
+            } else {
+                0
+            };
+            if prim_inf >= 2 {
                 certificate_primal(data, it, out);
                 break (Status::PrimalInfeasible, "");
             }
-            if infeasibility::dual_infeasible(data, &it.dx, tmp_n, tmp_m, opts.eps_dual_inf) {
+            dual_inf =
+                if infeasibility::dual_infeasible(data, &it.dx, tmp_n, tmp_m, opts.eps_dual_inf) {
+                    dual_inf + 1
+                } else {
+                    0
+                };
+            if dual_inf >= 2 {
                 certificate_dual(data, it, out);
                 break (Status::DualInfeasible, "");
             }
         }
         if adapt {
-            let new_rho = r.balanced_rho(*rho).clamp(opts.rho_min, opts.rho_max);
-            if new_rho.is_finite()
-                && (new_rho > *rho * opts.adaptive_rho_tolerance
-                    || new_rho < *rho / opts.adaptive_rho_tolerance)
-            {
-                *rho = new_rho;
-                it.set_rho(data, new_rho, opts.rho_eq_scale);
-                if !kkt.factorize(&it.rho) {
-                    write_point(data, &it.x, &it.y, out);
-                    break (Status::NumericalError, "the KKT factorisation failed");
+            let moves = |new: f64, old: f64| {
+                new.is_finite()
+                    && (new > old * opts.adaptive_rho_tolerance
+                        || new < old / opts.adaptive_rho_tolerance)
+            };
+            if opts.adaptive_rho_groups {
+                let balance = group_balance(data, it, &r, res_work);
+                for g in 1..GROUPS {
+                    if let Some(new) = balance[g].balanced_rho(rho[g]) {
+                        let new = new.clamp(opts.rho_min, opts.rho_max);
+                        if moves(new, rho[g]) {
+                            rho[g] = new;
+                            refactor = true;
+                        }
+                    }
                 }
+                // Equality rows: their own balance, but never below the larger inequality ρ;
+                // with no inequality rows, ρ_max (the x-update is then the equality-constrained
+                // QP itself).
+                let inequalities = balance[1].rows + balance[2].rows > 0;
+                let floor = if inequalities {
+                    let r1 = if balance[1].rows > 0 { rho[1] } else { 0.0 };
+                    let r2 = if balance[2].rows > 0 { rho[2] } else { 0.0 };
+                    r1.max(r2)
+                } else {
+                    opts.rho_max
+                };
+                let own = balance[0].balanced_rho(rho[0]).unwrap_or(rho[0]);
+                let eq = own.clamp(opts.rho_min, opts.rho_max).max(floor);
+                if moves(eq, rho[0]) {
+                    rho[0] = eq;
+                    refactor = true;
+                }
+            } else {
+                let new = r.balanced_rho(rho[1]).clamp(opts.rho_min, opts.rho_max);
+                if moves(new, rho[1]) {
+                    *rho = [new; GROUPS];
+                    refactor = true;
+                }
+            }
+        }
+        if refactor {
+            refactor = false;
+            (prim_inf, dual_inf) = (0, 0);
+            it.set_rho(
+                data,
+                rho,
+                opts.rho_eq_scale,
+                rho_side,
+                opts.rho_active_scale,
+            );
+            if !kkt.factorize(&it.rho) {
+                write_point(data, &it.x, &it.y, out);
+                break (Status::NumericalError, "the KKT factorisation failed");
             }
         }
     };
@@ -364,7 +483,7 @@ fn run(state: &mut State, opts: &AdmmSettings, common: &Settings, warm: Option<&
 #[allow(clippy::too_many_arguments)]
 fn try_polish(
     data: &AdmmData,
-    it: &Iterate,
+    side: &[i8],
     opts: &AdmmSettings,
     qp: &Qp,
     metrics: &mut MetricsWork,
@@ -372,21 +491,31 @@ fn try_polish(
     target: f64,
     cache: &mut Option<polish::PolishCache>,
 ) -> bool {
-    let Some(p) = polish::polish(
-        data,
-        it,
-        opts.polish_delta,
-        opts.polish_refine_iterations,
-        opts.backend,
-        cache,
-    ) else {
-        return false;
-    };
     let saved = out.clone();
-    write_point(data, &p.x, &p.y, out);
-    let m: Metrics = metrics.evaluate(qp, &out.x, &out.y, &out.z, &out.z_box);
-    if m.within(target) {
-        return true;
+    let mut guess = side.to_vec();
+    for _ in 0..=opts.polish_corrections {
+        let Some(p) = polish::polish(
+            data,
+            &guess,
+            opts.polish_delta,
+            opts.polish_refine_iterations,
+            opts.backend,
+            cache,
+        ) else {
+            break;
+        };
+        write_point(data, &p.x, &p.y, out);
+        let m: Metrics = metrics.evaluate(qp, &out.x, &out.y, &out.z, &out.z_box);
+        if m.within(target) {
+            return true;
+        }
+        if p.wrong.is_empty() {
+            break;
+        }
+        // The rows whose multiplier has the wrong sign leave the guess.
+        for &i in &p.wrong {
+            guess[i] = 0;
+        }
     }
     *out = saved;
     false

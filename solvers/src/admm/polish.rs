@@ -2,10 +2,10 @@
 //! ADMM iterate, solve the equality-constrained QP on them exactly, and keep the result when
 //! it is a better solution.
 //!
-//! Lower-active rows: zᵢ − lᵢ < −yᵢ; upper-active: uᵢ − zᵢ < yᵢ; equality rows always. The
-//! reduced KKT system [P + δI, C_Aᵀ; C_A, −δI] [x; y_A] = [−q; r_A] is factorised (a new
-//! pattern, so a new [`Ldl`]; kept while the guess and the data stay the same) and refined
-//! against δ = 0.
+//! Lower-active rows: zᵢ − lᵢ < −yᵢ; upper-active: uᵢ − zᵢ < yᵢ; equality rows always
+//! ([`guess`]). The reduced KKT system [P + δI, C_Aᵀ; C_A, −δI] [x; y_A] = [−q; r_A] is
+//! factorised (a new pattern, so a new [`Ldl`]; kept while the guess and the data stay the
+//! same) and refined against δ = 0 until the residual stops decreasing.
 
 use crate::kkt_pattern::KktPattern;
 use crate::ldl::{Ldl, LdlBackend, PivotRegularization};
@@ -27,13 +27,30 @@ pub(crate) struct PolishCache {
 pub(crate) struct Polished {
     pub x: Vec<f64>,
     pub y: Vec<f64>,
+    /// Rows of the guess whose multiplier had the wrong sign (clipped to zero in `y`).
+    pub wrong: Vec<usize>,
 }
 
-/// Polishes `it`; `None` when the factorisation fails or a multiplier has the wrong sign
-/// (the guessed active set is then not optimal).
+/// Guesses the active set of `it` into `side`: per row 0 (inactive), −1 (lower side
+/// active), +1 (upper) or 2 (equality).
+pub(crate) fn guess(data: &AdmmData, it: &Iterate, side: &mut [i8]) {
+    for i in 0..data.m {
+        side[i] = if data.is_equality(i) {
+            2
+        } else if it.z[i] - data.l[i] < -it.y[i] {
+            -1
+        } else if data.u[i] - it.z[i] < it.y[i] {
+            1
+        } else {
+            0
+        };
+    }
+}
+
+/// Polishes on the active set `side` (see [`guess`]); `None` when the factorisation fails.
 pub(crate) fn polish(
     data: &AdmmData,
-    it: &Iterate,
+    side: &[i8],
     delta: f64,
     refine: u32,
     backend: LdlBackend,
@@ -42,12 +59,11 @@ pub(crate) fn polish(
     let (n, m) = (data.n, data.m);
     let mut active: Vec<Active> = Vec::new();
     for i in 0..m {
-        if data.is_equality(i) {
-            active.push((i, 0.0, data.l[i]));
-        } else if it.z[i] - data.l[i] < -it.y[i] {
-            active.push((i, -1.0, data.l[i]));
-        } else if data.u[i] - it.z[i] < it.y[i] {
-            active.push((i, 1.0, data.u[i]));
+        match side[i] {
+            2 => active.push((i, 0.0, data.l[i])),
+            -1 => active.push((i, -1.0, data.l[i])),
+            1 => active.push((i, 1.0, data.u[i])),
+            _ => {}
         }
     }
     // The matrix depends on the rows and sides only (the right-hand sides may move).
@@ -75,9 +91,10 @@ pub(crate) fn polish(
     }
     let mut sol = rhs.clone();
     ldl.solve_in_place(&mut sol);
-    // Iterative refinement against K₀ = [P, C_Aᵀ; C_A, 0].
+    // Iterative refinement against K₀ = [P, C_Aᵀ; C_A, 0], while it gains.
     let mut res = vec![0.0; dim];
     let ct = &data.ct;
+    let mut last = f64::INFINITY;
     for _ in 0..refine {
         res.iter_mut().for_each(|v| *v = 0.0);
         let (rx, ry) = res.split_at_mut(n);
@@ -95,6 +112,12 @@ pub(crate) fn polish(
         for (r, b) in res.iter_mut().zip(&rhs) {
             *r = b - *r;
         }
+        let norm = res.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+        // Stop once it no longer halves (a NaN stops it too).
+        if norm.is_nan() || norm >= 0.5 * last {
+            break;
+        }
+        last = norm;
         ldl.solve_in_place(&mut res);
         for (s, c) in sol.iter_mut().zip(&res) {
             *s += c;
@@ -103,12 +126,15 @@ pub(crate) fn polish(
     if sol.iter().any(|v| !v.is_finite()) {
         return None;
     }
+    // A multiplier of the wrong sign is clipped to zero: the caller's metrics judge the
+    // point (a degenerate active row has a multiplier of either sign near zero).
     let mut y = vec![0.0; m];
+    let mut wrong = Vec::new();
     let scale = 1.0 + sol[n..].iter().fold(0.0f64, |a, v| a.max(v.abs()));
     for (k, &(i, side, _)) in active.iter().enumerate() {
         let v = sol[n + k];
         if side * v < -1e-9 * scale {
-            return None;
+            wrong.push(i);
         }
         y[i] = if side == 0.0 {
             v
@@ -119,6 +145,7 @@ pub(crate) fn polish(
     Some(Polished {
         x: sol[..n].to_vec(),
         y,
+        wrong,
     })
 }
 

@@ -1,8 +1,9 @@
 //! OSQP's residuals and termination test (Stellato et al. 2020, §3.4 and §5.2), on the
-//! unscaled problem, and the ρ that balances them (§5.2, adaptive ρ).
+//! unscaled problem, and the ρ that balances them (§5.2, adaptive ρ) — for all rows at once,
+//! as OSQP, or for each row group on its own ([`group_balance`]).
 
 use super::data::AdmmData;
-use super::variables::Iterate;
+use super::variables::{group, Iterate, GROUPS};
 
 /// Residuals of an iterate, unscaled and scaled.
 #[derive(Clone, Copy, Debug, Default)]
@@ -27,6 +28,9 @@ pub(crate) struct ResidualWork {
     cx: Vec<f64>,
     px: Vec<f64>,
     cty: Vec<f64>,
+    /// Per group: C_gᵀ (ρ_g δz_g) and C_gᵀ y_g (GROUPS × n).
+    gdz: Vec<f64>,
+    gy: Vec<f64>,
 }
 
 impl ResidualWork {
@@ -35,8 +39,90 @@ impl ResidualWork {
             cx: vec![0.0; data.m],
             px: vec![0.0; data.n],
             cty: vec![0.0; data.n],
+            gdz: vec![0.0; GROUPS * data.n],
+            gy: vec![0.0; GROUPS * data.n],
         }
     }
+}
+
+/// The residual balance of one row group g of the scaled problem: the primal residual
+/// ‖C_g x − z_g‖∞ against max(‖C_g x‖∞, ‖z_g‖∞) and the dual residual the group's rows
+/// contributed in the last iteration, ‖C_gᵀ ρ_g (zₖ₊₁ − zₖ)_g‖∞ (Boyd et al. 2011, §3.3),
+/// against ‖C_gᵀ y_g‖∞.
+#[derive(Clone, Copy, Debug, Default)]
+pub(crate) struct GroupBalance {
+    /// Rows in the group.
+    pub rows: usize,
+    pub prim: f64,
+    pub prim_norm: f64,
+    pub dual: f64,
+    pub dual_norm: f64,
+}
+
+impl GroupBalance {
+    /// The ρ that balances the group's relative residuals, ρ √(r̂_prim / r̂_dual) (unclamped);
+    /// `None` for an empty group.
+    pub fn balanced_rho(&self, rho: f64) -> Option<f64> {
+        const TINY: f64 = 1e-30;
+        if self.rows == 0 {
+            return None;
+        }
+        let p = self.prim / (self.prim_norm + TINY);
+        let d = self.dual / (self.dual_norm + TINY);
+        if p == 0.0 && d == 0.0 {
+            // Nothing to balance.
+            return Some(rho);
+        }
+        Some(rho * (p / (d + TINY)).sqrt())
+    }
+}
+
+/// The balance of every row group of `it`; `r` and `w` are those of the last [`residuals`]
+/// call (C x̃ in `w`). The equality rows' z never moves, so they contribute no dual residual of
+/// their own: their group is balanced against the whole dual residual ‖P̃x̃ + q̃ + C̃ᵀỹ‖ (OSQP's
+/// measure) instead.
+pub(crate) fn group_balance(
+    data: &AdmmData,
+    it: &Iterate,
+    r: &Residuals,
+    w: &mut ResidualWork,
+) -> [GroupBalance; GROUPS] {
+    let n = data.n;
+    let mut b = [GroupBalance::default(); GROUPS];
+    w.gdz.iter_mut().for_each(|v| *v = 0.0);
+    w.gy.iter_mut().for_each(|v| *v = 0.0);
+    let ct = &data.ct;
+    for i in 0..data.m {
+        let g = group(data, i);
+        let gb = &mut b[g];
+        gb.rows += 1;
+        gb.prim = gb.prim.max((w.cx[i] - it.z[i]).abs());
+        gb.prim_norm = gb.prim_norm.max(w.cx[i].abs()).max(it.z[i].abs());
+        if g == 0 {
+            continue;
+        }
+        let (dz, y) = (it.rho[i] * it.dz[i], it.y[i]);
+        let (gdz, gy) = (
+            &mut w.gdz[g * n..(g + 1) * n],
+            &mut w.gy[g * n..(g + 1) * n],
+        );
+        for p in ct.col_ptr()[i]..ct.col_ptr()[i + 1] {
+            let j = ct.row_idx()[p];
+            gdz[j] += ct.values()[p] * dz;
+            gy[j] += ct.values()[p] * y;
+        }
+    }
+    for (g, gb) in b.iter_mut().enumerate() {
+        let inf = |v: &[f64]| v.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        if g == 0 {
+            gb.dual = r.dual_s;
+            gb.dual_norm = r.dual_norm_s;
+        } else {
+            gb.dual = inf(&w.gdz[g * n..(g + 1) * n]);
+            gb.dual_norm = inf(&w.gy[g * n..(g + 1) * n]);
+        }
+    }
+    b
 }
 
 /// Computes the residuals of `it`.

@@ -29,6 +29,16 @@ pub struct AdmmSettings {
     pub alpha: f64,
     /// Adapt ρ to balance the primal and dual residuals.
     pub adaptive_rho: bool,
+    /// Adapt one ρ for the rows of G and one for the bound rows, each by the balance of its
+    /// own primal residual ‖C_g x − z_g‖ and dual residual ‖ρ_g C_gᵀ δz_g‖ (the equality rows
+    /// take `rho_eq_scale` times the larger of the two), instead of OSQP's one ρ from the
+    /// global residuals (equality rows at `rho_eq_scale · ρ`).
+    pub adaptive_rho_groups: bool,
+    /// Factor of ρ on the inequality and bound rows of the guessed active set (the polishing
+    /// guess, once it has not changed for `polish_stable_checks` checks, at least one): rows
+    /// that hold at a side are treated like the equality rows, which get `rho_eq_scale`.
+    /// 1 turns it off.
+    pub rho_active_scale: f64,
     /// Iterations between two ρ adaptations.
     pub adaptive_rho_interval: u32,
     /// ρ is changed (and the KKT matrix refactorised) only when the new value differs by more
@@ -42,13 +52,21 @@ pub struct AdmmSettings {
     pub eps_prim_inf: f64,
     /// Relative tolerance of the dual infeasibility certificate.
     pub eps_dual_inf: f64,
-    /// Polish: guess the active set from the multipliers and solve its equality-constrained
-    /// KKT system, each time the ADMM residuals first reach a new decade (not only at the
-    /// end, as OSQP does), accepting the polished point when it meets the tolerance.
+    /// Polish: guess the active set from the iterate and solve its equality-constrained
+    /// KKT system — each time the guess has stayed the same for `polish_stable_checks`
+    /// checks and each time the ADMM residuals first reach a new decade (not only at the end,
+    /// as OSQP does) — accepting the polished point when it meets the tolerance.
     pub polish: bool,
+    /// Checks (every `check_interval` iterations) over which the guessed active set must not
+    /// change before it is polished (0: only the decade trigger).
+    pub polish_stable_checks: u32,
+    /// Polishing rounds after a failed one, each without the rows whose multiplier had the
+    /// wrong sign.
+    pub polish_corrections: u32,
     /// Regularisation δ of the polishing KKT system.
     pub polish_delta: f64,
-    /// Iterative-refinement steps of the polishing solve.
+    /// Largest number of iterative-refinement steps of the polishing solve (refinement stops
+    /// earlier when the residual stops decreasing).
     pub polish_refine_iterations: u32,
     /// Factorisation backend of the KKT matrices.
     pub backend: LdlBackend,
@@ -67,6 +85,8 @@ impl Default for AdmmSettings {
             sigma: 1e-6,
             alpha: 1.6,
             adaptive_rho: true,
+            adaptive_rho_groups: true,
+            rho_active_scale: 1e3,
             adaptive_rho_interval: 25,
             adaptive_rho_tolerance: 5.0,
             check_interval: 5,
@@ -74,8 +94,10 @@ impl Default for AdmmSettings {
             eps_prim_inf: 1e-4,
             eps_dual_inf: 1e-4,
             polish: true,
-            polish_delta: 1e-6,
-            polish_refine_iterations: 3,
+            polish_stable_checks: 2,
+            polish_corrections: 2,
+            polish_delta: 1e-9,
+            polish_refine_iterations: 25,
             backend: LdlBackend::Sparse,
         }
     }
@@ -102,8 +124,8 @@ impl AdmmSettings {
         {
             return bad("rho, rho_min, rho_max must be positive with rho_min <= rho_max");
         }
-        if !pos(self.rho_eq_scale) || !pos(self.sigma) {
-            return bad("rho_eq_scale and sigma must be positive");
+        if !pos(self.rho_eq_scale) || !pos(self.rho_active_scale) || !pos(self.sigma) {
+            return bad("rho_eq_scale, rho_active_scale and sigma must be positive");
         }
         if !(self.alpha > 0.0 && self.alpha < 2.0) {
             return bad("alpha must lie in (0, 2)");

@@ -8,8 +8,24 @@
 //! yₖ₊₁ = yₖ + ρ (α ẑ + (1 − α) zₖ − zₖ₊₁)
 //! ```
 
+use crate::layout::Source;
+
 use super::data::AdmmData;
 use super::kkt::AdmmKkt;
+
+/// The row groups that get their own ρ: equality rows (l = u), rows of G, bound rows.
+pub(crate) const GROUPS: usize = 3;
+
+/// The ρ group of row i of `data`.
+pub(crate) fn group(data: &AdmmData, i: usize) -> usize {
+    if data.is_equality(i) {
+        0
+    } else if matches!(data.rows[i].source, Source::Bound(_)) {
+        2
+    } else {
+        1
+    }
+}
 
 /// Iterate, previous iterate and scratch, sized once.
 pub(crate) struct Iterate {
@@ -19,6 +35,8 @@ pub(crate) struct Iterate {
     /// xₖ₊₁ − xₖ and yₖ₊₁ − yₖ of the last iteration (infeasibility certificates).
     pub dx: Vec<f64>,
     pub dy: Vec<f64>,
+    /// zₖ₊₁ − zₖ of the last iteration (the dual residual of the ρ balance).
+    pub dz: Vec<f64>,
     /// ρ of every row.
     pub rho: Vec<f64>,
     rhs: Vec<f64>,
@@ -33,18 +51,30 @@ impl Iterate {
             y: vec![0.0; m],
             dx: vec![0.0; n],
             dy: vec![0.0; m],
+            dz: vec![0.0; m],
             rho: vec![0.0; m],
             rhs: vec![0.0; n + m],
         }
     }
 
-    /// Sets ρ of every row from the scalar ρ (equality rows get `eq_scale · ρ`).
-    pub fn set_rho(&mut self, data: &AdmmData, rho: f64, eq_scale: f64) {
+    /// Sets ρ of every row: the ρ of its group — `eq_scale` times the equality group's on
+    /// equality rows — times `active_scale` on the rows that `side` (a guessed active set,
+    /// see [`super::polish::guess`]) holds at a side.
+    pub fn set_rho(
+        &mut self,
+        data: &AdmmData,
+        rho: &[f64; GROUPS],
+        eq_scale: f64,
+        side: &[i8],
+        active_scale: f64,
+    ) {
         for i in 0..data.m {
-            self.rho[i] = if data.is_equality(i) {
-                eq_scale * rho
+            let g = group(data, i);
+            let r = if g == 0 { eq_scale * rho[0] } else { rho[g] };
+            self.rho[i] = if side[i] == 1 || side[i] == -1 {
+                active_scale * r
             } else {
-                rho
+                r
             };
         }
     }
@@ -71,6 +101,7 @@ impl Iterate {
             let zn = (relaxed + self.y[i] / rho).max(data.l[i]).min(data.u[i]);
             let yn = self.y[i] + rho * (relaxed - zn);
             self.dy[i] = yn - self.y[i];
+            self.dz[i] = zn - self.z[i];
             self.y[i] = yn;
             self.z[i] = zn;
         }
