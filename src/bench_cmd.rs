@@ -4,6 +4,7 @@
 //! of slices (`bench merge`).
 
 use std::ffi::OsString;
+use std::panic::AssertUnwindSafe;
 use std::path::{Path, PathBuf};
 
 use indicatif::{ProgressBar, ProgressStyle};
@@ -452,8 +453,9 @@ fn run_shard(plan: &Plan, spec: ShardSpec, out: &Path, fresh: bool) -> Result<()
 }
 
 /// Runs the cells `cells` (matrix indices, ascending) of the plan that `out/results.csv` does not
-/// hold yet, appending each row as it is made; returns every row of the file. A cell that killed
-/// the process before is retried once, then recorded as a failure ([`inflight`]).
+/// hold yet, appending each row as it is made; returns every row of the file. A cell whose
+/// solver panics is recorded as a failure; a cell that killed the process before is retried
+/// once, then recorded as a failure ([`inflight`]).
 fn run_cells(
     plan: &Plan,
     cells: &[usize],
@@ -518,18 +520,35 @@ fn run_cells(
                         cause: None,
                     },
                 )?;
-                if let Problem::Hqp(h) = &item.problem {
-                    if !matches!(&reference, Some((j, _)) if *j == i) {
-                        reference = Some((i, HqpCascade::reference().solve(h)));
+                // A panic in a solver is that cell's failure, not the run's end.
+                let ran = std::panic::catch_unwind(AssertUnwindSafe(|| {
+                    if let Problem::Hqp(h) = &item.problem {
+                        if !matches!(&reference, Some((j, _)) if *j == i) {
+                            reference = Some((i, HqpCascade::reference().solve(h)));
+                        }
+                    }
+                    run_item(
+                        item,
+                        solver,
+                        profile,
+                        run_settings(profile, Some(time_limit)),
+                        reference.as_ref().map(|(_, r)| r),
+                    )
+                }));
+                match ran {
+                    Ok(outcome) => outcome?,
+                    Err(payload) => {
+                        reference = None;
+                        let what = payload
+                            .downcast_ref::<&str>()
+                            .map(|s| s.to_string())
+                            .or_else(|| payload.downcast_ref::<String>().cloned())
+                            .unwrap_or_else(|| "no message".into());
+                        inflight::crashed(format!(
+                            "the solver panicked ({what}); recorded as a failure"
+                        ))
                     }
                 }
-                run_item(
-                    item,
-                    solver,
-                    profile,
-                    run_settings(profile, Some(time_limit)),
-                    reference.as_ref().map(|(_, r)| r),
-                )?
             }
         };
         let row = ResultRow::new(item, solver, profile, &outcome);

@@ -25,6 +25,8 @@ struct Job {
     spec: ShardSpec,
     dir: PathBuf,
     child: Option<Child>,
+    /// Length of the log when the child was started.
+    log_start: u64,
     /// Restarts allowed (each one records a cell as a failure, so fewer than the cells).
     restart_limit: usize,
     restarts: usize,
@@ -79,6 +81,22 @@ fn tail(path: &Path, n: usize) -> String {
         .map(|l| format!("    {l}"))
         .collect::<Vec<_>>()
         .join("\n")
+}
+
+fn log_len(dir: &Path) -> u64 {
+    std::fs::metadata(dir.join("log.txt")).map_or(0, |m| m.len())
+}
+
+/// The line Rust prints before aborting on a failed allocation ("memory allocation of N bytes
+/// failed"), if the child's log has one since `from`.
+fn allocation_failure(dir: &Path, from: u64) -> Option<String> {
+    let bytes = std::fs::read(dir.join("log.txt")).ok()?;
+    let from = (from as usize).min(bytes.len());
+    String::from_utf8_lossy(&bytes[from..])
+        .lines()
+        .rev()
+        .find(|l| l.starts_with("memory allocation of ") && l.ends_with(" failed"))
+        .map(str::to_string)
 }
 
 /// Rows written so far to a shard's results.csv (lines after the header).
@@ -148,10 +166,12 @@ pub fn run(args: &BenchArgs, jobs: usize) -> Result<(), String> {
             spec,
             dir,
             child: None,
+            log_start: 0,
             restart_limit: total,
             restarts: 0,
             error: None,
         };
+        job.log_start = log_len(&job.dir);
         job.child = Some(spawn(args, &job, args.fresh())?);
         all.push(job);
     }
@@ -189,7 +209,10 @@ pub fn run(args: &BenchArgs, jobs: usize) -> Result<(), String> {
             let blame = signal_of(&status).filter(|&s| signal_name(s).1);
             match (blame, marker) {
                 (Some(sig), Some(mut m)) if job.restarts < job.restart_limit => {
-                    let cause = format!("killed by signal {sig} ({})", signal_name(sig).0);
+                    let mut cause = format!("killed by signal {sig} ({})", signal_name(sig).0);
+                    if let Some(line) = allocation_failure(&job.dir, job.log_start) {
+                        cause += &format!(" after \"{line}\"");
+                    }
                     bar.suspend(|| {
                         eprintln!(
                             "shard {} was {cause} while solving {} with {} at {}: that cell is \
@@ -200,6 +223,7 @@ pub fn run(args: &BenchArgs, jobs: usize) -> Result<(), String> {
                     m.cause = Some(cause);
                     inflight::write(&job.dir, &m)?;
                     job.restarts += 1;
+                    job.log_start = log_len(&job.dir);
                     job.child = Some(spawn(args, job, false)?);
                     running += 1;
                 }
