@@ -316,14 +316,17 @@ impl Factor {
             }
             rank += 1;
         }
-        // J ← J Q (J = L⁻ᵀ before), applying the Householder sequence from the right.
-        {
+        // J ← J Q (J = L⁻ᵀ before), applying the first `rank` Householder reflectors from the
+        // right: they make an orthogonal Q whose first columns span the kept normals. The
+        // reflectors of the dependent columns are left out — those of columns that are zero
+        // on the free variables are not even defined (NaN).
+        if rank > 0 {
             let basis = MatRef::from_column_major_slice(&m[..nf * k], nf, k);
             let h = MatRef::from_column_major_slice_with_stride(&self.hh, bs.min(size), size, bs);
             let j = MatMut::from_column_major_slice_with_stride_mut(&mut self.j, nf, nf, cap);
             apply_block_householder_sequence_on_the_right_in_place_with_conj(
-                basis.subcols(0, size),
-                h,
+                basis.subcols(0, rank),
+                h.subcols(0, rank),
                 Conj::No,
                 j,
                 Par::Seq,

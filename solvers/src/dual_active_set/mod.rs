@@ -1071,6 +1071,9 @@ fn gi_loop(
             let q = state.factor.q;
             let dn = state.factor.inactive_norm(&state.d);
             let full = state.d[..nf].iter().map(|v| v * v).sum::<f64>().sqrt();
+            if !(dn.is_finite() && full.is_finite()) {
+                return End::Numerical("the factorisation is not finite");
+            }
             let dependent = q >= nf || dn <= opts.dependence_tol * full.max(1e-300);
             if dependent && up == 0.0 {
                 if let Con::Eq(r) = p {

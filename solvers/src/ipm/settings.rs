@@ -94,7 +94,7 @@ impl Default for IpmSettings {
             backend: LdlBackend::Auto(crate::ipm::DENSE_LIMIT),
             start: IpmStart::Warm,
             warm_margin: 1e-2,
-            infeasibility_tol: 1e-9,
+            infeasibility_tol: 1e-7,
         }
     }
 }
