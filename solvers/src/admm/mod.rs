@@ -493,11 +493,17 @@ fn try_polish(
 ) -> bool {
     let saved = out.clone();
     let mut guess = side.to_vec();
-    for _ in 0..=opts.polish_corrections {
+    // The first attempt regularises the active rows by `polish_delta_dual` (dependent active
+    // rows want it large); a failure is retried at `polish_delta` (nearly free directions of P
+    // want it small), and then without the rows whose multiplier had the wrong sign.
+    let mut delta_dual = opts.polish_delta_dual;
+    let mut round = 0;
+    while round <= opts.polish_corrections {
         let Some(p) = polish::polish(
             data,
             &guess,
             opts.polish_delta,
+            delta_dual,
             opts.polish_refine_iterations,
             opts.backend,
             cache,
@@ -509,10 +515,14 @@ fn try_polish(
         if m.within(target) {
             return true;
         }
+        if delta_dual != opts.polish_delta {
+            delta_dual = opts.polish_delta;
+            continue;
+        }
+        round += 1;
         if p.wrong.is_empty() {
             break;
         }
-        // The rows whose multiplier has the wrong sign leave the guess.
         for &i in &p.wrong {
             guess[i] = 0;
         }

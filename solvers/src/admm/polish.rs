@@ -3,9 +3,10 @@
 //! it is a better solution.
 //!
 //! Lower-active rows: zᵢ − lᵢ < −yᵢ; upper-active: uᵢ − zᵢ < yᵢ; equality rows always
-//! ([`guess`]). The reduced KKT system [P + δI, C_Aᵀ; C_A, −δI] [x; y_A] = [−q; r_A] is
-//! factorised (a new pattern, so a new [`Ldl`]; kept while the guess and the data stay the
-//! same) and refined against δ = 0 until the residual stops decreasing.
+//! ([`guess`]). The reduced KKT system [P + δI, C_Aᵀ; C_A, −δ_y I] [x; y_A] = [−q; r_A] is
+//! factorised (a new pattern, so a new [`Ldl`]; kept while the guess, δ_y and the data stay
+//! the same) and refined against δ = δ_y = 0 while each step halves the residual. A multiplier
+//! of the wrong sign is clipped to zero and reported; the caller's metrics judge the point.
 
 use crate::kkt_pattern::KktPattern;
 use crate::ldl::{Ldl, LdlBackend, PivotRegularization};
@@ -21,6 +22,7 @@ type Active = (usize, f64, f64);
 pub(crate) struct PolishCache {
     active: Vec<Active>,
     ldl: Ldl,
+    delta_dual: f64,
 }
 
 /// A polished point of the scaled problem.
@@ -52,6 +54,7 @@ pub(crate) fn polish(
     data: &AdmmData,
     side: &[i8],
     delta: f64,
+    delta_dual: f64,
     refine: u32,
     backend: LdlBackend,
     cache: &mut Option<PolishCache>,
@@ -68,7 +71,8 @@ pub(crate) fn polish(
     }
     // The matrix depends on the rows and sides only (the right-hand sides may move).
     let same = |c: &PolishCache| {
-        c.active.len() == active.len()
+        c.delta_dual == delta_dual
+            && c.active.len() == active.len()
             && c.active
                 .iter()
                 .zip(&active)
@@ -79,7 +83,11 @@ pub(crate) fn polish(
             c.active.copy_from_slice(&active);
         }
     } else {
-        *cache = factor(data, &active, delta, backend).map(|ldl| PolishCache { active, ldl });
+        *cache = factor(data, &active, delta, delta_dual, backend).map(|ldl| PolishCache {
+            active,
+            ldl,
+            delta_dual,
+        });
     }
     let cache = cache.as_mut()?;
     let (active, ldl) = (&cache.active, &mut cache.ldl);
@@ -150,7 +158,13 @@ pub(crate) fn polish(
 }
 
 /// Assembles and factorises [P + δI, C_Aᵀ; C_A, −δI] for the active rows.
-fn factor(data: &AdmmData, active: &[Active], delta: f64, backend: LdlBackend) -> Option<Ldl> {
+fn factor(
+    data: &AdmmData,
+    active: &[Active],
+    delta: f64,
+    delta_dual: f64,
+    backend: LdlBackend,
+) -> Option<Ldl> {
     let n = data.n;
     let rows: Vec<usize> = active.iter().map(|a| a.0).collect();
     let c_active = data.c.select_rows(&rows, &vec![1.0; rows.len()]);
@@ -160,7 +174,7 @@ fn factor(data: &AdmmData, active: &[Active], delta: f64, backend: LdlBackend) -
         let v = if d < n {
             kkt.p_diag()[d] + delta
         } else {
-            -delta
+            -delta_dual
         };
         kkt.set_diag(d, v);
     }

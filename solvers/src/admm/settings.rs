@@ -63,8 +63,11 @@ pub struct AdmmSettings {
     /// Polishing rounds after a failed one, each without the rows whose multiplier had the
     /// wrong sign.
     pub polish_corrections: u32,
-    /// Regularisation δ of the polishing KKT system.
+    /// Regularisation δ of the polishing KKT system on P's diagonal, and on the active rows
+    /// when a polish is retried.
     pub polish_delta: f64,
+    /// Regularisation of the active rows in the first polishing attempt of a guess.
+    pub polish_delta_dual: f64,
     /// Largest number of iterative-refinement steps of the polishing solve (refinement stops
     /// earlier when the residual stops decreasing).
     pub polish_refine_iterations: u32,
@@ -97,6 +100,7 @@ impl Default for AdmmSettings {
             polish_stable_checks: 2,
             polish_corrections: 2,
             polish_delta: 1e-9,
+            polish_delta_dual: 1e-6,
             polish_refine_iterations: 25,
             backend: LdlBackend::Sparse,
         }
@@ -136,8 +140,12 @@ impl AdmmSettings {
         if self.adaptive_rho_tolerance.is_nan() || self.adaptive_rho_tolerance < 1.0 {
             return bad("adaptive_rho_tolerance must be at least 1");
         }
-        if !pos(self.eps_prim_inf) || !pos(self.eps_dual_inf) || !pos(self.polish_delta) {
-            return bad("infeasibility tolerances and polish_delta must be positive");
+        if !pos(self.eps_prim_inf)
+            || !pos(self.eps_dual_inf)
+            || !pos(self.polish_delta)
+            || !pos(self.polish_delta_dual)
+        {
+            return bad("infeasibility tolerances and polish deltas must be positive");
         }
         Ok(())
     }
