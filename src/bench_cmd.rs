@@ -68,6 +68,11 @@ pub struct BenchArgs {
     /// Add to the report a table of the problems that each solver is the only one to solve.
     #[arg(long)]
     unique_solves: bool,
+    /// End the process when a cell is still running this many seconds after it started (a
+    /// solver that does not stop at its time limit): the cell is recorded as a time_limit
+    /// failure when the bench runs again, which --jobs and the Slurm script do at once.
+    #[arg(long, value_name = "SECONDS")]
+    cell_timeout: Option<f64>,
     /// Run only the K-th of N slices of the problem × solver × profile matrix (balanced by an
     /// estimate of each cell's cost); writes the slice's rows and shard.json to --out, for
     /// `hqpbench bench merge`.
@@ -110,6 +115,9 @@ impl BenchArgs {
         }
         if let Some(q) = &self.qpbenchmark {
             push("--qpbenchmark", q.into());
+        }
+        if let Some(t) = self.cell_timeout {
+            push("--cell-timeout", t.to_string().into());
         }
         push("--shard", spec.to_string().into());
         push("--out", out.into());
@@ -154,6 +162,9 @@ impl BenchArgs {
         }
         if let Some(q) = &self.qpbenchmark {
             c += &format!(" --qpbenchmark {}", display_path(q));
+        }
+        if let Some(t) = self.cell_timeout {
+            c += &format!(" --cell-timeout {t}");
         }
         if self.unique_solves {
             c += " --unique-solves";
@@ -306,6 +317,13 @@ pub fn prepare(args: &BenchArgs) -> Result<Plan, String> {
         }
     }
     parse_time_limit(args.time_limit)?;
+    if let Some(t) = args.cell_timeout {
+        if !(t.is_finite() && t > 0.0) {
+            return Err(format!(
+                "--cell-timeout must be a positive number of seconds, got {t}"
+            ));
+        }
+    }
     let only: Option<Vec<String>> = args.problems.as_deref().map(split_list);
     let (items, available, source) = match &args.corpus {
         Some(dir) => {
@@ -343,6 +361,7 @@ pub fn prepare(args: &BenchArgs) -> Result<Plan, String> {
             .as_ref()
             .map(|q| q.to_string_lossy().into_owned()),
         unique_solves: args.unique_solves,
+        cell_timeout_s: args.cell_timeout,
     };
     Ok(Plan { items, info })
 }
@@ -486,6 +505,10 @@ fn run_cells(
     );
     let mut writer = ResultsWriter::open(&csv_path)?;
     let mut rows = previous;
+    let watchdog = plan
+        .info
+        .cell_timeout_s
+        .map(|t| inflight::Watchdog::start(out, t, plan.info.time_limit_s));
     // The reference cascade of an HQP, once per instance and outside every solver's timing.
     let mut reference = None;
     for &c in cells {
@@ -498,28 +521,32 @@ fn run_cells(
         }
         bar.set_message(format!("{} {solver} {}", item.name, profile.name()));
         let outcome = match inflight::decide(left_by_crash.as_ref(), &key) {
-            Err(message) => {
+            inflight::Decision::Record(recorded) => {
                 // (suspend, not println: a hidden bar, as in a log file, prints nothing)
                 bar.suspend(|| {
                     eprintln!(
-                        "warning: {} {solver} {}: {message}",
+                        "warning: {} {solver} {}: {}",
                         item.name,
-                        profile.name()
+                        profile.name(),
+                        recorded.message.as_deref().unwrap_or_default()
                     )
                 });
-                inflight::crashed(message)
+                *recorded
             }
-            Ok(attempt) => {
-                inflight::write(
-                    out,
-                    &InFlight {
-                        problem: key.0.clone(),
-                        solver: key.1.clone(),
-                        profile: key.2.clone(),
-                        attempt,
-                        cause: None,
-                    },
-                )?;
+            inflight::Decision::Run(attempt) => {
+                let marker = InFlight {
+                    problem: key.0.clone(),
+                    solver: key.1.clone(),
+                    profile: key.2.clone(),
+                    attempt,
+                    cause: None,
+                    timed_out: false,
+                    elapsed_s: None,
+                };
+                inflight::write(out, &marker)?;
+                if let Some(w) = &watchdog {
+                    w.begin(&marker);
+                }
                 // A panic in a solver is that cell's failure, not the run's end.
                 let ran = std::panic::catch_unwind(AssertUnwindSafe(|| {
                     if let Problem::Hqp(h) = &item.problem {
@@ -535,6 +562,9 @@ fn run_cells(
                         reference.as_ref().map(|(_, r)| r),
                     )
                 }));
+                if let Some(w) = &watchdog {
+                    w.end();
+                }
                 match ran {
                     Ok(outcome) => outcome?,
                     Err(payload) => {
@@ -544,9 +574,11 @@ fn run_cells(
                             .map(|s| s.to_string())
                             .or_else(|| payload.downcast_ref::<String>().cloned())
                             .unwrap_or_else(|| "no message".into());
-                        inflight::crashed(format!(
-                            "the solver panicked ({what}); recorded as a failure"
-                        ))
+                        inflight::failed(
+                            solvers::Status::NumericalError,
+                            format!("the solver panicked ({what}); recorded as a failure"),
+                            Default::default(),
+                        )
                     }
                 }
             }

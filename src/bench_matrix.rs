@@ -41,6 +41,9 @@ pub struct MatrixInfo {
     pub qpbenchmark: Option<String>,
     /// Whether the report has the table of the problems only one solver solves.
     pub unique_solves: bool,
+    /// `--cell-timeout`: seconds after which a cell still running ends its process.
+    #[serde(default)]
+    pub cell_timeout_s: Option<f64>,
 }
 
 impl MatrixInfo {
@@ -115,9 +118,17 @@ impl MatrixInfo {
                 })
             })
             .or_else(|| differ("sources", &self.source, &other.source))
-            .or_else(|| differ("commands", &self.command, &other.command))
             .or_else(|| differ("--qpbenchmark files", &self.qpbenchmark, &other.qpbenchmark))
             .or_else(|| differ("--unique-solves", &self.unique_solves, &other.unique_solves))
+            .or_else(|| {
+                differ(
+                    "--cell-timeout",
+                    &self.cell_timeout_s.map(f64::to_bits),
+                    &other.cell_timeout_s.map(f64::to_bits),
+                )
+                .map(|_| "--cell-timeout differs".to_string())
+            })
+            .or_else(|| differ("commands", &self.command, &other.command))
     }
 }
 

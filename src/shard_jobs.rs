@@ -5,8 +5,9 @@
 //! Rerunning the same command resumes every shard. A child that dies of a signal that ends a
 //! process which did something wrong (SIGABRT — Rust aborts on a failed allocation —, SIGKILL —
 //! the kernel's out-of-memory killer —, SIGSEGV, SIGBUS, SIGILL, SIGFPE) while solving a cell
-//! gets that cell recorded as a failure naming the signal, and is started again; a child that
-//! fails otherwise (an error, SIGINT, SIGTERM) stops the run with its log's last lines.
+//! gets that cell recorded as a failure naming the signal (or, when the child's watchdog stopped
+//! it, `--cell-timeout`, as a time_limit failure), and is started again; a child that fails
+//! otherwise (an error, SIGINT, SIGTERM) stops the run with its log's last lines.
 
 use std::fs::{File, OpenOptions};
 use std::path::{Path, PathBuf};
@@ -209,10 +210,12 @@ pub fn run(args: &BenchArgs, jobs: usize) -> Result<(), String> {
             let blame = signal_of(&status).filter(|&s| signal_name(s).1);
             match (blame, marker) {
                 (Some(sig), Some(mut m)) if job.restarts < job.restart_limit => {
+                    // The watchdog (--cell-timeout) writes its own cause before it aborts.
                     let mut cause = format!("killed by signal {sig} ({})", signal_name(sig).0);
                     if let Some(line) = allocation_failure(&job.dir, job.log_start) {
                         cause += &format!(" after \"{line}\"");
                     }
+                    let cause = m.cause.clone().unwrap_or(cause);
                     bar.suspend(|| {
                         eprintln!(
                             "shard {} was {cause} while solving {} with {} at {}: that cell is \
@@ -220,8 +223,10 @@ pub fn run(args: &BenchArgs, jobs: usize) -> Result<(), String> {
                             job.spec, m.problem, m.solver, m.profile
                         )
                     });
-                    m.cause = Some(cause);
-                    inflight::write(&job.dir, &m)?;
+                    if m.cause.is_none() {
+                        m.cause = Some(cause.clone());
+                        inflight::write(&job.dir, &m)?;
+                    }
                     job.restarts += 1;
                     job.log_start = log_len(&job.dir);
                     job.child = Some(spawn(args, job, false)?);

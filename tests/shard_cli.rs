@@ -468,3 +468,90 @@ fn the_slurm_scripts_run_a_shard_per_array_task_and_merge() {
     assert!(String::from_utf8_lossy(&o.stderr).contains("the array must be 1-N"));
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn a_cell_past_its_cell_timeout_is_stopped_and_recorded_as_a_time_limit_failure() {
+    let dir = tmp("timeout");
+    // CONT-100 takes longer than 0.2 s to set up and solve with dr-ipm (0.6 s in a release
+    // build, 18 s in a debug one); HS21 a millisecond.
+    let run = |extra: &[&str], out: &Path| {
+        bin()
+            .args([
+                "bench",
+                "--set",
+                "maros-meszaros",
+                "--problems",
+                "HS21,CONT-100",
+                "--solvers",
+                "dr-ipm",
+                "--tol",
+                "mid",
+                "--time-limit",
+                "30",
+                "--cell-timeout",
+                "0.2",
+            ])
+            .args(extra)
+            .arg("--out")
+            .arg(out)
+            .output()
+            .unwrap()
+    };
+    let check = |out: &Path| {
+        let (header, rows) = records(&out.join("results.csv"));
+        let col = |n: &str| header.iter().position(|h| h == n).unwrap();
+        assert_eq!(rows.len(), 2);
+        let cont = rows
+            .iter()
+            .find(|r| &r[col("problem")] == "CONT-100")
+            .unwrap();
+        assert_eq!(&cont[col("status")], "time_limit");
+        assert_eq!(&cont[col("success")], "false");
+        assert!(
+            cont[col("message")].contains("by --cell-timeout 0.2"),
+            "{cont:?}"
+        );
+        let t: f64 = cont[col("runtime_s")].parse().unwrap();
+        assert!(t >= 0.2, "{t}");
+        let hs21 = rows.iter().find(|r| &r[col("problem")] == "HS21").unwrap();
+        assert_eq!(&hs21[col("success")], "true");
+    };
+    // Unsharded: the process stops at the cell; run again, it records the cell and goes on.
+    let plain = dir.join("plain");
+    let first = run(&[], &plain);
+    assert!(!first.status.success());
+    let err = String::from_utf8_lossy(&first.stderr);
+    assert!(err.contains("still running after"), "{err}");
+    ok(run(&[], &plain));
+    check(&plain);
+    // With --jobs the parent restarts the shard at once.
+    let jobs = dir.join("jobs");
+    let log = ok(run(&["--jobs", "1"], &jobs));
+    assert!(log.contains("by --cell-timeout 0.2"), "{log}");
+    check(&jobs);
+    // The timeout is part of the matrix: its shard folder is not resumed without it.
+    fails(
+        bin()
+            .args([
+                "bench",
+                "--set",
+                "maros-meszaros",
+                "--problems",
+                "HS21,CONT-100",
+                "--solvers",
+                "dr-ipm",
+                "--tol",
+                "mid",
+                "--time-limit",
+                "30",
+                "--shard",
+                "1/1",
+                "--out",
+            ])
+            .arg(jobs.join("shards/1-of-1"))
+            .output()
+            .unwrap(),
+        "--cell-timeout differs",
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}
