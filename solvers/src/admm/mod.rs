@@ -219,14 +219,32 @@ impl Solver for AdmmSolver {
     }
 }
 
-/// Loads the starting iterate: the warm start in scaled units, or zero.
-fn start_point(state: &mut State, warm: Option<&WarmStart>) {
+/// Loads the starting iterate: the warm start in scaled units, or zero (with
+/// `multiplier_start`: z = Π(0) and, on each bound row at a side, the multiplier that cancels
+/// its variable's cost gradient q̃ⱼ there when its sign allows).
+fn start_point(state: &mut State, warm: Option<&WarmStart>, multiplier_start: bool) {
     let State { data, it, .. } = state;
     let s = data.scaling();
     it.x.iter_mut().for_each(|v| *v = 0.0);
     it.y.iter_mut().for_each(|v| *v = 0.0);
     it.z.iter_mut().for_each(|v| *v = 0.0);
     let Some(w) = warm else {
+        if multiplier_start {
+            // z = Π(C·0); bound rows at a side: the multiplier that cancels the gradient.
+            for i in 0..data.m {
+                it.z[i] = 0.0f64.max(data.l[i]).min(data.u[i]);
+            }
+            for i in 0..data.m {
+                if let crate::layout::Source::Bound(j) = data.rows[i].source {
+                    let g = data.q()[j];
+                    if it.z[i] <= data.l[i] && g > 0.0 {
+                        it.y[i] = -g;
+                    } else if it.z[i] >= data.u[i] && g < 0.0 {
+                        it.y[i] = -g;
+                    }
+                }
+            }
+        }
         return;
     };
     if let Some(x) = w.x.as_ref().filter(|x| x.len() == data.n) {
@@ -282,7 +300,7 @@ fn run(state: &mut State, opts: &AdmmSettings, common: &Settings, warm: Option<&
     let max_iter = common.max_iterations.unwrap_or(opts.default_max_iterations);
     state.out.message = None;
     state.kkt.factorizations = 0;
-    start_point(state, warm);
+    start_point(state, warm, opts.multiplier_start);
     let State {
         qp,
         data,

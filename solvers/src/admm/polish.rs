@@ -34,7 +34,8 @@ pub(crate) struct Polished {
 }
 
 /// Guesses the active set of `it` into `side`: per row 0 (inactive), −1 (lower side
-/// active), +1 (upper) or 2 (equality).
+/// active), +1 (upper) or 2 (equality). Since every ADMM step leaves y = ρ(w − Π(w)) with
+/// z = Π(w), OSQP's rule is the same as "z at a side, with a multiplier of that side's sign".
 pub(crate) fn guess(data: &AdmmData, it: &Iterate, side: &mut [i8]) {
     for i in 0..data.m {
         side[i] = if data.is_equality(i) {

@@ -39,6 +39,11 @@ pub struct AdmmSettings {
     /// that hold at a side are treated like the equality rows, which get `rho_eq_scale`.
     /// 1 turns it off.
     pub rho_active_scale: f64,
+    /// Cold start with z = Π(0) and bound multipliers that cancel the cost gradient at the
+    /// bounds (instead of zero): on the thesis form the slack bounds' multipliers start at
+    /// −γ instead of growing to it (wbc-qp median iterations 150 → 110), but plan-qp loses an
+    /// instance at mid and low, so it is off by default.
+    pub multiplier_start: bool,
     /// Iterations between two ρ adaptations.
     pub adaptive_rho_interval: u32,
     /// ρ is changed (and the KKT matrix refactorised) only when the new value differs by more
@@ -90,6 +95,7 @@ impl Default for AdmmSettings {
             adaptive_rho: true,
             adaptive_rho_groups: true,
             rho_active_scale: 1e3,
+            multiplier_start: false,
             adaptive_rho_interval: 25,
             adaptive_rho_tolerance: 5.0,
             check_interval: 5,
