@@ -237,9 +237,9 @@ fn start_point(state: &mut State, warm: Option<&WarmStart>, multiplier_start: bo
             for i in 0..data.m {
                 if let crate::layout::Source::Bound(j) = data.rows[i].source {
                     let g = data.q()[j];
-                    if it.z[i] <= data.l[i] && g > 0.0 {
-                        it.y[i] = -g;
-                    } else if it.z[i] >= data.u[i] && g < 0.0 {
+                    let at_lower = it.z[i] <= data.l[i] && g > 0.0;
+                    let at_upper = it.z[i] >= data.u[i] && g < 0.0;
+                    if at_lower || at_upper {
                         it.y[i] = -g;
                     }
                 }
