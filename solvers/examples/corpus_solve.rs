@@ -108,13 +108,24 @@ fn main() {
                 let mut best = Duration::MAX;
                 let (mut best_setup, mut best_solve) = (Duration::MAX, Duration::MAX);
                 let mut last = None;
+                let mut failed = None;
                 for _ in 0..repeat {
                     let mut r = Runner::new(make(s), settings.clone());
-                    let sol = r.solve(&qp, None).expect("setup");
+                    let sol = match r.solve(&qp, None) {
+                        Ok(sol) => sol,
+                        Err(e) => {
+                            failed = Some(e);
+                            break;
+                        }
+                    };
                     best = best.min(sol.setup_time + sol.solve_time);
                     best_setup = best_setup.min(sol.setup_time);
                     best_solve = best_solve.min(sol.solve_time);
                     last = Some(sol);
+                }
+                if let Some(e) = failed {
+                    println!("{name:40} {s:16} setup_error      ok false {e}");
+                    continue;
                 }
                 let sol = last.expect("one run");
                 println!(

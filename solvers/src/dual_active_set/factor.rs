@@ -65,6 +65,9 @@ pub(crate) struct Factor {
 
 const NONE: usize = usize::MAX;
 
+/// Relative size below which a Cholesky pivot is taken as zero (see [`Factor::reset`]).
+const PIVOT_FLOOR: f64 = 1e-12;
+
 /// Block size of the Householder factors.
 const BLOCK: usize = 16;
 
@@ -165,10 +168,14 @@ impl Factor {
                 .iter_mut()
                 .for_each(|v| *v = 0.0);
         }
+        // A pivot below this fraction of the largest diagonal entry counts as zero: P is then
+        // singular to working precision, and the caller regularises it.
+        let hmax = free.iter().fold(0.0f64, |m, &v| m.max(h(v, v).abs()));
+        let floor = PIVOT_FLOOR * hmax;
         if diagonal {
             for c in 0..nf {
                 let d = h(free[c], free[c]);
-                if !positive(d) {
+                if !positive(d) || d <= floor {
                     return Err(FactorError::NotPositiveDefinite);
                 }
                 let s = d.sqrt();
@@ -195,7 +202,12 @@ impl Factor {
         )
         .is_ok();
         let _ = stride;
-        if !ok || (0..nf).any(|c| !positive(self.l[c * cap + c])) {
+        if !ok
+            || (0..nf).any(|c| {
+                let l = self.l[c * cap + c];
+                !positive(l) || l * l <= floor
+            })
+        {
             return Err(FactorError::NotPositiveDefinite);
         }
         // J = L⁻ᵀ: L⁻¹ (lower) into J's block, then transposed in place.

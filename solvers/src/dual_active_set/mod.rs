@@ -780,7 +780,19 @@ fn run(
         }
         End::Infeasible(c, sigma) => {
             certificate(state, c, sigma);
-            finish(state, Status::PrimalInfeasible, iterations, None)
+            if certified(state) {
+                finish(state, Status::PrimalInfeasible, iterations, None)
+            } else {
+                // A violated constraint dependent on the working set with nothing left to
+                // drop, whose Farkas vector does not hold up on the original problem: rounding,
+                // not infeasibility (seen at 1e-9 on Maros–Meszaros problems).
+                finish(
+                    state,
+                    Status::NumericalError,
+                    iterations,
+                    Some("a violated constraint could not enter, but no certificate of infeasibility holds"),
+                )
+            }
         }
         End::Limit(status) => {
             write_point(state, &test);
@@ -1413,6 +1425,44 @@ fn certificate(state: &mut State, p: Con, sigma: f64) {
             *v /= norm;
         }
     }
+}
+
+/// Whether the (normalised) multipliers in `state.out` certify primal infeasibility on the
+/// original problem: Aᵀy + Gᵀz + z_box ≈ 0 with bᵀy + hᵀz + lbᵀz_box⁻ + ubᵀz_box⁺ < 0, both
+/// at 1e-6 (the certificate's largest entry is 1).
+fn certified(state: &State) -> bool {
+    let qp = &state.qp;
+    let out = &state.out;
+    let n = qp.n();
+    let mut r = out.z_box.clone();
+    qp.a().tmul_add(1.0, &out.y, &mut r);
+    qp.g().tmul_add(1.0, &out.z, &mut r);
+    let res = r.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let mut v: f64 = qp.b().iter().zip(&out.y).map(|(b, y)| b * y).sum();
+    for (&h, &z) in qp.h().iter().zip(&out.z) {
+        if z != 0.0 {
+            if !h.is_finite() {
+                return false;
+            }
+            v += h * z;
+        }
+    }
+    for i in 0..n {
+        let zb = out.z_box[i];
+        if zb < 0.0 {
+            if !qp.lb()[i].is_finite() {
+                return false;
+            }
+            v += qp.lb()[i] * zb;
+        } else if zb > 0.0 {
+            if !qp.ub()[i].is_finite() {
+                return false;
+            }
+            v += qp.ub()[i] * zb;
+        }
+    }
+    let negative_z = out.z.iter().any(|&z| z < -1e-12);
+    res <= 1e-6 && v < -1e-6 && !negative_z
 }
 
 fn finish(state: &mut State, status: Status, iterations: u32, message: Option<&str>) {

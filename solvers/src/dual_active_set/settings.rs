@@ -47,7 +47,7 @@ impl Default for DualActiveSetSettings {
             regularization: 1e-9,
             max_proximal_iterations: 100,
             dependence_tol: 1e-11,
-            refinement_steps: 2,
+            refinement_steps: 4,
             hot_start: true,
         }
     }
