@@ -11,7 +11,7 @@ use indicatif::{ProgressBar, ProgressStyle};
 use problems::corpus::{self, Instance, Problem};
 use solvers::hqp::HqpCascade;
 use solvers::maros::{self, Subset};
-use solvers::{solver_by_name, ToleranceProfile, SOLVER_NAMES};
+use solvers::{ToleranceProfile, SOLVER_NAMES};
 
 use crate::bench_inflight::{self as inflight, InFlight};
 use crate::bench_matrix::{finish, CellKey, Csv, MatrixInfo};
@@ -299,7 +299,8 @@ pub fn prepare(args: &BenchArgs) -> Result<Plan, String> {
         return Err("no solver given".into());
     }
     for (k, s) in solvers.iter().enumerate() {
-        solver_by_name(s).map_err(|e| format!("{e} (known: {})", SOLVER_NAMES.join(", ")))?;
+        solvers::check_solver_name(s)
+            .map_err(|e| format!("{e} (known: {})", SOLVER_NAMES.join(", ")))?;
         if solvers[..k].contains(s) {
             return Err(format!("solver {s} is given twice in --solvers"));
         }

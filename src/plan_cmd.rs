@@ -348,7 +348,7 @@ pub fn run(args: PlanArgs) -> Result<(), String> {
         }
     }
     for s in &solvers {
-        solvers::solver_by_name(s).map_err(|e| e.to_string())?;
+        solvers::check_solver_name(s).map_err(|e| e.to_string())?;
     }
     parse_profile(&args.tol)?;
     if !(args.tolerance > 0.0 && args.relaxation > 0.0 && args.relaxation <= 1.0) {

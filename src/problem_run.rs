@@ -107,6 +107,9 @@ pub fn run_item(
 ) -> Result<Outcome, String> {
     match &item.problem {
         Problem::Qp(qp) => {
+            if solvers::HQP_SOLVER_NAMES.contains(&solver) {
+                return Err(format!("{solver} solves HQPs: {} is a QP", item.name));
+            }
             let s = Runner::new(solver_by_name(solver).map_err(|e| e.to_string())?, settings)
                 .solve(qp, None)
                 .unwrap_or_else(|e| Solution::setup_error(&e));

@@ -4,7 +4,7 @@ use std::path::PathBuf;
 use std::time::Duration;
 
 use serde_json::json;
-use solvers::{solver_by_name, Settings, ToleranceProfile};
+use solvers::{Settings, ToleranceProfile};
 
 use crate::problem_run::{load_item, run_item, Item, Outcome};
 
@@ -115,7 +115,7 @@ pub fn outcome_json(
 /// Runs `hqpbench solve`.
 pub fn run(args: SolveArgs) -> Result<(), String> {
     let profile = parse_profile(&args.tol)?;
-    solver_by_name(&args.solver).map_err(|e| e.to_string())?;
+    solvers::check_solver_name(&args.solver).map_err(|e| e.to_string())?;
     let mut settings = Settings::for_profile(profile);
     settings.verbose = args.verbose;
     if let Some(t) = args.time_limit {

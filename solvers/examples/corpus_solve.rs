@@ -158,9 +158,19 @@ fn main() {
                         c.solve(&hqp)
                     } else {
                         let name = s.clone();
-                        HqpCascade::with_factory(s, Box::new(move || make(&name)), settings.clone())
+                        if solvers::HQP_SOLVER_NAMES.contains(&s.as_str()) {
+                            HqpCascade::new(s, settings.clone())
+                                .expect("a method")
+                                .solve(&hqp)
+                        } else {
+                            HqpCascade::with_factory(
+                                s,
+                                Box::new(move || make(&name)),
+                                settings.clone(),
+                            )
                             .with_level_warm_starts(std::env::var("LEVEL_WARM").is_ok())
                             .solve(&hqp)
+                        }
                     };
                     best = best.min(sol.solver_time);
                     last = Some(sol);

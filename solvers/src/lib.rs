@@ -69,6 +69,18 @@ pub const SOLVER_NAMES: &[&str] = &[
 /// better of the two active-set methods on the suite's problems, the dual one.
 pub const SOLVER_ALIASES: &[(&str, &str)] = &[("active-set", "active-set-dual")];
 
+/// Names of the HQP methods that are not a cascade of QPs ([`hqp::HqpCascade::new`] takes them
+/// beside the QP solvers of [`SOLVER_NAMES`]).
+pub const HQP_SOLVER_NAMES: &[&str] = &[hqp::NULLSPACE_HQP];
+
+/// Checks that `name` is a QP solver, an alias of one, or an HQP method.
+pub fn check_solver_name(name: &str) -> Result<(), SolverError> {
+    if HQP_SOLVER_NAMES.contains(&name) {
+        return Ok(());
+    }
+    solver_by_name(name).map(|_| ())
+}
+
 /// A solver with its default settings, by name.
 pub fn solver_by_name(name: &str) -> Result<Box<dyn Solver>, SolverError> {
     match name {

@@ -117,6 +117,11 @@ impl Factor {
         }
     }
 
+    /// Most constraints [`Factor::add_block`] takes at once.
+    pub fn capacity_rows(&self) -> usize {
+        self.perm.len() / 2 - 1
+    }
+
     /// Number of free variables.
     pub fn nf(&self) -> usize {
         self.free.len()

@@ -39,6 +39,8 @@
 mod factor;
 mod settings;
 
+pub(crate) use factor::Factor;
+
 pub use settings::DualActiveSetSettings;
 
 use std::time::Instant;
@@ -50,8 +52,6 @@ use crate::{
     ActiveConstraint, CscMatrix, MetricsWork, Qp, Settings, Solver, SolverError, SolverOutput,
     Status, WarmStart,
 };
-
-use factor::Factor;
 
 /// A constraint of the scaled problem, written nᵀx ≥ b (or = b).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

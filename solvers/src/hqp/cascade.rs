@@ -11,7 +11,7 @@ use crate::{
     SolverError, Status, WarmStart,
 };
 
-use super::{Hqp, HqpLevel};
+use super::{Hqp, HqpLevel, NullspaceHqp, NULLSPACE_HQP};
 
 /// What happened at one level.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -120,6 +120,8 @@ pub struct HqpCascade {
     /// [`HqpCascade::with_level_warm_starts`]), and its buffer.
     level_warm: bool,
     warm: WarmStart,
+    /// The native hierarchical method, when the cascade was made for [`NULLSPACE_HQP`].
+    native: Option<NullspaceHqp>,
 }
 
 /// What the cascade keeps of one level between solves.
@@ -145,6 +147,16 @@ pub struct Fallback {
 impl HqpCascade {
     /// A cascade over the solver called `solver` (see [`crate::SOLVER_NAMES`]).
     pub fn new(solver: &str, settings: Settings) -> Result<Self, SolverError> {
+        if solver == NULLSPACE_HQP {
+            // Not a cascade of QPs: the levels are solved by the nested null-space method.
+            let mut c = Self::with_factory(
+                solver,
+                Box::new(|| solver_by_name("active-set-dual").expect("registered")),
+                settings.clone(),
+            );
+            c.native = Some(NullspaceHqp::new(settings));
+            return Ok(c);
+        }
         solver_by_name(solver)?;
         let owned = solver.to_string();
         Ok(Self::with_factory(
@@ -173,6 +185,7 @@ impl HqpCascade {
             spare: Vec::new(),
             level_warm: false,
             warm: WarmStart::default(),
+            native: None,
         }
     }
 
@@ -212,6 +225,7 @@ impl HqpCascade {
     /// interior points diverge; with it each level's violation is biased by O(ε).
     pub fn with_regularization(mut self, epsilon: f64) -> Self {
         self.regularization = epsilon.max(0.0);
+        self.native = self.native.take().map(|m| m.with_regularization(epsilon));
         self
     }
 
@@ -281,6 +295,10 @@ impl HqpCascade {
     /// Solves `hqp` level by level into `out`, reusing its buffers and the kept level QPs
     /// (see [`HqpCascade`]).
     pub fn solve_into(&mut self, hqp: &Hqp, out: &mut HqpSolution) {
+        if let Some(native) = self.native.as_mut() {
+            native.solve_into(hqp, out);
+            return;
+        }
         let start = Instant::now();
         let n = hqp.n();
         out.x.clear();

@@ -1,9 +1,12 @@
 //! Hierarchical QPs: an ordered list of levels of soft tasks, solved lexicographically by a
-//! cascade of QPs over any [`crate::Solver`] ((4.21); DESIGN.md "Solver interface"), or as one
-//! weighted QP (the chapter 3 alternative), and checked against a tight reference cascade.
+//! cascade of QPs over any [`crate::Solver`] ((4.21); DESIGN.md "Solver interface"), by the
+//! nested null-space method `hqp-ns` ([`NullspaceHqp`], also reachable through
+//! [`HqpCascade::new`]), or as one weighted QP (the chapter 3 alternative), and checked against
+//! a tight reference cascade.
 
 mod cascade;
 mod lexicographic;
+mod nullspace;
 mod problem;
 mod weighted;
 
@@ -14,5 +17,6 @@ pub use cascade::{
 pub use lexicographic::{
     check_lexicographic, judge_hqp, lexicographic_tolerance, HqpVerdict, LexicographicReport,
 };
+pub use nullspace::{NullspaceHqp, NULLSPACE_HQP};
 pub use problem::{Hqp, HqpError, HqpLevel};
 pub use weighted::weighted_qp;

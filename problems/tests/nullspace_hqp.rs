@@ -1,0 +1,83 @@
+//! The nested null-space HQP method (`hqp-ns`) on every singular class of the hierarchical
+//! families: lexicographically optimal against the reference cascade at the mid profile
+//! (where the reference itself solves), also when it is solved again from its own hot start,
+//! and reachable by name through the cascade constructor.
+
+use problems::corpus::{Family, Problem};
+use problems::singular::{generate, GenerateOptions};
+use solvers::hqp::{check_lexicographic, HqpCascade, NullspaceHqp, NULLSPACE_HQP};
+use solvers::{check_solver_name, Settings, Status, ToleranceProfile};
+
+fn instances(family: Family, seed: u64) -> Vec<problems::corpus::Instance> {
+    generate(&GenerateOptions {
+        family,
+        classes: Vec::new(),
+        count: 1,
+        seed,
+    })
+    .unwrap()
+}
+
+#[test]
+fn every_hierarchical_class_is_lexicographically_optimal() {
+    let mid = Settings::for_profile(ToleranceProfile::Mid);
+    let mut judged = 0;
+    for family in [Family::WbcHqp, Family::PlanHqp] {
+        for inst in instances(family, 11) {
+            let Problem::Hqp(hqp) = &inst.problem else {
+                panic!("{} is an HQP", family.name())
+            };
+            let reference = HqpCascade::reference().solve(hqp);
+            if reference.status != Status::Solved {
+                continue;
+            }
+            judged += 1;
+            let mut method = NullspaceHqp::new(mid.clone());
+            let mut sol = solvers::hqp::HqpSolution::empty();
+            method.solve_into(hqp, &mut sol);
+            assert_eq!(sol.status, Status::Solved, "{}: {:?}", inst.id, sol.levels);
+            assert_eq!(sol.levels.len(), hqp.levels().len());
+            let lex = check_lexicographic(hqp, &sol.x, &reference.x, 10.0 * 1e-6);
+            assert!(lex.is_optimal(), "{}: {lex:?}", inst.id);
+            // Again, every level hot from its own last active set: the same point, and no more
+            // iterations than cold.
+            let cold: u32 = sol.levels.iter().map(|l| l.iterations).sum();
+            let first = sol.x.clone();
+            method.solve_into(hqp, &mut sol);
+            assert_eq!(sol.status, Status::Solved, "{}: hot", inst.id);
+            let hot: u32 = sol.levels.iter().map(|l| l.iterations).sum();
+            assert!(hot <= cold, "{}: hot {hot} > cold {cold}", inst.id);
+            let lex = check_lexicographic(hqp, &sol.x, &reference.x, 10.0 * 1e-6);
+            assert!(lex.is_optimal(), "{}: hot {lex:?}", inst.id);
+            let moved = sol
+                .x
+                .iter()
+                .zip(&first)
+                .fold(0.0f64, |a, (p, q)| a.max((p - q).abs()));
+            assert!(
+                moved <= 1e-8,
+                "{}: the hot start moved x by {moved}",
+                inst.id
+            );
+        }
+    }
+    assert!(judged >= 8, "only {judged} instances could be judged");
+}
+
+#[test]
+fn the_cascade_constructor_and_the_name_check_know_the_method() {
+    assert!(check_solver_name(NULLSPACE_HQP).is_ok());
+    assert!(check_solver_name("no-such-method").is_err());
+    let mid = Settings::for_profile(ToleranceProfile::Mid);
+    let inst = instances(Family::WbcHqp, 3).remove(0);
+    let Problem::Hqp(hqp) = &inst.problem else {
+        panic!("wbc-hqp is an HQP")
+    };
+    let by_name = HqpCascade::new(NULLSPACE_HQP, mid.clone())
+        .unwrap()
+        .solve(hqp);
+    let mut direct = solvers::hqp::HqpSolution::empty();
+    NullspaceHqp::new(mid).solve_into(hqp, &mut direct);
+    assert_eq!(by_name.status, Status::Solved);
+    assert_eq!(by_name.x, direct.x);
+}

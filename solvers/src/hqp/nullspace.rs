@@ -1,0 +1,749 @@
+//! `hqp-ns`: a lexicographic HQP method — the levels solved one after the other in nested
+//! null spaces, each by the Goldfarb–Idnani dual active-set method in the level's null-space
+//! coordinates.
+//!
+//! The classical way to solve a hierarchy of least-squares tasks (Siciliano & Slotine 1991;
+//! Kanoun, Lamiraux & Wieber 2011 with inequalities; Escande, Mansard & Wieber, IJRR 2014, whose
+//! HQP shares one complete orthogonal decomposition across all levels): once the equality tasks
+//! of levels 0…k−1 are optimised, the points that keep them optimal are x = x̄ + Z w, Z an
+//! orthonormal basis of the null space of those tasks' rows. Level k is then the small dense QP
+//!
+//! ```text
+//! minimise ½‖A_k(x̄ + Zw) − b_k‖² + ½‖v‖² + ε/2 ‖x̄ + Zw‖²
+//! subject to G_k(x̄ + Zw) − v ≤ h_k,   G_j(x̄ + Zw) ≤ max(h_j, G_j x̄)  (j < k),
+//!            G_hard(x̄ + Zw) ≤ h_hard,  lb ≤ x̄ + Zw ≤ ub
+//! ```
+//!
+//! in (w, v): exactly the cascade's level QP (4.21) with the slacks u of the equality tasks
+//! eliminated and the held equalities A_j x = A_j x̄ satisfied by construction rather than
+//! carried as rows. After it, x̄ ← x̄ + Z w* and Z ← Z N with N an orthonormal basis of the null
+//! space of A_k Z — a pivoted QR of (A_k Z)ᵀ, rank decided at [`NullspaceHqp::rank_tol`] of its
+//! largest pivot — so a level's factorisation work is on its own rows only: the held equalities
+//! of the levels above cost nothing at level k, and the null space shrinks level after level.
+//!
+//! Each level QP is solved by the dual active-set method ([`super::super::dual_active_set`]'s
+//! factorisation, dense here): Cholesky of the reduced Hessian ZᵀA_kᵀA_kZ + εI (the Tikhonov
+//! term ε, [`NullspaceHqp::with_regularization`], the same as the cascade's, keeps singular
+//! levels strictly convex; when its Cholesky fails anyway ε is raised tenfold, and the level's
+//! message says so), then the violated inequalities added one at a time. A sequence of HQPs of
+//! one structure (a controller's ticks) starts each level hot from the constraints that were
+//! active at that level the last time.
+//!
+//! It is judged as the cascade is: per level, the violation against the reference cascade,
+//! and lexicographic optimality within the profile's tolerance.
+
+use std::time::{Duration, Instant};
+
+use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
+use faer::linalg::householder::{
+    apply_block_householder_sequence_on_the_right_in_place_scratch,
+    apply_block_householder_sequence_on_the_right_in_place_with_conj,
+};
+use faer::linalg::qr::col_pivoting::factor::{
+    qr_in_place as col_piv_qr_in_place, qr_in_place_scratch as col_piv_qr_in_place_scratch,
+    ColPivQrParams,
+};
+use faer::{Conj, MatMut, MatRef, Par, Spec};
+
+use super::cascade::{HqpLevelResult, HqpSolution};
+use super::Hqp;
+use crate::dual_active_set::Factor;
+use crate::{Metrics, Settings, Status};
+
+/// The name of the method for [`super::HqpCascade::new`] and the command line.
+pub const NULLSPACE_HQP: &str = "hqp-ns";
+
+/// Householder block size of the null-space QR.
+const BLOCK: usize = 8;
+
+/// The nested null-space method (see the module doc).
+pub struct NullspaceHqp {
+    settings: Settings,
+    regularization: f64,
+    rank_tol: f64,
+    /// Per level: the rows active at its last solve (hot start), and how many rows it had.
+    hot: Vec<(Vec<usize>, usize)>,
+    gi: DenseGi,
+    // Buffers (resized as needed, reused).
+    z: Vec<f64>,
+    z_next: Vec<f64>,
+    xbar: Vec<f64>,
+    m: Vec<f64>,
+    t: Vec<f64>,
+    h: Vec<f64>,
+    c: Vec<f64>,
+    rows: Vec<f64>,
+    d: Vec<f64>,
+    tmp: Vec<f64>,
+    qr: Vec<f64>,
+    hh: Vec<f64>,
+    perm: Vec<usize>,
+    mem: MemBuffer,
+    mem_size: usize,
+}
+
+impl NullspaceHqp {
+    /// The method at `settings` (its eps_abs, default 1e-9, is the feasibility tolerance of the
+    /// level QPs), with the cascade's default Tikhonov term.
+    pub fn new(settings: Settings) -> Self {
+        Self {
+            settings,
+            regularization: super::DEFAULT_REGULARIZATION,
+            rank_tol: 1e-10,
+            hot: Vec::new(),
+            gi: DenseGi::new(),
+            z: Vec::new(),
+            z_next: Vec::new(),
+            xbar: Vec::new(),
+            m: Vec::new(),
+            t: Vec::new(),
+            h: Vec::new(),
+            c: Vec::new(),
+            rows: Vec::new(),
+            d: Vec::new(),
+            tmp: Vec::new(),
+            qr: Vec::new(),
+            hh: Vec::new(),
+            perm: Vec::new(),
+            mem: MemBuffer::new(StackReq::EMPTY),
+            mem_size: 0,
+        }
+    }
+
+    /// The Tikhonov term ε/2 ‖x‖² of every level (as the cascade's).
+    pub fn with_regularization(mut self, epsilon: f64) -> Self {
+        self.regularization = epsilon.max(0.0);
+        self
+    }
+
+    /// The relative pivot below which a task row counts as dependent on those before it
+    /// when the null space is updated.
+    pub fn rank_tol(&self) -> f64 {
+        self.rank_tol
+    }
+
+    /// Solves `hqp` into `out`.
+    pub fn solve_into(&mut self, hqp: &Hqp, out: &mut HqpSolution) {
+        let start = Instant::now();
+        let n = hqp.n();
+        let levels = hqp.levels();
+        out.x.clear();
+        out.x.resize(n, 0.0);
+        out.status = Status::Solved;
+        out.solver_time = Duration::ZERO;
+        out.levels.clear();
+        if self.hot.len() < levels.len() {
+            self.hot.resize_with(levels.len(), || (Vec::new(), 0));
+        }
+        let tol = self.settings.eps_abs.unwrap_or(1e-9).max(1e-14);
+        // Z = I, x̄ = 0.
+        let mut r = n;
+        self.z.clear();
+        self.z.resize(n * n, 0.0);
+        for i in 0..n {
+            self.z[i * n + i] = 1.0;
+        }
+        self.xbar.clear();
+        self.xbar.resize(n, 0.0);
+        for (k, level) in levels.iter().enumerate() {
+            let t0 = Instant::now();
+            let mk = level.n_eq();
+            // M = A_k Z (mk × r, column-major) and t = b_k − A_k x̄.
+            self.m.clear();
+            self.m.resize(mk * r, 0.0);
+            for c in 0..r {
+                let zc = &self.z[c * n..c * n + n];
+                let col = &mut self.m[c * mk..(c + 1) * mk];
+                level.a.mul_add(1.0, zc, col);
+            }
+            self.t.clear();
+            self.t.extend_from_slice(&level.b);
+            level.a.mul_add(-1.0, &self.xbar, &mut self.t);
+            // Rows: hard, bounds, held inequality levels, own inequality tasks (with slacks).
+            let own: Vec<usize> = (0..level.n_ineq())
+                .filter(|&i| level.h[i].is_finite())
+                .collect();
+            let nv = own.len();
+            let dim = r + nv;
+            self.build_rows(hqp, k, r, n, &own);
+            let nrows = self.d.len();
+            // H = MᵀM + εI on w, I on v; c = (−Mᵀt + ε Zᵀx̄, 0).
+            self.h.clear();
+            self.h.resize(dim * dim, 0.0);
+            for a in 0..r {
+                for b in a..r {
+                    let s: f64 = self.m[a * mk..(a + 1) * mk]
+                        .iter()
+                        .zip(&self.m[b * mk..(b + 1) * mk])
+                        .map(|(p, q)| p * q)
+                        .sum();
+                    self.h[b * dim + a] = s;
+                    self.h[a * dim + b] = s;
+                }
+                self.h[a * dim + a] += self.regularization;
+            }
+            for i in r..dim {
+                self.h[i * dim + i] = 1.0;
+            }
+            self.c.clear();
+            self.c.resize(dim, 0.0);
+            for a in 0..r {
+                let mt: f64 = self.m[a * mk..(a + 1) * mk]
+                    .iter()
+                    .zip(&self.t)
+                    .map(|(p, q)| p * q)
+                    .sum();
+                let zx: f64 = self.z[a * n..a * n + n]
+                    .iter()
+                    .zip(&self.xbar)
+                    .map(|(p, q)| p * q)
+                    .sum();
+                self.c[a] = -mt + self.regularization * zx;
+            }
+            let setup = t0.elapsed();
+            let t1 = Instant::now();
+            let (hot, hot_rows) = &mut self.hot[k];
+            let hot_set: &[usize] = if *hot_rows == nrows { hot } else { &[] };
+            let res = self.gi.solve(
+                dim, &self.h, &self.c, nrows, &self.rows, &self.d, hot_set, tol,
+            );
+            let solve = t1.elapsed();
+            out.solver_time += setup + solve;
+            let status = res.status;
+            let mut message = res.message.map(str::to_string);
+            if res.regularized > 0.0 {
+                message.get_or_insert_with(|| {
+                    format!(
+                        "the level's Hessian was regularised by {:.1e}",
+                        res.regularized
+                    )
+                });
+            }
+            if status == Status::Solved {
+                hot.clear();
+                hot.extend_from_slice(&self.gi.active);
+                *hot_rows = nrows;
+                // x̄ ← x̄ + Z w.
+                for c in 0..r {
+                    let w = self.gi.y[c];
+                    if w != 0.0 {
+                        for (x, zc) in self.xbar.iter_mut().zip(&self.z[c * n..c * n + n]) {
+                            *x += w * zc;
+                        }
+                    }
+                }
+            }
+            let (eq, ineq) = level.slack_norms_with(&self.xbar, &mut self.tmp);
+            out.levels.push(HqpLevelResult {
+                name: level.name.clone(),
+                status,
+                iterations: res.iterations,
+                setup_time: setup,
+                solve_time: solve,
+                eq_slack_norm: eq,
+                ineq_slack_norm: ineq,
+                violation: 0.5 * (eq * eq + ineq * ineq),
+                metrics: res.metrics,
+                n_variables: dim,
+                n_eq: 0,
+                n_ineq: nrows,
+                message,
+            });
+            if status != Status::Solved {
+                out.status = status;
+                break;
+            }
+            out.x.copy_from_slice(&self.xbar);
+            // The null space of the levels so far: Z ← Z N, N spanning null(A_k Z).
+            if mk > 0 && r > 0 {
+                r = self.shrink(n, r, mk);
+            }
+        }
+        out.wall_time = start.elapsed();
+    }
+
+    /// The rows of level k's QP in (w, v), as nᵀy ≤ d stored row-major in `rows` (dim each)
+    /// with `d`: the hard rows, the bounds, the held inequality levels, then the level's own
+    /// inequality tasks with their slacks. Each sparse block is projected column by column
+    /// (row i of G gets G_ij Z_j for every stored entry), so the cost is nnz × r.
+    fn build_rows(&mut self, hqp: &Hqp, k: usize, r: usize, n: usize, own: &[usize]) {
+        let dim = r + own.len();
+        self.rows.clear();
+        self.d.clear();
+        let z = &self.z;
+        let xbar = &self.xbar;
+        let rows = &mut self.rows;
+        let d = &mut self.d;
+        // The rows of `m` whose right-hand side `rhs(i)` is finite, appended (slack s for the
+        // own tasks).
+        let block = |m: &crate::CscMatrix,
+                     rhs: &dyn Fn(usize, f64) -> f64,
+                     slacked: bool,
+                     map: &mut Vec<usize>,
+                     rows: &mut Vec<f64>,
+                     d: &mut Vec<f64>| {
+            let base_row = d.len();
+            map.clear();
+            map.resize(m.nrows(), usize::MAX);
+            let mut gx = vec![0.0; m.nrows()];
+            m.mul_add(1.0, xbar, &mut gx);
+            let mut count = 0;
+            for i in 0..m.nrows() {
+                let h = rhs(i, gx[i]);
+                if h.is_finite() {
+                    map[i] = base_row + count;
+                    d.push(h - gx[i]);
+                    count += 1;
+                }
+            }
+            rows.resize((base_row + count) * dim, 0.0);
+            for j in 0..m.ncols() {
+                let zj = |c: usize| z[c * n + j];
+                for p in m.col_ptr()[j]..m.col_ptr()[j + 1] {
+                    let out = map[m.row_idx()[p]];
+                    if out == usize::MAX {
+                        continue;
+                    }
+                    let v = m.values()[p];
+                    let row = &mut rows[out * dim..out * dim + r];
+                    for (c, x) in row.iter_mut().enumerate() {
+                        *x += v * zj(c);
+                    }
+                }
+            }
+            if slacked {
+                for s in 0..count {
+                    rows[(base_row + s) * dim + r + s] = -1.0;
+                }
+            }
+        };
+        let mut map = Vec::new();
+        let hard_h = hqp.hard_h();
+        block(hqp.hard_g(), &|i, _| hard_h[i], false, &mut map, rows, d);
+        // Bounds: x_j ≤ ub_j and −x_j ≤ −lb_j.
+        for j in 0..n {
+            for (sign, bound) in [(1.0, hqp.ub()[j]), (-1.0, -hqp.lb()[j])] {
+                if bound.is_finite() {
+                    let base = rows.len();
+                    rows.resize(base + dim, 0.0);
+                    for c in 0..r {
+                        rows[base + c] = sign * z[c * n + j];
+                    }
+                    d.push(bound - sign * xbar[j]);
+                }
+            }
+        }
+        // Held inequality levels: G_j x ≤ max(h_j, G_j x̄).
+        for l in &hqp.levels()[..k] {
+            let held = |i: usize, gx: f64| {
+                if l.h[i].is_finite() {
+                    l.h[i].max(gx)
+                } else {
+                    f64::INFINITY
+                }
+            };
+            block(&l.g, &held, false, &mut map, rows, d);
+        }
+        // The level's own tasks, G_k x − v ≤ h_k (`own`: the rows with a finite h).
+        let level = &hqp.levels()[k];
+        debug_assert_eq!(own.len(), level.h.iter().filter(|h| h.is_finite()).count());
+        block(&level.g, &|i, _| level.h[i], true, &mut map, rows, d);
+    }
+
+    /// Z ← Z N with N an orthonormal basis of null(M), M = A_k Z (mk × r) in `self.m`; returns
+    /// the new r.
+    fn shrink(&mut self, n: usize, r: usize, mk: usize) -> usize {
+        // Mᵀ (r × mk, column-major) in `qr`.
+        self.qr.clear();
+        self.qr.resize(r * mk, 0.0);
+        for i in 0..mk {
+            for c in 0..r {
+                self.qr[i * r + c] = self.m[c * mk + i];
+            }
+        }
+        let size = r.min(mk);
+        self.hh.clear();
+        self.hh.resize(BLOCK * size.max(1), 0.0);
+        self.perm.clear();
+        self.perm.resize(2 * mk, 0);
+        let req = StackReq::any_of(&[
+            col_piv_qr_in_place_scratch::<usize, f64>(
+                r,
+                mk,
+                BLOCK,
+                Par::Seq,
+                Spec::<ColPivQrParams, f64>::default(),
+            ),
+            apply_block_householder_sequence_on_the_right_in_place_scratch::<f64>(r, BLOCK, n),
+        ]);
+        if self.mem_size < req.size_bytes() {
+            self.mem = MemBuffer::new(req);
+            self.mem_size = req.size_bytes();
+        }
+        let (perm, perm_inv) = self.perm.split_at_mut(mk);
+        col_piv_qr_in_place(
+            MatMut::from_column_major_slice_mut(&mut self.qr, r, mk),
+            MatMut::from_column_major_slice_with_stride_mut(
+                &mut self.hh,
+                BLOCK.min(size),
+                size,
+                BLOCK,
+            ),
+            perm,
+            perm_inv,
+            Par::Seq,
+            MemStack::new(&mut self.mem),
+            Spec::<ColPivQrParams, f64>::default(),
+        );
+        let r00 = self.qr[0].abs();
+        let mut rank = 0;
+        while rank < size {
+            let rii = self.qr[rank * r + rank].abs();
+            if rii.is_nan() || rii <= self.rank_tol * r00.max(1e-300) {
+                break;
+            }
+            rank += 1;
+        }
+        if rank == 0 {
+            return r;
+        }
+        // Z Q (n × r), then its last r − rank columns.
+        apply_block_householder_sequence_on_the_right_in_place_with_conj(
+            MatRef::from_column_major_slice(&self.qr, r, mk).subcols(0, rank),
+            MatRef::from_column_major_slice_with_stride(&self.hh, BLOCK.min(size), size, BLOCK)
+                .subcols(0, rank),
+            Conj::No,
+            MatMut::from_column_major_slice_mut(&mut self.z[..n * r], n, r),
+            Par::Seq,
+            MemStack::new(&mut self.mem),
+        );
+        let left = r - rank;
+        self.z_next.clear();
+        self.z_next.extend_from_slice(&self.z[rank * n..r * n]);
+        std::mem::swap(&mut self.z, &mut self.z_next);
+        left
+    }
+}
+
+/// What a dense GI solve gives.
+struct GiResult {
+    status: Status,
+    iterations: u32,
+    metrics: Metrics,
+    message: Option<&'static str>,
+    /// The regularisation added to the Hessian (0 when it factorised as given).
+    regularized: f64,
+}
+
+/// The Goldfarb–Idnani dual active-set method for a dense QP min ½yᵀHy + cᵀy s.t. C y ≤ d,
+/// on the factorisation of [`Factor`].
+struct DenseGi {
+    factor: Factor,
+    cap: usize,
+    y: Vec<f64>,
+    u: Vec<f64>,
+    /// Active rows, aligned with R's columns.
+    active: Vec<usize>,
+    in_active: Vec<bool>,
+    dvec: Vec<f64>,
+    z: Vec<f64>,
+    r: Vec<f64>,
+    s: Vec<f64>,
+    hreg: Vec<f64>,
+}
+
+impl DenseGi {
+    fn new() -> Self {
+        Self {
+            factor: Factor::new(0, 0),
+            cap: 0,
+            y: Vec::new(),
+            u: Vec::new(),
+            active: Vec::new(),
+            in_active: Vec::new(),
+            dvec: Vec::new(),
+            z: Vec::new(),
+            r: Vec::new(),
+            s: Vec::new(),
+            hreg: Vec::new(),
+        }
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn solve(
+        &mut self,
+        dim: usize,
+        h: &[f64],
+        c: &[f64],
+        m: usize,
+        rows: &[f64],
+        d: &[f64],
+        hot: &[usize],
+        tol: f64,
+    ) -> GiResult {
+        if dim > self.cap || self.factor.capacity_rows() < m {
+            self.cap = self.cap.max(dim).max(1);
+            self.factor = Factor::new(self.cap, m.max(self.cap));
+        }
+        self.y.clear();
+        self.y.resize(dim, 0.0);
+        self.dvec.clear();
+        self.dvec.resize(self.cap + 1, 0.0);
+        self.z.clear();
+        self.z.resize(self.cap + 1, 0.0);
+        self.r.clear();
+        self.r.resize(self.cap + 1, 0.0);
+        self.s.clear();
+        self.s.resize(m, 0.0);
+        self.in_active.clear();
+        self.in_active.resize(m, false);
+        self.active.clear();
+        self.u.clear();
+        // Cholesky of H (regularised tenfold from 1e-12 of its scale when it fails).
+        self.hreg.clear();
+        self.hreg.extend_from_slice(&h[..dim * dim]);
+        let scale = (0..dim).fold(1.0f64, |a, i| a.max(h[i * dim + i].abs()));
+        let free: Vec<usize> = (0..dim).collect();
+        let mut reg = 0.0;
+        let mut ok = false;
+        for _ in 0..6 {
+            let hr = &self.hreg;
+            let e = reg;
+            if self
+                .factor
+                .reset(&free, false, |i, j| {
+                    hr[j * dim + i] + if i == j { e } else { 0.0 }
+                })
+                .is_ok()
+            {
+                ok = true;
+                break;
+            }
+            reg = if reg == 0.0 {
+                1e-12 * scale
+            } else {
+                reg * 10.0
+            };
+        }
+        let fail = |status, message| GiResult {
+            status,
+            iterations: 0,
+            metrics: Metrics::NONE,
+            message: Some(message),
+            regularized: reg,
+        };
+        if !ok {
+            return fail(
+                Status::NumericalError,
+                "the level's Hessian did not factorise",
+            );
+        }
+        // y = −H⁻¹c = −J Jᵀ c.
+        self.unconstrained(dim, c);
+        let mut iterations = 0u32;
+        let max_iter = 50 * (dim + m) as u32 + 100;
+        let mut hot_next = 0;
+        loop {
+            // Entering row: the next hot one if still violated, else the most violated.
+            for i in 0..m {
+                let row = &rows[i * dim..(i + 1) * dim];
+                self.s[i] = d[i] - row.iter().zip(&self.y).map(|(a, b)| a * b).sum::<f64>();
+            }
+            let mut enter = None;
+            while hot_next < hot.len() && enter.is_none() {
+                let i = hot[hot_next];
+                hot_next += 1;
+                if i < m && !self.in_active[i] && self.s[i] < -tol {
+                    enter = Some(i);
+                }
+            }
+            if enter.is_none() {
+                let mut best = 0.0;
+                for i in 0..m {
+                    if self.in_active[i] || self.s[i] >= -tol {
+                        continue;
+                    }
+                    let norm = rows[i * dim..(i + 1) * dim]
+                        .iter()
+                        .map(|v| v * v)
+                        .sum::<f64>()
+                        .sqrt()
+                        .max(1e-300);
+                    let key = -self.s[i] / norm;
+                    if key > best {
+                        best = key;
+                        enter = Some(i);
+                    }
+                }
+            }
+            let Some(p) = enter else {
+                break;
+            };
+            iterations += 1;
+            if iterations > max_iter {
+                return fail(Status::MaxIterations, "the level's iteration limit");
+            }
+            // GI normal n = −C_p (C_p y ≤ d_p as nᵀy ≥ −d_p), slack nᵀy − b = s_p.
+            let mut up = 0.0;
+            loop {
+                let row = &rows[p * dim..(p + 1) * dim];
+                self.factor.jt_times(
+                    |f: &mut dyn FnMut(usize, f64)| {
+                        for (j, &v) in row.iter().enumerate() {
+                            if v != 0.0 {
+                                f(j, -v);
+                            }
+                        }
+                    },
+                    &mut self.dvec,
+                );
+                let nf = self.factor.nf();
+                let q = self.factor.q;
+                let dn = self.factor.inactive_norm(&self.dvec);
+                let full = self.dvec[..nf].iter().map(|v| v * v).sum::<f64>().sqrt();
+                if !(dn.is_finite() && full.is_finite()) {
+                    return fail(Status::NumericalError, "the factorisation is not finite");
+                }
+                let dependent = q >= nf || dn <= 1e-11 * full.max(1e-300);
+                if dependent {
+                    self.z[..nf].iter_mut().for_each(|v| *v = 0.0);
+                } else {
+                    self.factor.step_direction(&self.dvec, &mut self.z);
+                }
+                self.factor.dual_direction(&self.dvec, &mut self.r);
+                let rscale = self.r[..q]
+                    .iter()
+                    .fold(0.0f64, |a, v| a.max(v.abs()))
+                    .max(1e-300);
+                let mut t1 = f64::INFINITY;
+                let mut block = None;
+                for k in 0..q {
+                    if self.r[k] > 1e-12 * rscale {
+                        let t = self.u[k].max(0.0) / self.r[k];
+                        if t < t1 {
+                            t1 = t;
+                            block = Some(k);
+                        }
+                    }
+                }
+                let sp = self.slack(p, rows, d, dim);
+                let t2 = if dependent {
+                    f64::INFINITY
+                } else {
+                    -sp / (dn * dn)
+                };
+                if !t1.is_finite() && !t2.is_finite() {
+                    return GiResult {
+                        status: Status::PrimalInfeasible,
+                        iterations,
+                        metrics: Metrics::NONE,
+                        message: Some("the level's constraints cannot all hold"),
+                        regularized: reg,
+                    };
+                }
+                let t = t1.min(t2);
+                for j in 0..nf {
+                    self.y[j] += t * self.z[j];
+                }
+                for k in 0..q {
+                    self.u[k] -= t * self.r[k];
+                }
+                up += t;
+                if t2 <= t1 {
+                    self.factor.add(&mut self.dvec);
+                    self.active.push(p);
+                    self.u.push(up);
+                    self.in_active[p] = true;
+                    break;
+                }
+                let Some(k) = block else {
+                    return fail(
+                        Status::NumericalError,
+                        "the level's step length is not a number",
+                    );
+                };
+                self.factor.drop(k);
+                let gone = self.active.remove(k);
+                self.in_active[gone] = false;
+                self.u.remove(k);
+                iterations += 1;
+                if iterations > max_iter {
+                    return fail(Status::MaxIterations, "the level's iteration limit");
+                }
+            }
+        }
+        // Metrics of the level QP: the largest violation, the stationarity residual
+        // ‖H y + c + Σ u_i C_iᵀ‖ (H without the fallback regularisation), |uᵀs|.
+        let mut primal: f64 = 0.0;
+        for i in 0..m {
+            primal = primal.max(-self.slack(i, rows, d, dim));
+        }
+        let mut g: Vec<f64> = c[..dim].to_vec();
+        for a in 0..dim {
+            for b in 0..dim {
+                g[a] += h[b * dim + a] * self.y[b];
+            }
+        }
+        let mut gap = 0.0;
+        for (k, &i) in self.active.iter().enumerate() {
+            for (a, &v) in rows[i * dim..(i + 1) * dim].iter().enumerate() {
+                g[a] += self.u[k] * v;
+            }
+            gap += self.u[k] * self.slack(i, rows, d, dim);
+        }
+        let dual = g.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+        let objective = 0.5
+            * (0..dim)
+                .map(|a| {
+                    (0..dim)
+                        .map(|b| self.y[a] * h[b * dim + a] * self.y[b])
+                        .sum::<f64>()
+                })
+                .sum::<f64>()
+            + c[..dim]
+                .iter()
+                .zip(&self.y)
+                .map(|(p, q)| p * q)
+                .sum::<f64>();
+        GiResult {
+            status: Status::Solved,
+            iterations,
+            metrics: Metrics {
+                primal_residual: primal.max(0.0),
+                dual_residual: dual,
+                duality_gap: gap.abs(),
+                objective,
+            },
+            message: None,
+            regularized: reg,
+        }
+    }
+
+    /// d_i − C_i y (negative: violated).
+    fn slack(&self, i: usize, rows: &[f64], d: &[f64], dim: usize) -> f64 {
+        d[i] - rows[i * dim..(i + 1) * dim]
+            .iter()
+            .zip(&self.y)
+            .map(|(a, b)| a * b)
+            .sum::<f64>()
+    }
+
+    /// y = −J Jᵀ c (the unconstrained minimiser; J = L⁻ᵀ with an empty working set).
+    fn unconstrained(&mut self, dim: usize, c: &[f64]) {
+        let nf = self.factor.nf();
+        for col in 0..nf {
+            let mut s = 0.0;
+            for p in 0..nf {
+                s += self.factor.j_at(p, col) * c[p];
+            }
+            self.dvec[col] = s;
+        }
+        for p in 0..dim {
+            let mut s = 0.0;
+            for col in 0..nf {
+                s += self.factor.j_at(p, col) * self.dvec[col];
+            }
+            self.y[p] = -s;
+        }
+    }
+}
