@@ -199,6 +199,152 @@ impl ContactSet {
     }
 }
 
+/// The feet of a contact set whose contacts lie on the bodies `body_of_contact`: runs of
+/// consecutive contacts on one body, as (first, last) indices.
+pub fn foot_runs(body_of_contact: &[usize]) -> Vec<(usize, usize)> {
+    let mut feet: Vec<(usize, usize)> = Vec::new();
+    for (c, b) in body_of_contact.iter().enumerate() {
+        match feet.last_mut() {
+            Some((first, last)) if body_of_contact[*first] == *b && *last + 1 == c => *last = c,
+            _ => feet.push((c, c)),
+        }
+    }
+    feet
+}
+
+/// Centre-of-pressure constraints per foot, linear in the contact forces: the contacts of one
+/// body form a foot; along each tangent t of the foot's surface (its first contact's t₁, t₂),
+/// with the contacts' coordinates uᵢ = t·cᵢ (world positions cᵢ), the CoP
+/// Σ (nᵢ·λᵢ) uᵢ / Σ nᵢ·λᵢ stays in [min u + m, max u − m]:
+///
+/// ```text
+/// Σᵢ (uᵢ − max u + m) nᵢ·λᵢ ≤ 0,    Σᵢ (min u + m − uᵢ) nᵢ·λᵢ ≤ 0
+/// ```
+///
+/// four rows per foot (upper and lower bound along t₁, then along t₂), the margin m at most
+/// 0.45 of the foot's extent along t. Their coefficients depend on the contact positions, so
+/// they are refilled at every state ([`CopRows::fill`]); the pattern (which force components
+/// appear) is fixed by the normals.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CopRows {
+    margin: f64,
+    /// One term per (row, contact of the row's foot), in row order.
+    terms: Vec<CopTerm>,
+    rows: usize,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct CopTerm {
+    row: usize,
+    /// The foot's first and last contact (indices in the contact set).
+    first: usize,
+    last: usize,
+    contact: usize,
+    /// 0, 1: upper, lower bound along t₁; 2, 3: along t₂.
+    bound: usize,
+}
+
+impl CopRows {
+    /// The rows of the feet of `contacts`, whose contacts lie on the bodies
+    /// `body_of_contact` (a foot: a run of consecutive contacts on one body), with margin
+    /// `margin` (m).
+    pub fn new(
+        contacts: &ContactSet,
+        body_of_contact: &[usize],
+        margin: f64,
+    ) -> Result<Self, ProblemError> {
+        if !(margin.is_finite() && margin >= 0.0) {
+            return Err(ProblemError::invalid(format!(
+                "CoP margin {margin} must be finite and non-negative"
+            )));
+        }
+        if body_of_contact.len() != contacts.len() {
+            return Err(ProblemError::invalid(format!(
+                "{} bodies for {} contacts",
+                body_of_contact.len(),
+                contacts.len()
+            )));
+        }
+        let feet = foot_runs(body_of_contact);
+        let mut terms = Vec::new();
+        let mut row = 0;
+        for (first, last) in feet {
+            for bound in 0..4 {
+                for contact in first..=last {
+                    terms.push(CopTerm {
+                        row,
+                        first,
+                        last,
+                        contact,
+                        bound,
+                    });
+                }
+                row += 1;
+            }
+        }
+        Ok(Self {
+            margin,
+            terms,
+            rows: row,
+        })
+    }
+
+    /// Number of rows (four per foot).
+    pub fn rows(&self) -> usize {
+        self.rows
+    }
+
+    /// The structural entries, in the order [`CopRows::fill`] writes their values: (row,
+    /// contact, force component k, index in the values).
+    pub fn pattern<'a>(
+        &'a self,
+        contacts: &'a ContactSet,
+    ) -> impl Iterator<Item = (usize, usize, usize, usize)> + 'a {
+        self.terms.iter().enumerate().flat_map(move |(e, t)| {
+            let normal = contacts.contacts[t.contact].normal;
+            (0..3)
+                .filter(move |&k| normal[k] != 0.0)
+                .map(move |k| (t.row, t.contact, k, 3 * e + k))
+        })
+    }
+
+    /// Length of the values buffer of [`CopRows::fill`].
+    pub fn values_len(&self) -> usize {
+        3 * self.terms.len()
+    }
+
+    /// The coefficients at the contact positions `positions` (world, one per contact) into
+    /// `out` (indexed as [`CopRows::pattern`] says; the entries of zero normal components are
+    /// written too, as 0).
+    pub fn fill(&self, contacts: &ContactSet, positions: &[Vector3<f64>], out: &mut [f64]) {
+        for (e, term) in self.terms.iter().enumerate() {
+            let first = &contacts.contacts[term.first];
+            let tangent = if term.bound < 2 {
+                first.tangent1
+            } else {
+                first.tangent2
+            };
+            let u = |c: usize| tangent.dot(&positions[c]);
+            let (lo, hi) = (term.first..=term.last)
+                .map(u)
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
+                    (lo.min(v), hi.max(v))
+                });
+            let m = self.margin.min(0.45 * (hi - lo));
+            let ui = u(term.contact);
+            let coefficient = if term.bound % 2 == 0 {
+                ui - hi + m
+            } else {
+                lo + m - ui
+            };
+            let normal = contacts.contacts[term.contact].normal;
+            for k in 0..3 {
+                out[3 * e + k] = coefficient * normal[k];
+            }
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

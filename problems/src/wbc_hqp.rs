@@ -10,16 +10,17 @@
 //! 3. centroidal momentum (4.19): A_G q̈ = ḣ_des − Ȧ_G q̇, ḣ_des as (3.26) with table 4.3's gains;
 //! 4. posture (4.20): q̈_a = k_p (q_d − q_a) − k_v q̇_a.
 
-use dynamics::nalgebra::{DVector, Vector3};
-use dynamics::spatial::{quat_to_matrix, so3_log, Force};
+use dynamics::nalgebra::{DMatrix, DVector, Vector3};
+use dynamics::spatial::Force;
 use dynamics::{rnea, Data, Model};
 use serde::{Deserialize, Serialize};
 use solvers::hqp::{Hqp, HqpLevel};
 
 use crate::assembly::{Source, SourcedTriplets, TreeStructure, ValueMap};
-use crate::contacts::ContactSet;
+use crate::contacts::{foot_runs, ContactSet, CopRows};
 use crate::wbc_qp::{
-    check_floating, contact_bodies, posture_reference_into, BalanceReferences, BalanceTerms,
+    base_orientation_reference, check_floating, contact_bodies, posture_reference_into,
+    BalanceReferences, BalanceTerms,
 };
 use crate::{ProblemError, RobotState};
 
@@ -42,6 +43,58 @@ pub struct WbcHqpParams {
     /// pelvis back to upright (R = I) with critical damping.
     #[serde(default)]
     pub kp_base: f64,
+    /// Weight of the pelvis-orientation rows against the joint rows of the posture level
+    /// (`None`: 1, least squares with the joints; 10 holds the pelvis before the joint angles —
+    /// on feet split ±0.2 m the joint posture (4.20) cannot be met, and the unweighted
+    /// compromise tilts the pelvis).
+    #[serde(default)]
+    pub base_weight: Option<f64>,
+    /// How the centroidal angular momentum is regulated.
+    #[serde(default)]
+    pub angular_momentum: AngularMomentumTask,
+    /// Centre-of-pressure constraints per foot: the CoP of every foot (the contacts on one
+    /// body) kept this far (m) inside the extent of its contact points along each tangent of
+    /// its surface, as hard inequalities beside the friction pyramids (`None`, the default:
+    /// none, as in the thesis — four corner points with non-negative normal forces already
+    /// keep the CoP on the foot, with no margin).
+    #[serde(default)]
+    pub cop_margin: Option<f64>,
+    /// How the contact-acceleration level (4.18) is written.
+    #[serde(default)]
+    pub contact_task: ContactTask,
+}
+
+/// The rows of the contact-acceleration level (4.18).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ContactTask {
+    /// The thesis's: J q̈ = a_d − J̇q̇ for every contact point, 3 rows each — 12 rows of rank 6
+    /// for a rigid foot on four points, which every later level of the cascade holds as
+    /// equalities (redundant rows an interior point or a KKT factorisation has to cope with).
+    #[default]
+    Points,
+    /// Six rows per foot (the contacts on one body, at least three, not on a line), the same
+    /// condition for a rigid foot with full rank: with dᵢ = cᵢ − c̄ the contacts' offsets from
+    /// their centroid, the mean (1/k) Σᵢ eᵢ and the moment (1/Σ‖dᵢ‖²) Σᵢ dᵢ × eᵢ of the point
+    /// equations eᵢ = Jᵢ q̈ + J̇ᵢq̇ − a_d,i. For a rigid foot eᵢ = e₀ + α × dᵢ, so the two are
+    /// zero exactly when every eᵢ is (the moment is Σ dᵢ × (α × dᵢ), a positive definite map
+    /// of α for contacts not on a line).
+    Feet,
+}
+
+/// How the chapter 4 controller regulates the centroidal angular momentum k.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum AngularMomentumTask {
+    /// The thesis's (4.19) with (3.26): k̇ = −K_G k in the momentum level, at the same priority
+    /// as the linear momentum.
+    #[default]
+    Momentum,
+    /// Damping in a level of its own (`angular-momentum`) after the linear momentum, before
+    /// the posture: the linear momentum — the COM —
+    /// comes first, and the robot may use angular momentum (hip strategy) when the COM task
+    /// needs it, which is then damped with K_G where freedom is left.
+    Damping,
 }
 
 impl Default for WbcHqpParams {
@@ -54,6 +107,10 @@ impl Default for WbcHqpParams {
             kp_posture: 10.0,
             kv_posture: kv,
             kp_base: 0.0,
+            base_weight: None,
+            angular_momentum: AngularMomentumTask::Momentum,
+            cop_margin: None,
+            contact_task: ContactTask::Points,
         }
     }
 }
@@ -91,7 +148,7 @@ impl WbcHqp {
     }
 }
 
-/// Names of the four levels.
+/// Names of the four levels of table 4.2.
 pub const WBC_HQP_LEVELS: [&str; 4] = [
     "centroidal-dynamics",
     "contact-acceleration",
@@ -99,10 +156,31 @@ pub const WBC_HQP_LEVELS: [&str; 4] = [
     "posture",
 ];
 
-/// Value slots of the wbc-hqp structure: A_G, the cross products of level 1, J.
+/// Name of the angular-momentum level ([`AngularMomentumTask::Damping`]).
+pub const ANGULAR_MOMENTUM_LEVEL: &str = "angular-momentum";
+
+/// Value slots of the wbc-hqp structure: A_G, the cross products of level 1, J, the
+/// coefficients of the CoP rows.
 const SLOT_AG: usize = 0;
 const SLOT_CROSS: usize = 1;
 const SLOT_J: usize = 2;
+const SLOT_COP: usize = 3;
+const SLOT_FEET: usize = 4;
+
+/// What one level of a wbc-hqp instance holds (its rows' right-hand sides are written from it).
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum LevelKind {
+    /// Centroidal dynamics (4.17), 6 rows.
+    Dynamics,
+    /// Contact accelerations (4.18), 3 per contact.
+    Contacts,
+    /// Momentum (4.19): rows `from..6` of ḣ_des (0: all six; 3: the linear part only).
+    Momentum { from: usize },
+    /// Angular-momentum damping, 3 rows.
+    Angular,
+    /// Posture (4.20), with the pelvis rows after the joints when `base`.
+    Posture { base: bool },
+}
 
 /// The wbc-hqp instance of one robot and contact set, built once and refilled in place.
 ///
@@ -128,6 +206,21 @@ pub struct WbcHqpBuilder {
     cross: Vec<f64>,
     values: Vec<f64>,
     b: Vec<f64>,
+    /// What each level holds.
+    kinds: Vec<LevelKind>,
+    /// The feet of the contact set (runs of contacts on one body) and, for
+    /// [`ContactTask::Feet`], the level-2 rows (6 per foot × nv, column-major) and the point
+    /// right-hand sides they combine.
+    feet: Vec<(usize, usize)>,
+    feet_rows: Vec<f64>,
+    point_rhs: Vec<f64>,
+    /// The CoP rows ([`WbcHqpParams::cop_margin`]) and their coefficients.
+    cop: Option<CopRows>,
+    cop_values: Vec<f64>,
+    /// The map of the hard inequalities' values (pyramids constant, CoP rows from
+    /// [`SLOT_COP`]) and their buffer; `None` without CoP rows.
+    hard_map: Option<ValueMap>,
+    hard_values: Vec<f64>,
 }
 
 impl WbcHqpBuilder {
@@ -166,31 +259,68 @@ impl WbcHqpBuilder {
         }
         // 2. Contact acceleration.
         let mut t2 = SourcedTriplets::default();
-        t2.dense(0, 0, SLOT_J, (3 * nc, nv), 1.0, |r, k| {
-            structure.moves(body_of_contact[r / 3], k)
-        });
-        // 3. Momentum.
+        let feet = foot_runs(&body_of_contact);
+        let contact_rows = match params.contact_task {
+            ContactTask::Points => {
+                t2.dense(0, 0, SLOT_J, (3 * nc, nv), 1.0, |r, k| {
+                    structure.moves(body_of_contact[r / 3], k)
+                });
+                3 * nc
+            }
+            ContactTask::Feet => {
+                if let Some((f, l)) = feet.iter().find(|(f, l)| l - f < 2) {
+                    return Err(ProblemError::invalid(format!(
+                        "the feet contact task needs three contacts per foot, not {} (contacts {f}..={l})",
+                        l - f + 1
+                    )));
+                }
+                let rows = 6 * feet.len();
+                t2.dense(0, 0, SLOT_FEET, (rows, nv), 1.0, |r, k| {
+                    structure.moves(body_of_contact[feet[r / 6].0], k)
+                });
+                rows
+            }
+        };
+        // 3. Momentum (the linear rows only when the angular momentum has its own level).
+        let split = params.angular_momentum == AngularMomentumTask::Damping;
+        let from = if split { 3 } else { 0 };
         let mut t3 = SourcedTriplets::default();
-        t3.dense(0, 0, SLOT_AG, (6, nv), 1.0, |_, _| true);
+        ag_rows(&mut t3, from..6, nv);
+        let base = params.kp_base > 0.0;
+        let mut tasks: Vec<(&str, SourcedTriplets, usize, LevelKind)> = vec![
+            (WBC_HQP_LEVELS[0], t1, 6, LevelKind::Dynamics),
+            (WBC_HQP_LEVELS[1], t2, contact_rows, LevelKind::Contacts),
+            (
+                WBC_HQP_LEVELS[2],
+                t3,
+                6 - from,
+                LevelKind::Momentum { from },
+            ),
+        ];
+        if split {
+            let mut t = SourcedTriplets::default();
+            ag_rows(&mut t, 0..3, nv);
+            tasks.push((ANGULAR_MOMENTUM_LEVEL, t, 3, LevelKind::Angular));
+        }
         // 4. Posture (and, optionally, the pelvis orientation).
         let mut t4 = SourcedTriplets::default();
         t4.identity(0, 6, na, 1.0);
         let mut rows4 = na;
-        if params.kp_base > 0.0 {
-            t4.identity(na, 0, 3, 1.0);
+        if base {
+            t4.identity(na, 0, 3, params.base_weight.unwrap_or(1.0));
             rows4 += 3;
         }
-        let mut levels = Vec::with_capacity(4);
-        let mut maps = Vec::with_capacity(4);
-        for (k, (t, rows)) in [(&t1, 6), (&t2, 3 * nc), (&t3, 6), (&t4, rows4)]
-            .into_iter()
-            .enumerate()
-        {
-            let (a, map) = ValueMap::new(rows, n, t)?;
-            levels.push(HqpLevel::equalities(WBC_HQP_LEVELS[k], a, vec![0.0; rows]));
+        tasks.push((WBC_HQP_LEVELS[3], t4, rows4, LevelKind::Posture { base }));
+        let mut levels = Vec::with_capacity(tasks.len());
+        let mut maps = Vec::with_capacity(tasks.len());
+        let mut kinds = Vec::with_capacity(tasks.len());
+        for (name, t, rows, kind) in &tasks {
+            let (a, map) = ValueMap::new(*rows, n, t)?;
+            levels.push(HqpLevel::equalities(name, a, vec![0.0; *rows]));
             maps.push(map);
+            kinds.push(*kind);
         }
-        // Hard friction pyramids.
+        // Hard friction pyramids, then the CoP rows of every foot.
         let mut tp = SourcedTriplets::default();
         for (c, contact) in contacts.contacts.iter().enumerate() {
             for (r, row) in contact.pyramid_rows().iter().enumerate() {
@@ -199,14 +329,39 @@ impl WbcHqpBuilder {
                 }
             }
         }
-        let (pyramid, _) = ValueMap::new(4 * nc, n, &tp)?;
-        let hqp = Hqp::new(n, levels)?.with_hard_inequalities(pyramid, vec![0.0; 4 * nc])?;
+        let mut rows_hard = 4 * nc;
+        let cop = match params.cop_margin {
+            Some(m) => Some(CopRows::new(contacts, &body_of_contact, m)?),
+            None => None,
+        };
+        if let Some(rows) = &cop {
+            for (row, contact, k, index) in rows.pattern(contacts) {
+                tp.push(
+                    rows_hard + row,
+                    nv + 3 * contact + k,
+                    Source::Slot {
+                        slot: SLOT_COP,
+                        index,
+                        inner: 1.0,
+                        outer: 1.0,
+                    },
+                );
+            }
+            rows_hard += rows.rows();
+        }
+        let (pyramid, hard_map) = ValueMap::new(rows_hard, n, &tp)?;
+        let hard_values = pyramid.values().to_vec();
+        let hqp = Hqp::new(n, levels)?.with_hard_inequalities(pyramid, vec![0.0; rows_hard])?;
         let most = hqp
             .levels()
             .iter()
             .map(|l| l.a.nnz().max(l.n_eq()))
             .max()
             .unwrap_or(0);
+        let feet_rows = match params.contact_task {
+            ContactTask::Feet => 6 * feet.len() * nv,
+            ContactTask::Points => 0,
+        };
         Ok(Self {
             contacts: contacts.clone(),
             params,
@@ -220,6 +375,14 @@ impl WbcHqpBuilder {
             cross: vec![0.0; 9 * nc],
             values: vec![0.0; most],
             b: vec![0.0; most],
+            kinds,
+            feet_rows: vec![0.0; feet_rows],
+            point_rhs: vec![0.0; 3 * nc],
+            feet,
+            cop_values: vec![0.0; cop.as_ref().map_or(0, CopRows::values_len)],
+            hard_map: cop.is_some().then_some(hard_map),
+            cop,
+            hard_values,
         })
     }
 
@@ -265,6 +428,23 @@ impl WbcHqpBuilder {
         state: &RobotState,
         refs: &BalanceReferences,
     ) -> Result<&Hqp, ProblemError> {
+        if let Some(rows) = &self.cop {
+            rows.fill(
+                &self.contacts,
+                &self.terms.contact_positions,
+                &mut self.cop_values,
+            );
+        }
+        if self.params.contact_task == ContactTask::Feet {
+            refs.contact_rhs_into(&self.terms.jdot_v, &mut self.point_rhs)?;
+            feet_rows_into(
+                &self.feet,
+                &self.terms.j,
+                &self.terms.contact_positions,
+                &mut self.point_rhs,
+                &mut self.feet_rows,
+            );
+        }
         let t = &self.terms;
         let params = &self.params;
         let (nv, nc) = (self.layout.nv, self.layout.nc);
@@ -273,7 +453,13 @@ impl WbcHqpBuilder {
             let cross = [0.0, -d.z, d.y, d.z, 0.0, -d.x, -d.y, d.x, 0.0];
             self.cross[9 * c..9 * c + 9].copy_from_slice(&cross);
         }
-        let slots = [t.ag.as_slice(), &self.cross[..], t.j.as_slice()];
+        let slots = [
+            t.ag.as_slice(),
+            &self.cross[..],
+            t.j.as_slice(),
+            &self.cop_values[..],
+            &self.feet_rows[..],
+        ];
         for (k, map) in self.maps.iter().enumerate() {
             let nnz = self.hqp.levels()[k].a.nnz();
             let values = &mut self.values[..nnz];
@@ -281,15 +467,13 @@ impl WbcHqpBuilder {
             map.fill(&slots, values);
             self.hqp.set_level_a_values(k, values)?;
         }
+        if let Some(map) = &self.hard_map {
+            map.fill(&slots, &mut self.hard_values);
+            self.hqp.set_hard_g_values(&self.hard_values)?;
+        }
         // Right-hand sides.
         let (m, g) = (self.mass, self.gravity);
-        let b = &mut self.b;
-        for i in 0..6 {
-            b[i] = (if i < 3 { 0.0 } else { m * g[i - 3] }) - t.bg[i];
-        }
-        self.hqp.set_level_b(0, &b[..6])?;
-        refs.contact_rhs_into(&t.jdot_v, &mut b[..3 * nc])?;
-        self.hqp.set_level_b(1, &b[..3 * nc])?;
+        let na = nv - 6;
         let hdes = t.momentum_rate_reference(
             m,
             &refs.com,
@@ -297,30 +481,66 @@ impl WbcHqpBuilder {
             params.kv_com,
             params.k_momentum,
         );
-        for i in 0..6 {
-            b[i] = hdes[i] - t.bg[i];
+        let b = &mut self.b;
+        for (k, kind) in self.kinds.iter().enumerate() {
+            let rows = match *kind {
+                LevelKind::Dynamics => {
+                    for i in 0..6 {
+                        b[i] = (if i < 3 { 0.0 } else { m * g[i - 3] }) - t.bg[i];
+                    }
+                    6
+                }
+                LevelKind::Contacts => match params.contact_task {
+                    ContactTask::Points => {
+                        refs.contact_rhs_into(&t.jdot_v, &mut b[..3 * nc])?;
+                        3 * nc
+                    }
+                    ContactTask::Feet => {
+                        let rows = 6 * self.feet.len();
+                        b[..rows].copy_from_slice(&self.point_rhs[..rows]);
+                        rows
+                    }
+                },
+                LevelKind::Momentum { from } => {
+                    for i in from..6 {
+                        b[i - from] = hdes[i] - t.bg[i];
+                    }
+                    6 - from
+                }
+                LevelKind::Angular => {
+                    for i in 0..3 {
+                        b[i] = hdes[i] - t.bg[i];
+                    }
+                    3
+                }
+                LevelKind::Posture { base } => {
+                    posture_reference_into(
+                        state,
+                        &refs.posture,
+                        (params.kp_posture, params.kv_posture),
+                        &mut b[..na],
+                    )?;
+                    if base {
+                        // Base angular velocity and acceleration are in base coordinates
+                        // (x[0..3]); the error log(Rᵀ R_ref) with R_ref = I is in base
+                        // coordinates too.
+                        let r = base_orientation_reference(state, params.kp_base);
+                        match params.base_weight {
+                            None => b[na..na + 3].copy_from_slice(&r),
+                            Some(w) => {
+                                for i in 0..3 {
+                                    b[na + i] = w * r[i];
+                                }
+                            }
+                        }
+                        na + 3
+                    } else {
+                        na
+                    }
+                }
+            };
+            self.hqp.set_level_b(k, &b[..rows])?;
         }
-        self.hqp.set_level_b(2, &b[..6])?;
-        let na = nv - 6;
-        posture_reference_into(
-            state,
-            &refs.posture,
-            (params.kp_posture, params.kv_posture),
-            &mut b[..na],
-        )?;
-        let mut rows4 = na;
-        if params.kp_base > 0.0 {
-            // Base angular velocity and acceleration are in base coordinates (x[0..3]); the
-            // error log(Rᵀ R_ref) with R_ref = I is in base coordinates too.
-            let r = quat_to_matrix(&[state.q[3], state.q[4], state.q[5], state.q[6]]);
-            let e = so3_log(&r.transpose());
-            let kv = 2.0 * params.kp_base.sqrt();
-            for i in 0..3 {
-                b[na + i] = params.kp_base * e[i] - kv * state.v[i];
-            }
-            rows4 += 3;
-        }
-        self.hqp.set_level_b(3, &b[..rows4])?;
         Ok(&self.hqp)
     }
 
@@ -358,6 +578,71 @@ impl WbcHqpBuilder {
             hqp: self.hqp,
             layout: self.layout,
         }
+    }
+}
+
+/// Adds rows `rows` of A_G (slot [`SLOT_AG`], 6 × nv column-major) as rows 0.. of a block.
+fn ag_rows(t: &mut SourcedTriplets, rows: std::ops::Range<usize>, nv: usize) {
+    let from = rows.start;
+    for j in 0..nv {
+        for i in rows.clone() {
+            t.push(
+                i - from,
+                j,
+                Source::Slot {
+                    slot: SLOT_AG,
+                    index: i + 6 * j,
+                    inner: 1.0,
+                    outer: 1.0,
+                },
+            );
+        }
+    }
+}
+
+/// The rows of [`ContactTask::Feet`]: for every foot (contacts `first..=last`), the mean
+/// (1/k) Σᵢ Jᵢ and the moment (1/Σ‖dᵢ‖²) Σᵢ [dᵢ]× Jᵢ of its contacts' Jacobian rows
+/// (`j`, 3 rows per contact), dᵢ the offsets of the contact positions from their centroid,
+/// into `rows` (6 per foot × nv, column-major); the same combinations of the point right-hand
+/// sides `rhs` (3 per contact) into its first 6 per foot entries (in place: foot f's entries
+/// 6f.. are written after its contacts' 3·first.. are read, and 6f ≤ 3·first).
+fn feet_rows_into(
+    feet: &[(usize, usize)],
+    j: &DMatrix<f64>,
+    positions: &[Vector3<f64>],
+    rhs: &mut [f64],
+    rows: &mut [f64],
+) {
+    let nv = j.ncols();
+    let nr = 6 * feet.len();
+    rows.iter_mut().for_each(|v| *v = 0.0);
+    for (f, &(first, last)) in feet.iter().enumerate() {
+        let k = (last - first + 1) as f64;
+        let centroid: Vector3<f64> = (first..=last).map(|c| positions[c]).sum::<Vector3<f64>>() / k;
+        let spread: f64 = (first..=last)
+            .map(|c| (positions[c] - centroid).norm_squared())
+            .sum::<f64>()
+            .max(f64::MIN_POSITIVE);
+        let mut out = [0.0; 6];
+        for c in first..=last {
+            let d = positions[c] - centroid;
+            let e = Vector3::new(rhs[3 * c], rhs[3 * c + 1], rhs[3 * c + 2]);
+            let m = d.cross(&e);
+            for i in 0..3 {
+                out[i] += e[i] / k;
+                out[3 + i] += m[i] / spread;
+            }
+            for col in 0..nv {
+                let jc = Vector3::new(j[(3 * c, col)], j[(3 * c + 1, col)], j[(3 * c + 2, col)]);
+                let mc = d.cross(&jc);
+                let base = col * nr + 6 * f;
+                for i in 0..3 {
+                    rows[base + i] += jc[i] / k;
+                    rows[base + 3 + i] += mc[i] / spread;
+                }
+            }
+        }
+        rhs[6 * f..6 * f + 6].copy_from_slice(&out);
     }
 }
 
@@ -487,6 +772,7 @@ mod tests {
     use super::*;
     use crate::assembly::test_support::{assert_same_csc, assert_same_vec, contact_sets, states};
     use crate::assembly::Triplets;
+    use dynamics::spatial::{quat_to_matrix, so3_log};
 
     /// The triplet assembly the builder replaced, kept as the yardstick of the in-place
     /// builder.

@@ -22,6 +22,7 @@
 //! 32 inequality rows and 256 finite lower bounds — the same 288 inequalities.
 
 use dynamics::nalgebra::{DMatrix, DVector, Vector3};
+use dynamics::spatial::{quat_to_matrix, so3_log};
 use dynamics::{
     centroidal_dynamics, contact_kinematics, crba, nonlinear_effects, validate_configuration,
     validate_velocity, Data, Model,
@@ -30,7 +31,7 @@ use serde::{Deserialize, Serialize};
 use solvers::{CscMatrix, Qp};
 
 use crate::assembly::{check_finite, Source, SourcedTriplets, TreeStructure, ValueMap};
-use crate::contacts::ContactSet;
+use crate::contacts::{ContactSet, CopRows};
 use crate::{ProblemError, RobotState};
 
 /// Weights, gains and penalties of the chapter 3 controller (annex C.1's values as defaults).
@@ -54,6 +55,26 @@ pub struct WbcQpParams {
     pub kp_posture: f64,
     /// Posture damping of (3.27) (2√40).
     pub kv_posture: f64,
+    /// Gain of an optional pelvis-orientation task appended to the posture task (0, the
+    /// default: off, as in annex C.1, whose T4 acts on the joints only). When positive the task
+    /// also asks the base's angular acceleration for k log(Rᵀ) − 2√k ω (critically damped
+    /// towards upright), with the posture task's weight.
+    #[serde(default)]
+    pub kp_base: f64,
+    /// Weight of the pelvis-orientation rows (`None`: the posture task's w₄, so that they are
+    /// least squares with the joints; larger holds the pelvis before the joint angles).
+    #[serde(default)]
+    pub base_weight: Option<f64>,
+    /// Weight of the angular rows of the momentum task, k̇ = −k_G k (`None`: the task's w₃, as
+    /// in (3.29); smaller makes it a damping the linear momentum — the COM — goes before,
+    /// so that the robot may use angular momentum when the COM needs it).
+    #[serde(default)]
+    pub angular_weight: Option<f64>,
+    /// Centre-of-pressure constraints per foot ([`crate::contacts::CopRows`]) with this margin
+    /// (m), elastic rows of the inequality G weighted w₁ as the friction cone (`None`, the
+    /// default: none, as in annex C.1).
+    #[serde(default)]
+    pub cop_margin: Option<f64>,
 }
 
 impl Default for WbcQpParams {
@@ -68,6 +89,10 @@ impl Default for WbcQpParams {
             k_momentum: 40.0,
             kp_posture: 40.0,
             kv_posture: 2.0 * 40f64.sqrt(),
+            kp_base: 0.0,
+            base_weight: None,
+            angular_weight: None,
+            cop_margin: None,
         }
     }
 }
@@ -353,6 +378,20 @@ pub(crate) fn posture_reference_into(
     Ok(())
 }
 
+/// The pelvis-orientation reference of the optional base task: the base's angular
+/// acceleration k log(Rᵀ) − 2√k ω that turns it back to upright (R = I) with critical damping,
+/// in base coordinates (as the base's angular velocity ω = v[0..3] and acceleration q̈[0..3]).
+pub(crate) fn base_orientation_reference(state: &RobotState, kp: f64) -> [f64; 3] {
+    let r = quat_to_matrix(&[state.q[3], state.q[4], state.q[5], state.q[6]]);
+    let e = so3_log(&r.transpose());
+    let kv = 2.0 * kp.sqrt();
+    [
+        kp * e[0] - kv * state.v[0],
+        kp * e[1] - kv * state.v[1],
+        kp * e[2] - kv * state.v[2],
+    ]
+}
+
 /// The contacts' bodies, checking their point indices.
 pub(crate) fn contact_bodies(
     model: &Model,
@@ -371,10 +410,12 @@ pub(crate) fn contact_bodies(
         .collect()
 }
 
-/// Value slots of the wbc-qp structure: M, J, A_G (column-major).
+/// Value slots of the wbc-qp structure: M, J, A_G (column-major), the CoP rows'
+/// coefficients.
 const SLOT_M: usize = 0;
 const SLOT_J: usize = 1;
 const SLOT_AG: usize = 2;
+const SLOT_COP: usize = 3;
 
 /// The wbc-qp instance of one robot and contact set, built once and refilled in place.
 ///
@@ -397,6 +438,12 @@ pub struct WbcQpBuilder {
     a_map: ValueMap,
     a_values: Vec<f64>,
     b: Vec<f64>,
+    /// The CoP rows ([`WbcQpParams::cop_margin`]), their coefficients, and the map and buffer
+    /// of G's values (only with CoP rows: G is constant otherwise).
+    cop: Option<CopRows>,
+    cop_values: Vec<f64>,
+    g_map: Option<ValueMap>,
+    g_values: Vec<f64>,
     /// The contact task's and the posture task's right-hand sides before weighting.
     contact_rhs: Vec<f64>,
     posture_rhs: Vec<f64>,
@@ -422,9 +469,13 @@ impl WbcQpBuilder {
         let r1 = nv + 3 * nc;
         let r2 = 3 * nc;
         let r3 = 6;
-        let r4 = na;
+        let r4 = na + if params.kp_base > 0.0 { 3 } else { 0 };
         let ra = r1 + r2 + r3 + r4;
-        let rg = 4 * nc;
+        let cop = match params.cop_margin {
+            Some(m) => Some(CopRows::new(contacts, &body_of_contact, m)?),
+            None => None,
+        };
+        let rg = 4 * nc + cop.as_ref().map_or(0, CopRows::rows);
 
         // Task matrices on the core variables (unweighted).
         let mut t1 = SourcedTriplets::default();
@@ -452,27 +503,65 @@ impl WbcQpBuilder {
         t3.dense(0, qdd, SLOT_AG, (6, nv), 1.0, |_, _| true);
         let mut t4 = SourcedTriplets::default();
         t4.identity(0, 6, na, 1.0);
+        if params.kp_base > 0.0 {
+            t4.identity(na, 0, 3, 1.0);
+        }
         let mut tg = SourcedTriplets::default();
         tg.identity(0, beta, 4 * nc, -1.0);
+        let mut tcop = SourcedTriplets::default();
+        if let Some(rows) = &cop {
+            for (row, contact, k, index) in rows.pattern(contacts) {
+                tcop.push(
+                    row,
+                    lambda + 3 * contact + k,
+                    Source::Slot {
+                        slot: SLOT_COP,
+                        index,
+                        inner: 1.0,
+                        outer: 1.0,
+                    },
+                );
+            }
+        }
 
-        // The elastic QP (3.31) over [x, u₁, v₁, u₂, v₂].
+        // The elastic QP (3.31) over [x, u₁, v₁, u₂, v₂]: each task stacked with its weight;
+        // with their own weights, the momentum task's angular rows and the posture task's
+        // pelvis rows are stacked apart (each block at its task's first row).
         let (u1, v1, u2, v2) = (n_core, n_core + ra, n_core + 2 * ra, n_core + 2 * ra + rg);
         let n = n_core + 2 * ra + 2 * rg;
         let mut ta = SourcedTriplets::default();
-        let mut row = 0;
-        for (t, rows, w) in [(&t1, r1, w1), (&t2, r2, w2), (&t3, r3, w3), (&t4, r4, w4)] {
-            ta.stack(row, 0, t, w);
-            row += rows;
+        ta.stack(0, 0, &t1, w1);
+        ta.stack(r1, 0, &t2, w2);
+        match params.angular_weight {
+            None => ta.stack(r1 + r2, 0, &t3, w3),
+            Some(wa) => {
+                let mut angular = SourcedTriplets::default();
+                angular.dense(0, qdd, SLOT_AG, (6, nv), 1.0, |i, _| i < 3);
+                let mut linear = SourcedTriplets::default();
+                linear.dense(0, qdd, SLOT_AG, (6, nv), 1.0, |i, _| i >= 3);
+                ta.stack(r1 + r2, 0, &angular, wa);
+                ta.stack(r1 + r2, 0, &linear, w3);
+            }
+        }
+        let mut joints = SourcedTriplets::default();
+        joints.identity(0, 6, na, 1.0);
+        ta.stack(r1 + r2 + r3, 0, &joints, w4);
+        if params.kp_base > 0.0 {
+            let mut base = SourcedTriplets::default();
+            base.identity(na, 0, 3, 1.0);
+            ta.stack(r1 + r2 + r3, 0, &base, params.base_weight.unwrap_or(w4));
         }
         ta.identity(0, u1, ra, 1.0);
         ta.identity(0, v1, ra, -1.0);
         let (a, a_map) = ValueMap::new(ra, n, &ta)?;
         let mut tgg = SourcedTriplets::default();
         tgg.stack(0, 0, &tg, w1);
+        tgg.stack(4 * nc, 0, &tcop, w1);
         tgg.identity(0, u2, rg, 1.0);
         tgg.identity(0, v2, rg, -1.0);
-        let (g, _) = ValueMap::new(rg, n, &tgg)?;
+        let (g, g_map) = ValueMap::new(rg, n, &tgg)?;
         let h = vec![0.0; rg];
+        let g_values0 = g.values().to_vec();
         let mut pd = vec![0.0; n];
         for (i, p) in pd.iter_mut().enumerate().take(n_core) {
             let torque_or_force = (tau..lambda + 3 * nc).contains(&i);
@@ -500,10 +589,14 @@ impl WbcQpBuilder {
             ("contact-acceleration", &t2, r2),
             ("momentum", &t3, r3),
             ("posture", &t4, r4),
-            ("friction-cone", &tg, rg),
+            ("friction-cone", &tg, 4 * nc),
         ] {
             let (m, map) = ValueMap::new(rows, n_core, t)?;
             tasks.push((name, m, map));
+        }
+        if let Some(rows) = &cop {
+            let (m, map) = ValueMap::new(rows.rows(), n_core, &tcop)?;
+            tasks.push(("centre-of-pressure", m, map));
         }
         Ok(Self {
             contacts: contacts.clone(),
@@ -527,6 +620,10 @@ impl WbcQpBuilder {
             a_map,
             a_values,
             b: vec![0.0; ra],
+            g_values: g_values0,
+            g_map: cop.is_some().then_some(g_map),
+            cop_values: vec![0.0; cop.as_ref().map_or(0, CopRows::values_len)],
+            cop,
             contact_rhs: vec![0.0; 3 * nc],
             posture_rhs: vec![0.0; na],
             tasks,
@@ -613,19 +710,40 @@ impl WbcQpBuilder {
             r += 1;
         }
         for i in 0..6 {
-            b[r] = w3 * (hdes[i] - t.bg[i]);
+            let w = match params.angular_weight {
+                Some(wa) if i < 3 => wa,
+                _ => w3,
+            };
+            b[r] = w * (hdes[i] - t.bg[i]);
             r += 1;
         }
         for v in &self.posture_rhs {
             b[r] = w4 * v;
             r += 1;
         }
+        if params.kp_base > 0.0 {
+            let wb = params.base_weight.unwrap_or(w4);
+            for v in base_orientation_reference(state, params.kp_base) {
+                b[r] = wb * v;
+                r += 1;
+            }
+        }
         debug_assert_eq!(r, b.len());
-        self.a_map.fill(
-            &[t.m.as_slice(), t.j.as_slice(), t.ag.as_slice()],
-            &mut self.a_values,
-        );
+        if let Some(rows) = &self.cop {
+            rows.fill(&self.contacts, &t.contact_positions, &mut self.cop_values);
+        }
+        let slots = [
+            t.m.as_slice(),
+            t.j.as_slice(),
+            t.ag.as_slice(),
+            &self.cop_values[..],
+        ];
+        self.a_map.fill(&slots, &mut self.a_values);
         self.qp.set_a_values(&self.a_values)?;
+        if let Some(map) = &self.g_map {
+            map.fill(&slots, &mut self.g_values);
+            self.qp.set_g_values(&self.g_values)?;
+        }
         self.qp.set_b(&self.b)?;
         Ok(&self.qp)
     }
@@ -654,7 +772,12 @@ impl WbcQpBuilder {
     /// last fill, named (new matrices: for analysis, not for the tick).
     pub fn tasks(&self) -> Vec<(String, CscMatrix)> {
         let t = &self.terms;
-        let slots = [t.m.as_slice(), t.j.as_slice(), t.ag.as_slice()];
+        let slots = [
+            t.m.as_slice(),
+            t.j.as_slice(),
+            t.ag.as_slice(),
+            &self.cop_values[..],
+        ];
         self.tasks
             .iter()
             .map(|(name, pattern, map)| {
@@ -731,7 +854,7 @@ mod tests {
         let r1 = nv + 3 * nc;
         let r2 = 3 * nc;
         let r3 = 6;
-        let r4 = na;
+        let r4 = na + if params.kp_base > 0.0 { 3 } else { 0 };
         let ra = r1 + r2 + r3 + r4;
         let rg = 4 * nc;
 
@@ -768,6 +891,9 @@ mod tests {
         let a3 = t3.build(r3, n_core);
         let mut t4 = Triplets::default();
         t4.identity(0, 6, na, 1.0);
+        if params.kp_base > 0.0 {
+            t4.identity(na, 0, 3, 1.0);
+        }
         let a4 = t4.build(r4, n_core);
         let mut tg = Triplets::default();
         tg.identity(0, beta, 4 * nc, -1.0);
@@ -796,6 +922,13 @@ mod tests {
             &mut qdd_des,
         )?;
         b.extend(qdd_des.iter().map(|v| w4 * v));
+        if params.kp_base > 0.0 {
+            // The pelvis back to upright: log(Rᵀ) in base coordinates, critically damped.
+            let r = quat_to_matrix(&[state.q[3], state.q[4], state.q[5], state.q[6]]);
+            let e = so3_log(&r.transpose());
+            let kv = 2.0 * params.kp_base.sqrt();
+            b.extend((0..3).map(|i| w4 * (params.kp_base * e[i] - kv * state.v[i])));
+        }
 
         // The elastic QP (3.31) over [x, u₁, v₁, u₂, v₂].
         let (u1, v1, u2, v2) = (n_core, n_core + ra, n_core + 2 * ra, n_core + 2 * ra + rg);
@@ -887,8 +1020,15 @@ mod tests {
         let mut data = Data::new(&model);
         let mut refs = BalanceReferences::initial(&model).unwrap();
         refs.com.y += 0.03;
-        let params = WbcQpParams::default();
-        for contacts in contact_sets(&model) {
+        for (params, contacts) in [0.0, 10.0].into_iter().flat_map(|kp_base| {
+            let params = WbcQpParams {
+                kp_base,
+                ..WbcQpParams::default()
+            };
+            contact_sets(&model)
+                .into_iter()
+                .map(move |c| (params.clone(), c))
+        }) {
             let mut builder = WbcQpBuilder::new(&model, &contacts, params.clone()).unwrap();
             let id = builder.qp().pattern_id();
             for (k, state) in states(&model).iter().enumerate() {

@@ -31,7 +31,9 @@ use dynamics::{centroidal_momentum, Data, Model};
 use serde::{Deserialize, Serialize};
 use solvers::Status;
 
-use super::{BuiltInstance, Controller, Scenario, TickInput};
+use super::{
+    BuiltInstance, CaptureReference, CaptureSettings, ComReference, Controller, Scenario, TickInput,
+};
 use crate::wbc_qp::BalanceReferences;
 use crate::{ProblemError, RobotState};
 
@@ -86,6 +88,9 @@ pub struct RunOptions {
     pub stop_on_fall: bool,
     /// Which solves the controller uses (set on it at the start of the run).
     pub acceptance: super::Acceptance,
+    /// Settings of the capture-point reference (used when the scenario's COM reference is
+    /// [`ComReference::Capture`]).
+    pub capture: CaptureSettings,
 }
 
 impl RunOptions {
@@ -102,6 +107,7 @@ impl RunOptions {
             fall_tilt_deg: 45.0,
             stop_on_fall: true,
             acceptance: super::Acceptance::Status,
+            capture: CaptureSettings::default(),
         }
     }
 
@@ -345,6 +351,10 @@ pub fn run_closed_loop(
     let h0 = com0.y - scenario.support_height;
     let mass = model.mass();
     let (kp, kv) = controller.com_gains();
+    let mut capture = match scenario.com_reference {
+        ComReference::Capture => Some(CaptureReference::new(model, scenario, options.capture)?),
+        _ => None,
+    };
     let mut refs = BalanceReferences {
         com: com0,
         posture: scenario.posture.clone(),
@@ -429,8 +439,20 @@ pub fn run_closed_loop(
                 }
             }
         }
-        let (target, target_velocity) = scenario.com_target(&com0, &support, t);
-        refs.com = target + target_velocity * (kv / kp);
+        let (target, target_velocity) = match &mut capture {
+            None => {
+                let (target, velocity) = scenario.com_target(&com0, &support, t);
+                refs.com = target + velocity * (kv / kp);
+                (target, velocity)
+            }
+            Some(c) => {
+                let lin = Vector3::new(h[3], h[4], h[5]);
+                let r = c.request(scenario, &com, &(lin / mass), (kp, kv), t);
+                refs.com =
+                    CaptureReference::com_target(&com, &lin, mass, &r.acceleration, (kp, kv));
+                (r.target, r.target_velocity)
+            }
+        };
         let keep = options.keep_every.is_some_and(|k| k > 0 && step % k == 0);
         let input = TickInput {
             state: &state,

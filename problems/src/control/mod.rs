@@ -16,6 +16,7 @@
 //! - [`SeriesWriter`]: the CSV time series, written as the run goes.
 //! - [`corpus_from_sim`]: the instances met along a run, as a corpus.
 
+mod capture;
 mod closed_loop;
 mod corpus;
 mod scenarios;
@@ -23,6 +24,7 @@ mod series;
 mod wbc_hqp_controller;
 mod wbc_qp_controller;
 
+pub use capture::{CaptureReference, CaptureRequest, CaptureSettings};
 pub use closed_loop::{
     run_closed_loop, ContactModelKind, KeptInstance, RunOptions, Stats, Summary, TickObserver,
     TickRecord,

@@ -75,6 +75,11 @@ pub enum ComReference {
     World,
     /// Moves with the mean displacement of the surfaces under the nominal contacts.
     FollowSupport,
+    /// The capture-point (DCM) reference of [`super::CaptureReference`]: the target moves with
+    /// the support as in [`ComReference::FollowSupport`], and the momentum task is asked for
+    /// the COM acceleration that brings the capture point back over the support with a centre
+    /// of pressure inside it.
+    Capture,
 }
 
 impl ComReference {
@@ -83,12 +88,13 @@ impl ComReference {
         match self {
             Self::World => "world",
             Self::FollowSupport => "follow-support",
+            Self::Capture => "capture",
         }
     }
 
     /// Parses a name of [`ComReference::name`].
     pub fn from_name(s: &str) -> Option<Self> {
-        [Self::World, Self::FollowSupport]
+        [Self::World, Self::FollowSupport, Self::Capture]
             .into_iter()
             .find(|k| k.name() == s)
     }
@@ -494,7 +500,7 @@ impl Scenario {
         let base = com0 + self.com_offset;
         match self.com_reference {
             ComReference::World => (base, Vector3::zeros()),
-            ComReference::FollowSupport => {
+            ComReference::FollowSupport | ComReference::Capture => {
                 if support.is_empty() {
                     return (base, Vector3::zeros());
                 }

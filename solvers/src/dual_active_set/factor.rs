@@ -24,6 +24,7 @@ use faer::linalg::householder::{
     apply_block_householder_sequence_on_the_right_in_place_scratch,
     apply_block_householder_sequence_on_the_right_in_place_with_conj,
 };
+use faer::linalg::matmul::matmul;
 use faer::linalg::qr::col_pivoting::factor::{
     qr_in_place as col_piv_qr_in_place, qr_in_place_scratch as col_piv_qr_in_place_scratch,
     ColPivQrParams,
@@ -31,7 +32,7 @@ use faer::linalg::qr::col_pivoting::factor::{
 use faer::linalg::qr::no_pivoting::factor::{qr_in_place, qr_in_place_scratch, QrParams};
 use faer::linalg::triangular_inverse::invert_lower_triangular;
 use faer::linalg::triangular_solve::solve_lower_triangular_in_place;
-use faer::{Conj, MatMut, MatRef, Par, Spec};
+use faer::{Accum, Conj, MatMut, MatRef, Par, Spec};
 
 /// Dense Goldfarb–Idnani factors over the free variables.
 pub(crate) struct Factor {
@@ -408,6 +409,29 @@ impl Factor {
                 }
             }
         }
+    }
+
+    /// d = α Jᵀ n for a normal `n` given densely on the free variables (by position); the
+    /// dense solvers' path (one matrix–vector product).
+    pub fn jt_times_dense(&self, n: &[f64], alpha: f64, d: &mut [f64]) {
+        let nf = self.nf();
+        if nf == 0 {
+            return;
+        }
+        matmul(
+            MatMut::from_column_major_slice_mut(&mut d[..nf], nf, 1),
+            Accum::Replace,
+            self.j_mat().transpose(),
+            MatRef::from_column_major_slice(&n[..nf], nf, 1),
+            alpha,
+            Par::Seq,
+        );
+    }
+
+    /// J (|F| × |F|) as a matrix view.
+    pub fn j_mat(&self) -> MatRef<'_, f64> {
+        let nf = self.nf();
+        MatRef::from_column_major_slice_with_stride(&self.j, nf, nf, self.cap)
     }
 
     /// z = J₂ d₂ (the primal step direction on the free variables).

@@ -39,11 +39,12 @@ use faer::linalg::householder::{
     apply_block_householder_sequence_on_the_right_in_place_scratch,
     apply_block_householder_sequence_on_the_right_in_place_with_conj,
 };
+use faer::linalg::matmul::matmul;
 use faer::linalg::qr::col_pivoting::factor::{
     qr_in_place as col_piv_qr_in_place, qr_in_place_scratch as col_piv_qr_in_place_scratch,
     ColPivQrParams,
 };
-use faer::{Conj, MatMut, MatRef, Par, Spec};
+use faer::{Accum, Conj, MatMut, MatRef, Par, Spec};
 
 use super::cascade::{HqpLevelResult, HqpSolution};
 use super::Hqp;
@@ -65,7 +66,10 @@ pub struct NullspaceHqp {
     hot: Vec<(Vec<usize>, usize)>,
     gi: DenseGi,
     // Buffers (resized as needed, reused).
+    /// Z (n × r, column-major) and its transpose Zᵀ (r × n, column-major: row j of Z
+    /// contiguous, for the sparse products).
     z: Vec<f64>,
+    zt: Vec<f64>,
     z_next: Vec<f64>,
     xbar: Vec<f64>,
     m: Vec<f64>,
@@ -93,6 +97,7 @@ impl NullspaceHqp {
             hot: Vec::new(),
             gi: DenseGi::new(),
             z: Vec::new(),
+            zt: Vec::new(),
             z_next: Vec::new(),
             xbar: Vec::new(),
             m: Vec::new(),
@@ -145,16 +150,26 @@ impl NullspaceHqp {
         }
         self.xbar.clear();
         self.xbar.resize(n, 0.0);
+        self.refresh_zt(n, r);
         for (k, level) in levels.iter().enumerate() {
             let t0 = Instant::now();
             let mk = level.n_eq();
-            // M = A_k Z (mk × r, column-major) and t = b_k − A_k x̄.
+            // Mᵀ = (A_k Z)ᵀ (r × mk, column-major, in `m`): row i of M gathers A_ij · (row j
+            // of Z) over the stored entries, contiguous in Zᵀ.
             self.m.clear();
             self.m.resize(mk * r, 0.0);
-            for c in 0..r {
-                let zc = &self.z[c * n..c * n + n];
-                let col = &mut self.m[c * mk..(c + 1) * mk];
-                level.a.mul_add(1.0, zc, col);
+            {
+                let a = &level.a;
+                for j in 0..a.ncols() {
+                    let zj = &self.zt[j * r..(j + 1) * r];
+                    for p in a.col_ptr()[j]..a.col_ptr()[j + 1] {
+                        let i = a.row_idx()[p];
+                        let v = a.values()[p];
+                        for (mi, zc) in self.m[i * r..(i + 1) * r].iter_mut().zip(zj) {
+                            *mi += v * zc;
+                        }
+                    }
+                }
             }
             self.t.clear();
             self.t.extend_from_slice(&level.b);
@@ -170,35 +185,40 @@ impl NullspaceHqp {
             // H = MᵀM + εI on w, I on v; c = (−Mᵀt + ε Zᵀx̄, 0).
             self.h.clear();
             self.h.resize(dim * dim, 0.0);
+            self.c.clear();
+            self.c.resize(dim, 0.0);
+            if r > 0 {
+                let mt = MatRef::from_column_major_slice(&self.m, r, mk);
+                matmul(
+                    MatMut::from_column_major_slice_with_stride_mut(&mut self.h, r, r, dim),
+                    Accum::Replace,
+                    mt,
+                    mt.transpose(),
+                    1.0,
+                    Par::Seq,
+                );
+                matmul(
+                    MatMut::from_column_major_slice_mut(&mut self.c[..r], r, 1),
+                    Accum::Replace,
+                    MatRef::from_column_major_slice(&self.zt, r, n),
+                    MatRef::from_column_major_slice(&self.xbar, n, 1),
+                    self.regularization,
+                    Par::Seq,
+                );
+                matmul(
+                    MatMut::from_column_major_slice_mut(&mut self.c[..r], r, 1),
+                    Accum::Add,
+                    mt,
+                    MatRef::from_column_major_slice(&self.t, mk, 1),
+                    -1.0,
+                    Par::Seq,
+                );
+            }
             for a in 0..r {
-                for b in a..r {
-                    let s: f64 = self.m[a * mk..(a + 1) * mk]
-                        .iter()
-                        .zip(&self.m[b * mk..(b + 1) * mk])
-                        .map(|(p, q)| p * q)
-                        .sum();
-                    self.h[b * dim + a] = s;
-                    self.h[a * dim + b] = s;
-                }
                 self.h[a * dim + a] += self.regularization;
             }
             for i in r..dim {
                 self.h[i * dim + i] = 1.0;
-            }
-            self.c.clear();
-            self.c.resize(dim, 0.0);
-            for a in 0..r {
-                let mt: f64 = self.m[a * mk..(a + 1) * mk]
-                    .iter()
-                    .zip(&self.t)
-                    .map(|(p, q)| p * q)
-                    .sum();
-                let zx: f64 = self.z[a * n..a * n + n]
-                    .iter()
-                    .zip(&self.xbar)
-                    .map(|(p, q)| p * q)
-                    .sum();
-                self.c[a] = -mt + self.regularization * zx;
             }
             let setup = t0.elapsed();
             let t1 = Instant::now();
@@ -224,13 +244,15 @@ impl NullspaceHqp {
                 hot.extend_from_slice(&self.gi.active);
                 *hot_rows = nrows;
                 // x̄ ← x̄ + Z w.
-                for c in 0..r {
-                    let w = self.gi.y[c];
-                    if w != 0.0 {
-                        for (x, zc) in self.xbar.iter_mut().zip(&self.z[c * n..c * n + n]) {
-                            *x += w * zc;
-                        }
-                    }
+                if r > 0 {
+                    matmul(
+                        MatMut::from_column_major_slice_mut(&mut self.xbar, n, 1),
+                        Accum::Add,
+                        MatRef::from_column_major_slice(&self.z[..n * r], n, r),
+                        MatRef::from_column_major_slice(&self.gi.y[..r], r, 1),
+                        1.0,
+                        Par::Seq,
+                    );
                 }
             }
             let (eq, ineq) = level.slack_norms_with(&self.xbar, &mut self.tmp);
@@ -270,7 +292,7 @@ impl NullspaceHqp {
         let dim = r + own.len();
         self.rows.clear();
         self.d.clear();
-        let z = &self.z;
+        let zt = &self.zt;
         let xbar = &self.xbar;
         let rows = &mut self.rows;
         let d = &mut self.d;
@@ -298,16 +320,15 @@ impl NullspaceHqp {
             }
             rows.resize((base_row + count) * dim, 0.0);
             for j in 0..m.ncols() {
-                let zj = |c: usize| z[c * n + j];
+                let zj = &zt[j * r..(j + 1) * r];
                 for p in m.col_ptr()[j]..m.col_ptr()[j + 1] {
                     let out = map[m.row_idx()[p]];
                     if out == usize::MAX {
                         continue;
                     }
                     let v = m.values()[p];
-                    let row = &mut rows[out * dim..out * dim + r];
-                    for (c, x) in row.iter_mut().enumerate() {
-                        *x += v * zj(c);
+                    for (x, zc) in rows[out * dim..out * dim + r].iter_mut().zip(zj) {
+                        *x += v * zc;
                     }
                 }
             }
@@ -327,7 +348,7 @@ impl NullspaceHqp {
                     let base = rows.len();
                     rows.resize(base + dim, 0.0);
                     for c in 0..r {
-                        rows[base + c] = sign * z[c * n + j];
+                        rows[base + c] = sign * zt[j * r + c];
                     }
                     d.push(bound - sign * xbar[j]);
                 }
@@ -350,17 +371,12 @@ impl NullspaceHqp {
         block(&level.g, &|i, _| level.h[i], true, &mut map, rows, d);
     }
 
-    /// Z ← Z N with N an orthonormal basis of null(M), M = A_k Z (mk × r) in `self.m`; returns
+    /// Z ← Z N with N an orthonormal basis of null(M), M = A_k Z (mk × r; Mᵀ in `self.m`); returns
     /// the new r.
     fn shrink(&mut self, n: usize, r: usize, mk: usize) -> usize {
-        // Mᵀ (r × mk, column-major) in `qr`.
+        // Mᵀ (r × mk, column-major), factorised in place.
         self.qr.clear();
-        self.qr.resize(r * mk, 0.0);
-        for i in 0..mk {
-            for c in 0..r {
-                self.qr[i * r + c] = self.m[c * mk + i];
-            }
-        }
+        self.qr.extend_from_slice(&self.m[..r * mk]);
         let size = r.min(mk);
         self.hh.clear();
         self.hh.resize(BLOCK * size.max(1), 0.0);
@@ -421,7 +437,19 @@ impl NullspaceHqp {
         self.z_next.clear();
         self.z_next.extend_from_slice(&self.z[rank * n..r * n]);
         std::mem::swap(&mut self.z, &mut self.z_next);
+        self.refresh_zt(n, left);
         left
+    }
+
+    /// Zᵀ from Z (n × r).
+    fn refresh_zt(&mut self, n: usize, r: usize) {
+        self.zt.clear();
+        self.zt.resize(r * n, 0.0);
+        for c in 0..r {
+            for (j, &v) in self.z[c * n..(c + 1) * n].iter().enumerate() {
+                self.zt[j * r + c] = v;
+            }
+        }
     }
 }
 
@@ -545,9 +573,16 @@ impl DenseGi {
         let mut hot_next = 0;
         loop {
             // Entering row: the next hot one if still violated, else the most violated.
-            for i in 0..m {
-                let row = &rows[i * dim..(i + 1) * dim];
-                self.s[i] = d[i] - row.iter().zip(&self.y).map(|(a, b)| a * b).sum::<f64>();
+            self.s.copy_from_slice(&d[..m]);
+            if m > 0 {
+                matmul(
+                    MatMut::from_column_major_slice_mut(&mut self.s, m, 1),
+                    Accum::Add,
+                    MatRef::from_column_major_slice(&rows[..m * dim], dim, m).transpose(),
+                    MatRef::from_column_major_slice(&self.y, dim, 1),
+                    -1.0,
+                    Par::Seq,
+                );
             }
             let mut enter = None;
             while hot_next < hot.len() && enter.is_none() {
@@ -586,17 +621,8 @@ impl DenseGi {
             // GI normal n = −C_p (C_p y ≤ d_p as nᵀy ≥ −d_p), slack nᵀy − b = s_p.
             let mut up = 0.0;
             loop {
-                let row = &rows[p * dim..(p + 1) * dim];
-                self.factor.jt_times(
-                    |f: &mut dyn FnMut(usize, f64)| {
-                        for (j, &v) in row.iter().enumerate() {
-                            if v != 0.0 {
-                                f(j, -v);
-                            }
-                        }
-                    },
-                    &mut self.dvec,
-                );
+                self.factor
+                    .jt_times_dense(&rows[p * dim..(p + 1) * dim], -1.0, &mut self.dvec);
                 let nf = self.factor.nf();
                 let q = self.factor.q;
                 let dn = self.factor.inactive_norm(&self.dvec);
@@ -674,37 +700,44 @@ impl DenseGi {
         }
         // Metrics of the level QP: the largest violation, the stationarity residual
         // ‖H y + c + Σ u_i C_iᵀ‖ (H without the fallback regularisation), |uᵀs|.
-        let mut primal: f64 = 0.0;
-        for i in 0..m {
-            primal = primal.max(-self.slack(i, rows, d, dim));
-        }
-        let mut g: Vec<f64> = c[..dim].to_vec();
-        for a in 0..dim {
-            for b in 0..dim {
-                g[a] += h[b * dim + a] * self.y[b];
+        self.s.copy_from_slice(&d[..m]);
+        let hy = &mut self.r;
+        hy.clear();
+        hy.resize(dim, 0.0);
+        if dim > 0 {
+            let y = MatRef::from_column_major_slice(&self.y, dim, 1);
+            if m > 0 {
+                matmul(
+                    MatMut::from_column_major_slice_mut(&mut self.s, m, 1),
+                    Accum::Add,
+                    MatRef::from_column_major_slice(&rows[..m * dim], dim, m).transpose(),
+                    y,
+                    -1.0,
+                    Par::Seq,
+                );
             }
+            matmul(
+                MatMut::from_column_major_slice_mut(hy, dim, 1),
+                Accum::Replace,
+                MatRef::from_column_major_slice(&h[..dim * dim], dim, dim),
+                y,
+                1.0,
+                Par::Seq,
+            );
         }
+        let primal = self.s.iter().fold(0.0f64, |a, s| a.max(-s));
+        let objective: f64 = (0..dim).map(|a| self.y[a] * (0.5 * hy[a] + c[a])).sum();
+        let g = &mut self.z;
+        g.clear();
+        g.extend((0..dim).map(|a| hy[a] + c[a]));
         let mut gap = 0.0;
         for (k, &i) in self.active.iter().enumerate() {
-            for (a, &v) in rows[i * dim..(i + 1) * dim].iter().enumerate() {
-                g[a] += self.u[k] * v;
+            for (ga, &v) in g.iter_mut().zip(&rows[i * dim..(i + 1) * dim]) {
+                *ga += self.u[k] * v;
             }
-            gap += self.u[k] * self.slack(i, rows, d, dim);
+            gap += self.u[k] * self.s[i];
         }
         let dual = g.iter().fold(0.0f64, |a, v| a.max(v.abs()));
-        let objective = 0.5
-            * (0..dim)
-                .map(|a| {
-                    (0..dim)
-                        .map(|b| self.y[a] * h[b * dim + a] * self.y[b])
-                        .sum::<f64>()
-                })
-                .sum::<f64>()
-            + c[..dim]
-                .iter()
-                .zip(&self.y)
-                .map(|(p, q)| p * q)
-                .sum::<f64>();
         GiResult {
             status: Status::Solved,
             iterations,
@@ -731,19 +764,18 @@ impl DenseGi {
     /// y = −J Jᵀ c (the unconstrained minimiser; J = L⁻ᵀ with an empty working set).
     fn unconstrained(&mut self, dim: usize, c: &[f64]) {
         let nf = self.factor.nf();
-        for col in 0..nf {
-            let mut s = 0.0;
-            for p in 0..nf {
-                s += self.factor.j_at(p, col) * c[p];
-            }
-            self.dvec[col] = s;
+        debug_assert_eq!(nf, dim);
+        if nf == 0 {
+            return;
         }
-        for p in 0..dim {
-            let mut s = 0.0;
-            for col in 0..nf {
-                s += self.factor.j_at(p, col) * self.dvec[col];
-            }
-            self.y[p] = -s;
-        }
+        self.factor.jt_times_dense(c, 1.0, &mut self.dvec);
+        matmul(
+            MatMut::from_column_major_slice_mut(&mut self.y[..nf], nf, 1),
+            Accum::Replace,
+            self.factor.j_mat(),
+            MatRef::from_column_major_slice(&self.dvec[..nf], nf, 1),
+            -1.0,
+            Par::Seq,
+        );
     }
 }
