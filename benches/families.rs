@@ -1,7 +1,8 @@
 //! Criterion benchmarks of every solver on every problem family of the corpus: one group per
 //! solver × family, one benchmark per singular class (its first instance, seed 0). QPs are
 //! solved with a fresh setup each time; HQPs through one cascade per solver that keeps its
-//! level setups from call to call, as a controller would.
+//! level setups from call to call, as a controller would, and by the hierarchical methods
+//! (`hqp-ns`, [`solvers::HQP_SOLVER_NAMES`]) that solve every level in one pass.
 //!
 //! Beside Criterion's times, the suite's own runner records iterations, status and success of
 //! every benchmarked instance in `target/criterion/hqpbench-families.csv` (one run each, before
@@ -19,7 +20,9 @@ use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use problems::corpus::{Family, Instance, Problem};
 use problems::singular::{generate, GenerateOptions};
 use solvers::hqp::{judge_hqp, HqpCascade};
-use solvers::{solve_once, solver_by_name, Settings, Status, ToleranceProfile, SOLVER_NAMES};
+use solvers::{
+    solve_once, solver_by_name, Settings, Status, ToleranceProfile, HQP_SOLVER_NAMES, SOLVER_NAMES,
+};
 
 fn instances(family: Family) -> Vec<Instance> {
     generate(&GenerateOptions {
@@ -62,7 +65,13 @@ fn families(c: &mut Criterion) {
     let mut csv = String::from("family,class,instance,solver,status,iterations,success\n");
     for family in Family::ALL {
         let insts = instances(family);
-        for &solver in SOLVER_NAMES {
+        // The HQP methods that are not a cascade (hqp-ns) on the hierarchical families only.
+        let hqp_only: &[&str] = if family.is_hierarchical() {
+            HQP_SOLVER_NAMES
+        } else {
+            &[]
+        };
+        for &solver in SOLVER_NAMES.iter().chain(hqp_only) {
             for inst in &insts {
                 let (status, its, ok) = record(inst, solver);
                 let _ = writeln!(

@@ -49,11 +49,14 @@ enum Command {
     Corpus(corpus_cmd::CorpusArgs),
     /// The chapter 5 walking planner (centroidal plan-qp + kinematic plan-hqp) with any solver.
     Plan(plan_cmd::PlanArgs),
-    /// List the available solvers.
+    /// List the available solvers (the QP solvers, then the HQP methods that are not a cascade).
     Solvers {
-        /// Print the names comma-separated on one line (for scripts).
+        /// Print the QP solvers' names comma-separated on one line (for scripts).
         #[arg(long)]
         list: bool,
+        /// With --list: the HQP methods (hqp-ns) instead.
+        #[arg(long)]
+        hqp: bool,
     },
     /// Robot models: inspect kinematics and dynamics quantities.
     Model(model_cmd::ModelArgs),
@@ -77,12 +80,20 @@ fn main() -> ExitCode {
         Command::Bench(args) => bench_cmd::run(args),
         Command::Corpus(args) => corpus_cmd::run(args),
         Command::Plan(args) => plan_cmd::run(args),
-        Command::Solvers { list } => {
+        Command::Solvers { list, hqp } => {
             if list {
-                println!("{}", solvers::SOLVER_NAMES.join(","));
+                let names = if hqp {
+                    solvers::HQP_SOLVER_NAMES
+                } else {
+                    solvers::SOLVER_NAMES
+                };
+                println!("{}", names.join(","));
             } else {
                 for name in solvers::SOLVER_NAMES {
                     println!("{name}");
+                }
+                for name in solvers::HQP_SOLVER_NAMES {
+                    println!("{name} (HQPs only)");
                 }
             }
             Ok(())

@@ -18,6 +18,8 @@ pub struct PlanArgs {
     #[arg(long)]
     scenario: String,
     /// Solver for (P1) and for the cascade of every plan-hqp; a list or `all` as for scenarios.
+    /// `QP+HQP` (e.g. `active-set-dual+hqp-ns`) solves (P1) by QP and the kinematic HQPs by
+    /// the HQP method HQP (hqp-ns, or the cascade over another solver).
     #[arg(long, default_value = "dr-ipm")]
     solver: String,
     /// Tolerance profile of the solves.
@@ -206,6 +208,25 @@ fn list(s: &str, all: &[&str]) -> Vec<String> {
         .collect()
 }
 
+/// `QP` or `QP+HQP` of `--solver`: (P1)'s solver and the kinematic stage's HQP method, both
+/// checked.
+fn split_solver(name: &str) -> Result<(&str, Option<&str>), String> {
+    let (qp, hqp) = match name.split_once('+') {
+        Some((qp, hqp)) => (qp.trim(), Some(hqp.trim())),
+        None => (name, None),
+    };
+    if solvers::HQP_SOLVER_NAMES.contains(&qp) {
+        return Err(format!(
+            "{qp} solves hierarchies only: give (P1) a QP solver, e.g. --solver active-set-dual+{qp}"
+        ));
+    }
+    solvers::solver_by_name(qp).map_err(|e| e.to_string())?;
+    if let Some(h) = hqp {
+        solvers::check_solver_name(h).map_err(|e| e.to_string())?;
+    }
+    Ok((qp, hqp))
+}
+
 /// Runs one plan and writes its folder; returns the result.
 fn run_one(
     args: &PlanArgs,
@@ -217,8 +238,10 @@ fn run_one(
 ) -> Result<PlanResult, String> {
     let profile = parse_profile(&args.tol)?;
     let sc = PlanScenario::by_name(scenario, horizon).map_err(|e| e.to_string())?;
+    let (qp_solver, hqp_solver) = split_solver(solver)?;
     let settings = PlannerSettings {
-        solver: solver.to_string(),
+        solver: qp_solver.to_string(),
+        hqp_solver: hqp_solver.map(str::to_string),
         profile,
         max_outer: args.max_outer.max(1),
         tolerance: args.tolerance,
@@ -255,7 +278,7 @@ fn matrix_report(
     let _ = writeln!(
         md,
         "Command: `hqpbench plan --scenario {} --solver {} --horizon {} --tol {} --max-outer {} --tolerance {} --relaxation {} --out …`  \n\
-         Fig. 5.2's alternation: (P1) by the solver, then plan-hqp at every point by the cascade over the solver. \
+         Fig. 5.2's alternation: (P1) by the solver, then plan-hqp at every point by the cascade over the solver (a row `QP+HQP`: P1 by QP, plan-hqp by the HQP method HQP). \
          *Outer*: outer iterations run (stopping when the exchange residual falls below the tolerance); \
          *residual*: the last exchange residual (COM change over the COM height, momentum change over m·v·h); \
          *COM err / vel err*: the centroidal plan's final COM position and velocity against r_f, ṙ_f; \
@@ -348,7 +371,7 @@ pub fn run(args: PlanArgs) -> Result<(), String> {
         }
     }
     for s in &solvers {
-        solvers::check_solver_name(s).map_err(|e| e.to_string())?;
+        split_solver(s)?;
     }
     parse_profile(&args.tol)?;
     if !(args.tolerance > 0.0 && args.relaxation > 0.0 && args.relaxation <= 1.0) {

@@ -118,6 +118,10 @@ impl PlanScenario {
 pub struct PlannerSettings {
     /// Solver name for (P1) and for the cascade of every plan-hqp.
     pub solver: String,
+    /// The HQP method of the kinematic stage when it is not the cascade over `solver`: a name
+    /// of [`solvers::HQP_SOLVER_NAMES`] (`hqp-ns`) or of another QP solver for the cascade.
+    #[serde(default)]
+    pub hqp_solver: Option<String>,
     /// Tolerance profile of the solves.
     pub profile: ToleranceProfile,
     /// Outer iterations at most (k_max of Fig. 5.2).
@@ -143,6 +147,7 @@ impl Default for PlannerSettings {
     fn default() -> Self {
         Self {
             solver: "dr-ipm".into(),
+            hqp_solver: None,
             profile: ToleranceProfile::High,
             max_outer: 20,
             tolerance: 1e-2,
@@ -268,6 +273,8 @@ pub fn plan(
     mut emit: Option<&mut Vec<Instance>>,
 ) -> Result<PlanResult, ProblemError> {
     solver_by_name(&settings.solver).map_err(|e| ProblemError::invalid(e.to_string()))?;
+    let hqp_solver = settings.hqp_solver.as_deref().unwrap_or(&settings.solver);
+    solvers::check_solver_name(hqp_solver).map_err(|e| ProblemError::invalid(e.to_string()))?;
     let start = Instant::now();
     let model = &scenario.model;
     let n = scenario.horizon;
@@ -309,10 +316,10 @@ pub fn plan(
         qp_settings.clone(),
     );
     let eps = settings.ik_regularization;
-    let mut cascade = HqpCascade::new(&settings.solver, qp_settings.clone())
+    let mut cascade = HqpCascade::new(hqp_solver, qp_settings.clone())
         .map_err(|e| ProblemError::invalid(e.to_string()))?
         .with_regularization(eps);
-    let mut correction = HqpCascade::new(&settings.solver, qp_settings)
+    let mut correction = HqpCascade::new(hqp_solver, qp_settings)
         .map_err(|e| ProblemError::invalid(e.to_string()))?
         .with_regularization(eps);
     let gain = PlanHqpParams { gain: 1.0 / dt };
@@ -504,7 +511,10 @@ pub fn plan(
     };
     Ok(PlanResult {
         scenario: scenario.name.clone(),
-        solver: settings.solver.clone(),
+        solver: match &settings.hqp_solver {
+            Some(h) if h != &settings.solver => format!("{}+{h}", settings.solver),
+            _ => settings.solver.clone(),
+        },
         max_com_tracking_error: max_or_unknown(
             points
                 .iter()
