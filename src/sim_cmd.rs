@@ -14,7 +14,7 @@ use problems::control::{
     SCENARIO_NAMES,
 };
 use problems::corpus::write_corpus;
-use problems::wbc_hqp::WbcHqpParams;
+use problems::wbc_hqp::{AngularMomentumTask, ContactTask, WbcHqpParams};
 use solvers::hqp::HqpCascade;
 use solvers::Settings;
 
@@ -54,8 +54,9 @@ pub struct SimArgs {
     /// Friction set of the unilateral model: cone or pyramid.
     #[arg(long, default_value = "cone")]
     friction: String,
-    /// COM reference: world (fixed, the thesis's) or follow-support (moves with the platforms
-    /// under the feet, its velocity fed forward).
+    /// COM reference: world (fixed, the thesis's), follow-support (moves with the platforms
+    /// under the feet, its velocity fed forward) or capture (a capture-point/DCM reference that
+    /// plans with the support's known motion, its CoP kept inside the support).
     #[arg(long, default_value = "world")]
     com_reference: String,
     /// Tolerance profile of the solver: default (the solver's own), low, mid or high.
@@ -77,6 +78,23 @@ pub struct SimArgs {
     /// upright) to the posture level; the thesis's posture (4.20) acts on the joints only.
     #[arg(long, value_name = "K")]
     pelvis_gain: Option<f64>,
+    /// wbc-hqp only: weight of the pelvis-orientation rows against the joint rows of the
+    /// posture level (with --pelvis-gain; default 1).
+    #[arg(long, value_name = "W")]
+    base_weight: Option<f64>,
+    /// wbc-hqp only: how the centroidal angular momentum is regulated: momentum (the thesis's,
+    /// k̇ = −K_G k beside the linear momentum) or damping (a level of its own after the linear
+    /// momentum, before the posture).
+    #[arg(long, value_name = "TASK")]
+    angular_momentum: Option<String>,
+    /// wbc-hqp only: centre-of-pressure constraints per foot, the CoP kept M metres inside the
+    /// extent of the foot's contact points (default: none, as in the thesis).
+    #[arg(long, value_name = "M")]
+    cop_margin: Option<f64>,
+    /// wbc-hqp only: the rows of the contact-acceleration level: points (the thesis's, three per
+    /// contact point) or feet (six per foot: the same condition for a rigid foot at full rank).
+    #[arg(long, value_name = "ROWS")]
+    contact_task: Option<String>,
     /// wbc-hqp only: the Tikhonov term ε of the cascade's levels (default 1e-8,
     /// `solvers::hqp::DEFAULT_REGULARIZATION`).
     #[arg(long, value_name = "EPS")]
@@ -124,7 +142,9 @@ fn setup(
             .ok_or_else(|| format!("unknown controller {c:?} (expected wbc-qp or wbc-hqp)"))?,
     };
     sc.com_reference = ComReference::from_name(com_reference).ok_or_else(|| {
-        format!("unknown COM reference {com_reference:?} (expected follow-support or world)")
+        format!(
+            "unknown COM reference {com_reference:?} (expected world, follow-support or capture)"
+        )
     })?;
     let n = match (duration, steps) {
         (Some(d), _) => {
@@ -212,7 +232,12 @@ pub fn run(args: SimArgs) -> Result<(), String> {
     )?;
     let mut options = s.options.clone();
     options.stop_on_fall = !args.keep_going;
-    let custom_hqp = args.pelvis_gain.is_some() || args.regularization.is_some();
+    let custom_hqp = args.pelvis_gain.is_some()
+        || args.regularization.is_some()
+        || args.base_weight.is_some()
+        || args.angular_momentum.is_some()
+        || args.cop_margin.is_some()
+        || args.contact_task.is_some();
     let mut controller = if !custom_hqp {
         s.controller
             .make(&model, &args.solver, s.settings.clone())
@@ -220,7 +245,9 @@ pub fn run(args: SimArgs) -> Result<(), String> {
     } else {
         if s.controller != ControllerKind::WbcHqp {
             return Err(
-                "--pelvis-gain and --regularization apply to the wbc-hqp controller only".into(),
+                "--pelvis-gain, --base-weight, --angular-momentum, --cop-margin, \
+                 --contact-task and --regularization apply to the wbc-hqp controller only"
+                    .into(),
             );
         }
         let mut params = WbcHqpParams::default();
@@ -229,6 +256,40 @@ pub fn run(args: SimArgs) -> Result<(), String> {
                 return Err(format!("--pelvis-gain {k} must be positive"));
             }
             params.kp_base = k;
+        }
+        if let Some(w) = args.base_weight {
+            if !(w.is_finite() && w > 0.0) {
+                return Err(format!("--base-weight {w} must be positive"));
+            }
+            params.base_weight = Some(w);
+        }
+        if let Some(m) = args.cop_margin {
+            if !(m.is_finite() && m >= 0.0) {
+                return Err(format!("--cop-margin {m} must be finite and non-negative"));
+            }
+            params.cop_margin = Some(m);
+        }
+        if let Some(t) = &args.angular_momentum {
+            params.angular_momentum = match t.as_str() {
+                "momentum" => AngularMomentumTask::Momentum,
+                "damping" => AngularMomentumTask::Damping,
+                _ => {
+                    return Err(format!(
+                        "unknown --angular-momentum {t:?} (expected momentum or damping)"
+                    ))
+                }
+            };
+        }
+        if let Some(t) = &args.contact_task {
+            params.contact_task = match t.as_str() {
+                "points" => ContactTask::Points,
+                "feet" => ContactTask::Feet,
+                _ => {
+                    return Err(format!(
+                        "unknown --contact-task {t:?} (expected points or feet)"
+                    ))
+                }
+            };
         }
         let mut cascade =
             HqpCascade::new(&args.solver, s.settings.clone()).map_err(|e| e.to_string())?;
@@ -279,6 +340,18 @@ pub fn run(args: SimArgs) -> Result<(), String> {
     summary.tolerance = Some(args.tol.clone());
     if let Some(k) = args.pelvis_gain {
         summary.controller = format!("{} + pelvis task (k = {k})", summary.controller);
+    }
+    if let Some(w) = args.base_weight {
+        summary.controller = format!("{}, pelvis weight {w}", summary.controller);
+    }
+    if let Some(t) = &args.angular_momentum {
+        summary.controller = format!("{}, angular momentum: {t}", summary.controller);
+    }
+    if let Some(m) = args.cop_margin {
+        summary.controller = format!("{}, CoP margin {m} m", summary.controller);
+    }
+    if let Some(t) = &args.contact_task {
+        summary.controller = format!("{}, contact rows: {t}", summary.controller);
     }
     if let Some(eps) = args.regularization {
         summary.controller = format!("{}, cascade ε = {eps:e}", summary.controller);

@@ -1,0 +1,143 @@
+#!/usr/bin/env python3
+"""Writes reports/realtime/REPORT.md and tick.svg from the `hqpbench sim --json` summaries in
+reports/realtime/summaries (made by run.sh). Python 3 standard library only."""
+import json
+import math
+import os
+from collections import OrderedDict
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+SUMMARIES = os.path.join(HERE, "summaries")
+SCENARIOS = ["ch3-0", "ch3-1", "ch3-2", "ch3-3", "ch3-4", "ch4-1", "ch4-2", "ch4-3", "ch4-4"]
+SOLVERS = ["hqp-ns", "active-set-dual", "dr-ipm", "clarabel", "admm", "osqp", "active-set-primal"]
+
+
+def load():
+    runs = OrderedDict()
+    for sc in SCENARIOS:
+        for solver in SOLVERS:
+            path = os.path.join(SUMMARIES, f"{sc}-{solver}.json")
+            if not os.path.exists(path):
+                continue
+            with open(path) as f:
+                summary = json.load(f)
+            ticks_path = os.path.join(SUMMARIES, f"{sc}-{solver}.ticks.json")
+            ticks = None
+            if os.path.exists(ticks_path):
+                with open(ticks_path) as f:
+                    ticks = json.load(f)
+            runs[(sc, solver)] = (summary, ticks)
+    return runs
+
+
+def us(x):
+    if x is None:
+        return "–"
+    return f"{x:.0f}" if x >= 10 else f"{x:.1f}"
+
+
+def outcome(s):
+    if s.get("error"):
+        return "error: " + s["error"]
+    if s.get("fell"):
+        return f"fell {s.get('fell_at_s', 0):.2f} s ({s.get('fall_reason')})"
+    return "upright"
+
+
+def table(runs):
+    rows = [
+        "| scenario | controller | solver | ticks run / requested | outcome | failed solves (longest run) "
+        "| iterations (mean) | build mean / p99 (µs) | solve mean / p99 (µs) | tick mean / p99 / max (µs) "
+        "| ticks > 0.5 ms | ticks > 1 ms |",
+        "|:--|:--|:--|--:|:--|--:|--:|--:|--:|--:|--:|--:|",
+    ]
+    for (sc, solver), (s, t) in runs.items():
+        upd, sol, tick = s["update_time_us"], s["solve_time_us"], s["tick_time_us"]
+        n = s["steps_run"]
+        over = lambda k: "–" if t is None else f"{t[k]} ({100.0 * t[k] / max(t['ticks'], 1):.1f} %)"
+        rows.append(
+            f"| {sc} | {s['controller']} | {solver} | {n} / {s['steps_requested']} | {outcome(s)} "
+            f"| {s['failed_solves']} ({s.get('longest_failure_streak', 0)}) | {s['iterations']['mean']:.1f} "
+            f"| {us(upd['mean'])} / {us(upd['p99'])} | {us(sol['mean'])} / {us(sol['p99'])} "
+            f"| {us(tick['mean'])} / {us(tick['p99'])} / {us(tick['max'])} | {over('over_500us')} | {over('over_1ms')} |"
+        )
+    return "\n".join(rows)
+
+
+def svg(runs, path):
+    """Mean and p99 tick per run, log scale, one row per scenario × solver."""
+    items = list(runs.items())
+    w, left, row_h, top = 900, 260, 16, 40
+    h = top + row_h * len(items) + 50
+    lo, hi = 10.0, 100000.0
+
+    def x(v):
+        v = min(max(v, lo), hi)
+        return left + (w - left - 20) * (math.log10(v) - math.log10(lo)) / (math.log10(hi) - math.log10(lo))
+
+    out = [
+        f'<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" font-family="sans-serif" font-size="11">',
+        f'<text x="{w / 2}" y="18" text-anchor="middle" font-size="14">Controller tick in closed loop '
+        f'(build + solve), mean (bar) and p99 (mark), µs, log scale</text>',
+    ]
+    for dec in range(1, 6):
+        v = 10 ** dec
+        out.append(f'<line x1="{x(v):.1f}" y1="{top - 5}" x2="{x(v):.1f}" y2="{h - 40}" stroke="#ccc"/>')
+        out.append(f'<text x="{x(v):.1f}" y="{h - 25}" text-anchor="middle">{v:g}</text>')
+    out.append(f'<line x1="{x(1000):.1f}" y1="{top - 5}" x2="{x(1000):.1f}" y2="{h - 40}" stroke="#d33" stroke-width="2"/>')
+    out.append(f'<text x="{x(1000) + 4:.1f}" y="{top - 8}" fill="#d33">1 ms (1 kHz)</text>')
+    colours = {"hqp-ns": "#2a7", "active-set-dual": "#27c", "dr-ipm": "#c72", "clarabel": "#a5c",
+               "admm": "#999", "osqp": "#777", "active-set-primal": "#555"}
+    for i, ((sc, solver), (s, _)) in enumerate(items):
+        y = top + i * row_h
+        tick = s["tick_time_us"]
+        c = colours.get(solver, "#333")
+        out.append(f'<text x="{left - 6}" y="{y + 11}" text-anchor="end">{sc} {solver}</text>')
+        out.append(f'<rect x="{left}" y="{y + 2}" width="{max(x(tick["mean"]) - left, 1):.1f}" height="{row_h - 4}" fill="{c}"/>')
+        out.append(f'<line x1="{x(tick["p99"]):.1f}" y1="{y + 1}" x2="{x(tick["p99"]):.1f}" y2="{y + row_h - 1}" stroke="#000" stroke-width="2"/>')
+    out.append("</svg>")
+    with open(path, "w") as f:
+        f.write("\n".join(out) + "\n")
+
+
+def main():
+    runs = load()
+    if not runs:
+        raise SystemExit("no summaries in " + SUMMARIES + " (run reports/realtime/run.sh)")
+    envs = {json.dumps(s.get("environment"), sort_keys=True) for s, _ in runs.values()}
+    env = json.loads(sorted(envs)[0]) if envs else {}
+    md = [
+        "# Real time: the controller tick in closed loop",
+        "",
+        "Generated by `sh reports/realtime/run.sh` (the runs, then `reports/realtime/report.py`) from the",
+        "`hqpbench sim --json` summaries in `summaries/`. Every run: the scenario's controller (chapter 3 wbc-qp,",
+        "chapter 4 wbc-hqp), the solver at the **mid** profile, the unilateral (Coulomb cone) contact model, Δt = 1 ms,",
+        "warm-started from the previous tick where the controller allows it (wbc-qp; the cascade's levels start cold,",
+        "hqp-ns starts each level hot from its last active set); a fall ends the run. admm, osqp and active-set-primal",
+        "run the first 2000 ticks of chapter 3 only (they do not keep 1 kHz).",
+        "",
+        "*build*: filling the held structure's numbers for the tick (dynamics, Jacobians, the QP/HQP values);",
+        "*solve*: the solver's update and solve; *tick*: the controller's whole tick (build + solve + torques), the",
+        "time a 1 kHz controller has under 1 ms for. All times are wall-clock in a release build, measured in one",
+        "session, one run at a time.",
+        "",
+        f"Machine: {env.get('cpu', '?')}, {env.get('logical_cpus', '?')} logical CPUs; commit {env.get('commit', '?')}"
+        + ("" if len(envs) <= 1 else f" (the runs span {len(envs)} environments/commits)") + ".",
+        "",
+        table(runs),
+        "",
+        "![tick](tick.svg)",
+        "",
+    ]
+    notes = os.path.join(HERE, "NOTES.md")
+    if os.path.exists(notes):
+        with open(notes) as f:
+            md.append(f.read())
+    with open(os.path.join(HERE, "REPORT.md"), "w") as f:
+        f.write("\n".join(md))
+    svg(runs, os.path.join(HERE, "tick.svg"))
+    print("wrote reports/realtime/REPORT.md and tick.svg")
+
+
+if __name__ == "__main__":
+    main()
