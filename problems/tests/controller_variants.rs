@@ -1,0 +1,41 @@
+//! The chapter 4 controller's variants in closed loop (issue 14): on ch4-2 — both feet on
+//! platforms that move apart ±0.2 m — the thesis's controller (COM target fixed in the world)
+//! falls at about 3 s with no failed solve (the target leaves the support: the controller plans
+//! the fall), while the capture-point reference, which plans the COM with the platforms' known
+//! motion and keeps the centre of pressure inside the support, stands through it. Both with the
+//! null-space HQP method, unilateral contacts; 3.5 s simulated (the full run, 16 s, is the
+//! benchmark's: `hqpbench sim --scenario ch4-2 --com-reference capture`).
+
+use dynamics::sample_models::thesis_humanoid;
+use problems::control::*;
+use problems::wbc_hqp::WbcHqpParams;
+use solvers::hqp::HqpCascade;
+use solvers::Settings;
+
+fn run_ch4_2(reference: ComReference, steps: usize) -> Summary {
+    let model = thesis_humanoid();
+    let mut sc = scenario("ch4-2", &model).unwrap();
+    sc.com_reference = reference;
+    let cascade = HqpCascade::new("hqp-ns", Settings::default()).unwrap();
+    let mut controller = WbcHqpController::with_cascade(&model, cascade, WbcHqpParams::default());
+    run_closed_loop(
+        &model,
+        &sc,
+        &mut controller,
+        &RunOptions::new(steps, ContactModelKind::Unilateral),
+        &mut |_, _| Ok(()),
+    )
+    .unwrap()
+}
+
+#[test]
+fn on_parting_platforms_the_capture_reference_stands_where_the_thesis_target_falls() {
+    let thesis = run_ch4_2(ComReference::World, 3500);
+    assert!(thesis.fell, "the world-fixed target: {thesis:?}");
+    assert_eq!(thesis.failed_solves, 0, "the fall is the controller's, not the solver's");
+    let capture = run_ch4_2(ComReference::Capture, 3500);
+    assert!(!capture.fell, "capture reference: {capture:?}");
+    assert_eq!(capture.steps_run, 3500);
+    assert_eq!(capture.failed_solves, 0);
+    assert!(capture.max_com_error < 0.1, "COM error {}", capture.max_com_error);
+}
