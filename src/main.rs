@@ -73,7 +73,21 @@ enum Command {
     Battery(battery_cmd::BatteryArgs),
 }
 
+/// A closed pipe ends the program quietly, as it ends Unix tools (`hqpbench corpus list DIR |
+/// head`), instead of a panic in `println!`: SIGPIPE back to its default action (Rust's runtime
+/// ignores it, so that writes fail with EPIPE instead).
+#[cfg(unix)]
+fn default_sigpipe() {
+    // SAFETY: changes a signal's disposition at the start of `main`, before any thread exists;
+    // SIG_DFL is a valid disposition for SIGPIPE.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+    }
+}
+
 fn main() -> ExitCode {
+    #[cfg(unix)]
+    default_sigpipe();
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Solve(args) => solve_cmd::run(args),

@@ -220,3 +220,19 @@ fn corpus_generate_is_deterministic_and_exports_and_solves() {
     assert_eq!(v["levels"].as_array().unwrap().len(), 4);
     assert_eq!(v["lexicographically_optimal"], true);
 }
+
+#[test]
+fn a_closed_pipe_ends_the_program_without_a_panic() {
+    // `hqpbench solvers | head -0`: the reader is gone before the program writes.
+    let mut child = bin()
+        .arg("solvers")
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take());
+    let out = child.wait_with_output().unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    assert_ne!(out.status.code(), Some(101), "{stderr}");
+}

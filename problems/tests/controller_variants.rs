@@ -32,10 +32,17 @@ fn run_ch4_2(reference: ComReference, steps: usize) -> Summary {
 fn on_parting_platforms_the_capture_reference_stands_where_the_thesis_target_falls() {
     let thesis = run_ch4_2(ComReference::World, 3500);
     assert!(thesis.fell, "the world-fixed target: {thesis:?}");
-    assert_eq!(thesis.failed_solves, 0, "the fall is the controller's, not the solver's");
+    assert_eq!(
+        thesis.failed_solves, 0,
+        "the fall is the controller's, not the solver's"
+    );
     let capture = run_ch4_2(ComReference::Capture, 3500);
     assert!(!capture.fell, "capture reference: {capture:?}");
     assert_eq!(capture.steps_run, 3500);
     assert_eq!(capture.failed_solves, 0);
-    assert!(capture.max_com_error < 0.1, "COM error {}", capture.max_com_error);
+    assert!(
+        capture.max_com_error < 0.1,
+        "COM error {}",
+        capture.max_com_error
+    );
 }

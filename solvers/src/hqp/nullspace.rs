@@ -228,7 +228,6 @@ impl NullspaceHqp {
                 dim, &self.h, &self.c, nrows, &self.rows, &self.d, hot_set, tol,
             );
             let solve = t1.elapsed();
-            out.solver_time += setup + solve;
             let status = res.status;
             let mut message = res.message.map(str::to_string);
             if res.regularized > 0.0 {
@@ -276,12 +275,17 @@ impl NullspaceHqp {
                 break;
             }
             out.x.copy_from_slice(&self.xbar);
-            // The null space of the levels so far: Z ← Z N, N spanning null(A_k Z).
-            if mk > 0 && r > 0 {
+            // The null space of the levels so far: Z ← Z N, N spanning null(A_k Z) (not after
+            // the last level: nothing uses it).
+            if mk > 0 && r > 0 && k + 1 < levels.len() {
                 r = self.shrink(n, r, mk);
             }
         }
+        // Everything here is the method's work (the null-space updates included): its solver
+        // time is its wall time, so that a controller's tick split does not count the QRs as
+        // problem building.
         out.wall_time = start.elapsed();
+        out.solver_time = out.wall_time;
     }
 
     /// The rows of level k's QP in (w, v), as nᵀy ≤ d stored row-major in `rows` (dim each)
