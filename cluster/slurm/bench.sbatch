@@ -7,8 +7,9 @@
 #
 # BENCH_ARGUMENTS are those of `hqpbench bench` without --out, --shard and --jobs, the same for
 # every task (e.g. --set maros-meszaros --solvers dr-ipm,clarabel --tol high,mid). The program
-# is $HQPBENCH_BIN, by default target/release/hqpbench under the submission folder, which every
-# node must see (a shared file system), as it must see OUT.
+# is $HQPBENCH_BIN (submit.sh sets it to its repository's target/release/hqpbench), by default
+# target/release/hqpbench under the submission folder, which every node must see (a shared file
+# system), as it must see OUT.
 #
 # A task resumes its folder: submitting the same array again reruns only the cells without a
 # row. A task that dies of a signal (exit status above 128: the out-of-memory killer, an abort)

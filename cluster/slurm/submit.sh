@@ -10,7 +10,10 @@
 #
 # Extra sbatch options for both jobs (partition, account, time, memory) come from
 # $SBATCH_OPTIONS, e.g. SBATCH_OPTIONS="--partition=short --time=02:00:00 --mem-per-cpu=8G".
-# Logs: OUT/logs/shard-K.log and OUT/logs/merge.log.
+# The jobs run in the folder submit.sh was called from (relative OUT and paths resolve there)
+# and run $HQPBENCH_BIN, by default target/release/hqpbench of the repository holding this
+# script (passed to the jobs in their environment); OUT and the program must be on a file system
+# every node sees. Logs: OUT/logs/shard-K.log and OUT/logs/merge.log.
 set -euo pipefail
 
 if [ "$#" -lt 2 ]; then
@@ -24,6 +27,12 @@ case "$n" in
     '' | *[!0-9]* | 0) echo "$0: N must be a positive integer, got '$n'" >&2; exit 2 ;;
 esac
 here=$(cd "$(dirname "$0")" && pwd)
+HQPBENCH_BIN=${HQPBENCH_BIN:-$(cd "$here/../.." && pwd)/target/release/hqpbench}
+if [ ! -x "$HQPBENCH_BIN" ]; then
+    echo "$0: $HQPBENCH_BIN is not an executable (cargo build --release, or set HQPBENCH_BIN)" >&2
+    exit 2
+fi
+export HQPBENCH_BIN
 mkdir -p "$out/logs"
 # shellcheck disable=SC2086  # SBATCH_OPTIONS is a list of options
 array=$(sbatch --parsable ${SBATCH_OPTIONS:-} --array="1-$n" \
