@@ -1,7 +1,7 @@
-//! The chapter 4 controller's variants in closed loop (issue 14): on ch4-2 — both feet on
-//! platforms that move apart ±0.2 m — the thesis's controller (COM target fixed in the world)
+//! The chapter 4 controller's variants in closed loop (issue 14): on ch4-2 — single-leg stance on
+//! a platform moving ±0.4 m/s along x — the thesis's controller (COM target fixed in the world)
 //! falls at about 3 s with no failed solve (the target leaves the support: the controller plans
-//! the fall), while the capture-point reference, which plans the COM with the platforms' known
+//! the fall), while the capture-point reference, which plans the COM with the platform's known
 //! motion and keeps the centre of pressure inside the support, stands through it. Both with the
 //! null-space HQP method, unilateral contacts; 3.5 s simulated (the full run, 16 s, is the
 //! benchmark's: `hqpbench sim --scenario ch4-2 --com-reference capture`).
@@ -29,7 +29,7 @@ fn run_ch4_2(reference: ComReference, steps: usize) -> Summary {
 }
 
 #[test]
-fn on_parting_platforms_the_capture_reference_stands_where_the_thesis_target_falls() {
+fn on_a_moving_platform_the_capture_reference_stands_where_the_thesis_target_falls() {
     let thesis = run_ch4_2(ComReference::World, 3500);
     assert!(thesis.fell, "the world-fixed target: {thesis:?}");
     assert_eq!(
