@@ -54,6 +54,11 @@ use crate::{Metrics, Settings, Status};
 /// The name of the method for [`super::HqpCascade::new`] and the command line.
 pub const NULLSPACE_HQP: &str = "hqp-ns";
 
+/// A row whose normal lies (numerically) in the span of the active rows, and that no active
+/// multiplier can give way to, is set aside when its violation is at most this fraction of its
+/// scale (1 + |d| + the largest term of its product) on a level that is feasible by construction.
+const DEPENDENT_SLACK: f64 = 1e-6;
+
 /// Householder block size of the null-space QR.
 const BLOCK: usize = 8;
 
@@ -224,9 +229,37 @@ impl NullspaceHqp {
             let t1 = Instant::now();
             let (hot, hot_rows) = &mut self.hot[k];
             let hot_set: &[usize] = if *hot_rows == nrows { hot } else { &[] };
-            let res = self.gi.solve(
-                dim, &self.h, &self.c, nrows, &self.rows, &self.d, hot_set, tol,
+            // Every level after the first is feasible at w = 0 (see `DenseGi::solve`).
+            let mut res = self.gi.solve(
+                dim,
+                &self.h,
+                &self.c,
+                nrows,
+                &self.rows,
+                &self.d,
+                hot_set,
+                tol,
+                k > 0,
             );
+            if res.status == Status::PrimalInfeasible && k > 0 && !hot_set.is_empty() {
+                // A level after the first cannot be infeasible (w = 0 holds every row): the
+                // hot path met a numerically dependent row; once more from the unconstrained
+                // minimiser.
+                res = self.gi.solve(
+                    dim,
+                    &self.h,
+                    &self.c,
+                    nrows,
+                    &self.rows,
+                    &self.d,
+                    &[],
+                    tol,
+                    true,
+                );
+                res.message = res.message.or(Some(
+                    "solved again cold after the hot start met a dependent row",
+                ));
+            }
             let solve = t1.elapsed();
             let status = res.status;
             let mut message = res.message.map(str::to_string);
@@ -477,6 +510,8 @@ struct DenseGi {
     /// Active rows, aligned with R's columns.
     active: Vec<usize>,
     in_active: Vec<bool>,
+    /// Rows set aside as numerically dependent on the active ones (see the solve).
+    set_aside: Vec<bool>,
     dvec: Vec<f64>,
     z: Vec<f64>,
     r: Vec<f64>,
@@ -493,6 +528,7 @@ impl DenseGi {
             u: Vec::new(),
             active: Vec::new(),
             in_active: Vec::new(),
+            set_aside: Vec::new(),
             dvec: Vec::new(),
             z: Vec::new(),
             r: Vec::new(),
@@ -512,6 +548,7 @@ impl DenseGi {
         d: &[f64],
         hot: &[usize],
         tol: f64,
+        feasible_by_construction: bool,
     ) -> GiResult {
         if dim > self.cap || self.factor.capacity_rows() < m {
             self.cap = self.cap.max(dim).max(1);
@@ -529,6 +566,9 @@ impl DenseGi {
         self.s.resize(m, 0.0);
         self.in_active.clear();
         self.in_active.resize(m, false);
+        self.set_aside.clear();
+        self.set_aside.resize(m, false);
+        let mut set_aside = 0usize;
         self.active.clear();
         self.u.clear();
         // Cholesky of H (regularised tenfold from 1e-12 of its scale when it fails).
@@ -592,14 +632,14 @@ impl DenseGi {
             while hot_next < hot.len() && enter.is_none() {
                 let i = hot[hot_next];
                 hot_next += 1;
-                if i < m && !self.in_active[i] && self.s[i] < -tol {
+                if i < m && !self.in_active[i] && !self.set_aside[i] && self.s[i] < -tol {
                     enter = Some(i);
                 }
             }
             if enter.is_none() {
                 let mut best = 0.0;
                 for i in 0..m {
-                    if self.in_active[i] || self.s[i] >= -tol {
+                    if self.in_active[i] || self.set_aside[i] || self.s[i] >= -tol {
                         continue;
                     }
                     let norm = rows[i * dim..(i + 1) * dim]
@@ -663,6 +703,24 @@ impl DenseGi {
                     -sp / (dn * dn)
                 };
                 if !t1.is_finite() && !t2.is_finite() {
+                    // The row is (numerically) a combination of the active ones and no active
+                    // multiplier can give way. A level after the first is feasible by
+                    // construction (w = 0 with its slacks holds every row at x̄), so there a
+                    // violation within rounding of the row's scale is the active rows' rounding
+                    // showing: the row is set aside (its violation stays in the metrics) and
+                    // the method goes on. Anything larger is a real infeasibility.
+                    let row = &rows[p * dim..(p + 1) * dim];
+                    let scale = 1.0
+                        + d[p].abs()
+                        + row
+                            .iter()
+                            .zip(&self.y)
+                            .fold(0.0f64, |a, (r, y)| a.max((r * y).abs()));
+                    if feasible_by_construction && -sp <= DEPENDENT_SLACK * scale && up == 0.0 {
+                        self.set_aside[p] = true;
+                        set_aside += 1;
+                        break;
+                    }
                     return GiResult {
                         status: Status::PrimalInfeasible,
                         iterations,
@@ -751,7 +809,9 @@ impl DenseGi {
                 duality_gap: gap.abs(),
                 objective,
             },
-            message: None,
+            message: (set_aside > 0).then_some(
+                "rows numerically dependent on the active ones were set aside (their violation is in the metrics)",
+            ),
             regularized: reg,
         }
     }
