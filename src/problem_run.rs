@@ -142,7 +142,11 @@ pub fn run_item(
                 success: verdict.success,
                 iterations: sol.iterations(),
                 setup_time: sol.levels.iter().map(|l| l.setup_time).sum(),
-                solve_time: sol.levels.iter().map(|l| l.solve_time).sum(),
+                // The solver's whole time less the levels' setups: for a cascade the levels' solve
+                // times, for hqp-ns also its null-space updates between the levels.
+                solve_time: sol
+                    .solver_time
+                    .saturating_sub(sol.levels.iter().map(|l| l.setup_time).sum()),
                 metrics,
                 levels: Some(sol.levels.clone()),
                 lexicographic: Some(verdict.lexicographic),
