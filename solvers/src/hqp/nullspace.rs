@@ -87,6 +87,9 @@ pub struct NullspaceHqp {
     qr: Vec<f64>,
     hh: Vec<f64>,
     perm: Vec<usize>,
+    /// Scratch of `build_rows`: a block's row map and its G x̄.
+    map: Vec<usize>,
+    gx: Vec<f64>,
     mem: MemBuffer,
     mem_size: usize,
 }
@@ -115,6 +118,8 @@ impl NullspaceHqp {
             qr: Vec::new(),
             hh: Vec::new(),
             perm: Vec::new(),
+            map: Vec::new(),
+            gx: Vec::new(),
             mem: MemBuffer::new(StackReq::EMPTY),
             mem_size: 0,
         }
@@ -180,12 +185,9 @@ impl NullspaceHqp {
             self.t.extend_from_slice(&level.b);
             level.a.mul_add(-1.0, &self.xbar, &mut self.t);
             // Rows: hard, bounds, held inequality levels, own inequality tasks (with slacks).
-            let own: Vec<usize> = (0..level.n_ineq())
-                .filter(|&i| level.h[i].is_finite())
-                .collect();
-            let nv = own.len();
+            let nv = level.h.iter().filter(|h| h.is_finite()).count();
             let dim = r + nv;
-            self.build_rows(hqp, k, r, n, &own);
+            self.build_rows(hqp, k, r, n, nv);
             let nrows = self.d.len();
             // H = MᵀM + εI on w, I on v; c = (−Mᵀt + ε Zᵀx̄, 0).
             self.h.clear();
@@ -325,10 +327,12 @@ impl NullspaceHqp {
     /// with `d`: the hard rows, the bounds, the held inequality levels, then the level's own
     /// inequality tasks with their slacks. Each sparse block is projected column by column
     /// (row i of G gets G_ij Z_j for every stored entry), so the cost is nnz × r.
-    fn build_rows(&mut self, hqp: &Hqp, k: usize, r: usize, n: usize, own: &[usize]) {
-        let dim = r + own.len();
+    fn build_rows(&mut self, hqp: &Hqp, k: usize, r: usize, n: usize, nv: usize) {
+        let dim = r + nv;
         self.rows.clear();
         self.d.clear();
+        let mut map = std::mem::take(&mut self.map);
+        let mut gx = std::mem::take(&mut self.gx);
         let zt = &self.zt;
         let xbar = &self.xbar;
         let rows = &mut self.rows;
@@ -339,13 +343,15 @@ impl NullspaceHqp {
                      rhs: &dyn Fn(usize, f64) -> f64,
                      slacked: bool,
                      map: &mut Vec<usize>,
+                     gx: &mut Vec<f64>,
                      rows: &mut Vec<f64>,
                      d: &mut Vec<f64>| {
             let base_row = d.len();
             map.clear();
             map.resize(m.nrows(), usize::MAX);
-            let mut gx = vec![0.0; m.nrows()];
-            m.mul_add(1.0, xbar, &mut gx);
+            gx.clear();
+            gx.resize(m.nrows(), 0.0);
+            m.mul_add(1.0, xbar, gx);
             let mut count = 0;
             for i in 0..m.nrows() {
                 let h = rhs(i, gx[i]);
@@ -375,9 +381,16 @@ impl NullspaceHqp {
                 }
             }
         };
-        let mut map = Vec::new();
         let hard_h = hqp.hard_h();
-        block(hqp.hard_g(), &|i, _| hard_h[i], false, &mut map, rows, d);
+        block(
+            hqp.hard_g(),
+            &|i, _| hard_h[i],
+            false,
+            &mut map,
+            &mut gx,
+            rows,
+            d,
+        );
         // Bounds: x_j ≤ ub_j and −x_j ≤ −lb_j.
         for j in 0..n {
             for (sign, bound) in [(1.0, hqp.ub()[j]), (-1.0, -hqp.lb()[j])] {
@@ -400,12 +413,21 @@ impl NullspaceHqp {
                     f64::INFINITY
                 }
             };
-            block(&l.g, &held, false, &mut map, rows, d);
+            block(&l.g, &held, false, &mut map, &mut gx, rows, d);
         }
-        // The level's own tasks, G_k x − v ≤ h_k (`own`: the rows with a finite h).
+        // The level's own tasks, G_k x − v ≤ h_k (the nv rows with a finite h).
         let level = &hqp.levels()[k];
-        debug_assert_eq!(own.len(), level.h.iter().filter(|h| h.is_finite()).count());
-        block(&level.g, &|i, _| level.h[i], true, &mut map, rows, d);
+        block(
+            &level.g,
+            &|i, _| level.h[i],
+            true,
+            &mut map,
+            &mut gx,
+            rows,
+            d,
+        );
+        self.map = map;
+        self.gx = gx;
     }
 
     /// Z ← Z N with N an orthonormal basis of null(M), M = A_k Z (mk × r; Mᵀ in `self.m`); returns
@@ -517,6 +539,8 @@ struct DenseGi {
     r: Vec<f64>,
     s: Vec<f64>,
     hreg: Vec<f64>,
+    /// 0..dim, the free variables handed to the factorisation.
+    free: Vec<usize>,
 }
 
 impl DenseGi {
@@ -534,6 +558,7 @@ impl DenseGi {
             r: Vec::new(),
             s: Vec::new(),
             hreg: Vec::new(),
+            free: Vec::new(),
         }
     }
 
@@ -575,7 +600,9 @@ impl DenseGi {
         self.hreg.clear();
         self.hreg.extend_from_slice(&h[..dim * dim]);
         let scale = (0..dim).fold(1.0f64, |a, i| a.max(h[i * dim + i].abs()));
-        let free: Vec<usize> = (0..dim).collect();
+        self.free.clear();
+        self.free.extend(0..dim);
+        let free = &self.free;
         let mut reg = 0.0;
         let mut ok = false;
         for _ in 0..6 {
@@ -583,7 +610,7 @@ impl DenseGi {
             let e = reg;
             if self
                 .factor
-                .reset(&free, false, |i, j| {
+                .reset(free, false, |i, j| {
                     hr[j * dim + i] + if i == j { e } else { 0.0 }
                 })
                 .is_ok()
