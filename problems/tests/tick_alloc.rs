@@ -161,6 +161,16 @@ fn counted_controller(model: &Model, kind: ControllerKind, solver: &str) -> Coun
             settings(),
             WbcQpParams::default(),
         )),
+        ControllerKind::WbcHqp if solver == solvers::hqp::NULLSPACE_HQP => {
+            // The hierarchical method has no QP solver inside: the whole tick is counted.
+            Box::new(WbcHqpController::with_cascade(
+                model,
+                HqpCascade::new(solver, settings())
+                    .unwrap()
+                    .with_regularization(EPSILON),
+                WbcHqpParams::default(),
+            ))
+        }
         ControllerKind::WbcHqp => {
             let (name, c) = (solver.to_string(), count.clone());
             let factory = Box::new(move || -> Box<dyn Solver> {
@@ -303,4 +313,25 @@ fn with_every_other_solver_only_the_solver_allocates() {
             }
         }
     }
+}
+
+#[test]
+fn the_wbc_hqp_tick_over_hqp_ns_allocates_nothing() {
+    let ticks = count_ticks(
+        "ch4-1",
+        ControllerKind::WbcHqp,
+        solvers::hqp::NULLSPACE_HQP,
+        WARM_UP + 200,
+        WARM_UP,
+        None,
+    );
+    assert!(ticks.iter().all(|t| !t.failed), "every tick solves");
+    let total: usize = ticks.iter().map(|t| t.tick).sum();
+    let worst = ticks.iter().map(|t| t.tick).max().unwrap();
+    assert_eq!(
+        total,
+        0,
+        "{total} allocations in {} ticks (at most {worst} in one)",
+        ticks.len()
+    );
 }

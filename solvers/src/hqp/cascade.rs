@@ -45,7 +45,7 @@ pub struct HqpLevelResult {
 }
 
 impl HqpLevelResult {
-    fn failed(name: &str, message: String) -> Self {
+    pub(crate) fn failed(name: &str, message: String) -> Self {
         Self {
             name: name.to_string(),
             status: Status::NumericalError,

@@ -146,7 +146,8 @@ impl NullspaceHqp {
         out.x.resize(n, 0.0);
         out.status = Status::Solved;
         out.solver_time = Duration::ZERO;
-        out.levels.clear();
+        // The level results are overwritten in place (their names kept: no allocation per tick).
+        let mut reached = 0;
         if self.hot.len() < levels.len() {
             self.hot.resize_with(levels.len(), || (Vec::new(), 0));
         }
@@ -290,8 +291,15 @@ impl NullspaceHqp {
                 }
             }
             let (eq, ineq) = level.slack_norms_with(&self.xbar, &mut self.tmp);
-            out.levels.push(HqpLevelResult {
-                name: level.name.clone(),
+            if reached == out.levels.len() {
+                out.levels
+                    .push(HqpLevelResult::failed(&level.name, String::new()));
+            }
+            let entry = &mut out.levels[reached];
+            reached += 1;
+            entry.name.clone_from(&level.name);
+            *entry = HqpLevelResult {
+                name: std::mem::take(&mut entry.name),
                 status,
                 iterations: res.iterations,
                 setup_time: setup,
@@ -304,7 +312,7 @@ impl NullspaceHqp {
                 n_eq: 0,
                 n_ineq: nrows,
                 message,
-            });
+            };
             if status != Status::Solved {
                 out.status = status;
                 break;
@@ -319,6 +327,7 @@ impl NullspaceHqp {
         // Everything here is the method's work (the null-space updates included): its solver
         // time is its wall time, so that a controller's tick split does not count the QRs as
         // problem building.
+        out.levels.truncate(reached);
         out.wall_time = start.elapsed();
         out.solver_time = out.wall_time;
     }
