@@ -23,6 +23,8 @@ use faer::linalg::cholesky::llt::factor::{
 use faer::linalg::householder::{
     apply_block_householder_sequence_on_the_right_in_place_scratch,
     apply_block_householder_sequence_on_the_right_in_place_with_conj,
+    apply_block_householder_sequence_transpose_on_the_left_in_place_scratch,
+    apply_block_householder_sequence_transpose_on_the_left_in_place_with_conj,
 };
 use faer::linalg::matmul::matmul;
 use faer::linalg::qr::col_pivoting::factor::{
@@ -50,6 +52,8 @@ pub(crate) struct Factor {
     r: Vec<f64>,
     /// Size of the working set.
     pub q: usize,
+    /// Whether L is diagonal (a diagonal H_FF; kept while freed variables are uncoupled).
+    l_diag: bool,
     /// Scratch.
     tmp: Vec<f64>,
     tmp2: Vec<f64>,
@@ -91,6 +95,7 @@ impl Factor {
             j: vec![0.0; n * n],
             r: vec![0.0; n * n],
             q: 0,
+            l_diag: false,
             tmp: vec![0.0; kmax],
             tmp2: vec![0.0; n + 1],
             mem: MemBuffer::new(StackReq::any_of(&[
@@ -110,6 +115,9 @@ impl Factor {
                     Spec::<ColPivQrParams, f64>::default(),
                 ),
                 apply_block_householder_sequence_on_the_right_in_place_scratch::<f64>(n, BLOCK, n),
+                apply_block_householder_sequence_transpose_on_the_left_in_place_scratch::<f64>(
+                    n, BLOCK, kmax,
+                ),
             ])),
             hh: vec![0.0; BLOCK * n.max(1)],
             block: BLOCK,
@@ -134,6 +142,7 @@ impl Factor {
     }
 
     /// J[row, col].
+    #[cfg(test)]
     #[inline]
     pub fn j_at(&self, row: usize, col: usize) -> f64 {
         self.j[col * self.cap + row]
@@ -178,6 +187,7 @@ impl Factor {
         // singular to working precision, and the caller regularises it.
         let hmax = free.iter().fold(0.0f64, |m, &v| m.max(h(v, v).abs()));
         let floor = PIVOT_FLOOR * hmax;
+        self.l_diag = diagonal;
         if diagonal {
             for c in 0..nf {
                 let d = h(free[c], free[c]);
@@ -237,6 +247,15 @@ impl Factor {
         if nf == 0 || k == 0 {
             return;
         }
+        if self.l_diag {
+            let cap = self.cap;
+            for col in m[..nf * k].chunks_exact_mut(nf) {
+                for (p, v) in col.iter_mut().enumerate() {
+                    *v /= self.l[p * cap + p];
+                }
+            }
+            return;
+        }
         solve_lower_triangular_in_place(
             MatRef::from_column_major_slice_with_stride(&self.l, nf, nf, self.cap),
             MatMut::from_column_major_slice_mut(&mut m[..nf * k], nf, k),
@@ -249,15 +268,25 @@ impl Factor {
     /// Columns whose residual after the ones before is below `dep_tol` times their norm are
     /// dependent and left out. Writes into `kept` the indices (into the k columns) of the
     /// constraints now in the working set, in their order, and returns how many.
+    ///
+    /// `lead` is what the caller expects (from the last factorisation of the same kind of
+    /// block): the first `lead` columns independent and the others dependent on them. That
+    /// guess is checked, not trusted: a blocked QR without pivoting of the first `lead`
+    /// columns, then the others' residuals after them (Qᵀ applied, the rows below `lead`);
+    /// when every leading diagonal of R is above `dep_tol` times its column's norm and every
+    /// trailing residual at or below it, the first `lead` columns are the answer — the
+    /// pivoted QR's answer up to which of a dependent group is kept. Otherwise (and with
+    /// `lead = k`, all expected independent) the unpivoted QR of all k columns is tried, and
+    /// the pivoted one when that finds a dependency.
     pub fn add_block(
         &mut self,
         m: &mut [f64],
         k: usize,
         dep_tol: f64,
         kept: &mut [usize],
+        lead: usize,
     ) -> usize {
         let nf = self.nf();
-        let cap = self.cap;
         debug_assert_eq!(self.q, 0);
         if k == 0 || nf == 0 {
             return 0;
@@ -276,10 +305,19 @@ impl Factor {
         // First without pivoting (blocked, faster), which is the answer when every column is
         // independent of those before it — the usual case of a hot start; otherwise again
         // with column pivoting from a copy.
+        self.copy.clear();
+        self.copy.extend_from_slice(&m[..nf * k]);
+        if lead > 0 && lead < k && lead <= nf {
+            if self.lead_block(m, k, dep_tol, lead) {
+                for (c, p) in self.perm[..k].iter_mut().enumerate() {
+                    *p = c;
+                }
+                return self.finish_block(m, k, lead, self.block.min(lead), kept);
+            }
+            m[..nf * k].copy_from_slice(&self.copy);
+        }
         let mut pivoted = k > nf;
         if !pivoted {
-            self.copy.clear();
-            self.copy.extend_from_slice(&m[..nf * k]);
             qr_in_place(
                 MatMut::from_column_major_slice_mut(&mut m[..nf * k], nf, k),
                 MatMut::from_column_major_slice_with_stride_mut(
@@ -334,17 +372,72 @@ impl Factor {
             }
             rank += 1;
         }
+        self.finish_block(m, k, rank, bs.min(size), kept)
+    }
+
+    /// The guessed split of [`Factor::add_block`]: QR of the first `lead` columns of `m` in
+    /// place, then whether they are independent and the rest dependent on them (the trailing
+    /// columns overwritten by Qᵀ times them).
+    fn lead_block(&mut self, m: &mut [f64], k: usize, dep_tol: f64, lead: usize) -> bool {
+        let nf = self.nf();
+        let bs = self.block;
+        let (head, tail) = m[..nf * k].split_at_mut(nf * lead);
+        qr_in_place(
+            MatMut::from_column_major_slice_mut(head, nf, lead),
+            MatMut::from_column_major_slice_with_stride_mut(&mut self.hh, bs.min(lead), lead, bs),
+            Par::Seq,
+            MemStack::new(&mut self.mem),
+            Spec::<QrParams, f64>::default(),
+        );
+        let independent = (0..lead).all(|i| {
+            let rii = head[i * nf + i].abs();
+            !rii.is_nan() && rii > dep_tol * self.tmp[i].max(1e-300)
+        });
+        if !independent {
+            return false;
+        }
+        apply_block_householder_sequence_transpose_on_the_left_in_place_with_conj(
+            MatRef::from_column_major_slice(head, nf, lead),
+            MatRef::from_column_major_slice_with_stride(&self.hh, bs.min(lead), lead, bs),
+            Conj::No,
+            MatMut::from_column_major_slice_mut(tail, nf, k - lead),
+            Par::Seq,
+            MemStack::new(&mut self.mem),
+        );
+        (lead..k).all(|c| {
+            let col = &tail[(c - lead) * nf..(c - lead + 1) * nf];
+            let res = col[lead..].iter().map(|v| v * v).sum::<f64>().sqrt();
+            !res.is_nan() && res <= dep_tol * self.tmp[c].max(1e-300)
+        })
+    }
+
+    /// The end of [`Factor::add_block`] once the QR of `m` (its Householder factors in `hh`,
+    /// the column order in `perm`, `hb` the rows of the factors' blocks) has `rank` kept
+    /// columns: J ← J Q, R, `kept`.
+    fn finish_block(
+        &mut self,
+        m: &mut [f64],
+        k: usize,
+        rank: usize,
+        hb: usize,
+        kept: &mut [usize],
+    ) -> usize {
+        let nf = self.nf();
+        let cap = self.cap;
+        let bs = self.block;
+        let half = self.perm.len() / 2;
+        let perm = &self.perm[..half];
         // J ← J Q (J = L⁻ᵀ before), applying the first `rank` Householder reflectors from the
         // right: they make an orthogonal Q whose first columns span the kept normals. The
         // reflectors of the dependent columns are left out — those of columns that are zero
         // on the free variables are not even defined (NaN).
         if rank > 0 {
             let basis = MatRef::from_column_major_slice(&m[..nf * k], nf, k);
-            let h = MatRef::from_column_major_slice_with_stride(&self.hh, bs.min(size), size, bs);
+            let h = MatRef::from_column_major_slice_with_stride(&self.hh, hb, rank, bs);
             let j = MatMut::from_column_major_slice_with_stride_mut(&mut self.j, nf, nf, cap);
             apply_block_householder_sequence_on_the_right_in_place_with_conj(
                 basis.subcols(0, rank),
-                h.subcols(0, rank),
+                h,
                 Conj::No,
                 j,
                 Par::Seq,
@@ -450,13 +543,32 @@ impl Factor {
 
     /// r = R⁻¹ d₁ (the change of the working set's multipliers).
     pub fn dual_direction(&self, d: &[f64], r: &mut [f64]) {
-        let q = self.q;
-        for i in (0..q).rev() {
-            let mut s = d[i];
-            for k in i + 1..q {
-                s -= self.r_at(i, k) * r[k];
+        r[..self.q].copy_from_slice(&d[..self.q]);
+        self.solve_r(r);
+    }
+
+    /// b[..q] ← R⁻¹ b[..q] in place (back substitution by columns of R, which are contiguous).
+    pub fn solve_r(&self, b: &mut [f64]) {
+        let cap = self.cap;
+        for i in (0..self.q).rev() {
+            let bi = b[i] / self.r[i * cap + i];
+            b[i] = bi;
+            if bi != 0.0 {
+                let col = &self.r[i * cap..i * cap + i];
+                for (o, &rv) in b[..i].iter_mut().zip(col) {
+                    *o -= rv * bi;
+                }
             }
-            r[i] = s / self.r_at(i, i);
+        }
+    }
+
+    /// b[..q] ← R⁻ᵀ b[..q] in place (forward substitution, dot products with R's columns).
+    pub fn solve_rt(&self, b: &mut [f64]) {
+        let cap = self.cap;
+        for i in 0..self.q {
+            let col = &self.r[i * cap..i * cap + i];
+            let s: f64 = col.iter().zip(&b[..i]).map(|(rv, bv)| rv * bv).sum();
+            b[i] = (b[i] - s) / self.r[i * cap + i];
         }
     }
 
@@ -559,6 +671,9 @@ impl Factor {
             let hv = h_col(u);
             coupled |= hv != 0.0;
             self.tmp2[k] = hv;
+        }
+        if coupled {
+            self.l_diag = false;
         }
         self.tmp[..nf].copy_from_slice(&self.tmp2[..nf]);
         if coupled {
@@ -782,8 +897,28 @@ mod tests {
         g.solve_l_block(&mut m, 4);
         let mut kept = vec![0; 4];
         // Four columns, the last a copy of the first: rank 3.
-        let rank = g.add_block(&mut m, 4, 1e-10, &mut kept);
+        let block = m.clone();
+        let rank = g.add_block(&mut m, 4, 1e-10, &mut kept, 4);
         assert_eq!(rank, 3);
+        // The same block with the right guess (the last column dependent): the first three
+        // kept in order, the same factorisation; with a wrong guess (the last two dependent,
+        // but the third is not): the pivoted answer, rank 3 still.
+        for (lead, want) in [(3, Some(vec![0, 1, 2])), (2, None)] {
+            let mut h2 = Factor::new(n, 3);
+            h2.reset(&[0, 1, 2, 3, 4], false, |i, j| h[j * n + i])
+                .unwrap();
+            let mut m2 = block.clone();
+            let mut kept2 = vec![0; 4];
+            assert_eq!(h2.add_block(&mut m2, 4, 1e-10, &mut kept2, lead), 3);
+            if let Some(want) = want {
+                assert_eq!(kept2[..3], want[..]);
+            }
+            let sets: Vec<Vec<f64>> = kept2[..3]
+                .iter()
+                .map(|&c| [&normals[0], &normals[1], &normals[2], &normals[0]][c].clone())
+                .collect();
+            check(&h2, &h, n, &sets);
+        }
         let mut in_order: Vec<Vec<f64>> = kept[..3]
             .iter()
             .map(|&c| [&normals[0], &normals[1], &normals[2], &normals[0]][c].clone())

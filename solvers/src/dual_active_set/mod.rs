@@ -27,7 +27,11 @@
 //!   bias.
 //! - **Hot start**: from a working set — the one read from a warm start's multipliers, or the
 //!   last solve's — factorised directly; constraints with a negative multiplier are dropped
-//!   before the iteration continues (as DAQP and qpOASES start hot).
+//!   before the iteration continues (as DAQP and qpOASES start hot). The start's block of
+//!   equalities is factorised by one blocked QR: the equalities the last start found
+//!   dependent (structural in a whole-body QP: 13 of the thesis form's 96 rows, every tick)
+//!   are put last and the guess is checked (their residuals after the others), so the
+//!   column-pivoted QR runs only when the guess fails.
 //! - **Degeneracy**: the entering constraint is the most violated one (violation over the norm
 //!   of its normal); ties and degenerate steps (partial steps of length zero) switch to
 //!   Bland's least-index rule for both the entering and the leaving constraint until a step
@@ -44,6 +48,9 @@ pub(crate) use factor::Factor;
 pub use settings::DualActiveSetSettings;
 
 use std::time::Instant;
+
+use faer::linalg::matmul::matmul;
+use faer::{Accum, ColMut, ColRef, Par};
 
 use crate::layout::RowLayout;
 use crate::metrics::StopTest;
@@ -134,6 +141,11 @@ struct State {
     cands: Vec<Con>,
     mblock: Vec<f64>,
     kept: Vec<usize>,
+    /// The equalities the last start found dependent on the others (with `eq_dep_known`):
+    /// the next start puts them last and checks that guess instead of a pivoted QR (the
+    /// dependent rows of a whole-body QP are structural: the same every tick).
+    eq_dep: Vec<bool>,
+    eq_dep_known: bool,
     free_list: Vec<usize>,
     coef: Vec<f64>,
     metrics: MetricsWork,
@@ -348,6 +360,8 @@ impl State {
             cands: Vec::with_capacity(me + mg),
             mblock: Vec::new(),
             kept: Vec::with_capacity(me + mg),
+            eq_dep: vec![false; me],
+            eq_dep_known: false,
             free_list: Vec::with_capacity(n),
             coef: Vec::with_capacity(n),
             metrics: MetricsWork::new(qp),
@@ -487,7 +501,6 @@ impl State {
     /// u = R⁻¹(R⁻ᵀb̃ + J₁ᵀ g_F), with g = q + H x_B and b̃ = b − n_B x_B; then the fixed
     /// bounds' multipliers.
     fn eqp(&mut self) {
-        let nf = self.factor.nf();
         let q = self.factor.q;
         // x_B at the bounds, x_F = 0 for the gradient of the fixed part.
         for v in 0..self.n {
@@ -510,32 +523,9 @@ impl State {
             });
             self.r[k] = s;
         }
-        for i in 0..q {
-            let mut s = self.r[i];
-            for k in 0..i {
-                s -= self.factor.r_at(k, i) * self.r[k];
-            }
-            self.r[i] = s / self.factor.r_at(i, i);
-        }
-        // d = Jᵀ g_F.
-        for c in 0..nf {
-            let mut s = 0.0;
-            for (p, &v) in self.factor.free.iter().enumerate() {
-                s += self.factor.j_at(p, c) * self.grad[v];
-            }
-            self.d[c] = s;
-        }
-        // x_F = J₁ v1 − J₂ d₂.
-        for p in 0..nf {
-            let mut s = 0.0;
-            for c in 0..q {
-                s += self.factor.j_at(p, c) * self.r[c];
-            }
-            for c in q..nf {
-                s -= self.factor.j_at(p, c) * self.d[c];
-            }
-            self.zf[p] = s;
-        }
+        self.factor.solve_rt(&mut self.r);
+        // d = Jᵀ g_F, x_F = J₁ v1 − J₂ d₂.
+        j_products(&self.factor, &self.grad, &self.r, &mut self.d, &mut self.zf);
         for (p, &v) in self.factor.free.iter().enumerate() {
             self.x[v] = self.zf[p];
         }
@@ -544,14 +534,8 @@ impl State {
             self.d[i] += self.r[i];
         }
         self.u.clear();
-        self.u.resize(q, 0.0);
-        for i in (0..q).rev() {
-            let mut s = self.d[i];
-            for k in i + 1..q {
-                s -= self.factor.r_at(i, k) * self.u[k];
-            }
-            self.u[i] = s / self.factor.r_at(i, i);
-        }
+        self.u.extend_from_slice(&self.d[..q]);
+        self.factor.solve_r(&mut self.u);
         self.fixed_multipliers();
     }
 
@@ -841,9 +825,15 @@ fn start_point(
         .eq_state
         .iter_mut()
         .for_each(|e| *e = EqState::Pending);
-    // The hot start's general constraints go to the end of `cands` (after the equalities).
+    // The hot start's general constraints go to the end of `cands` (after the equalities,
+    // but before those the last start found dependent).
     state.cands.clear();
-    state.cands.extend((0..state.me).map(Con::Eq));
+    let guess = state.eq_dep_known;
+    state.cands.extend(
+        (0..state.me)
+            .filter(|&r| !(guess && state.eq_dep[r]))
+            .map(Con::Eq),
+    );
     match hot {
         Some(set) => {
             for &a in set {
@@ -903,6 +893,13 @@ fn start_point(
     // pivoted QR of L⁻¹N; a dependent equality stays pending for the iteration, which skips
     // it when it is consistent or frees a bound that makes it independent; a dependent hot
     // constraint is left out.
+    let lead = state.cands.len();
+    if guess {
+        let dep = &state.eq_dep;
+        state
+            .cands
+            .extend((0..state.me).filter(|&r| dep[r]).map(Con::Eq));
+    }
     let nf = state.factor.nf();
     let k = state.cands.len();
     state.mblock.clear();
@@ -919,9 +916,13 @@ fn start_point(
     }
     state.factor.solve_l_block(&mut state.mblock, k);
     state.kept.resize(k, 0);
-    let rank = state
-        .factor
-        .add_block(&mut state.mblock, k, opts.dependence_tol, &mut state.kept);
+    let rank = state.factor.add_block(
+        &mut state.mblock,
+        k,
+        opts.dependence_tol,
+        &mut state.kept,
+        lead,
+    );
     for i in 0..rank {
         let con = state.cands[state.kept[i]];
         state.work.push(con);
@@ -931,6 +932,10 @@ fn start_point(
             state.eq_state[r] = EqState::Active;
         }
     }
+    for (d, e) in state.eq_dep.iter_mut().zip(&state.eq_state) {
+        *d = *e != EqState::Active;
+    }
+    state.eq_dep_known = true;
     state.eqp();
     restore_dual_feasibility(state)
 }
@@ -1267,6 +1272,51 @@ fn unbounded_step(state: &mut State) -> bool {
 
 /// Iterative refinement of the final working set's KKT system in the scaled space:
 /// (Δx, Δu) of the EQP with gradient r_d = (∇f − N u)_F and right-hand side −r_p.
+///
+/// Up to [`DualActiveSetSettings::refinement_steps`] steps, ending early once a step moves
+/// the point and the multipliers by no more than rounding (1e-15 of their size): a further
+/// step could not improve them. The products with J are dense matrix–vector products on
+/// its columns.
+/// The two products with J of an EQP solve on the working set: d = Jᵀ g_F (g over all
+/// variables, read on the free ones) and z_F = J₁ r − J₂ d₂ (r: the q entries R⁻ᵀ b̃), as
+/// dense matrix–vector products on J's columns (into `d[..nf]` and `zf[..nf]`).
+fn j_products(factor: &Factor, g: &[f64], r: &[f64], d: &mut [f64], zf: &mut [f64]) {
+    let nf = factor.nf();
+    let q = factor.q;
+    if nf == 0 {
+        return;
+    }
+    for (p, &v) in factor.free.iter().enumerate() {
+        zf[p] = g[v];
+    }
+    let j = factor.j_mat();
+    matmul(
+        ColMut::from_slice_mut(&mut d[..nf]),
+        Accum::Replace,
+        j.transpose(),
+        ColRef::from_slice(&zf[..nf]),
+        1.0,
+        Par::Seq,
+    );
+    let mut z = ColMut::from_slice_mut(&mut zf[..nf]);
+    matmul(
+        z.as_mut(),
+        Accum::Replace,
+        j.subcols(0, q),
+        ColRef::from_slice(&r[..q]),
+        1.0,
+        Par::Seq,
+    );
+    matmul(
+        z.as_mut(),
+        Accum::Add,
+        j.subcols(q, nf - q),
+        ColRef::from_slice(&d[q..nf]),
+        -1.0,
+        Par::Seq,
+    );
+}
+
 fn refine(state: &mut State, opts: &DualActiveSetSettings) {
     for _ in 0..opts.refinement_steps {
         let nf = state.factor.nf();
@@ -1283,47 +1333,33 @@ fn refine(state: &mut State, opts: &DualActiveSetSettings) {
             let c = state.work[k];
             state.r[k] = -state.slack(c, state.sign[k]);
         }
-        for i in 0..q {
-            let mut s = state.r[i];
-            for k in 0..i {
-                s -= state.factor.r_at(k, i) * state.r[k];
-            }
-            state.r[i] = s / state.factor.r_at(i, i);
-        }
-        for c in 0..nf {
-            let mut s = 0.0;
-            for (p, &v) in state.factor.free.iter().enumerate() {
-                s += state.factor.j_at(p, c) * g[v];
-            }
-            state.d[c] = s;
-        }
-        for p in 0..nf {
-            let mut s = 0.0;
-            for c in 0..q {
-                s += state.factor.j_at(p, c) * state.r[c];
-            }
-            for c in q..nf {
-                s -= state.factor.j_at(p, c) * state.d[c];
-            }
-            state.zf[p] = s;
-        }
+        state.factor.solve_rt(&mut state.r);
+        // d = Jᵀ g_F, then zf = J₁ r − J₂ d₂.
+        j_products(&state.factor, &g, &state.r, &mut state.d, &mut state.zf);
         for (p, &v) in state.factor.free.iter().enumerate() {
             state.x[v] += state.zf[p];
         }
         for i in 0..q {
             state.d[i] += state.r[i];
         }
-        for i in (0..q).rev() {
-            let mut s = state.d[i];
-            for k in i + 1..q {
-                s -= state.factor.r_at(i, k) * state.z[k];
-            }
-            state.z[i] = s / state.factor.r_at(i, i);
-        }
+        state.z[..q].copy_from_slice(&state.d[..q]);
+        state.factor.solve_r(&mut state.z);
         for i in 0..q {
             state.u[i] += state.z[i];
         }
         state.grad = g;
+        // Converged to rounding: the step moved nothing that a further one could improve.
+        let xmag = state
+            .factor
+            .free
+            .iter()
+            .fold(1.0f64, |m, &v| m.max(state.x[v].abs()));
+        let umag = state.u.iter().fold(1.0f64, |m, v| m.max(v.abs()));
+        let dx = state.zf[..nf].iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        let du = state.z[..q].iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        if dx <= 1e-15 * xmag && du <= 1e-15 * umag {
+            break;
+        }
     }
     state.fixed_multipliers();
 }
