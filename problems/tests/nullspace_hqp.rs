@@ -49,14 +49,28 @@ fn every_hierarchical_class_is_lexicographically_optimal() {
             assert!(hot <= cold, "{}: hot {hot} > cold {cold}", inst.id);
             let lex = check_lexicographic(hqp, &sol.x, &reference.x, 10.0 * 1e-6);
             assert!(lex.is_optimal(), "{}: hot {lex:?}", inst.id);
+            // The same point: every level's violation to 1e-9, and x to 1e-8 of its size. The
+            // hot solve's null-space QRs run unpivoted in the order the pivoted ones found
+            // (the same bases up to rounding); on a kinematic singularity the last level is
+            // flat to ε = 1e-8 along a direction, so rounding moves x along it (5.7e-7 on
+            // ‖x‖∞ = 138, its level's violation unchanged to 1e-12).
+            let again = check_lexicographic(hqp, &first, &reference.x, 10.0 * 1e-6);
+            for (k, (a, b)) in lex.candidate.iter().zip(&again.candidate).enumerate() {
+                assert!(
+                    (a - b).abs() <= 1e-9 * (1.0 + b.abs()),
+                    "{}: level {k} hot {a:e}, cold {b:e}",
+                    inst.id
+                );
+            }
             let moved = sol
                 .x
                 .iter()
                 .zip(&first)
                 .fold(0.0f64, |a, (p, q)| a.max((p - q).abs()));
+            let size = first.iter().fold(1.0f64, |a, v| a.max(v.abs()));
             assert!(
-                moved <= 1e-8,
-                "{}: the hot start moved x by {moved}",
+                moved <= 1e-8 * size,
+                "{}: the hot start moved x by {moved} (‖x‖∞ = {size})",
                 inst.id
             );
         }

@@ -375,40 +375,20 @@ impl Factor {
         self.finish_block(m, k, rank, bs.min(size), kept)
     }
 
-    /// The guessed split of [`Factor::add_block`]: QR of the first `lead` columns of `m` in
-    /// place, then whether they are independent and the rest dependent on them (the trailing
-    /// columns overwritten by Qᵀ times them).
+    /// The guessed split of [`Factor::add_block`] (see [`qr_with_guessed_rank`]), each
+    /// column judged against `dep_tol` times its own norm.
     fn lead_block(&mut self, m: &mut [f64], k: usize, dep_tol: f64, lead: usize) -> bool {
         let nf = self.nf();
-        let bs = self.block;
-        let (head, tail) = m[..nf * k].split_at_mut(nf * lead);
-        qr_in_place(
-            MatMut::from_column_major_slice_mut(head, nf, lead),
-            MatMut::from_column_major_slice_with_stride_mut(&mut self.hh, bs.min(lead), lead, bs),
-            Par::Seq,
-            MemStack::new(&mut self.mem),
-            Spec::<QrParams, f64>::default(),
-        );
-        let independent = (0..lead).all(|i| {
-            let rii = head[i * nf + i].abs();
-            !rii.is_nan() && rii > dep_tol * self.tmp[i].max(1e-300)
-        });
-        if !independent {
-            return false;
-        }
-        apply_block_householder_sequence_transpose_on_the_left_in_place_with_conj(
-            MatRef::from_column_major_slice(head, nf, lead),
-            MatRef::from_column_major_slice_with_stride(&self.hh, bs.min(lead), lead, bs),
-            Conj::No,
-            MatMut::from_column_major_slice_mut(tail, nf, k - lead),
-            Par::Seq,
-            MemStack::new(&mut self.mem),
-        );
-        (lead..k).all(|c| {
-            let col = &tail[(c - lead) * nf..(c - lead + 1) * nf];
-            let res = col[lead..].iter().map(|v| v * v).sum::<f64>().sqrt();
-            !res.is_nan() && res <= dep_tol * self.tmp[c].max(1e-300)
-        })
+        let norms = &self.tmp;
+        qr_with_guessed_rank(
+            &mut m[..nf * k],
+            nf,
+            lead,
+            &mut self.hh,
+            self.block,
+            &mut self.mem,
+            |c| dep_tol * norms[c].max(1e-300),
+        )
     }
 
     /// The end of [`Factor::add_block`] once the QR of `m` (its Householder factors in `hh`,
@@ -770,6 +750,73 @@ impl Factor {
 
 /// Whether `v` is a positive finite number (false for NaN).
 #[inline]
+/// Scratch of [`qr_with_guessed_rank`] for `rows` × `k` blocks (Householder blocks of
+/// `block`).
+pub(crate) fn qr_with_guessed_rank_scratch(rows: usize, k: usize, block: usize) -> StackReq {
+    StackReq::any_of(&[
+        qr_in_place_scratch::<f64>(rows, k, block, Par::Seq, Spec::<QrParams, f64>::default()),
+        apply_block_householder_sequence_transpose_on_the_left_in_place_scratch::<f64>(
+            rows, block, k,
+        ),
+    ])
+}
+
+/// A rank-revealing QR without pivoting, when the rank and an order are known from a
+/// previous factorisation of a block like this one: the first `lead` of the k columns of
+/// `a` (`rows` × k, column-major, ld = rows) are expected independent and the others
+/// dependent on them. Factorises the first `lead` columns in place (blocked Householder
+/// QR, factors in `hh` with stride `block`, `block.min(lead)` rows per block), then applies
+/// Qᵀ to the others. The guess holds — and the result is true — when every |R_ii| of the
+/// leading columns is above `threshold(i)` and every trailing column's residual (its rows
+/// below `lead` after Qᵀ) at or below `threshold(c)`: the rank a column-pivoted QR would
+/// find at that threshold, at the cost of an unpivoted one. When false, `a` is spoilt.
+pub(crate) fn qr_with_guessed_rank(
+    a: &mut [f64],
+    rows: usize,
+    lead: usize,
+    hh: &mut [f64],
+    block: usize,
+    mem: &mut MemBuffer,
+    threshold: impl Fn(usize) -> f64,
+) -> bool {
+    let k = a.len() / rows.max(1);
+    if lead == 0 || lead > rows || lead > k {
+        return false;
+    }
+    let (head, tail) = a.split_at_mut(rows * lead);
+    let hb = block.min(lead);
+    qr_in_place(
+        MatMut::from_column_major_slice_mut(head, rows, lead),
+        MatMut::from_column_major_slice_with_stride_mut(hh, hb, lead, block),
+        Par::Seq,
+        MemStack::new(mem),
+        Spec::<QrParams, f64>::default(),
+    );
+    let independent = (0..lead).all(|i| {
+        let rii = head[i * rows + i].abs();
+        !rii.is_nan() && rii > threshold(i)
+    });
+    if !independent {
+        return false;
+    }
+    if k == lead {
+        return true;
+    }
+    apply_block_householder_sequence_transpose_on_the_left_in_place_with_conj(
+        MatRef::from_column_major_slice(head, rows, lead),
+        MatRef::from_column_major_slice_with_stride(hh, hb, lead, block),
+        Conj::No,
+        MatMut::from_column_major_slice_mut(tail, rows, k - lead),
+        Par::Seq,
+        MemStack::new(mem),
+    );
+    (lead..k).all(|c| {
+        let col = &tail[(c - lead) * rows..(c - lead + 1) * rows];
+        let res = col[lead..].iter().map(|v| v * v).sum::<f64>().sqrt();
+        !res.is_nan() && res <= threshold(c)
+    })
+}
+
 fn positive(v: f64) -> bool {
     v > 0.0 && v.is_finite()
 }

@@ -43,7 +43,7 @@
 mod factor;
 mod settings;
 
-pub(crate) use factor::Factor;
+pub(crate) use factor::{qr_with_guessed_rank, qr_with_guessed_rank_scratch, Factor};
 
 pub use settings::DualActiveSetSettings;
 

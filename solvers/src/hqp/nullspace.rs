@@ -48,7 +48,7 @@ use faer::{Accum, Conj, MatMut, MatRef, Par, Spec};
 
 use super::cascade::{HqpLevelResult, HqpSolution};
 use super::Hqp;
-use crate::dual_active_set::Factor;
+use crate::dual_active_set::{qr_with_guessed_rank, qr_with_guessed_rank_scratch, Factor};
 use crate::{Metrics, Settings, Status};
 
 /// The name of the method for [`super::HqpCascade::new`] and the command line.
@@ -69,6 +69,9 @@ pub struct NullspaceHqp {
     rank_tol: f64,
     /// Per level: the rows active at its last solve (hot start), and how many rows it had.
     hot: Vec<(Vec<usize>, usize)>,
+    /// Per level: the column order of its last null-space QR and the rank it found (the
+    /// next update tries that order without pivoting, see [`NullspaceHqp::shrink`]).
+    shrink_guess: Vec<(Vec<usize>, usize)>,
     gi: DenseGi,
     // Buffers (resized as needed, reused).
     /// Z (n × r, column-major) and its transpose Zᵀ (r × n, column-major: row j of Z
@@ -103,6 +106,7 @@ impl NullspaceHqp {
             regularization: super::DEFAULT_REGULARIZATION,
             rank_tol: 1e-10,
             hot: Vec::new(),
+            shrink_guess: Vec::new(),
             gi: DenseGi::new(),
             z: Vec::new(),
             zt: Vec::new(),
@@ -150,6 +154,8 @@ impl NullspaceHqp {
         let mut reached = 0;
         if self.hot.len() < levels.len() {
             self.hot.resize_with(levels.len(), || (Vec::new(), 0));
+            self.shrink_guess
+                .resize_with(levels.len(), || (Vec::new(), 0));
         }
         let tol = self.settings.eps_abs.unwrap_or(1e-9).max(1e-14);
         // Z = I, x̄ = 0.
@@ -321,7 +327,7 @@ impl NullspaceHqp {
             // The null space of the levels so far: Z ← Z N, N spanning null(A_k Z) (not after
             // the last level: nothing uses it).
             if mk > 0 && r > 0 && k + 1 < levels.len() {
-                r = self.shrink(n, r, mk);
+                r = self.shrink(n, r, mk, k);
             }
         }
         // Everything here is the method's work (the null-space updates included): its solver
@@ -440,11 +446,10 @@ impl NullspaceHqp {
     }
 
     /// Z ← Z N with N an orthonormal basis of null(M), M = A_k Z (mk × r; Mᵀ in `self.m`); returns
-    /// the new r.
-    fn shrink(&mut self, n: usize, r: usize, mk: usize) -> usize {
-        // Mᵀ (r × mk, column-major), factorised in place.
-        self.qr.clear();
-        self.qr.extend_from_slice(&self.m[..r * mk]);
+    /// the new r. The QR of Mᵀ is tried first in the column order and rank this level's last
+    /// update found, without pivoting, and checked (see `qr_with_guessed_rank`); the
+    /// column-pivoted QR runs when the check fails (and the first time).
+    fn shrink(&mut self, n: usize, r: usize, mk: usize, level: usize) -> usize {
         let size = r.min(mk);
         self.hh.clear();
         self.hh.resize(BLOCK * size.max(1), 0.0);
@@ -458,44 +463,83 @@ impl NullspaceHqp {
                 Par::Seq,
                 Spec::<ColPivQrParams, f64>::default(),
             ),
+            qr_with_guessed_rank_scratch(r, mk, BLOCK),
             apply_block_householder_sequence_on_the_right_in_place_scratch::<f64>(r, BLOCK, n),
         ]);
         if self.mem_size < req.size_bytes() {
             self.mem = MemBuffer::new(req);
             self.mem_size = req.size_bytes();
         }
-        let (perm, perm_inv) = self.perm.split_at_mut(mk);
-        col_piv_qr_in_place(
-            MatMut::from_column_major_slice_mut(&mut self.qr, r, mk),
-            MatMut::from_column_major_slice_with_stride_mut(
-                &mut self.hh,
-                BLOCK.min(size),
-                size,
-                BLOCK,
-            ),
-            perm,
-            perm_inv,
-            Par::Seq,
-            MemStack::new(&mut self.mem),
-            Spec::<ColPivQrParams, f64>::default(),
-        );
-        let r00 = self.qr[0].abs();
-        let mut rank = 0;
-        while rank < size {
-            let rii = self.qr[rank * r + rank].abs();
-            if rii.is_nan() || rii <= self.rank_tol * r00.max(1e-300) {
-                break;
+        // The pivoted QR's rank test is |R_ii| ≤ rank_tol · |R_00|, and its first pivot R_00
+        // is the largest column norm.
+        let largest = (0..mk).fold(0.0f64, |m, c| {
+            let col = &self.m[c * r..(c + 1) * r];
+            m.max(col.iter().map(|v| v * v).sum::<f64>().sqrt())
+        });
+        let threshold = self.rank_tol * largest.max(1e-300);
+        // First the last update's column order and rank, unpivoted (rows of a level keep their
+        // dependencies from tick to tick); the pivoted QR when that guess does not hold.
+        let (order, guess) = &mut self.shrink_guess[level];
+        let mut found = None;
+        if *guess > 0 && *guess <= size && order.len() == mk {
+            self.qr.clear();
+            for &c in order.iter() {
+                self.qr.extend_from_slice(&self.m[c * r..(c + 1) * r]);
             }
-            rank += 1;
+            if qr_with_guessed_rank(
+                &mut self.qr[..r * mk],
+                r,
+                *guess,
+                &mut self.hh,
+                BLOCK,
+                &mut self.mem,
+                |_| threshold,
+            ) {
+                found = Some((*guess, BLOCK.min(*guess)));
+            }
         }
+        let (rank, hb) = match found {
+            Some(found) => found,
+            None => {
+                self.qr.clear();
+                self.qr.extend_from_slice(&self.m[..r * mk]);
+                let (perm, perm_inv) = self.perm.split_at_mut(mk);
+                col_piv_qr_in_place(
+                    MatMut::from_column_major_slice_mut(&mut self.qr, r, mk),
+                    MatMut::from_column_major_slice_with_stride_mut(
+                        &mut self.hh,
+                        BLOCK.min(size),
+                        size,
+                        BLOCK,
+                    ),
+                    perm,
+                    perm_inv,
+                    Par::Seq,
+                    MemStack::new(&mut self.mem),
+                    Spec::<ColPivQrParams, f64>::default(),
+                );
+                let r00 = self.qr[0].abs();
+                let mut rank = 0;
+                while rank < size {
+                    let rii = self.qr[rank * r + rank].abs();
+                    if rii.is_nan() || rii <= self.rank_tol * r00.max(1e-300) {
+                        break;
+                    }
+                    rank += 1;
+                }
+                order.clear();
+                order.extend_from_slice(&self.perm[..mk]);
+                *guess = rank;
+                (rank, BLOCK.min(size))
+            }
+        };
         if rank == 0 {
             return r;
         }
         // Z Q (n × r), then its last r − rank columns.
         apply_block_householder_sequence_on_the_right_in_place_with_conj(
             MatRef::from_column_major_slice(&self.qr, r, mk).subcols(0, rank),
-            MatRef::from_column_major_slice_with_stride(&self.hh, BLOCK.min(size), size, BLOCK)
-                .subcols(0, rank),
+            MatRef::from_column_major_slice_with_stride(&self.hh, hb, rank, BLOCK),
             Conj::No,
             MatMut::from_column_major_slice_mut(&mut self.z[..n * r], n, r),
             Par::Seq,
