@@ -2,7 +2,7 @@
 //! the right size make no allocation at all, however many iterations run.
 
 use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::cell::Cell;
 
 use solvers::ldl::LdlBackend;
 use solvers::random::{RandomQpSpec, Rng};
@@ -10,11 +10,20 @@ use solvers::{DrIpm, IpmSettings, Settings, Solver, SolverOutput, ToleranceProfi
 
 struct Counting;
 
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+// Counted per thread: the test harness's own threads (reporting another test's end, say)
+// allocate while a test counts.
+thread_local! {
+    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
+}
+
+/// Allocations made so far on this thread.
+fn allocations() -> usize {
+    ALLOCATIONS.with(|c| c.get())
+}
 
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        let _ = ALLOCATIONS.try_with(|c| c.set(c.get() + 1));
         unsafe { System.alloc(layout) }
     }
     unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
@@ -24,10 +33,6 @@ unsafe impl GlobalAlloc for Counting {
 
 #[global_allocator]
 static GLOBAL: Counting = Counting;
-
-/// The counter is global: the tests of this file take turns (the test harness runs them on
-/// parallel threads otherwise, and one would count the other's allocations).
-static SERIAL: std::sync::Mutex<()> = std::sync::Mutex::new(());
 
 fn allocations_of_a_solve(backend: LdlBackend, iterations: u32) -> (usize, u32) {
     let (qp, _) = RandomQpSpec::semidefinite(40).generate(&mut Rng::new(11));
@@ -45,16 +50,15 @@ fn allocations_of_a_solve(backend: LdlBackend, iterations: u32) -> (usize, u32) 
     let mut next = qp.clone();
     next.set_q(&qp.q().iter().map(|v| v + 0.1).collect::<Vec<_>>())
         .unwrap();
-    let before = ALLOCATIONS.load(Ordering::Relaxed);
+    let before = allocations();
     solver.update(&next).unwrap();
     solver.solve(&mut out);
-    let count = ALLOCATIONS.load(Ordering::Relaxed) - before;
+    let count = allocations() - before;
     (count, out.iterations)
 }
 
 #[test]
 fn the_interior_point_allocates_nothing_after_setup() {
-    let _turn = SERIAL.lock().unwrap_or_else(|e| e.into_inner());
     for backend in [LdlBackend::Sparse, LdlBackend::Dense] {
         for iterations in [2, 6] {
             let (count, it) = allocations_of_a_solve(backend, iterations);
@@ -74,7 +78,6 @@ fn the_interior_point_allocates_nothing_after_setup() {
 /// numeric update and a hot-started solve of the next problem of a sequence.
 #[test]
 fn the_dual_active_set_method_allocates_nothing_after_setup() {
-    let _turn = SERIAL.lock().unwrap_or_else(|e| e.into_inner());
     use solvers::DualActiveSetSolver;
     let (qp, _) = RandomQpSpec::strictly_convex(30).generate(&mut Rng::new(3));
     let mut solver = DualActiveSetSolver::default();
@@ -88,10 +91,10 @@ fn the_dual_active_set_method_allocates_nothing_after_setup() {
     for step in 0..3 {
         q.iter_mut().for_each(|v| *v += 0.01);
         next.set_q(&q).unwrap();
-        let before = ALLOCATIONS.load(Ordering::Relaxed);
+        let before = allocations();
         solver.update(&next).unwrap();
         solver.solve(&mut out);
-        let count = ALLOCATIONS.load(Ordering::Relaxed) - before;
+        let count = allocations() - before;
         assert_eq!(out.status, Some(solvers::Status::Solved));
         // The first hot solve may grow the working-set buffers once.
         if step > 0 {

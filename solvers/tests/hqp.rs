@@ -222,6 +222,12 @@ fn a_repeated_structure_reuses_the_level_setups() {
     for (a, b) in first.x.iter().zip(&second.x) {
         assert!((a - b).abs() < 1e-9);
     }
+    // One setup per level for both solves: the second was an update of each level's QP.
+    let levels = hqp.levels().len();
+    assert!(levels >= 2);
+    for k in 0..levels {
+        assert_eq!(cascade.level_setups(k), Some(1), "level {k}");
+    }
 }
 
 #[test]

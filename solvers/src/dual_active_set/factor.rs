@@ -32,8 +32,9 @@ use faer::linalg::qr::col_pivoting::factor::{
     ColPivQrParams,
 };
 use faer::linalg::qr::no_pivoting::factor::{qr_in_place, qr_in_place_scratch, QrParams};
-use faer::linalg::triangular_inverse::invert_lower_triangular;
-use faer::linalg::triangular_solve::solve_lower_triangular_in_place;
+use faer::linalg::triangular_solve::{
+    solve_lower_triangular_in_place, solve_upper_triangular_in_place,
+};
 use faer::{Accum, Conj, MatMut, MatRef, Par, Spec};
 
 /// Dense Goldfarb–Idnani factors over the free variables.
@@ -75,6 +76,9 @@ const PIVOT_FLOOR: f64 = 1e-12;
 
 /// Block size of the Householder factors.
 const BLOCK: usize = 16;
+
+/// Largest Hessian block factorised by [`small_cholesky`] instead of faer's.
+const SMALL_CHOLESKY: usize = 64;
 
 /// Why the factorisation could not be built.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -208,16 +212,21 @@ impl Factor {
         if nf == 0 {
             return Ok(());
         }
-        let stride = cap as isize;
-        let ok = cholesky_in_place(
-            MatMut::from_column_major_slice_with_stride_mut(&mut self.l, nf, nf, cap),
-            LltRegularization::default(),
-            Par::Seq,
-            MemStack::new(&mut self.mem),
-            Spec::<LltParams, f64>::default(),
-        )
-        .is_ok();
-        let _ = stride;
+        // Small blocks (the levels of a whole-body HQP) by a right-looking Cholesky whose
+        // updates are column axpys (vectorised, no call overhead); large ones by faer's blocked
+        // factorisation.
+        let ok = if nf <= SMALL_CHOLESKY {
+            small_cholesky(&mut self.l, nf, cap)
+        } else {
+            cholesky_in_place(
+                MatMut::from_column_major_slice_with_stride_mut(&mut self.l, nf, nf, cap),
+                LltRegularization::default(),
+                Par::Seq,
+                MemStack::new(&mut self.mem),
+                Spec::<LltParams, f64>::default(),
+            )
+            .is_ok()
+        };
         if !ok
             || (0..nf).any(|c| {
                 let l = self.l[c * cap + c];
@@ -226,18 +235,16 @@ impl Factor {
         {
             return Err(FactorError::NotPositiveDefinite);
         }
-        // J = L⁻ᵀ: L⁻¹ (lower) into J's block, then transposed in place.
-        invert_lower_triangular(
+        // J = L⁻ᵀ: Lᵀ J = I by a blocked triangular solve into J's block (faster at these
+        // sizes than a triangular inverse followed by a transpose).
+        for c in 0..nf {
+            self.j[c * cap + c] = 1.0;
+        }
+        solve_upper_triangular_in_place(
+            MatRef::from_column_major_slice_with_stride(&self.l, nf, nf, cap).transpose(),
             MatMut::from_column_major_slice_with_stride_mut(&mut self.j, nf, nf, cap),
-            MatRef::from_column_major_slice_with_stride(&self.l, nf, nf, cap),
             Par::Seq,
         );
-        for c in 0..nf {
-            for rr in c + 1..nf {
-                self.j[rr * cap + c] = self.j[c * cap + rr];
-                self.j[c * cap + rr] = 0.0;
-            }
-        }
         Ok(())
     }
 
@@ -815,6 +822,36 @@ pub(crate) fn qr_with_guessed_rank(
         let res = col[lead..].iter().map(|v| v * v).sum::<f64>().sqrt();
         !res.is_nan() && res <= threshold(c)
     })
+}
+
+/// In-place Cholesky factorisation of the lower triangle of the n × n block of `l`
+/// (column-major, leading dimension `ld`), right-looking: each column is scaled and then
+/// subtracted from the later ones. False when a pivot is not positive.
+fn small_cholesky(l: &mut [f64], n: usize, ld: usize) -> bool {
+    for k in 0..n {
+        let d = l[k * ld + k];
+        if !positive(d) {
+            return false;
+        }
+        let s = d.sqrt();
+        let (done, rest) = l.split_at_mut((k + 1) * ld);
+        let col = &mut done[k * ld + k..k * ld + n];
+        col[0] = s;
+        let inv = 1.0 / s;
+        for v in &mut col[1..] {
+            *v *= inv;
+        }
+        for j in k + 1..n {
+            let ljk = col[j - k];
+            if ljk != 0.0 {
+                let target = &mut rest[(j - k - 1) * ld + j..(j - k - 1) * ld + n];
+                for (o, &v) in target.iter_mut().zip(&col[j - k..]) {
+                    *o -= ljk * v;
+                }
+            }
+        }
+    }
+    true
 }
 
 fn positive(v: f64) -> bool {
