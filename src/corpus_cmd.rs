@@ -53,6 +53,10 @@ enum CorpusCmd {
         /// With --from-sim: contact model, unilateral or bilateral.
         #[arg(long, default_value = "unilateral", requires = "from_sim")]
         contact_model: String,
+        /// With --from-sim: the robot's description (robots/talos.json, …; default the thesis
+        /// humanoid). The seeded singular classes are built on the thesis humanoid only.
+        #[arg(long, value_name = "FILE", requires = "from_sim")]
+        robot: Option<PathBuf>,
     },
     /// Export a corpus for Python. `npz`: every QP as `<id>.npz` (qpsolvers.Problem.load reads
     /// it), every HQP as the QPs of its levels held at the reference cascade's points,
@@ -93,9 +97,11 @@ pub fn run(args: CorpusArgs) -> Result<(), String> {
             every,
             steps,
             contact_model,
+            robot,
         } => {
             if let Some(sc) = from_sim {
                 return crate::sim_cmd::corpus_from_sim_cmd(
+                    robot.as_deref(),
                     &sc,
                     family.as_deref(),
                     &solver,

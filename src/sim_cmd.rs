@@ -5,13 +5,12 @@
 use std::path::{Path, PathBuf};
 use std::time::Duration;
 
-use dynamics::sample_models::thesis_humanoid;
 use dynamics::sim::FrictionModel;
 use indicatif::{ProgressBar, ProgressStyle};
 use problems::control::{
-    corpus_from_sim, run_closed_loop, scenario, Acceptance, ComReference, ContactModelKind,
-    ControllerKind, RunOptions, Scenario, SeriesWriter, Summary, TickRecord, WbcHqpController,
-    SCENARIO_NAMES,
+    corpus_from_sim, run_closed_loop, scenario_for_robot, Acceptance, ComReference,
+    ContactModelKind, ControllerKind, RunOptions, Scenario, SeriesWriter, Summary, TickRecord,
+    WbcHqpController, SCENARIO_NAMES,
 };
 use problems::corpus::write_corpus;
 use problems::wbc_hqp::{AngularMomentumTask, ContactTask, WbcHqpParams};
@@ -27,6 +26,10 @@ pub struct SimArgs {
     /// Scenario: ch3-0 … ch3-4, ch4-1 … ch4-4.
     #[arg(long, required_unless_present = "replot")]
     scenario: Option<String>,
+    /// Robot description (a JSON file, e.g. robots/talos.json: URDF, feet, push frame, nominal
+    /// posture); default the thesis humanoid. URDF robots run ch3-0 … ch3-3 and ch4-1 … ch4-3
+    #[arg(long, value_name = "FILE")]
+    robot: Option<PathBuf>,
     /// Controller: wbc-qp or wbc-hqp (default: the scenario's chapter's, ch. 3 wbc-qp, ch. 4
     /// wbc-hqp).
     #[arg(long)]
@@ -99,6 +102,10 @@ pub struct SimArgs {
     /// `solvers::hqp::DEFAULT_REGULARIZATION`).
     #[arg(long, value_name = "EPS")]
     regularization: Option<f64>,
+    /// Factor on the scenario's push forces (after the robot description's own scale), to
+    /// look for the largest push a controller recovers from
+    #[arg(long, value_name = "F")]
+    push_scale: Option<f64>,
     /// Keep simulating after a fall (the first fall is still reported).
     #[arg(long)]
     keep_going: bool,
@@ -120,8 +127,17 @@ struct Setup {
     settings: Settings,
 }
 
+/// The robot of `--robot` (the thesis humanoid without it).
+pub(crate) fn robot_of(path: Option<&Path>) -> Result<problems::robot::Robot, String> {
+    match path {
+        None => Ok(problems::robot::Robot::thesis()),
+        Some(p) => problems::robot::Robot::load(p).map_err(|e| e.to_string()),
+    }
+}
+
 #[allow(clippy::too_many_arguments)]
 fn setup(
+    robot: problems::robot::Robot,
     name: &str,
     controller: Option<&str>,
     duration: Option<f64>,
@@ -134,8 +150,8 @@ fn setup(
     time_limit_ms: Option<f64>,
     accept_residuals: Option<f64>,
 ) -> Result<(Setup, dynamics::Model), String> {
-    let model = thesis_humanoid();
-    let mut sc = scenario(name, &model).map_err(|e| e.to_string())?;
+    let mut sc = scenario_for_robot(name, &robot).map_err(|e| e.to_string())?;
+    let model = robot.model;
     let kind = match controller {
         None => sc.controller,
         Some(c) => ControllerKind::from_name(c)
@@ -212,12 +228,13 @@ fn progress(steps: usize, label: String) -> ProgressBar {
 /// Runs `hqpbench sim`.
 pub fn run(args: SimArgs) -> Result<(), String> {
     if let Some(dir) = &args.replot {
-        return replot(dir);
+        return replot(dir, args.robot.as_deref());
     }
     let (Some(scenario_name), Some(out)) = (args.scenario.clone(), args.out.clone()) else {
         return Err("--scenario and --out are required".into());
     };
     let (s, model) = setup(
+        robot_of(args.robot.as_deref())?,
         &scenario_name,
         args.controller.as_deref(),
         args.duration,
@@ -230,6 +247,15 @@ pub fn run(args: SimArgs) -> Result<(), String> {
         args.time_limit_ms,
         args.accept_residuals,
     )?;
+    let mut s = s;
+    if let Some(f) = args.push_scale {
+        if !(f.is_finite() && f >= 0.0) {
+            return Err(format!("--push-scale {f} must be finite and non-negative"));
+        }
+        for p in &mut s.scenario.pushes {
+            p.force *= f;
+        }
+    }
     let mut options = s.options.clone();
     options.stop_on_fall = !args.keep_going;
     let custom_hqp = args.pelvis_gain.is_some()
@@ -475,14 +501,21 @@ fn read_series(path: &Path) -> Result<(Vec<TickRecord>, Vec<String>), String> {
 }
 
 /// `--replot DIR`: the plots of a run from its files.
-fn replot(dir: &Path) -> Result<(), String> {
+fn replot(dir: &Path, robot: Option<&Path>) -> Result<(), String> {
     let (records, names) = read_series(&dir.join("timeseries.csv"))?;
     let text = std::fs::read_to_string(dir.join("summary.json"))
         .map_err(|e| format!("{}: {e}", dir.join("summary.json").display()))?;
     let summary: Summary = serde_json::from_str(&text)
         .map_err(|e| format!("{}: {e}", dir.join("summary.json").display()))?;
-    let model = thesis_humanoid();
-    let sc = scenario(&summary.scenario, &model).map_err(|e| e.to_string())?;
+    let robot = robot_of(robot)?;
+    if robot.model.name() != summary.robot {
+        return Err(format!(
+            "{} is a run of the robot {}: give its description with --robot",
+            dir.display(),
+            summary.robot
+        ));
+    }
+    let sc = scenario_for_robot(&summary.scenario, &robot).map_err(|e| e.to_string())?;
     plots(dir, &sc, &summary, &records, &names).map_err(|e| format!("plots: {e}"))?;
     eprintln!(
         "drew the plots of {} ticks in {}",
@@ -671,6 +704,7 @@ fn plots(
 /// `scenario`, written as a corpus in `out`.
 #[allow(clippy::too_many_arguments)]
 pub fn corpus_from_sim_cmd(
+    robot: Option<&Path>,
     name: &str,
     family: Option<&str>,
     solver: &str,
@@ -686,7 +720,12 @@ pub fn corpus_from_sim_cmd(
             SCENARIO_NAMES.join(", ")
         ));
     }
+    let robot_arg = robot
+        .map(|p| format!(" --robot {}", p.display()))
+        .unwrap_or_default();
+    let robot = robot_of(robot)?;
     let (s, model) = setup(
+        robot,
         name,
         family,
         duration,
@@ -713,7 +752,7 @@ pub fn corpus_from_sim_cmd(
             .map_err(|e| e.to_string())?;
     bar.finish_and_clear();
     let cmd = format!(
-        "hqpbench corpus generate --from-sim {name} --family {} --solver {solver} --every {every} --steps {} --contact-model {contact_model}",
+        "hqpbench corpus generate --from-sim {name}{robot_arg} --family {} --solver {solver} --every {every} --steps {} --contact-model {contact_model}",
         s.controller.name(),
         s.options.steps
     );

@@ -22,6 +22,7 @@ pub mod npz;
 pub mod plan_hqp;
 pub mod plan_qp;
 pub mod planner;
+pub mod robot;
 pub mod singular;
 pub mod state;
 pub mod wbc_hqp;

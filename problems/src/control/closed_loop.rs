@@ -201,6 +201,10 @@ impl Stats {
 pub struct Summary {
     /// Scenario.
     pub scenario: String,
+    /// The robot (the model's name; summaries written before robots could be chosen are the
+    /// thesis humanoid's).
+    #[serde(default = "thesis_robot")]
+    pub robot: String,
     /// Controller.
     pub controller: String,
     /// Solver.
@@ -294,9 +298,14 @@ pub struct KeptInstance {
 pub type TickObserver<'a> =
     dyn FnMut(&TickRecord, Option<KeptInstance>) -> Result<(), ProblemError> + 'a;
 
-fn base_tilt_deg(q: &[f64]) -> f64 {
+fn thesis_robot() -> String {
+    "thesis-humanoid".into()
+}
+
+/// The angle of the base's upward axis `up` (base coordinates) from the world's y.
+fn base_tilt_deg(q: &[f64], up: &Vector3<f64>) -> f64 {
     let r = quat_to_matrix(&[q[3], q[4], q[5], q[6]]);
-    r[(1, 1)].clamp(-1.0, 1.0).acos().to_degrees()
+    (r.row(1) * up)[0].clamp(-1.0, 1.0).acos().to_degrees()
 }
 
 fn to3(v: &Vector3<f64>) -> [f64; 3] {
@@ -364,6 +373,7 @@ pub fn run_closed_loop(
 
     let mut summary = Summary {
         scenario: scenario.name.clone(),
+        robot: model.name().to_string(),
         controller: controller.kind().name().into(),
         solver: controller.solver().into(),
         contact_model: options.contact_model.name().into(),
@@ -421,7 +431,7 @@ pub fn run_closed_loop(
         centroidal_momentum(model, &mut data, &state.q, &state.v)?;
         let com = data.com;
         let h = data.hg;
-        let tilt = base_tilt_deg(&state.q);
+        let tilt = base_tilt_deg(&state.q, &scenario.base_up);
         if summary.fell_at_s.is_none() {
             let reason = if com.y - scenario.support_height < options.fall_height_fraction * h0 {
                 Some("com-height")
@@ -594,9 +604,15 @@ mod tests {
     fn base_tilt_is_the_angle_of_the_pelvis_from_upright() {
         let half = 30f64.to_radians() / 2.0;
         let q = [0.0, 0.0, 0.0, half.cos(), 0.0, 0.0, half.sin()];
-        assert!((base_tilt_deg(&q) - 30.0).abs() < 1e-9);
+        assert!((base_tilt_deg(&q, &Vector3::y()) - 30.0).abs() < 1e-9);
         // A turn about the vertical is no tilt.
         let q = [0.0, 0.0, 0.0, half.cos(), 0.0, half.sin(), 0.0];
-        assert!(base_tilt_deg(&q).abs() < 1e-6);
+        assert!(base_tilt_deg(&q, &Vector3::y()).abs() < 1e-6);
+        // A URDF robot stands up with its base's z along the world's y: upright, no tilt; its
+        // base's y (the thesis's up) lies flat.
+        let [w, x, y, z] = dynamics::sample_models::urdf_upright_quaternion();
+        let q = [0.0, 0.0, 0.0, w, x, y, z];
+        assert!(base_tilt_deg(&q, &Vector3::z()).abs() < 1e-6);
+        assert!((base_tilt_deg(&q, &Vector3::y()) - 90.0).abs() < 1e-6);
     }
 }

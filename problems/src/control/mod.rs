@@ -30,7 +30,10 @@ pub use closed_loop::{
     TickRecord,
 };
 pub use corpus::corpus_from_sim;
-pub use scenarios::{scenario, single_leg_posture, ComReference, Scenario, SCENARIO_NAMES};
+pub use scenarios::{
+    scenario, scenario_for_robot, single_leg_posture, single_leg_posture_from, ComReference,
+    Scenario, SCENARIO_NAMES,
+};
 pub use series::SeriesWriter;
 pub use wbc_hqp_controller::WbcHqpController;
 pub use wbc_qp_controller::WbcQpController;

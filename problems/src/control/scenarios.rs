@@ -133,6 +133,10 @@ pub struct Scenario {
     pub com_reference: ComReference,
     /// Height of the support at the start (m): the fall criterion measures the COM from it.
     pub support_height: f64,
+    /// The base's axis (base coordinates) that points up when the robot is upright: the fall
+    /// criterion's tilt is its angle from the world's y (the thesis humanoid's y; a URDF
+    /// robot's z, see [`crate::robot::Robot::base_up`]).
+    pub base_up: Vector3<f64>,
 }
 
 fn set_joint(
@@ -168,7 +172,6 @@ fn velocity_index(model: &Model, name: &str) -> Result<usize, ProblemError> {
 /// Gauss–Newton on the base and the ten leg joints (minimum-norm steps by SVD); an error unless
 /// the first level converges to 1e-10 and the steps stop.
 pub fn single_leg_posture(model: &Model, lift: f64) -> Result<DVector<f64>, ProblemError> {
-    let nv = model.nv();
     let foot1 = model.body_index("foot1")?;
     let foot2 = model.body_index("foot2")?;
     let mut free: Vec<usize> = (0..6).collect();
@@ -177,8 +180,34 @@ pub fn single_leg_posture(model: &Model, lift: f64) -> Result<DVector<f64>, Prob
             free.push(velocity_index(model, &j.replace("{}", leg))?);
         }
     }
+    let upright = Matrix3::identity();
+    single_leg_posture_from(
+        model,
+        dynamics::initial_posture(model),
+        [foot1, foot2],
+        &free,
+        [upright, upright, upright],
+        lift,
+    )
+}
+
+/// The single-leg posture of a robot from its nominal configuration `q0`: the Gauss–Newton of
+/// [`single_leg_posture`] on the base and the velocity indices `free`, with the feet's bodies
+/// `feet` and the orientations that foot 1, foot 2 and the base are driven to (`targets`, world
+/// frame; the identity for the thesis humanoid, the nominal orientations for a URDF robot).
+pub fn single_leg_posture_from(
+    model: &Model,
+    q0: DVector<f64>,
+    feet: [usize; 2],
+    free: &[usize],
+    targets: [Matrix3<f64>; 3],
+    lift: f64,
+) -> Result<DVector<f64>, ProblemError> {
+    let nv = model.nv();
+    let [foot1, foot2] = feet;
+    let [r1t, r2t, rbt] = targets;
     let nf = free.len();
-    let mut q = dynamics::initial_posture(model);
+    let mut q = q0;
     let mut data = Data::new(model);
     forward_kinematics(model, &mut data, &q)?;
     let p1 = data.o_m_i[foot1].translation;
@@ -212,8 +241,8 @@ pub fn single_leg_posture(model: &Model, lift: f64) -> Result<DVector<f64>, Prob
         let (x1, x2, xb) = (data.o_m_i[foot1], data.o_m_i[foot2], data.o_m_i[0]);
         // Level 1: foot 1 pose (6), foot 2 orientation and height, forward position (5), COM x, z.
         let mut primary: Vec<(f64, Vec<f64>)> = Vec::new();
-        let e1r = so3_log(&x1.rotation.transpose());
-        let e2r = so3_log(&x2.rotation.transpose());
+        let e1r = so3_log(&(r1t * x1.rotation.transpose()));
+        let e2r = so3_log(&(r2t * x2.rotation.transpose()));
         for k in 0..3 {
             primary.push((e1r[k], free.iter().map(|&col| j1[(k, col)]).collect()));
             primary.push((
@@ -234,7 +263,7 @@ pub fn single_leg_posture(model: &Model, lift: f64) -> Result<DVector<f64>, Prob
         let e1 = DVector::from_iterator(primary.len(), primary.iter().map(|(e, _)| *e));
         let a1 = DMatrix::from_fn(primary.len(), nf, |i, k| primary[i].1[k]);
         // Level 2: pelvis orientation.
-        let ebr = so3_log(&xb.rotation.transpose());
+        let ebr = so3_log(&(rbt * xb.rotation.transpose()));
         let e2 = DVector::from_iterator(3, ebr.iter().copied());
         let a2 = DMatrix::from_fn(3, nf, |i, k| jb[(i, free[k])]);
         let a1p = pinv(&a1)?;
@@ -258,15 +287,15 @@ pub fn single_leg_posture(model: &Model, lift: f64) -> Result<DVector<f64>, Prob
 }
 
 fn push(
-    model: &Model,
+    parts: &Parts,
     force: [f64; 3],
     start: f64,
     duration: f64,
 ) -> Result<ExternalForce, ProblemError> {
     Ok(ExternalForce {
-        body: model.body_index("torso")?,
-        point: Vector3::new(0.0, 0.3, 0.0),
-        force: Vector3::from(force),
+        body: parts.push_body,
+        point: parts.push_point,
+        force: Vector3::from(force) * parts.push_scale,
         start,
         duration,
     })
@@ -331,9 +360,70 @@ fn feet_height(model: &Model, q: &DVector<f64>, feet: Feet) -> Result<f64, Probl
         .fold(f64::INFINITY, f64::min))
 }
 
+/// What a scenario needs of its robot beyond the model.
+struct Parts {
+    thesis: bool,
+    feet: [usize; 2],
+    push_body: usize,
+    push_point: Vector3<f64>,
+    push_scale: f64,
+    nominal: DVector<f64>,
+    /// Velocity indices of the single-leg posture's Gauss–Newton (base included).
+    single_free: Vec<usize>,
+    base_up: Vector3<f64>,
+    robot: String,
+}
+
 /// The scenario called `name` for the thesis humanoid `model`
 /// ([`dynamics::sample_models::thesis_humanoid`]).
 pub fn scenario(name: &str, model: &Model) -> Result<Scenario, ProblemError> {
+    let parts = Parts {
+        thesis: true,
+        feet: [model.body_index("foot1")?, model.body_index("foot2")?],
+        push_body: model.body_index("torso")?,
+        push_point: Vector3::new(0.0, 0.3, 0.0),
+        push_scale: 1.0,
+        nominal: dynamics::initial_posture(model),
+        single_free: Vec::new(),
+        base_up: Vector3::y(),
+        robot: model.name().to_string(),
+    };
+    build(name, model, &parts)
+}
+
+/// The scenario called `name` for `robot`: for the thesis humanoid [`scenario`]; for a URDF
+/// robot the same worlds, pushes (times the description's scale, on its push frame) and
+/// references from its nominal posture, with the single-leg posture found by the same
+/// Gauss–Newton on the base and the joints of both legs (the chains from the base to the feet),
+/// the feet and the base kept at their nominal orientations. ch3-0 keeps the arms at the
+/// nominal posture (the thesis raises its own arms by joint name); ch3-4 and ch4-4, which turn
+/// the thesis humanoid's ankle joints onto inclined platforms, are the thesis humanoid's only.
+pub fn scenario_for_robot(
+    name: &str,
+    robot: &crate::robot::Robot,
+) -> Result<Scenario, ProblemError> {
+    if robot.thesis {
+        return scenario(name, &robot.model);
+    }
+    let mut single_free: Vec<usize> = (0..6).collect();
+    for &f in &robot.feet {
+        single_free.extend(robot.chain_velocities(f));
+    }
+    let parts = Parts {
+        thesis: false,
+        feet: robot.feet,
+        push_body: robot.push_body,
+        push_point: robot.push_point,
+        push_scale: robot.push_scale,
+        nominal: robot.nominal.clone(),
+        single_free,
+        base_up: robot.base_up,
+        robot: robot.name.clone(),
+    };
+    build(name, &robot.model, &parts)
+}
+
+fn build(name: &str, model: &Model, parts: &Parts) -> Result<Scenario, ProblemError> {
     let chapter = match name {
         "ch3-0" | "ch3-1" | "ch3-2" | "ch3-3" | "ch3-4" => 3,
         "ch4-1" | "ch4-2" | "ch4-3" | "ch4-4" => 4,
@@ -353,10 +443,34 @@ pub fn scenario(name: &str, model: &Model) -> Result<Scenario, ProblemError> {
     let inclined = matches!(name, "ch3-4" | "ch4-4");
     let feet = if single { Feet::Foot1 } else { Feet::Both };
     let theta = 20f64.to_radians();
-    let mut q = if single {
-        single_leg_posture(model, 0.05)?
-    } else {
-        dynamics::initial_posture(model)
+    if inclined && !parts.thesis {
+        return Err(ProblemError::invalid(format!(
+            "{name} turns the thesis humanoid's ankle joints onto inclined platforms: it is not \
+             defined for the robot {}",
+            parts.robot
+        )));
+    }
+    let mut q = match (single, parts.thesis) {
+        (true, true) => single_leg_posture(model, 0.05)?,
+        (true, false) => {
+            let mut data = Data::new(model);
+            forward_kinematics(model, &mut data, &parts.nominal)?;
+            let [f1, f2] = parts.feet;
+            let targets = [
+                data.o_m_i[f1].rotation,
+                data.o_m_i[f2].rotation,
+                data.o_m_i[0].rotation,
+            ];
+            single_leg_posture_from(
+                model,
+                parts.nominal.clone(),
+                parts.feet,
+                &parts.single_free,
+                targets,
+                0.05,
+            )?
+        }
+        (false, _) => parts.nominal.clone(),
     };
     if inclined {
         let a1 = q[model
@@ -378,6 +492,10 @@ pub fn scenario(name: &str, model: &Model) -> Result<Scenario, ProblemError> {
     let mut posture = q.as_slice()[7..].to_vec();
     let mut com_offset = Vector3::zeros();
     let (surfaces, pushes, description) = match name {
+        "ch3-0" if !parts.thesis => {
+            com_offset = Vector3::new(0.0, 0.04, 0.0);
+            (vec![Surface::ground(y, mu)], vec![], "COM target 4 cm higher (the arms kept at the nominal posture)")
+        }
         "ch3-0" => {
             let mut qr = q.clone();
             set_joint(model, &mut qr, "shoulder1_z", -FRAC_PI_2)?;
@@ -388,20 +506,20 @@ pub fn scenario(name: &str, model: &Model) -> Result<Scenario, ProblemError> {
             com_offset = Vector3::new(0.0, 0.04, 0.0);
             (vec![Surface::ground(y, mu)], vec![], "raise the arms sideways, COM target 4 cm higher")
         }
-        "ch3-1" => (vec![Surface::ground(y, mu)], vec![push(model, [200.0, 0.0, 100.0], 1.0, 0.08)?], "push (200, 0, 100) N on the torso at 1 s for 80 steps"),
+        "ch3-1" => (vec![Surface::ground(y, mu)], vec![push(parts, [200.0, 0.0, 100.0], 1.0, 0.08)?], "push (200, 0, 100) N on the torso at 1 s for 80 steps"),
         "ch3-2" => (vec![flat_platform(y, Vector3::x(), mu)], vec![], "platform moving ±0.4 m/s along x"),
-        "ch3-3" => (vec![flat_platform(y, Vector3::z(), mu)], vec![push(model, [200.0, 0.0, 0.0], 1.0, 0.08)?], "platform ±0.4 m/s along z, push (200, 0, 0) N at 1 s for 80 steps"),
+        "ch3-3" => (vec![flat_platform(y, Vector3::z(), mu)], vec![push(parts, [200.0, 0.0, 0.0], 1.0, 0.08)?], "platform ±0.4 m/s along z, push (200, 0, 0) N at 1 s for 80 steps"),
         "ch3-4" => (
             inclined_platforms(model, &q, theta, mu)?,
-            vec![push(model, [400.0, 0.0, 0.0], 1.0, 0.08)?],
+            vec![push(parts, [400.0, 0.0, 0.0], 1.0, 0.08)?],
             "platforms inclined ±20° moving oppositely ±0.4 m/s along z, push (400, 0, 0) N at 1 s for 80 steps",
         ),
-        "ch4-1" => (vec![Surface::ground(y, mu)], vec![push(model, [150.0, 0.0, 0.0], 5.0, 0.1)?], "single-leg stance, push (150, 0, 0) N at 5 s for 100 ms"),
+        "ch4-1" => (vec![Surface::ground(y, mu)], vec![push(parts, [150.0, 0.0, 0.0], 5.0, 0.1)?], "single-leg stance, push (150, 0, 0) N at 5 s for 100 ms"),
         "ch4-2" => (vec![flat_platform(y, Vector3::x(), mu)], vec![], "single leg on a platform moving ±0.4 m/s along x"),
-        "ch4-3" => (vec![flat_platform(y, Vector3::z(), mu)], vec![push(model, [150.0, 0.0, 0.0], 5.0, 0.1)?], "single leg on a platform ±0.4 m/s along z, push (150, 0, 0) N at 5 s for 100 ms"),
+        "ch4-3" => (vec![flat_platform(y, Vector3::z(), mu)], vec![push(parts, [150.0, 0.0, 0.0], 5.0, 0.1)?], "single leg on a platform ±0.4 m/s along z, push (150, 0, 0) N at 5 s for 100 ms"),
         _ => (
             inclined_platforms(model, &q, theta, mu)?,
-            vec![push(model, [150.0, 0.0, 0.0], 5.0, 0.08)?],
+            vec![push(parts, [150.0, 0.0, 0.0], 5.0, 0.08)?],
             "platforms inclined ±20° moving oppositely ±0.4 m/s along z, push (150, 0, 0) N at 5 s for 80 steps",
         ),
     };
@@ -424,6 +542,7 @@ pub fn scenario(name: &str, model: &Model) -> Result<Scenario, ProblemError> {
         com_offset,
         com_reference: ComReference::World,
         support_height: y,
+        base_up: parts.base_up,
     })
 }
 
