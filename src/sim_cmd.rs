@@ -135,21 +135,57 @@ pub(crate) fn robot_of(path: Option<&Path>) -> Result<problems::robot::Robot, St
     }
 }
 
-#[allow(clippy::too_many_arguments)]
-fn setup(
-    robot: problems::robot::Robot,
-    name: &str,
-    controller: Option<&str>,
+/// What the command line chose for a run (names as typed; [`setup`] parses and checks them).
+struct Choice<'a> {
+    scenario: &'a str,
+    controller: Option<&'a str>,
     duration: Option<f64>,
     steps: Option<usize>,
-    contact_model: &str,
-    friction: &str,
-    com_reference: &str,
-    tol: &str,
+    contact_model: &'a str,
+    friction: &'a str,
+    com_reference: &'a str,
+    tol: &'a str,
     cold: bool,
     time_limit_ms: Option<f64>,
     accept_residuals: Option<f64>,
+}
+
+impl<'a> Choice<'a> {
+    /// The defaults of `hqpbench sim` for `scenario`.
+    fn new(scenario: &'a str) -> Self {
+        Self {
+            scenario,
+            controller: None,
+            duration: None,
+            steps: None,
+            contact_model: "unilateral",
+            friction: "cone",
+            com_reference: "world",
+            tol: "default",
+            cold: false,
+            time_limit_ms: None,
+            accept_residuals: None,
+        }
+    }
+}
+
+fn setup(
+    robot: problems::robot::Robot,
+    choice: &Choice<'_>,
 ) -> Result<(Setup, dynamics::Model), String> {
+    let &Choice {
+        scenario: name,
+        controller,
+        duration,
+        steps,
+        contact_model,
+        friction,
+        com_reference,
+        tol,
+        cold,
+        time_limit_ms,
+        accept_residuals,
+    } = choice;
     let mut sc = scenario_for_robot(name, &robot).map_err(|e| e.to_string())?;
     let model = robot.model;
     let kind = match controller {
@@ -235,17 +271,19 @@ pub fn run(args: SimArgs) -> Result<(), String> {
     };
     let (s, model) = setup(
         robot_of(args.robot.as_deref())?,
-        &scenario_name,
-        args.controller.as_deref(),
-        args.duration,
-        args.steps,
-        &args.contact_model,
-        &args.friction,
-        &args.com_reference,
-        &args.tol,
-        args.cold,
-        args.time_limit_ms,
-        args.accept_residuals,
+        &Choice {
+            scenario: &scenario_name,
+            controller: args.controller.as_deref(),
+            duration: args.duration,
+            steps: args.steps,
+            contact_model: &args.contact_model,
+            friction: &args.friction,
+            com_reference: &args.com_reference,
+            tol: &args.tol,
+            cold: args.cold,
+            time_limit_ms: args.time_limit_ms,
+            accept_residuals: args.accept_residuals,
+        },
     )?;
     let mut s = s;
     if let Some(f) = args.push_scale {
@@ -726,17 +764,13 @@ pub fn corpus_from_sim_cmd(
     let robot = robot_of(robot)?;
     let (s, model) = setup(
         robot,
-        name,
-        family,
-        duration,
-        steps,
-        contact_model,
-        "cone",
-        "world",
-        "default",
-        false,
-        None,
-        None,
+        &Choice {
+            controller: family,
+            duration,
+            steps,
+            contact_model,
+            ..Choice::new(name)
+        },
     )?;
     let mut controller = s
         .controller

@@ -288,3 +288,92 @@ fn corpus_generate_from_sim_stores_the_instances_of_a_run() {
     let v: serde_json::Value = serde_json::from_str(solved.trim()).unwrap();
     assert_eq!(v["status"], "solved");
 }
+
+#[test]
+fn sim_runs_a_urdf_robot_from_its_description_and_rejects_bad_ones() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let dir = tmp("robot");
+    let out = run_ok(
+        bin()
+            .args(["sim", "--robot"])
+            .arg(root.join("robots/talos.json"))
+            .args([
+                "--scenario",
+                "ch3-1",
+                "--solver",
+                "active-set-dual",
+                "--steps",
+                "30",
+                "--push-scale",
+                "0.5",
+                "--no-plots",
+                "--json",
+                "--out",
+            ])
+            .arg(&dir),
+    );
+    let v: serde_json::Value = serde_json::from_str(out.trim()).unwrap();
+    assert_eq!(v["robot"], "talos");
+    assert_eq!(v["steps_run"], 30);
+    assert_eq!(v["failed_solves"], 0);
+    assert_eq!(v["fell"], false);
+    // A corpus from the robot's run, and what cannot be: an inclined scenario (the thesis
+    // humanoid's ankle joints), a description that does not exist or names a missing frame,
+    // a negative push scale.
+    let corpus = tmp("robot-corpus");
+    run_ok(
+        bin()
+            .args(["corpus", "generate", "--from-sim", "ch3-0", "--robot"])
+            .arg(root.join("robots/g1.json"))
+            .args([
+                "--solver",
+                "active-set-dual",
+                "--steps",
+                "4",
+                "--every",
+                "2",
+                "--out",
+            ])
+            .arg(&corpus),
+    );
+    assert!(corpus.join("manifest.json").exists());
+    let bad = tmp("robot-bad.json");
+    let text = std::fs::read_to_string(root.join("robots/talos.json"))
+        .unwrap()
+        .replace("left_sole_link", "no_such_link")
+        .replace("\"../dynamics", &format!("\"{}/dynamics", root.display()));
+    std::fs::write(&bad, text).unwrap();
+    for (robot, scenario, extra, says) in [
+        (root.join("robots/talos.json"), "ch3-4", vec![], "ankle"),
+        (root.join("robots/none.json"), "ch3-1", vec![], "none.json"),
+        (bad.clone(), "ch3-1", vec![], "no_such_link"),
+        (
+            root.join("robots/talos.json"),
+            "ch3-1",
+            vec!["--push-scale=-1"],
+            "push-scale",
+        ),
+    ] {
+        let out = bin()
+            .args(["sim", "--robot"])
+            .arg(&robot)
+            .args([
+                "--scenario",
+                scenario,
+                "--steps",
+                "2",
+                "--no-plots",
+                "--out",
+            ])
+            .arg(&dir)
+            .args(&extra)
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(!out.status.success(), "{robot:?} {scenario}");
+        assert!(err.contains(says), "{robot:?} {scenario}: {err}");
+    }
+    let _ = std::fs::remove_file(&bad);
+    let _ = std::fs::remove_dir_all(&dir);
+    let _ = std::fs::remove_dir_all(&corpus);
+}
