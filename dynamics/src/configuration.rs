@@ -9,24 +9,11 @@
 
 use crate::error::ModelError;
 use crate::joint::JointType;
-use crate::model::Model;
+pub(crate) use crate::model::check_len;
+pub use crate::model::{neutral, validate_configuration, QUATERNION_TOLERANCE};
+use crate::model::{quaternion_norm, Model};
 use crate::spatial::{quat_exp, quat_mul, quat_to_matrix, Motion, SE3};
 use nalgebra::{DVector, Vector3};
-
-/// Tolerance on `|‖quaternion‖ − 1|` accepted by [`validate_configuration`] and
-/// [`normalize_configuration`] (the algorithms themselves normalise on the fly).
-pub const QUATERNION_TOLERANCE: f64 = 1e-6;
-
-/// The neutral configuration: base at the origin with the identity orientation, zero angles.
-pub fn neutral(model: &Model) -> DVector<f64> {
-    let mut q = DVector::zeros(model.nq());
-    for b in model.bodies() {
-        if let JointType::FreeFlyer = b.joint {
-            q[b.idx_q + 3] = 1.0;
-        }
-    }
-    q
-}
 
 /// The model's initial configuration: for the thesis humanoids the initial posture of annex C.2
 /// (hips (−0.6435, 0), knees 1.287, ankles (−0.6435, 0), torso (0, 0), shoulders (0, 0), elbows
@@ -34,27 +21,6 @@ pub fn neutral(model: &Model) -> DVector<f64> {
 /// base turned so the URDF's z-up, x-forward convention maps to the world's y up, z forward.
 pub fn initial_posture(model: &Model) -> DVector<f64> {
     model.initial_configuration().clone()
-}
-
-/// Errors unless `q` has length nq, is finite and every quaternion has unit norm within
-/// [`QUATERNION_TOLERANCE`].
-pub fn validate_configuration(model: &Model, q: &DVector<f64>) -> Result<(), ModelError> {
-    check_len("q", q.len(), model.nq())?;
-    if let Some(i) = q.iter().position(|x| !x.is_finite()) {
-        return Err(ModelError::InvalidState(format!("q[{i}] is not finite")));
-    }
-    for b in model.bodies() {
-        if let JointType::FreeFlyer = b.joint {
-            let n = quaternion_norm(&q.as_slice()[b.idx_q + 3..b.idx_q + 7]);
-            if (n - 1.0).abs() > QUATERNION_TOLERANCE {
-                return Err(ModelError::InvalidState(format!(
-                    "the quaternion of joint '{}' has norm {n}, not 1 (tolerance {})",
-                    b.joint_name, QUATERNION_TOLERANCE
-                )));
-            }
-        }
-    }
-    Ok(())
 }
 
 /// Validates `q` like [`validate_configuration`] and then rescales every quaternion to unit
@@ -204,21 +170,6 @@ pub fn random_velocity(
     uniform: &mut impl FnMut() -> f64,
 ) -> DVector<f64> {
     DVector::from_fn(model.nv(), |_, _| scale * uniform())
-}
-
-fn quaternion_norm(q: &[f64]) -> f64 {
-    q.iter().map(|x| x * x).sum::<f64>().sqrt()
-}
-
-pub(crate) fn check_len(what: &'static str, got: usize, expected: usize) -> Result<(), ModelError> {
-    if got != expected {
-        return Err(ModelError::Dimension {
-            what,
-            expected,
-            got,
-        });
-    }
-    Ok(())
 }
 
 /// Checks the configuration arguments every algorithm takes: length nq and a usable (non-zero,

@@ -503,10 +503,62 @@ impl ModelBuilder {
                 }
                 q.clone()
             }
-            None => crate::configuration::neutral(&model),
+            None => neutral(&model),
         };
-        crate::configuration::validate_configuration(&model, &q0)?;
+        validate_configuration(&model, &q0)?;
         model.initial_configuration = q0;
         Ok(model)
     }
+}
+
+/// Tolerance on `|‖quaternion‖ − 1|` accepted by [`validate_configuration`] and
+/// [`crate::configuration::normalize_configuration`] (the algorithms themselves normalise on
+/// the fly).
+pub const QUATERNION_TOLERANCE: f64 = 1e-6;
+
+/// The neutral configuration: base at the origin with the identity orientation, zero angles.
+pub fn neutral(model: &Model) -> DVector<f64> {
+    let mut q = DVector::zeros(model.nq());
+    for b in model.bodies() {
+        if let JointType::FreeFlyer = b.joint {
+            q[b.idx_q + 3] = 1.0;
+        }
+    }
+    q
+}
+
+/// Errors unless `q` has length nq, is finite and every quaternion has unit norm within
+/// [`QUATERNION_TOLERANCE`].
+pub fn validate_configuration(model: &Model, q: &DVector<f64>) -> Result<(), ModelError> {
+    check_len("q", q.len(), model.nq())?;
+    if let Some(i) = q.iter().position(|x| !x.is_finite()) {
+        return Err(ModelError::InvalidState(format!("q[{i}] is not finite")));
+    }
+    for b in model.bodies() {
+        if let JointType::FreeFlyer = b.joint {
+            let n = quaternion_norm(&q.as_slice()[b.idx_q + 3..b.idx_q + 7]);
+            if (n - 1.0).abs() > QUATERNION_TOLERANCE {
+                return Err(ModelError::InvalidState(format!(
+                    "the quaternion of joint '{}' has norm {n}, not 1 (tolerance {})",
+                    b.joint_name, QUATERNION_TOLERANCE
+                )));
+            }
+        }
+    }
+    Ok(())
+}
+
+pub(crate) fn quaternion_norm(q: &[f64]) -> f64 {
+    q.iter().map(|x| x * x).sum::<f64>().sqrt()
+}
+
+pub(crate) fn check_len(what: &'static str, got: usize, expected: usize) -> Result<(), ModelError> {
+    if got != expected {
+        return Err(ModelError::Dimension {
+            what,
+            expected,
+            got,
+        });
+    }
+    Ok(())
 }

@@ -37,7 +37,7 @@
 
 use crate::joint::{Axis, JointType};
 use crate::model::{Model, ModelBuilder};
-use crate::spatial::{quat_from_matrix, rot_x, rot_y, rot_z, Inertia, SE3};
+use crate::spatial::{rot_x, rot_y, rot_z, Inertia, SE3};
 use nalgebra::{DVector, Vector3};
 
 /// Link radius of the thesis humanoid (annex C.2).
@@ -405,10 +405,4 @@ pub fn simple_humanoid() -> Model {
     crate::urdf::load_from_str(SIMPLE_HUMANOID_URDF).expect("the embedded URDF is well formed")
 }
 
-/// The base orientation that stands a URDF robot (z up, x forward) in the thesis's world (y up,
-/// walking along +z): URDF x → world z, y → world x, z → world y. As a quaternion (w, x, y, z)
-/// this is (0.5, −0.5, −0.5, −0.5).
-pub fn urdf_upright_quaternion() -> [f64; 4] {
-    let r = nalgebra::Matrix3::new(0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 1.0, 0.0, 0.0);
-    quat_from_matrix(&r)
-}
+pub use crate::urdf::urdf_upright_quaternion;

@@ -27,7 +27,7 @@
 //! - Body order: pre-order depth first from the root, children in file order; velocity order
 //!   follows it.
 //! - The model keeps the world's y-up gravity (0, −9.81, 0); its initial configuration stands
-//!   the robot up with [`crate::sample_models::urdf_upright_quaternion`] (URDF z up → world y,
+//!   the robot up with [`urdf_upright_quaternion`] (URDF z up → world y,
 //!   URDF x forward → world z), zero joint coordinates, base at the origin. The base's pose is
 //!   otherwise free: the model itself adds no rotation, so a configuration's base pose is the
 //!   pose of the root link in the world.
@@ -46,12 +46,19 @@ mod xml;
 use crate::error::ModelError;
 use crate::joint::{Axis, JointType};
 use crate::model::{JointLimits, Model, ModelBuilder};
-use crate::sample_models::urdf_upright_quaternion;
 use crate::spatial::{rpy_to_matrix, Inertia, SE3};
 use nalgebra::{Matrix3, Vector3};
 use std::collections::HashMap;
 use std::path::Path;
 use xml::Element;
+
+/// The base orientation that stands a URDF robot (z up, x forward) in the thesis's world (y up,
+/// walking along +z): URDF x → world z, y → world x, z → world y. As a quaternion (w, x, y, z)
+/// this is (0.5, −0.5, −0.5, −0.5).
+pub fn urdf_upright_quaternion() -> [f64; 4] {
+    let r = nalgebra::Matrix3::new(0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 1.0, 0.0, 0.0);
+    crate::spatial::quat_from_matrix(&r)
+}
 
 /// Loads a floating-base model from the URDF file at `path` (see the module documentation).
 pub fn load(path: impl AsRef<Path>) -> Result<Model, ModelError> {
