@@ -6,10 +6,10 @@ use std::path::Path;
 
 use solvers::SOLVER_NAMES;
 
-use crate::battery_cmd::{classes, consensus, verdict, BatteryRow, Consensus, Verdict};
 use crate::battery_gen::BatteryQp;
+use crate::battery_judge::{classes, consensus, verdict, BatteryRow, Consensus, Verdict};
+use crate::csv_rows::read_csv;
 use crate::environment::{builtin_version, Environment};
-use crate::sequences_cmd::read_csv;
 use crate::sequences_report::Dist;
 
 /// Counts of one solver (over a set of problems).

@@ -2,11 +2,13 @@
 
 mod battery_cmd;
 mod battery_gen;
+mod battery_judge;
 mod battery_report;
 mod bench_cmd;
 mod bench_inflight;
 mod bench_matrix;
 mod corpus_cmd;
+mod csv_rows;
 mod environment;
 mod judge;
 mod model_cmd;
@@ -22,6 +24,7 @@ mod report_unique;
 mod results;
 mod sequences_cmd;
 mod sequences_report;
+mod sequences_rows;
 mod shard;
 mod shard_jobs;
 mod shard_merge;

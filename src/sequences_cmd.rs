@@ -35,18 +35,16 @@ use problems::control::{
 };
 use problems::corpus::Problem;
 use problems::npz::read_peers_qp;
-use serde::{Deserialize, Serialize};
 use solvers::{
     solver_by_name, Qp, Runner, Settings, Solution, Solver, SolverError, SolverOutput, Status,
     ToleranceProfile, WarmStart, SOLVER_ALIASES, SOLVER_NAMES,
 };
 
+use crate::csv_rows::{read_csv, write_csv, Appender};
 use crate::peers_export::{export, Manifest};
 use crate::problem_run::Item;
+use crate::sequences_rows::{ReplayRow, RolloutRow, RolloutRun, RunSpec, MODES};
 use crate::solve_cmd::{parse_profile, parse_time_limit};
-
-/// The three ways a solver meets the next QP of a sequence.
-pub const MODES: [&str; 3] = ["cold", "hot", "warm"];
 
 #[derive(clap::Args)]
 pub struct SequencesArgs {
@@ -84,103 +82,6 @@ pub struct SequencesArgs {
     /// Output folder.
     #[arg(long)]
     out: PathBuf,
-}
-
-/// What a run was asked for (`OUT/sequences.json`): a resumed run must ask for the same.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct RunSpec {
-    /// Scenario.
-    pub scenario: String,
-    /// Ticks asked for.
-    pub steps: usize,
-    /// Profile name.
-    pub tol: String,
-    /// Reference solver of the replay.
-    pub reference: String,
-    /// Contact model.
-    pub contact_model: String,
-    /// Time limit (s).
-    pub time_limit_s: f64,
-}
-
-/// One replayed tick of one solver in one mode (`replay.csv`, `peers_replay.csv`).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct ReplayRow {
-    /// Solver.
-    pub solver: String,
-    /// `cold`, `hot` or `warm`.
-    pub mode: String,
-    /// Tick.
-    pub tick: usize,
-    /// Status.
-    pub status: String,
-    /// Success at the profile (status solved and the metrics within tolerance).
-    pub success: bool,
-    /// Iterations.
-    pub iterations: u32,
-    /// Setup (or update) time, µs.
-    pub setup_us: f64,
-    /// Solve time, µs.
-    pub solve_us: f64,
-    /// Setup plus solve, µs.
-    pub total_us: f64,
-    /// `suite`, `solver` or `wall`.
-    pub clock: String,
-    /// Metrics.
-    pub primal_residual: Option<f64>,
-    /// Metrics.
-    pub dual_residual: Option<f64>,
-    /// Metrics.
-    pub duality_gap: Option<f64>,
-    /// Objective.
-    pub objective: Option<f64>,
-    /// max |x − x_cold| / max(1, ‖x_cold‖∞) against the same solver's cold solve of the tick
-    /// (hot and warm rows of built-in solvers whose cold and own solve both gave a point).
-    pub x_rel_diff_cold: Option<f64>,
-}
-
-/// One rollout tick (`rollout.csv`).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct RolloutRow {
-    /// Solver.
-    pub solver: String,
-    /// Mode.
-    pub mode: String,
-    /// Tick.
-    pub tick: usize,
-    /// Status.
-    pub status: String,
-    /// Whether the controller could not use the solve (it kept the last torques).
-    pub failed: bool,
-    /// Iterations.
-    pub iterations: u32,
-    /// Setup (update) plus solve, µs.
-    pub total_us: f64,
-    /// ‖COM − target‖ (m).
-    pub com_error: f64,
-}
-
-/// One finished rollout (`rollout_runs.jsonl`).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct RolloutRun {
-    /// Solver.
-    pub solver: String,
-    /// Mode.
-    pub mode: String,
-    /// Steps simulated.
-    pub steps_run: usize,
-    /// Whether the robot fell.
-    pub fell: bool,
-    /// When.
-    pub fell_at_s: Option<f64>,
-    /// Ticks whose solve the controller could not use.
-    pub failed_solves: usize,
-    /// Longest run of them.
-    pub longest_failure_streak: usize,
-    /// RMS COM error (m).
-    pub rms_com_error: f64,
-    /// Whether the rollout's first QP is bit for bit the replay's first QP.
-    pub first_qp_matches_replay: bool,
 }
 
 /// A solver that is set up afresh for every problem: its `update` always asks for a setup.
@@ -515,55 +416,6 @@ pub fn rollout(
     })
 }
 
-/// Reads the rows of a CSV file of `T` (none when it does not exist); unreadable rows (a line
-/// cut by a kill) are dropped.
-pub fn read_csv<T: serde::de::DeserializeOwned>(path: &Path) -> Result<Vec<T>, String> {
-    if !path.exists() {
-        return Ok(Vec::new());
-    }
-    let mut r = csv::Reader::from_path(path).map_err(|e| format!("{}: {e}", path.display()))?;
-    Ok(r.deserialize().filter_map(Result::ok).collect())
-}
-
-/// Writes `rows` as the whole of a CSV file (through a temporary file).
-pub fn write_csv<T: Serialize>(path: &Path, rows: &[T]) -> Result<(), String> {
-    let tmp = path.with_extension("tmp");
-    {
-        let mut w = csv::Writer::from_path(&tmp).map_err(|e| format!("{}: {e}", tmp.display()))?;
-        for r in rows {
-            w.serialize(r).map_err(|e| e.to_string())?;
-        }
-        w.flush().map_err(|e| format!("{}: {e}", tmp.display()))?;
-    }
-    std::fs::rename(&tmp, path).map_err(|e| format!("{}: {e}", path.display()))
-}
-
-/// A CSV file appended to row by row (its header written when it is new or empty).
-pub struct Appender {
-    w: csv::Writer<std::fs::File>,
-}
-
-impl Appender {
-    /// Opens `path` for appending.
-    pub fn open(path: &Path) -> Result<Self, String> {
-        let fresh = std::fs::metadata(path).map_or(true, |m| m.len() == 0);
-        let f = std::fs::OpenOptions::new()
-            .create(true)
-            .append(true)
-            .open(path)
-            .map_err(|e| format!("{}: {e}", path.display()))?;
-        Ok(Self {
-            w: csv::WriterBuilder::new().has_headers(fresh).from_writer(f),
-        })
-    }
-
-    /// Appends a row and flushes it.
-    pub fn push<T: Serialize>(&mut self, row: &T) -> Result<(), String> {
-        self.w.serialize(row).map_err(|e| e.to_string())?;
-        self.w.flush().map_err(|e| e.to_string())
-    }
-}
-
 fn load_spec(out: &Path) -> Result<Option<RunSpec>, String> {
     let path = out.join("sequences.json");
     if !path.exists() {
@@ -659,7 +511,7 @@ pub fn run(args: SequencesArgs) -> Result<(), String> {
     if let Some(peers) = &args.peers {
         judge_peers(peers, &seq_dir, out)?;
     }
-    crate::sequences_report::write(out, &spec, &seq)?;
+    crate::sequences_report::write(out, &spec, &seq, &uses_warm_start)?;
     eprintln!(
         "wrote {} in {:.1} s",
         out.join("REPORT.md").display(),

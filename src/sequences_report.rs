@@ -7,12 +7,11 @@ use std::path::Path;
 
 use solvers::{Qp, SOLVER_NAMES};
 
+use crate::csv_rows::read_csv;
 use crate::environment::{builtin_version, Environment};
 use crate::plots::{panel_plot, Series};
 use crate::report::display_path;
-use crate::sequences_cmd::{
-    read_csv, uses_warm_start, ReplayRow, RolloutRow, RolloutRun, RunSpec, MODES,
-};
+use crate::sequences_rows::{ReplayRow, RolloutRow, RolloutRun, RunSpec, MODES};
 
 /// Median, 90th, 99th percentile and maximum (nearest rank) of a series.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -155,7 +154,12 @@ fn replay_panels(rows: &[ReplayRow]) -> Vec<(&'static str, Vec<Series>)> {
 }
 
 /// Writes `out/REPORT.md` and the SVGs.
-pub fn write(out: &Path, spec: &RunSpec, seq: &[Qp]) -> Result<(), String> {
+pub fn write(
+    out: &Path,
+    spec: &RunSpec,
+    seq: &[Qp],
+    uses_warm_start: &dyn Fn(&str, &Qp, &RunSpec) -> Result<bool, String>,
+) -> Result<(), String> {
     let replay: Vec<ReplayRow> = read_csv(&out.join("replay.csv"))?;
     let peers: Vec<ReplayRow> = read_csv(&out.join("peers_replay.csv"))?;
     let rollout_rows: Vec<RolloutRow> = read_csv(&out.join("rollout.csv"))?;
