@@ -171,7 +171,7 @@ pub fn run(args: CorpusArgs) -> Result<(), String> {
             "npz" => export_npz(&dir, &out),
             "qpbenchmark" => {
                 check_module_name(&module)?;
-                let (items, _) = crate::bench_cmd::corpus_items(&dir, None)?;
+                let (items, _) = crate::bench_plan::corpus_items(&dir, None)?;
                 if items.is_empty() {
                     return Err(format!("{}: no instance to export", dir.display()));
                 }

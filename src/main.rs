@@ -7,6 +7,7 @@ mod battery_report;
 mod bench_cmd;
 mod bench_inflight;
 mod bench_matrix;
+mod bench_plan;
 mod corpus_cmd;
 mod csv_rows;
 mod environment;
@@ -47,7 +48,7 @@ enum Command {
     /// Solve one problem file with one solver and print the status, times and metrics.
     Solve(solve_cmd::SolveArgs),
     /// Benchmark solvers on a test set, writing results.csv and REPORT.md.
-    Bench(bench_cmd::BenchArgs),
+    Bench(bench_plan::BenchArgs),
     /// Corpora of labelled QP and HQP instances: generate, export, list.
     Corpus(corpus_cmd::CorpusArgs),
     /// The chapter 5 walking planner (centroidal plan-qp + kinematic plan-hqp) with any solver.

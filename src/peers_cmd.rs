@@ -6,7 +6,7 @@ use std::path::PathBuf;
 
 use solvers::ToleranceProfile;
 
-use crate::bench_cmd::{corpus_items, default_maros_dir, parse_set, test_set_items};
+use crate::bench_plan::{corpus_items, default_maros_dir, parse_set, test_set_items};
 use crate::environment::Environment;
 use crate::judge::judge;
 use crate::peers_export::{export, Manifest};

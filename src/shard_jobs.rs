@@ -16,8 +16,8 @@ use std::time::Duration;
 
 use indicatif::{ProgressBar, ProgressStyle};
 
-use crate::bench_cmd::{prepare, shard_cells, BenchArgs};
 use crate::bench_inflight as inflight;
+use crate::bench_plan::{prepare, shard_cells, BenchArgs};
 use crate::shard::ShardSpec;
 use crate::shard_merge::merge;
 
