@@ -21,6 +21,7 @@ mod problem_run;
 mod qpbenchmark;
 mod reference_levels;
 mod report;
+mod report_stats;
 mod report_unique;
 mod results;
 mod sequences_cmd;

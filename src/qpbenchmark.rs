@@ -15,7 +15,7 @@ use std::path::{Path, PathBuf};
 
 use solvers::ToleranceProfile;
 
-use crate::report::{summarise, SHIFT};
+use crate::report_stats::{summarise, SHIFT};
 use crate::results::ResultRow;
 
 /// What qpbenchmark's report says about its run.
@@ -131,7 +131,7 @@ impl Published {
     pub fn load(path: &str) -> Result<Self, String> {
         let file = resolve(path);
         let read = |f: &Path| std::fs::read_to_string(f).map_err(|e| format!("{path}: {e}"));
-        let source = crate::report::display_path(Path::new(path));
+        let source = crate::report_stats::display_path(Path::new(path));
         if file.extension().is_some_and(|e| e == "csv") {
             let rows = parse_csv(&read(&file)?).map_err(|e| format!("{path}: {e}"))?;
             let md = file.with_extension("md");
@@ -246,7 +246,7 @@ impl Published {
                 );
                 let _ = writeln!(md, "| qpbenchmark solver | problems | success rate (%) | solved | runtime (shm) | runtime (shm, s) | primal residual (shm) | dual residual (shm) | duality gap (shm) |");
                 let _ = writeln!(md, "|:--|--:|--:|--:|--:|--:|--:|--:|--:|");
-                let best = |f: &dyn Fn(&crate::report::Summary) -> f64| {
+                let best = |f: &dyn Fn(&crate::report_stats::Summary) -> f64| {
                     sums.iter()
                         .map(|(_, _, x)| f(x))
                         .fold(f64::INFINITY, f64::min)

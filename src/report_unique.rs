@@ -7,7 +7,7 @@ use std::fmt::Write as _;
 
 use solvers::ToleranceProfile;
 
-use crate::report::common_problems;
+use crate::report_stats::common_problems;
 use crate::results::ResultRow;
 
 /// The problems only one solver solves, by that solver (`None`: the problems none solves).
