@@ -78,6 +78,9 @@ pub struct NullspaceHqp {
     /// contiguous, for the sparse products).
     z: Vec<f64>,
     zt: Vec<f64>,
+    /// Whether Z is still the identity (no level has taken a direction yet): products with it
+    /// are then copies.
+    z_identity: bool,
     z_next: Vec<f64>,
     xbar: Vec<f64>,
     m: Vec<f64>,
@@ -110,6 +113,7 @@ impl NullspaceHqp {
             gi: DenseGi::new(),
             z: Vec::new(),
             zt: Vec::new(),
+            z_identity: true,
             z_next: Vec::new(),
             xbar: Vec::new(),
             m: Vec::new(),
@@ -168,6 +172,7 @@ impl NullspaceHqp {
         self.xbar.clear();
         self.xbar.resize(n, 0.0);
         self.refresh_zt(n, r);
+        self.z_identity = true;
         for (k, level) in levels.iter().enumerate() {
             let t0 = Instant::now();
             let mk = level.n_eq();
@@ -182,6 +187,10 @@ impl NullspaceHqp {
                     for p in a.col_ptr()[j]..a.col_ptr()[j + 1] {
                         let i = a.row_idx()[p];
                         let v = a.values()[p];
+                        if self.z_identity {
+                            self.m[i * r + j] += v;
+                            continue;
+                        }
                         for (mi, zc) in self.m[i * r..(i + 1) * r].iter_mut().zip(zj) {
                             *mi += v * zc;
                         }
@@ -349,6 +358,7 @@ impl NullspaceHqp {
         let mut map = std::mem::take(&mut self.map);
         let mut gx = std::mem::take(&mut self.gx);
         let zt = &self.zt;
+        let identity = self.z_identity;
         let xbar = &self.xbar;
         let rows = &mut self.rows;
         let d = &mut self.d;
@@ -385,6 +395,10 @@ impl NullspaceHqp {
                         continue;
                     }
                     let v = m.values()[p];
+                    if identity {
+                        rows[out * dim + j] += v;
+                        continue;
+                    }
                     for (x, zc) in rows[out * dim..out * dim + r].iter_mut().zip(zj) {
                         *x += v * zc;
                     }
@@ -550,6 +564,7 @@ impl NullspaceHqp {
         self.z_next.extend_from_slice(&self.z[rank * n..r * n]);
         std::mem::swap(&mut self.z, &mut self.z_next);
         self.refresh_zt(n, left);
+        self.z_identity = false;
         left
     }
 
