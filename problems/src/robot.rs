@@ -110,23 +110,25 @@ pub struct Robot {
 impl Robot {
     /// The thesis humanoid ([`dynamics::sample_models::thesis_humanoid`]).
     pub fn thesis() -> Self {
-        let model = dynamics::sample_models::thesis_humanoid();
-        let body = |name: &str| {
-            model
-                .body_index(name)
-                .expect("the thesis humanoid has its feet and torso")
-        };
-        Self {
-            name: "thesis-humanoid".into(),
-            feet: [body("foot1"), body("foot2")],
-            push_body: body("torso"),
+        Self::thesis_from(dynamics::sample_models::thesis_humanoid())
+            .expect("the thesis humanoid has its feet and torso")
+    }
+
+    /// A model with the thesis humanoid's bodies (`foot1`, `foot2`, `torso`) and contact
+    /// points, as the thesis's scenarios use it: pushed at (0, 0.3, 0) on the torso, its
+    /// initial posture the nominal one, y its base's upward axis.
+    pub fn thesis_from(model: Model) -> Result<Self, ProblemError> {
+        Ok(Self {
+            name: model.name().to_string(),
+            feet: [model.body_index("foot1")?, model.body_index("foot2")?],
+            push_body: model.body_index("torso")?,
             push_point: Vector3::new(0.0, 0.3, 0.0),
             push_scale: 1.0,
             nominal: dynamics::initial_posture(&model),
             base_up: Vector3::y(),
             thesis: true,
             model,
-        }
+        })
     }
 
     /// Loads the description at `path` and its URDF.

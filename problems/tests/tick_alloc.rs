@@ -227,18 +227,8 @@ fn count_ticks(
 
 const WARM_UP: usize = 5;
 
-#[test]
-fn the_wbc_qp_tick_over_dr_ipm_allocates_nothing() {
-    // ch3-1 with its push moved to 50 ms, so that the counted ticks include the push and the
-    // recovery from it.
-    let ticks = count_ticks(
-        "ch3-1",
-        ControllerKind::WbcQp,
-        "dr-ipm",
-        WARM_UP + 200,
-        WARM_UP,
-        Some(0.05),
-    );
+/// Every counted tick solved, and none allocated (the total and the worst tick in the message).
+fn assert_every_tick_solves_without_allocating(ticks: &[Counted]) {
     assert!(ticks.iter().all(|t| !t.failed), "every tick solves");
     let total: usize = ticks.iter().map(|t| t.tick).sum();
     let worst = ticks.iter().map(|t| t.tick).max().unwrap();
@@ -251,6 +241,21 @@ fn the_wbc_qp_tick_over_dr_ipm_allocates_nothing() {
 }
 
 #[test]
+fn the_wbc_qp_tick_over_dr_ipm_allocates_nothing() {
+    // ch3-1 with its push moved to 50 ms, so that the counted ticks include the push and the
+    // recovery from it.
+    let ticks = count_ticks(
+        "ch3-1",
+        ControllerKind::WbcQp,
+        "dr-ipm",
+        WARM_UP + 200,
+        WARM_UP,
+        Some(0.05),
+    );
+    assert_every_tick_solves_without_allocating(&ticks);
+}
+
+#[test]
 fn the_wbc_hqp_tick_over_the_dr_ipm_cascade_allocates_nothing() {
     let ticks = count_ticks(
         "ch4-1",
@@ -260,15 +265,7 @@ fn the_wbc_hqp_tick_over_the_dr_ipm_cascade_allocates_nothing() {
         WARM_UP,
         None,
     );
-    assert!(ticks.iter().all(|t| !t.failed), "every tick solves");
-    let total: usize = ticks.iter().map(|t| t.tick).sum();
-    let worst = ticks.iter().map(|t| t.tick).max().unwrap();
-    assert_eq!(
-        total,
-        0,
-        "{total} allocations in {} ticks (at most {worst} in one)",
-        ticks.len()
-    );
+    assert_every_tick_solves_without_allocating(&ticks);
 }
 
 #[test]
@@ -325,13 +322,5 @@ fn the_wbc_hqp_tick_over_hqp_ns_allocates_nothing() {
         WARM_UP,
         None,
     );
-    assert!(ticks.iter().all(|t| !t.failed), "every tick solves");
-    let total: usize = ticks.iter().map(|t| t.tick).sum();
-    let worst = ticks.iter().map(|t| t.tick).max().unwrap();
-    assert_eq!(
-        total,
-        0,
-        "{total} allocations in {} ticks (at most {worst} in one)",
-        ticks.len()
-    );
+    assert_every_tick_solves_without_allocating(&ticks);
 }

@@ -287,15 +287,15 @@ pub fn single_leg_posture_from(
 }
 
 fn push(
-    parts: &Parts,
+    robot: &crate::robot::Robot,
     force: [f64; 3],
     start: f64,
     duration: f64,
 ) -> Result<ExternalForce, ProblemError> {
     Ok(ExternalForce {
-        body: parts.push_body,
-        point: parts.push_point,
-        force: Vector3::from(force) * parts.push_scale,
+        body: robot.push_body,
+        point: robot.push_point,
+        force: Vector3::from(force) * robot.push_scale,
         start,
         duration,
     })
@@ -360,38 +360,13 @@ fn feet_height(model: &Model, q: &DVector<f64>, feet: Feet) -> Result<f64, Probl
         .fold(f64::INFINITY, f64::min))
 }
 
-/// What a scenario needs of its robot beyond the model.
-struct Parts {
-    thesis: bool,
-    feet: [usize; 2],
-    push_body: usize,
-    push_point: Vector3<f64>,
-    push_scale: f64,
-    nominal: DVector<f64>,
-    /// Velocity indices of the single-leg posture's Gauss–Newton (base included).
-    single_free: Vec<usize>,
-    base_up: Vector3<f64>,
-    robot: String,
-}
-
 /// The scenario called `name` for the thesis humanoid `model`
-/// ([`dynamics::sample_models::thesis_humanoid`]).
+/// ([`dynamics::sample_models::thesis_humanoid`], or a model with its bodies).
 pub fn scenario(name: &str, model: &Model) -> Result<Scenario, ProblemError> {
-    let parts = Parts {
-        thesis: true,
-        feet: [model.body_index("foot1")?, model.body_index("foot2")?],
-        push_body: model.body_index("torso")?,
-        push_point: Vector3::new(0.0, 0.3, 0.0),
-        push_scale: 1.0,
-        nominal: dynamics::initial_posture(model),
-        single_free: Vec::new(),
-        base_up: Vector3::y(),
-        robot: model.name().to_string(),
-    };
-    build(name, model, &parts)
+    scenario_for_robot(name, &crate::robot::Robot::thesis_from(model.clone())?)
 }
 
-/// The scenario called `name` for `robot`: for the thesis humanoid [`scenario`]; for a URDF
+/// The scenario called `name` for `robot`: for the thesis humanoid the thesis's; for a URDF
 /// robot the same worlds, pushes (times the description's scale, on its push frame) and
 /// references from its nominal posture, with the single-leg posture found by the same
 /// Gauss–Newton on the base and the joints of both legs (the chains from the base to the feet),
@@ -402,28 +377,22 @@ pub fn scenario_for_robot(
     name: &str,
     robot: &crate::robot::Robot,
 ) -> Result<Scenario, ProblemError> {
-    if robot.thesis {
-        return scenario(name, &robot.model);
+    let mut single_free: Vec<usize> = Vec::new();
+    if !robot.thesis {
+        single_free.extend(0..6);
+        for &f in &robot.feet {
+            single_free.extend(robot.chain_velocities(f));
+        }
     }
-    let mut single_free: Vec<usize> = (0..6).collect();
-    for &f in &robot.feet {
-        single_free.extend(robot.chain_velocities(f));
-    }
-    let parts = Parts {
-        thesis: false,
-        feet: robot.feet,
-        push_body: robot.push_body,
-        push_point: robot.push_point,
-        push_scale: robot.push_scale,
-        nominal: robot.nominal.clone(),
-        single_free,
-        base_up: robot.base_up,
-        robot: robot.name.clone(),
-    };
-    build(name, &robot.model, &parts)
+    build(name, robot, &single_free)
 }
 
-fn build(name: &str, model: &Model, parts: &Parts) -> Result<Scenario, ProblemError> {
+fn build(
+    name: &str,
+    robot: &crate::robot::Robot,
+    single_free: &[usize],
+) -> Result<Scenario, ProblemError> {
+    let model = &robot.model;
     let chapter = match name {
         "ch3-0" | "ch3-1" | "ch3-2" | "ch3-3" | "ch3-4" => 3,
         "ch4-1" | "ch4-2" | "ch4-3" | "ch4-4" => 4,
@@ -443,19 +412,19 @@ fn build(name: &str, model: &Model, parts: &Parts) -> Result<Scenario, ProblemEr
     let inclined = matches!(name, "ch3-4" | "ch4-4");
     let feet = if single { Feet::Foot1 } else { Feet::Both };
     let theta = 20f64.to_radians();
-    if inclined && !parts.thesis {
+    if inclined && !robot.thesis {
         return Err(ProblemError::invalid(format!(
             "{name} turns the thesis humanoid's ankle joints onto inclined platforms: it is not \
              defined for the robot {}",
-            parts.robot
+            robot.name
         )));
     }
-    let mut q = match (single, parts.thesis) {
+    let mut q = match (single, robot.thesis) {
         (true, true) => single_leg_posture(model, 0.05)?,
         (true, false) => {
             let mut data = Data::new(model);
-            forward_kinematics(model, &mut data, &parts.nominal)?;
-            let [f1, f2] = parts.feet;
+            forward_kinematics(model, &mut data, &robot.nominal)?;
+            let [f1, f2] = robot.feet;
             let targets = [
                 data.o_m_i[f1].rotation,
                 data.o_m_i[f2].rotation,
@@ -463,14 +432,14 @@ fn build(name: &str, model: &Model, parts: &Parts) -> Result<Scenario, ProblemEr
             ];
             single_leg_posture_from(
                 model,
-                parts.nominal.clone(),
-                parts.feet,
-                &parts.single_free,
+                robot.nominal.clone(),
+                robot.feet,
+                single_free,
                 targets,
                 0.05,
             )?
         }
-        (false, _) => parts.nominal.clone(),
+        (false, _) => robot.nominal.clone(),
     };
     if inclined {
         let a1 = q[model
@@ -492,7 +461,7 @@ fn build(name: &str, model: &Model, parts: &Parts) -> Result<Scenario, ProblemEr
     let mut posture = q.as_slice()[7..].to_vec();
     let mut com_offset = Vector3::zeros();
     let (surfaces, pushes, description) = match name {
-        "ch3-0" if !parts.thesis => {
+        "ch3-0" if !robot.thesis => {
             com_offset = Vector3::new(0.0, 0.04, 0.0);
             (vec![Surface::ground(y, mu)], vec![], "COM target 4 cm higher (the arms kept at the nominal posture)")
         }
@@ -506,20 +475,20 @@ fn build(name: &str, model: &Model, parts: &Parts) -> Result<Scenario, ProblemEr
             com_offset = Vector3::new(0.0, 0.04, 0.0);
             (vec![Surface::ground(y, mu)], vec![], "raise the arms sideways, COM target 4 cm higher")
         }
-        "ch3-1" => (vec![Surface::ground(y, mu)], vec![push(parts, [200.0, 0.0, 100.0], 1.0, 0.08)?], "push (200, 0, 100) N on the torso at 1 s for 80 steps"),
+        "ch3-1" => (vec![Surface::ground(y, mu)], vec![push(robot, [200.0, 0.0, 100.0], 1.0, 0.08)?], "push (200, 0, 100) N on the torso at 1 s for 80 steps"),
         "ch3-2" => (vec![flat_platform(y, Vector3::x(), mu)], vec![], "platform moving ±0.4 m/s along x"),
-        "ch3-3" => (vec![flat_platform(y, Vector3::z(), mu)], vec![push(parts, [200.0, 0.0, 0.0], 1.0, 0.08)?], "platform ±0.4 m/s along z, push (200, 0, 0) N at 1 s for 80 steps"),
+        "ch3-3" => (vec![flat_platform(y, Vector3::z(), mu)], vec![push(robot, [200.0, 0.0, 0.0], 1.0, 0.08)?], "platform ±0.4 m/s along z, push (200, 0, 0) N at 1 s for 80 steps"),
         "ch3-4" => (
             inclined_platforms(model, &q, theta, mu)?,
-            vec![push(parts, [400.0, 0.0, 0.0], 1.0, 0.08)?],
+            vec![push(robot, [400.0, 0.0, 0.0], 1.0, 0.08)?],
             "platforms inclined ±20° moving oppositely ±0.4 m/s along z, push (400, 0, 0) N at 1 s for 80 steps",
         ),
-        "ch4-1" => (vec![Surface::ground(y, mu)], vec![push(parts, [150.0, 0.0, 0.0], 5.0, 0.1)?], "single-leg stance, push (150, 0, 0) N at 5 s for 100 ms"),
+        "ch4-1" => (vec![Surface::ground(y, mu)], vec![push(robot, [150.0, 0.0, 0.0], 5.0, 0.1)?], "single-leg stance, push (150, 0, 0) N at 5 s for 100 ms"),
         "ch4-2" => (vec![flat_platform(y, Vector3::x(), mu)], vec![], "single leg on a platform moving ±0.4 m/s along x"),
-        "ch4-3" => (vec![flat_platform(y, Vector3::z(), mu)], vec![push(parts, [150.0, 0.0, 0.0], 5.0, 0.1)?], "single leg on a platform ±0.4 m/s along z, push (150, 0, 0) N at 5 s for 100 ms"),
+        "ch4-3" => (vec![flat_platform(y, Vector3::z(), mu)], vec![push(robot, [150.0, 0.0, 0.0], 5.0, 0.1)?], "single leg on a platform ±0.4 m/s along z, push (150, 0, 0) N at 5 s for 100 ms"),
         _ => (
             inclined_platforms(model, &q, theta, mu)?,
-            vec![push(parts, [150.0, 0.0, 0.0], 5.0, 0.08)?],
+            vec![push(robot, [150.0, 0.0, 0.0], 5.0, 0.08)?],
             "platforms inclined ±20° moving oppositely ±0.4 m/s along z, push (150, 0, 0) N at 5 s for 80 steps",
         ),
     };
@@ -542,7 +511,7 @@ fn build(name: &str, model: &Model, parts: &Parts) -> Result<Scenario, ProblemEr
         com_offset,
         com_reference: ComReference::World,
         support_height: y,
-        base_up: parts.base_up,
+        base_up: robot.base_up,
     })
 }
 

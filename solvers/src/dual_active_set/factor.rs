@@ -104,13 +104,7 @@ impl Factor {
             tmp2: vec![0.0; n + 1],
             mem: MemBuffer::new(StackReq::any_of(&[
                 cholesky_in_place_scratch::<f64>(n, Par::Seq, Spec::<LltParams, f64>::default()),
-                qr_in_place_scratch::<f64>(
-                    n,
-                    kmax,
-                    BLOCK,
-                    Par::Seq,
-                    Spec::<QrParams, f64>::default(),
-                ),
+                qr_with_guessed_rank_scratch(n, kmax, BLOCK),
                 col_piv_qr_in_place_scratch::<usize, f64>(
                     n,
                     kmax,
@@ -119,9 +113,6 @@ impl Factor {
                     Spec::<ColPivQrParams, f64>::default(),
                 ),
                 apply_block_householder_sequence_on_the_right_in_place_scratch::<f64>(n, BLOCK, n),
-                apply_block_householder_sequence_transpose_on_the_left_in_place_scratch::<f64>(
-                    n, BLOCK, kmax,
-                ),
             ])),
             hh: vec![0.0; BLOCK * n.max(1)],
             block: BLOCK,
@@ -312,9 +303,14 @@ impl Factor {
         // First without pivoting (blocked, faster), which is the answer when every column is
         // independent of those before it — the usual case of a hot start; otherwise again
         // with column pivoting from a copy.
-        self.copy.clear();
-        self.copy.extend_from_slice(&m[..nf * k]);
-        if lead > 0 && lead < k && lead <= nf {
+        // A copy for the retries (the guessed split, then the unpivoted QR, can fail); the
+        // pivoted QR alone needs none.
+        let guessed = lead > 0 && lead < k && lead <= nf;
+        if guessed || k <= nf {
+            self.copy.clear();
+            self.copy.extend_from_slice(&m[..nf * k]);
+        }
+        if guessed {
             if self.lead_block(m, k, dep_tol, lead) {
                 for (c, p) in self.perm[..k].iter_mut().enumerate() {
                     *p = c;
