@@ -34,10 +34,11 @@ use solvers::{solve_once, solver_by_name, Settings, Solution, Status, ToleranceP
 use crate::battery_gen::{battery_qp, BatteryQp};
 use crate::battery_judge::BatteryRow;
 use crate::csv_rows::{read_csv, write_csv, Appender};
+use crate::options::{qp_solver_name_or_all, Tol};
 use crate::peers_export::export;
 use crate::problem_run::Item;
 use crate::sequences_cmd::parse_solvers;
-use crate::solve_cmd::{parse_profile, parse_time_limit};
+use crate::solve_cmd::parse_time_limit;
 
 #[derive(clap::Args)]
 pub struct BatteryArgs {
@@ -48,11 +49,11 @@ pub struct BatteryArgs {
     #[arg(long, default_value_t = 1)]
     seed: u64,
     /// Built-in solvers, comma-separated, or `all`.
-    #[arg(long, default_value = "all")]
-    solvers: String,
+    #[arg(long, default_value = "all", value_delimiter = ',', value_parser = qp_solver_name_or_all())]
+    solvers: Vec<String>,
     /// Tolerance profile.
     #[arg(long, default_value = "mid")]
-    tol: String,
+    tol: Tol,
     /// Time limit of one solve (s).
     #[arg(long, default_value_t = 1.0)]
     time_limit: f64,
@@ -143,7 +144,7 @@ pub fn run(args: BatteryArgs) -> Result<(), String> {
         return Err("--count must be at least 1".into());
     }
     let solvers = parse_solvers(&args.solvers)?;
-    let profile = parse_profile(&args.tol)?;
+    let profile = args.tol.0;
     let settings =
         Settings::for_profile(profile).with_time_limit(parse_time_limit(args.time_limit)?);
     let out = &args.out;
@@ -153,7 +154,7 @@ pub fn run(args: BatteryArgs) -> Result<(), String> {
         }
     }
     std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
-    let spec = serde_json::json!({"count": args.count, "seed": args.seed, "tol": args.tol,
+    let spec = serde_json::json!({"count": args.count, "seed": args.seed, "tol": profile.name(),
                                   "time_limit_s": args.time_limit});
     let spec_path = out.join("battery.json");
     if let Ok(text) = std::fs::read_to_string(&spec_path) {
@@ -233,7 +234,7 @@ pub fn run(args: BatteryArgs) -> Result<(), String> {
             judge_peers(sol, dir, &problems, out)?;
         }
     }
-    crate::battery_report::write(out, &problems, &args.tol, args.seed, args.time_limit)?;
+    crate::battery_report::write(out, &problems, profile.name(), args.seed, args.time_limit)?;
     eprintln!(
         "wrote {} in {:.1} s",
         out.join("REPORT.md").display(),

@@ -12,10 +12,11 @@ use solvers::{ToleranceProfile, SOLVER_NAMES};
 
 use crate::bench_matrix::{CellKey, MatrixInfo};
 use crate::environment::Environment;
+use crate::options::{joined, list_of, solver_name, Tol};
 use crate::problem_run::{item_of, Item};
 use crate::report::display_path;
 use crate::shard::{self, Manifest, ShardSpec, MANIFEST_FORMAT};
-use crate::solve_cmd::{parse_profile, parse_time_limit};
+use crate::solve_cmd::parse_time_limit;
 
 /// Arguments of `hqpbench bench`.
 #[derive(clap::Args)]
@@ -29,17 +30,17 @@ pub struct BenchArgs {
         default_value = "maros-meszaros-dense",
         conflicts_with = "corpus"
     )]
-    set: String,
+    set: TestSet,
     /// A corpus folder (from `hqpbench corpus generate`) instead of a test set; HQP instances run
     /// through the cascade over each solver.
     #[arg(long)]
     corpus: Option<PathBuf>,
     /// Comma-separated solver names.
-    #[arg(long, default_value = "dr-ipm,clarabel,osqp")]
-    solvers: String,
+    #[arg(long, default_value = "dr-ipm,clarabel,osqp", value_delimiter = ',', value_parser = solver_name())]
+    solvers: Vec<String>,
     /// Comma-separated tolerance profiles.
-    #[arg(long, default_value = "high,mid,low,default")]
-    tol: String,
+    #[arg(long, default_value = "high,mid,low,default", value_delimiter = ',', value_parser = list_of::<Tol>())]
+    tol: Vec<Tol>,
     /// Output folder (results.csv, REPORT.md, SVG plots; a shard's rows and shard.json).
     #[arg(long, required = true)]
     out: Option<PathBuf>,
@@ -97,10 +98,10 @@ impl BenchArgs {
         };
         match &self.corpus {
             Some(c) => push("--corpus", c.into()),
-            None => push("--set", self.set.clone().into()),
+            None => push("--set", self.set.name().into()),
         }
-        push("--solvers", self.solvers.clone().into());
-        push("--tol", self.tol.clone().into());
+        push("--solvers", self.solvers.join(",").into());
+        push("--tol", self.tol_list().into());
         push("--time-limit", self.time_limit.to_string().into());
         if let Some(d) = &self.data {
             push("--data", d.into());
@@ -125,6 +126,11 @@ impl BenchArgs {
         a
     }
 
+    /// `--tol` as it is typed: the profiles' names, comma-separated.
+    fn tol_list(&self) -> String {
+        joined(&self.tol, |t: Tol| t.0.name())
+    }
+
     /// The output folder (clap requires it unless a subcommand is given).
     pub fn out(&self) -> Result<&Path, String> {
         self.out
@@ -143,10 +149,10 @@ impl BenchArgs {
             "hqpbench bench {} --solvers {} --tol {} --time-limit {}",
             match &self.corpus {
                 Some(d) => format!("--corpus {}", display_path(d)),
-                None => format!("--set {}", self.set),
+                None => format!("--set {}", self.set.name()),
             },
-            self.solvers,
-            self.tol,
+            self.solvers.join(","),
+            self.tol_list(),
             self.time_limit
         );
         if let Some(d) = &self.data {
@@ -182,14 +188,27 @@ fn split_list(s: &str) -> Vec<String> {
         .collect()
 }
 
-/// The subset and title of a test-set name.
-pub fn parse_set(set: &str) -> Result<(Subset, &'static str), String> {
-    match set {
-        "maros-meszaros" => Ok((Subset::All, "Maros–Meszaros test set")),
-        "maros-meszaros-dense" => Ok((Subset::Dense, "Maros–Meszaros dense subset")),
-        other => Err(format!(
-            "unknown test set {other:?} (expected maros-meszaros or maros-meszaros-dense)"
-        )),
+/// A test set of `--set`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum TestSet {
+    /// Every Maros–Meszaros problem.
+    MarosMeszaros,
+    /// The Maros–Meszaros problems small enough for dense solvers.
+    MarosMeszarosDense,
+}
+
+impl TestSet {
+    /// Its name on the command line.
+    pub fn name(self) -> String {
+        crate::options::value_name(&self)
+    }
+
+    /// Its subset and title.
+    pub fn subset(self) -> (Subset, &'static str) {
+        match self {
+            Self::MarosMeszaros => (Subset::All, "Maros–Meszaros test set"),
+            Self::MarosMeszarosDense => (Subset::Dense, "Maros–Meszaros dense subset"),
+        }
     }
 }
 
@@ -284,12 +303,12 @@ impl Plan {
 
 /// Checks the arguments and loads the problems.
 pub fn prepare(args: &BenchArgs) -> Result<Plan, String> {
-    let (subset, title) = parse_set(&args.set)?;
+    let (subset, title) = args.set.subset();
     if let Some(q) = &args.qpbenchmark {
         // Read it now, so a wrong file fails before the run rather than in the report.
         crate::qpbenchmark::Published::load(&q.to_string_lossy())?;
     }
-    let solvers = split_list(&args.solvers);
+    let solvers = args.solvers.clone();
     if solvers.is_empty() {
         return Err("no solver given".into());
     }
@@ -300,10 +319,7 @@ pub fn prepare(args: &BenchArgs) -> Result<Plan, String> {
             return Err(format!("solver {s} is given twice in --solvers"));
         }
     }
-    let profiles: Vec<ToleranceProfile> = split_list(&args.tol)
-        .iter()
-        .map(|p| parse_profile(p))
-        .collect::<Result<_, _>>()?;
+    let profiles: Vec<ToleranceProfile> = args.tol.iter().map(|t| t.0).collect();
     if profiles.is_empty() {
         return Err("no tolerance profile given".into());
     }
@@ -332,7 +348,7 @@ pub fn prepare(args: &BenchArgs) -> Result<Plan, String> {
             (
                 items,
                 n,
-                format!("{} of `{}`", args.set, display_path(&data)),
+                format!("{} of `{}`", args.set.name(), display_path(&data)),
             )
         }
     };

@@ -3,10 +3,11 @@
 use std::path::PathBuf;
 
 use indicatif::{ProgressBar, ProgressStyle};
-use problems::corpus::{instance_paths, read_manifest, write_corpus, Family, Instance, Problem};
+use problems::corpus::{instance_paths, read_manifest, write_corpus, Instance, Problem};
 use problems::npz::export_qp;
 use problems::singular::{generate, GenerateOptions, StackClass};
 
+use crate::options::{list_of, solver_name, ClassArg, ContactModelArg, FamilyArg};
 use crate::peers_export::{check_module_name, write_qpbenchmark_module};
 use crate::reference_levels::reference_level_qps;
 
@@ -17,6 +18,15 @@ pub struct CorpusArgs {
     cmd: CorpusCmd,
 }
 
+/// `corpus export --format`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+enum ExportFormat {
+    /// Every QP as `<id>.npz`.
+    Npz,
+    /// The peers layout with a qpbenchmark test-set module.
+    Qpbenchmark,
+}
+
 #[derive(clap::Subcommand)]
 enum CorpusCmd {
     /// Generate labelled instances (deterministic: the same arguments give the same bytes).
@@ -24,10 +34,10 @@ enum CorpusCmd {
         /// Family: wbc-qp, wbc-hqp, plan-qp or plan-hqp (with --from-sim: the controller, wbc-qp
         /// or wbc-hqp, by default the scenario's chapter's).
         #[arg(long, required_unless_present = "from_sim")]
-        family: Option<String>,
+        family: Option<FamilyArg>,
         /// Comma-separated singular-stack classes (default: every class of the family).
-        #[arg(long)]
-        classes: Option<String>,
+        #[arg(long, value_delimiter = ',', value_parser = list_of::<ClassArg>())]
+        classes: Option<Vec<ClassArg>>,
         /// Instances per class.
         #[arg(long, default_value_t = 10)]
         count: usize,
@@ -42,7 +52,7 @@ enum CorpusCmd {
         #[arg(long)]
         from_sim: Option<String>,
         /// With --from-sim: the solver of the simulated controller.
-        #[arg(long, default_value = "dr-ipm", requires = "from_sim")]
+        #[arg(long, default_value = "dr-ipm", requires = "from_sim", value_parser = solver_name())]
         solver: String,
         /// With --from-sim: keep every k-th tick (ticks 0, k, 2k, …).
         #[arg(long, default_value_t = 100, requires = "from_sim")]
@@ -52,7 +62,7 @@ enum CorpusCmd {
         steps: Option<usize>,
         /// With --from-sim: contact model, unilateral or bilateral.
         #[arg(long, default_value = "unilateral", requires = "from_sim")]
-        contact_model: String,
+        contact_model: ContactModelArg,
         /// With --from-sim: the robot's description (robots/talos.json, …; default the thesis
         /// humanoid). The seeded singular classes are built on the thesis humanoid only.
         #[arg(long, value_name = "FILE", requires = "from_sim")]
@@ -66,7 +76,7 @@ enum CorpusCmd {
     Export {
         /// Format: npz or qpbenchmark.
         #[arg(long, default_value = "npz")]
-        format: String,
+        format: ExportFormat,
         /// With --format qpbenchmark: the module's name (qpbenchmark imports `<module>.py` and
         /// takes the class `module.title().replace("_", "")`, which the module defines).
         #[arg(long, default_value = "hqpbench_corpus")]
@@ -103,35 +113,22 @@ pub fn run(args: CorpusArgs) -> Result<(), String> {
                 return crate::sim_cmd::corpus_from_sim_cmd(
                     robot.as_deref(),
                     &sc,
-                    family.as_deref(),
+                    family.map(|f| f.0.name()),
                     &solver,
                     every,
                     steps,
                     None,
-                    &contact_model,
+                    contact_model.0,
                     &out,
                 );
             }
-            let family = family.ok_or("--family is required")?;
-            let fam = Family::from_name(&family).ok_or_else(|| {
-                format!(
-                    "unknown family {family:?} (expected {})",
-                    Family::ALL
-                        .iter()
-                        .map(|f| f.name())
-                        .collect::<Vec<_>>()
-                        .join(", ")
-                )
-            })?;
-            let classes = match classes {
-                None => Vec::new(),
-                Some(list) => list
-                    .split(',')
-                    .map(str::trim)
-                    .filter(|c| !c.is_empty())
-                    .map(|c| StackClass::from_name(c).ok_or_else(|| format!("unknown class {c:?}")))
-                    .collect::<Result<_, _>>()?,
-            };
+            let fam = family.ok_or("--family is required")?.0;
+            let family = fam.name();
+            let classes: Vec<StackClass> = classes
+                .unwrap_or_default()
+                .into_iter()
+                .map(|c| c.0)
+                .collect();
             let spinner =
                 ProgressBar::new_spinner().with_message(format!("generating {family} instances"));
             spinner.enable_steady_tick(std::time::Duration::from_millis(120));
@@ -167,9 +164,9 @@ pub fn run(args: CorpusArgs) -> Result<(), String> {
             module,
             dir,
             out,
-        } => match format.as_str() {
-            "npz" => export_npz(&dir, &out),
-            "qpbenchmark" => {
+        } => match format {
+            ExportFormat::Npz => export_npz(&dir, &out),
+            ExportFormat::Qpbenchmark => {
                 check_module_name(&module)?;
                 let (items, _) = crate::bench_plan::corpus_items(&dir, None)?;
                 if items.is_empty() {
@@ -189,9 +186,6 @@ pub fn run(args: CorpusArgs) -> Result<(), String> {
                 );
                 Ok(())
             }
-            other => Err(format!(
-                "unknown export format {other:?} (expected npz or qpbenchmark)"
-            )),
         },
         CorpusCmd::List { dir } => {
             let m = read_manifest(&dir).map_err(|e| e.to_string())?;

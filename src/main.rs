@@ -13,6 +13,7 @@ mod csv_rows;
 mod environment;
 mod judge;
 mod model_cmd;
+mod options;
 mod peers_cmd;
 mod peers_export;
 mod plan_cmd;

@@ -6,7 +6,7 @@ use std::path::PathBuf;
 
 use solvers::ToleranceProfile;
 
-use crate::bench_plan::{corpus_items, default_maros_dir, parse_set, test_set_items};
+use crate::bench_plan::{corpus_items, default_maros_dir, test_set_items, TestSet};
 use crate::environment::Environment;
 use crate::judge::judge;
 use crate::peers_export::{export, Manifest};
@@ -29,7 +29,7 @@ enum PeersCmd {
     Export {
         /// Test set: maros-meszaros or maros-meszaros-dense.
         #[arg(long)]
-        set: Option<String>,
+        set: Option<TestSet>,
         /// A corpus folder (from `hqpbench corpus generate`).
         #[arg(long)]
         corpus: Option<PathBuf>,
@@ -85,10 +85,13 @@ pub fn run(args: PeersArgs) -> Result<(), String> {
                     (items, format!("corpus `{}`", display_path(dir)))
                 }
                 (Some(set), None) => {
-                    let (subset, _) = parse_set(set)?;
+                    let (subset, _) = set.subset();
                     let data = data.unwrap_or_else(default_maros_dir);
                     let (items, _) = test_set_items(&data, subset, only.as_ref())?;
-                    (items, format!("{set} of `{}`", display_path(&data)))
+                    (
+                        items,
+                        format!("{} of `{}`", set.name(), display_path(&data)),
+                    )
                 }
                 (None, None) => return Err("give --set or --corpus".into()),
             };

@@ -7,8 +7,8 @@ use problems::corpus::write_corpus;
 use problems::planner::{plan, scenario_names, PlanResult, PlanScenario, PlannerSettings};
 use serde_json::json;
 
+use crate::options::Tol;
 use crate::plots::{line_plot, Series};
-use crate::solve_cmd::parse_profile;
 
 /// Arguments of `hqpbench plan`.
 #[derive(clap::Args)]
@@ -24,7 +24,7 @@ pub struct PlanArgs {
     solver: String,
     /// Tolerance profile of the solves.
     #[arg(long, default_value = "high")]
-    tol: String,
+    tol: Tol,
     /// Horizon N (the thesis: 80); a comma-separated list (e.g. 40,80,160) runs each.
     #[arg(long, default_value = "80")]
     horizon: String,
@@ -236,7 +236,7 @@ fn run_one(
     dir: &std::path::Path,
     emit: Option<&std::path::Path>,
 ) -> Result<PlanResult, String> {
-    let profile = parse_profile(&args.tol)?;
+    let profile = args.tol.0;
     let sc = PlanScenario::by_name(scenario, horizon).map_err(|e| e.to_string())?;
     let (qp_solver, hqp_solver) = split_solver(solver)?;
     let settings = PlannerSettings {
@@ -284,7 +284,7 @@ fn matrix_report(
          *COM err / vel err*: the centroidal plan's final COM position and velocity against r_f, ṙ_f; \
          *tracking*: largest distance between the kinematic and the centroidal COM; *feet*: largest foot-point error; \
          *posture slack*: the largest slack of the lowest level. Times are wall times in a release build.\n",
-        args.scenario, args.solver, args.horizon, args.tol, args.max_outer, args.tolerance, args.relaxation
+        args.scenario, args.solver, args.horizon, args.tol.0.name(), args.max_outer, args.tolerance, args.relaxation
     );
     let mut solvers: Vec<&str> = Vec::new();
     for (_, _, s, _) in rows {
@@ -373,7 +373,6 @@ pub fn run(args: PlanArgs) -> Result<(), String> {
     for s in &solvers {
         split_solver(s)?;
     }
-    parse_profile(&args.tol)?;
     if !(args.tolerance > 0.0 && args.relaxation > 0.0 && args.relaxation <= 1.0) {
         return Err("tolerance must be positive and relaxation in (0, 1]".into());
     }

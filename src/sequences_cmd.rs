@@ -41,6 +41,7 @@ use solvers::{
 };
 
 use crate::csv_rows::{read_csv, write_csv, Appender};
+use crate::options::{qp_solver_name, qp_solver_name_or_all, ContactModelArg, Tol};
 use crate::peers_export::{export, Manifest};
 use crate::problem_run::Item;
 use crate::sequences_rows::{ReplayRow, RolloutRow, RolloutRun, RunSpec, MODES};
@@ -55,20 +56,20 @@ pub struct SequencesArgs {
     #[arg(long, default_value_t = 1500)]
     steps: usize,
     /// Built-in solvers, comma-separated, or `all`.
-    #[arg(long, default_value = "all")]
-    solvers: String,
+    #[arg(long, default_value = "all", value_delimiter = ',', value_parser = qp_solver_name_or_all())]
+    solvers: Vec<String>,
     /// `replay`, `rollout`, `both`, or `report` (write the report from the files, solve nothing).
     #[arg(long, default_value = "both")]
-    mode: String,
+    mode: Mode,
     /// Tolerance profile of every solve (and of the success judgement).
     #[arg(long, default_value = "mid")]
-    tol: String,
+    tol: Tol,
     /// The solver whose closed loop records the replayed sequence.
-    #[arg(long, default_value = "clarabel")]
+    #[arg(long, default_value = "clarabel", value_parser = qp_solver_name())]
     reference: String,
     /// Contact model of the simulator: unilateral or bilateral.
     #[arg(long, default_value = "unilateral")]
-    contact_model: String,
+    contact_model: ContactModelArg,
     /// Time limit of one solve (s).
     #[arg(long, default_value_t = 1.0)]
     time_limit: f64,
@@ -82,6 +83,19 @@ pub struct SequencesArgs {
     /// Output folder.
     #[arg(long)]
     out: PathBuf,
+}
+
+/// What `hqpbench sequences` runs.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+enum Mode {
+    /// Every solver on the recorded sequence.
+    Replay,
+    /// Each solver drives its own loop.
+    Rollout,
+    /// Replay, then rollout.
+    Both,
+    /// The report of what the files hold (and --peers judged), nothing solved.
+    Report,
 }
 
 /// A solver that is set up afresh for every problem: its `update` always asks for a setup.
@@ -103,10 +117,15 @@ impl Solver for Fresh {
     }
 }
 
-/// Parses a comma list of built-in solver names (`all` for every one; aliases resolved).
-pub fn parse_solvers(spec: &str) -> Result<Vec<String>, String> {
+/// Resolves a list of built-in solver names (`all` for every one; aliases resolved, each name
+/// once).
+pub fn parse_solvers<S: AsRef<str>>(spec: &[S]) -> Result<Vec<String>, String> {
     let mut out: Vec<String> = Vec::new();
-    for raw in spec.split(',').map(str::trim).filter(|s| !s.is_empty()) {
+    for raw in spec
+        .iter()
+        .map(|s| s.as_ref().trim())
+        .filter(|s| !s.is_empty())
+    {
         let names: Vec<String> = if raw == "all" {
             SOLVER_NAMES.iter().map(|s| s.to_string()).collect()
         } else if let Some((_, to)) = SOLVER_ALIASES.iter().find(|(a, _)| *a == raw) {
@@ -430,23 +449,18 @@ fn load_spec(out: &Path) -> Result<Option<RunSpec>, String> {
 /// Runs `hqpbench sequences`.
 pub fn run(args: SequencesArgs) -> Result<(), String> {
     let t0 = Instant::now();
-    let (do_replay, do_rollout) = match args.mode.as_str() {
-        "replay" => (true, false),
-        "rollout" => (false, true),
-        "both" => (true, true),
+    let (do_replay, do_rollout) = match args.mode {
+        Mode::Replay => (true, false),
+        Mode::Rollout => (false, true),
+        Mode::Both => (true, true),
         // The report of what the files hold (and --peers judged), nothing solved.
-        "report" => (false, false),
-        other => {
-            return Err(format!(
-                "unknown mode {other:?} (expected replay, rollout, both or report)"
-            ))
-        }
+        Mode::Report => (false, false),
     };
     if args.steps == 0 {
         return Err("--steps must be at least 1".into());
     }
     let solvers = parse_solvers(&args.solvers)?;
-    parse_solvers(&args.reference)
+    parse_solvers(std::slice::from_ref(&args.reference))
         .map_err(|e| format!("--reference: {e}"))
         .and_then(|r| {
             if r.len() == 1 {
@@ -458,9 +472,9 @@ pub fn run(args: SequencesArgs) -> Result<(), String> {
     let spec = RunSpec {
         scenario: args.scenario.clone(),
         steps: args.steps,
-        tol: args.tol.clone(),
+        tol: args.tol.0.name().to_string(),
         reference: args.reference.clone(),
-        contact_model: args.contact_model.clone(),
+        contact_model: args.contact_model.0.name().to_string(),
         time_limit_s: args.time_limit,
     };
     world(&spec)?;
@@ -703,14 +717,14 @@ mod tests {
     #[test]
     fn solver_lists_resolve_aliases_and_reject_unknown_names() {
         assert_eq!(
-            parse_solvers("active-set,dr-ipm,active-set-dual").unwrap(),
+            parse_solvers(&["active-set", "dr-ipm", "active-set-dual"]).unwrap(),
             vec!["active-set-dual", "dr-ipm"]
         );
-        assert_eq!(parse_solvers("all").unwrap().len(), SOLVER_NAMES.len());
-        assert!(parse_solvers("gurobi")
+        assert_eq!(parse_solvers(&["all"]).unwrap().len(), SOLVER_NAMES.len());
+        assert!(parse_solvers(&["gurobi"])
             .unwrap_err()
             .contains("unknown solver"));
-        assert!(parse_solvers(" , ").is_err());
+        assert!(parse_solvers(&[" ", ""]).is_err());
     }
 
     #[test]

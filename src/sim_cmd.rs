@@ -15,10 +15,12 @@ use problems::control::{
 use problems::corpus::write_corpus;
 use problems::wbc_hqp::{AngularMomentumTask, ContactTask, WbcHqpParams};
 use solvers::hqp::HqpCascade;
-use solvers::Settings;
+use solvers::{Settings, ToleranceProfile};
 
+use crate::options::{
+    solver_name, value_name, ComReferenceArg, ContactModelArg, ControllerArg, Tol,
+};
 use crate::plots::{panel_plot, Panel, Series};
-use crate::solve_cmd::parse_profile;
 
 /// Arguments of `hqpbench sim`.
 #[derive(clap::Args)]
@@ -33,9 +35,9 @@ pub struct SimArgs {
     /// Controller: wbc-qp or wbc-hqp (default: the scenario's chapter's, ch. 3 wbc-qp, ch. 4
     /// wbc-hqp).
     #[arg(long)]
-    controller: Option<String>,
+    controller: Option<ControllerArg>,
     /// Solver (for wbc-hqp: the HQP cascade over it).
-    #[arg(long, default_value = "dr-ipm")]
+    #[arg(long, default_value = "dr-ipm", value_parser = solver_name())]
     solver: String,
     /// Output folder (created): timeseries.csv, summary.json, com.svg, errors.svg, forces.svg,
     /// timing.svg.
@@ -53,18 +55,18 @@ pub struct SimArgs {
     /// Contact model: unilateral (contacts with Coulomb friction, the robot can slip, tip and
     /// fall) or bilateral (the thesis's glued feet, (4.22)).
     #[arg(long, default_value = "unilateral")]
-    contact_model: String,
+    contact_model: ContactModelArg,
     /// Friction set of the unilateral model: cone or pyramid.
     #[arg(long, default_value = "cone")]
-    friction: String,
+    friction: Friction,
     /// COM reference: world (fixed, the thesis's), follow-support (moves with the platforms
     /// under the feet, its velocity fed forward) or capture (a capture-point/DCM reference that
     /// plans with the support's known motion, its CoP kept inside the support).
     #[arg(long, default_value = "world")]
-    com_reference: String,
+    com_reference: ComReferenceArg,
     /// Tolerance profile of the solver: default (the solver's own), low, mid or high.
     #[arg(long, default_value = "default")]
-    tol: String,
+    tol: Tol,
     /// Solve every tick from scratch (by default each solve of the wbc-qp controller is
     /// warm-started from the previous tick's solution; the cascade always starts cold).
     #[arg(long)]
@@ -89,7 +91,7 @@ pub struct SimArgs {
     /// k̇ = −K_G k beside the linear momentum) or damping (a level of its own after the linear
     /// momentum, before the posture).
     #[arg(long, value_name = "TASK")]
-    angular_momentum: Option<String>,
+    angular_momentum: Option<AngularMomentum>,
     /// wbc-hqp only: centre-of-pressure constraints per foot, the CoP kept M metres inside the
     /// extent of the foot's contact points (default: none, as in the thesis).
     #[arg(long, value_name = "M")]
@@ -97,7 +99,7 @@ pub struct SimArgs {
     /// wbc-hqp only: the rows of the contact-acceleration level: points (the thesis's, three per
     /// contact point) or feet (six per foot: the same condition for a rigid foot at full rank).
     #[arg(long, value_name = "ROWS")]
-    contact_task: Option<String>,
+    contact_task: Option<ContactRows>,
     /// wbc-hqp only: the Tikhonov term ε of the cascade's levels (default 1e-8,
     /// `solvers::hqp::DEFAULT_REGULARIZATION`).
     #[arg(long, value_name = "EPS")]
@@ -119,6 +121,33 @@ pub struct SimArgs {
     replot: Option<PathBuf>,
 }
 
+/// `--friction`: the friction set of the unilateral contact model.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+enum Friction {
+    /// Coulomb's cone.
+    Cone,
+    /// The 4-sided pyramid of (3.15).
+    Pyramid,
+}
+
+/// `--angular-momentum`: how wbc-hqp regulates the centroidal angular momentum.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+enum AngularMomentum {
+    /// The thesis's, beside the linear momentum.
+    Momentum,
+    /// A level of its own after the linear momentum.
+    Damping,
+}
+
+/// `--contact-task`: the rows of wbc-hqp's contact-acceleration level.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+enum ContactRows {
+    /// Three per contact point (the thesis's).
+    Points,
+    /// Six per foot.
+    Feet,
+}
+
 /// Everything a run needs, parsed from the command line.
 struct Setup {
     scenario: Scenario,
@@ -135,16 +164,16 @@ pub(crate) fn robot_of(path: Option<&Path>) -> Result<problems::robot::Robot, St
     }
 }
 
-/// What the command line chose for a run (names as typed; [`setup`] parses and checks them).
+/// What the command line chose for a run ([`setup`] checks it).
 struct Choice<'a> {
     scenario: &'a str,
-    controller: Option<&'a str>,
+    controller: Option<ControllerKind>,
     duration: Option<f64>,
     steps: Option<usize>,
-    contact_model: &'a str,
-    friction: &'a str,
-    com_reference: &'a str,
-    tol: &'a str,
+    contact_model: ContactModelKind,
+    friction: FrictionModel,
+    com_reference: ComReference,
+    tol: ToleranceProfile,
     cold: bool,
     time_limit_ms: Option<f64>,
     accept_residuals: Option<f64>,
@@ -158,10 +187,10 @@ impl<'a> Choice<'a> {
             controller: None,
             duration: None,
             steps: None,
-            contact_model: "unilateral",
-            friction: "cone",
-            com_reference: "world",
-            tol: "default",
+            contact_model: ContactModelKind::Unilateral,
+            friction: FrictionModel::Cone,
+            com_reference: ComReference::World,
+            tol: ToleranceProfile::Default,
             cold: false,
             time_limit_ms: None,
             accept_residuals: None,
@@ -188,16 +217,8 @@ fn setup(
     } = choice;
     let mut sc = scenario_for_robot(name, &robot).map_err(|e| e.to_string())?;
     let model = robot.model;
-    let kind = match controller {
-        None => sc.controller,
-        Some(c) => ControllerKind::from_name(c)
-            .ok_or_else(|| format!("unknown controller {c:?} (expected wbc-qp or wbc-hqp)"))?,
-    };
-    sc.com_reference = ComReference::from_name(com_reference).ok_or_else(|| {
-        format!(
-            "unknown COM reference {com_reference:?} (expected world, follow-support or capture)"
-        )
-    })?;
+    let kind = controller.unwrap_or(sc.controller);
+    sc.com_reference = com_reference;
     let n = match (duration, steps) {
         (Some(d), _) => {
             if !(d.is_finite() && d > 0.0) {
@@ -209,19 +230,7 @@ fn setup(
         (None, Some(s)) => s,
         (None, None) => sc.steps,
     };
-    let cm = ContactModelKind::from_name(contact_model).ok_or_else(|| {
-        format!("unknown contact model {contact_model:?} (expected unilateral or bilateral)")
-    })?;
-    let fr = match friction {
-        "cone" => FrictionModel::Cone,
-        "pyramid" => FrictionModel::Pyramid,
-        other => {
-            return Err(format!(
-                "unknown friction set {other:?} (expected cone or pyramid)"
-            ))
-        }
-    };
-    let mut settings = Settings::for_profile(parse_profile(tol)?);
+    let mut settings = Settings::for_profile(tol);
     settings.warm_start = !cold;
     if let Some(ms) = time_limit_ms {
         if !(ms.is_finite() && ms > 0.0) {
@@ -229,7 +238,7 @@ fn setup(
         }
         settings.time_limit = Some(Duration::from_secs_f64(ms * 1e-3));
     }
-    let mut options = RunOptions::new(n, cm).with_friction(fr);
+    let mut options = RunOptions::new(n, contact_model).with_friction(friction);
     if let Some(tol) = accept_residuals {
         if !(tol.is_finite() && tol > 0.0) {
             return Err(format!("--accept-residuals {tol} must be positive"));
@@ -273,13 +282,16 @@ pub fn run(args: SimArgs) -> Result<(), String> {
         robot_of(args.robot.as_deref())?,
         &Choice {
             scenario: &scenario_name,
-            controller: args.controller.as_deref(),
+            controller: args.controller.map(|c| c.0),
             duration: args.duration,
             steps: args.steps,
-            contact_model: &args.contact_model,
-            friction: &args.friction,
-            com_reference: &args.com_reference,
-            tol: &args.tol,
+            contact_model: args.contact_model.0,
+            friction: match args.friction {
+                Friction::Cone => FrictionModel::Cone,
+                Friction::Pyramid => FrictionModel::Pyramid,
+            },
+            com_reference: args.com_reference.0,
+            tol: args.tol.0,
             cold: args.cold,
             time_limit_ms: args.time_limit_ms,
             accept_residuals: args.accept_residuals,
@@ -333,26 +345,16 @@ pub fn run(args: SimArgs) -> Result<(), String> {
             }
             params.cop_margin = Some(m);
         }
-        if let Some(t) = &args.angular_momentum {
-            params.angular_momentum = match t.as_str() {
-                "momentum" => AngularMomentumTask::Momentum,
-                "damping" => AngularMomentumTask::Damping,
-                _ => {
-                    return Err(format!(
-                        "unknown --angular-momentum {t:?} (expected momentum or damping)"
-                    ))
-                }
+        if let Some(t) = args.angular_momentum {
+            params.angular_momentum = match t {
+                AngularMomentum::Momentum => AngularMomentumTask::Momentum,
+                AngularMomentum::Damping => AngularMomentumTask::Damping,
             };
         }
-        if let Some(t) = &args.contact_task {
-            params.contact_task = match t.as_str() {
-                "points" => ContactTask::Points,
-                "feet" => ContactTask::Feet,
-                _ => {
-                    return Err(format!(
-                        "unknown --contact-task {t:?} (expected points or feet)"
-                    ))
-                }
+        if let Some(t) = args.contact_task {
+            params.contact_task = match t {
+                ContactRows::Points => ContactTask::Points,
+                ContactRows::Feet => ContactTask::Feet,
             };
         }
         let mut cascade =
@@ -401,7 +403,7 @@ pub fn run(args: SimArgs) -> Result<(), String> {
     )
     .map_err(|e| e.to_string())?;
     let mut summary = summary;
-    summary.tolerance = Some(args.tol.clone());
+    summary.tolerance = Some(args.tol.0.name().to_string());
     if let Some(k) = args.pelvis_gain {
         summary.controller = format!("{} + pelvis task (k = {k})", summary.controller);
     }
@@ -409,13 +411,17 @@ pub fn run(args: SimArgs) -> Result<(), String> {
         summary.controller = format!("{}, pelvis weight {w}", summary.controller);
     }
     if let Some(t) = &args.angular_momentum {
-        summary.controller = format!("{}, angular momentum: {t}", summary.controller);
+        summary.controller = format!(
+            "{}, angular momentum: {}",
+            summary.controller,
+            value_name(t)
+        );
     }
     if let Some(m) = args.cop_margin {
         summary.controller = format!("{}, CoP margin {m} m", summary.controller);
     }
     if let Some(t) = &args.contact_task {
-        summary.controller = format!("{}, contact rows: {t}", summary.controller);
+        summary.controller = format!("{}, contact rows: {}", summary.controller, value_name(t));
     }
     if let Some(eps) = args.regularization {
         summary.controller = format!("{}, cascade ε = {eps:e}", summary.controller);
@@ -749,7 +755,7 @@ pub fn corpus_from_sim_cmd(
     every: usize,
     steps: Option<usize>,
     duration: Option<f64>,
-    contact_model: &str,
+    contact_model: ContactModelKind,
     out: &Path,
 ) -> Result<(), String> {
     if !SCENARIO_NAMES.contains(&name) {
@@ -762,10 +768,17 @@ pub fn corpus_from_sim_cmd(
         .map(|p| format!(" --robot {}", p.display()))
         .unwrap_or_default();
     let robot = robot_of(robot)?;
+    let controller = match family {
+        None => None,
+        Some(c) => Some(
+            ControllerKind::from_name(c)
+                .ok_or_else(|| format!("unknown controller {c:?} (expected wbc-qp or wbc-hqp)"))?,
+        ),
+    };
     let (s, model) = setup(
         robot,
         &Choice {
-            controller: family,
+            controller,
             duration,
             steps,
             contact_model,
@@ -786,9 +799,10 @@ pub fn corpus_from_sim_cmd(
             .map_err(|e| e.to_string())?;
     bar.finish_and_clear();
     let cmd = format!(
-        "hqpbench corpus generate --from-sim {name}{robot_arg} --family {} --solver {solver} --every {every} --steps {} --contact-model {contact_model}",
+        "hqpbench corpus generate --from-sim {name}{robot_arg} --family {} --solver {solver} --every {every} --steps {} --contact-model {}",
         s.controller.name(),
-        s.options.steps
+        s.options.steps,
+        contact_model.name()
     );
     write_corpus(out, &insts, &cmd).map_err(|e| e.to_string())?;
     eprintln!(

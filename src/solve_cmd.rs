@@ -6,17 +6,18 @@ use std::time::Duration;
 use serde_json::json;
 use solvers::{Settings, ToleranceProfile};
 
+use crate::options::{solver_name, Tol};
 use crate::problem_run::{load_item, run_item, Item, Outcome};
 
 /// Arguments of `hqpbench solve`.
 #[derive(clap::Args)]
 pub struct SolveArgs {
     /// Solver name (dr-ipm, clarabel, osqp).
-    #[arg(long, default_value = "dr-ipm")]
+    #[arg(long, default_value = "dr-ipm", value_parser = solver_name())]
     solver: String,
     /// Tolerance profile: high (1e-9), mid (1e-6), low (1e-3) or default.
     #[arg(long, default_value = "default")]
-    tol: String,
+    tol: Tol,
     /// Time limit of the solve, in seconds.
     #[arg(long)]
     time_limit: Option<f64>,
@@ -114,7 +115,7 @@ pub fn outcome_json(
 
 /// Runs `hqpbench solve`.
 pub fn run(args: SolveArgs) -> Result<(), String> {
-    let profile = parse_profile(&args.tol)?;
+    let profile = args.tol.0;
     solvers::check_solver_name(&args.solver).map_err(|e| e.to_string())?;
     let mut settings = Settings::for_profile(profile);
     settings.verbose = args.verbose;

@@ -124,10 +124,23 @@ fn replay_and_rollout_share_the_first_qp_and_warm_solutions_equal_cold_ones() {
 fn bad_arguments_are_errors_not_panics() {
     let out = tmp("bad");
     for (flag, value, why) in [
-        ("--mode", "sideways", "unknown mode"),
-        ("--solvers", "gurobi", "unknown solver"),
+        // clap's errors name the value and list the possible ones.
+        (
+            "--mode",
+            "sideways",
+            "invalid value 'sideways' for '--mode <MODE>'",
+        ),
+        (
+            "--solvers",
+            "gurobi",
+            "invalid value 'gurobi' for '--solvers <SOLVERS>'",
+        ),
         ("--scenario", "ch9-9", "unknown scenario"),
-        ("--tol", "ultra", "profile"),
+        (
+            "--tol",
+            "ultra",
+            "[possible values: high, mid, low, default]",
+        ),
         ("--steps", "0", "at least 1"),
     ] {
         let mut a = args(&out, "3");

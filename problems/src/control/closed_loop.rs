@@ -48,6 +48,9 @@ pub enum ContactModelKind {
 }
 
 impl ContactModelKind {
+    /// Every contact model.
+    pub const ALL: [Self; 2] = [Self::Unilateral, Self::Bilateral];
+
     /// Command-line name.
     pub fn name(self) -> &'static str {
         match self {
@@ -58,9 +61,7 @@ impl ContactModelKind {
 
     /// Parses a name of [`ContactModelKind::name`].
     pub fn from_name(s: &str) -> Option<Self> {
-        [Self::Unilateral, Self::Bilateral]
-            .into_iter()
-            .find(|k| k.name() == s)
+        Self::ALL.into_iter().find(|k| k.name() == s)
     }
 }
 

@@ -58,6 +58,9 @@ pub enum ControllerKind {
 }
 
 impl ControllerKind {
+    /// Both controllers.
+    pub const ALL: [Self; 2] = [Self::WbcQp, Self::WbcHqp];
+
     /// Command-line name (`wbc-qp`, `wbc-hqp`).
     pub fn name(self) -> &'static str {
         match self {
@@ -68,9 +71,7 @@ impl ControllerKind {
 
     /// Parses a name of [`ControllerKind::name`].
     pub fn from_name(s: &str) -> Option<Self> {
-        [Self::WbcQp, Self::WbcHqp]
-            .into_iter()
-            .find(|k| k.name() == s)
+        Self::ALL.into_iter().find(|k| k.name() == s)
     }
 
     /// The corpus family of its instances.

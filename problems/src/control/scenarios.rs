@@ -83,6 +83,9 @@ pub enum ComReference {
 }
 
 impl ComReference {
+    /// Every COM reference.
+    pub const ALL: [Self; 3] = [Self::World, Self::FollowSupport, Self::Capture];
+
     /// Command-line name.
     pub fn name(self) -> &'static str {
         match self {
@@ -94,9 +97,7 @@ impl ComReference {
 
     /// Parses a name of [`ComReference::name`].
     pub fn from_name(s: &str) -> Option<Self> {
-        [Self::World, Self::FollowSupport, Self::Capture]
-            .into_iter()
-            .find(|k| k.name() == s)
+        Self::ALL.into_iter().find(|k| k.name() == s)
     }
 }
 

@@ -1,0 +1,152 @@
+//! The command line's typed options: `clap::ValueEnum`s over the library's enums and the
+//! value parsers of solver names.
+//!
+//! The library crates do not depend on clap. Each of their enums that an option takes keeps its
+//! one list of values (`ALL`) and its one spelling of each (`name()`); the wrappers here make
+//! a `ValueEnum` of exactly those ([`named!`]), so clap checks the option, lists the possible
+//! values in `--help` and in its error for an unknown one, and the spellings cannot drift apart
+//! from the ones reports and files use. The solver names come from the library's
+//! [`solvers::SOLVER_NAMES`], [`solvers::SOLVER_ALIASES`] and [`solvers::HQP_SOLVER_NAMES`] the
+//! same way.
+
+use std::ffi::OsStr;
+
+use clap::builder::{EnumValueParser, PossibleValue, PossibleValuesParser, TypedValueParser};
+use problems::control::{ComReference, ContactModelKind, ControllerKind};
+use problems::corpus::Family;
+use problems::singular::StackClass;
+use solvers::ToleranceProfile;
+
+/// A `ValueEnum` newtype over a library enum that has `ALL` (its values, in order) and
+/// `name(self) -> &'static str` (the spelling of each).
+macro_rules! named {
+    ($(#[$doc:meta])* $wrapper:ident($lib:ty)) => {
+        $(#[$doc])*
+        #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+        pub struct $wrapper(pub $lib);
+
+        impl clap::ValueEnum for $wrapper {
+            fn value_variants<'a>() -> &'a [Self] {
+                const N: usize = <$lib>::ALL.len();
+                static ALL: [$wrapper; N] = {
+                    let mut out = [$wrapper(<$lib>::ALL[0]); N];
+                    let mut i = 1;
+                    while i < N {
+                        out[i] = $wrapper(<$lib>::ALL[i]);
+                        i += 1;
+                    }
+                    out
+                };
+                &ALL
+            }
+
+            fn to_possible_value(&self) -> Option<PossibleValue> {
+                Some(PossibleValue::new(self.0.name()))
+            }
+        }
+    };
+}
+
+named!(
+    /// A tolerance profile (`high`, `mid`, `low`, `default`: [`ToleranceProfile::name`]).
+    Tol(ToleranceProfile)
+);
+named!(
+    /// A corpus family ([`Family::name`]).
+    FamilyArg(Family)
+);
+named!(
+    /// A singular-stack class ([`StackClass::name`]).
+    ClassArg(StackClass)
+);
+named!(
+    /// A contact model of the simulator ([`ContactModelKind::name`]).
+    ContactModelArg(ContactModelKind)
+);
+named!(
+    /// A balance controller ([`ControllerKind::name`]).
+    ControllerArg(ControllerKind)
+);
+named!(
+    /// A COM reference ([`ComReference::name`]).
+    ComReferenceArg(ComReference)
+);
+
+/// The spelling of a program-side `ValueEnum` value (the one clap accepts).
+pub fn value_name(v: &impl clap::ValueEnum) -> String {
+    v.to_possible_value()
+        .map(|p| p.get_name().to_string())
+        .unwrap_or_default()
+}
+
+/// The names of `values`, comma-separated (a list option as it is typed).
+pub fn joined<T: Copy>(values: &[T], name: impl Fn(T) -> &'static str) -> String {
+    values
+        .iter()
+        .map(|&v| name(v))
+        .collect::<Vec<_>>()
+        .join(",")
+}
+
+/// A value parser that trims the value before `P` parses it, so that the items of a
+/// comma-separated list may have spaces around them (`--tol "high, mid"`), as they could when
+/// the lists were split by hand.
+#[derive(Clone)]
+pub struct Trimmed<P>(pub P);
+
+impl<P: TypedValueParser> TypedValueParser for Trimmed<P> {
+    type Value = P::Value;
+
+    fn parse_ref(
+        &self,
+        cmd: &clap::Command,
+        arg: Option<&clap::Arg>,
+        value: &OsStr,
+    ) -> Result<Self::Value, clap::Error> {
+        match value.to_str() {
+            Some(s) => self.0.parse_ref(cmd, arg, OsStr::new(s.trim())),
+            None => self.0.parse_ref(cmd, arg, value),
+        }
+    }
+
+    fn possible_values(&self) -> Option<Box<dyn Iterator<Item = PossibleValue> + '_>> {
+        self.0.possible_values()
+    }
+}
+
+/// The parser of one item of a comma-separated list of `T`.
+pub fn list_of<T: clap::ValueEnum + Clone + Send + Sync + 'static>() -> Trimmed<EnumValueParser<T>>
+{
+    Trimmed(EnumValueParser::new())
+}
+
+/// Names a solver option takes: the QP solvers, their aliases and the HQP methods.
+pub fn solver_name() -> Trimmed<PossibleValuesParser> {
+    Trimmed(PossibleValuesParser::new(
+        solvers::SOLVER_NAMES
+            .iter()
+            .chain(solvers::SOLVER_ALIASES.iter().map(|(alias, _)| alias))
+            .chain(solvers::HQP_SOLVER_NAMES)
+            .copied(),
+    ))
+}
+
+/// Names a built-in QP solver option takes: the QP solvers and their aliases.
+pub fn qp_solver_name() -> Trimmed<PossibleValuesParser> {
+    Trimmed(PossibleValuesParser::new(
+        solvers::SOLVER_NAMES
+            .iter()
+            .chain(solvers::SOLVER_ALIASES.iter().map(|(alias, _)| alias))
+            .copied(),
+    ))
+}
+
+/// Names a list of built-in QP solvers takes: `all`, the QP solvers and their aliases.
+pub fn qp_solver_name_or_all() -> Trimmed<PossibleValuesParser> {
+    Trimmed(PossibleValuesParser::new(
+        std::iter::once(&"all")
+            .chain(solvers::SOLVER_NAMES)
+            .chain(solvers::SOLVER_ALIASES.iter().map(|(alias, _)| alias))
+            .copied(),
+    ))
+}
