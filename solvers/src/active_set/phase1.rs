@@ -15,8 +15,11 @@
 //! certificate that the original constraints are inconsistent. Kept rows preserve a warm
 //! start's working set, so the feasible point found stays near it.
 
+use super::certificates::farkas;
 use super::data::{AsData, Kind, Row};
-use super::working_set::Work;
+use super::working_set::{iterate, Budget, Inner, Phase, Work};
+use super::{ActiveSetSettings, State};
+use crate::Status;
 
 /// Phase 1's rows and the maps between them and the phase-2 rows.
 pub(crate) struct PhaseOne {
@@ -107,4 +110,78 @@ impl PhaseOne {
     pub fn any_relaxed(&self) -> bool {
         self.rows.iter().any(|r| r.relaxed)
     }
+}
+
+/// Phase 1 from the point in `work` (phase-1 rows already built): on success `work` holds a
+/// feasible point and the phase-2 working set.
+pub(super) fn phase_one(
+    state: &mut State,
+    opts: &ActiveSetSettings,
+    budget: &mut Budget,
+    t0: f64,
+) -> Result<(), (Status, &'static str)> {
+    let State {
+        data,
+        factor,
+        work,
+        phase1,
+        qp,
+        out,
+        tmp,
+        ..
+    } = &mut *state;
+    let n = data.n;
+    // Phase 1's Hessian is εI (ε the scaled proximal weight): long steps, few outer
+    // iterations, and a displacement proportional to the violation.
+    let weight = opts.proximal_weight;
+    let phase = Phase::One { weight };
+    // Working set: the kept copies of the current working rows.
+    let current: Vec<usize> = work.w.clone();
+    work.clear(phase1.rows.len());
+    factor.reset(data, Some(weight));
+    work.v[n] = t0;
+    for &k in &current {
+        let i = phase1.kept[k];
+        if i != usize::MAX {
+            work.add(data, factor, &phase1.rows, i, opts.dependence_tol);
+        }
+    }
+    work.center.copy_from_slice(&work.v);
+    let mut outcome = Err((Status::NumericalError, "phase 1 did not converge"));
+    for _ in 0..opts.max_proximal_iterations {
+        match iterate(data, factor, &phase1.rows, work, phase, opts, budget) {
+            Inner::Feasible => {
+                outcome = Ok(());
+                break;
+            }
+            Inner::Optimal => {
+                if work.v[n] <= opts.feasibility_tol {
+                    outcome = Ok(());
+                    break;
+                }
+                if farkas(data, qp, phase1, work, out, tmp, opts.infeasibility_tol) {
+                    return Err((Status::PrimalInfeasible, ""));
+                }
+                work.center.copy_from_slice(&work.v);
+                budget.iterations += 1;
+            }
+            Inner::MaxIterations => return Err((Status::MaxIterations, "")),
+            Inner::TimeLimit => return Err((Status::TimeLimit, "")),
+            Inner::Failed => return Err((Status::NumericalError, "phase 1 step is not finite")),
+        }
+    }
+    outcome?;
+    // Phase 2's working set: the equalities, then the phase-1 working inequalities.
+    let current: Vec<usize> = work.w.iter().map(|&i| phase1.source[i]).collect();
+    work.clear(data.rows.len());
+    factor.reset(data, None);
+    for k in 0..data.n_equalities {
+        work.add(data, factor, &data.rows, k, opts.dependence_tol);
+    }
+    for k in current {
+        if k != usize::MAX && !data.rows[k].equality && !work.in_w[k] {
+            work.add(data, factor, &data.rows, k, opts.dependence_tol);
+        }
+    }
+    Ok(())
 }
