@@ -37,15 +37,19 @@
 
 mod bilateral;
 mod contact;
+mod error;
 mod forces;
 mod linalg;
 mod pgs;
+mod settings;
 mod step;
 mod world;
 
 pub use bilateral::{bilateral_impulses, BilateralSettings};
 pub use contact::{detect_contacts, ActiveContact};
+pub use error::SimError;
 pub use forces::ExternalForce;
 pub use pgs::{solve_pgs, FrictionModel, PgsInfo, PgsSettings};
-pub use step::{ContactModel, SimError, SimSettings, Simulator, StepInfo, UnilateralSettings};
+pub use settings::{ContactModel, SimSettings, UnilateralSettings};
+pub use step::{Simulator, StepInfo};
 pub use world::{Surface, SurfaceExtent, SurfaceMotion, World};
