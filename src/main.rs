@@ -32,6 +32,8 @@ mod shard;
 mod shard_jobs;
 mod shard_merge;
 mod sim_cmd;
+mod sim_corpus;
+mod sim_plots;
 mod solve_cmd;
 
 use clap::{Parser, Subcommand};

@@ -1,6 +1,7 @@
 //! `hqpbench sim`: a closed-loop balance scenario — the chapter 3 or 4 controller over any
-//! solver against the contact simulator — writing the time series, plots and a summary; and
-//! the corpus of the instances met along such a run (`corpus generate --from-sim`).
+//! solver against the contact simulator — writing the time series, plots
+//! ([`crate::sim_plots`]) and a summary. The corpus of the instances met along such a run
+//! (`corpus generate --from-sim`) is [`crate::sim_corpus`].
 
 use std::path::{Path, PathBuf};
 use std::time::Duration;
@@ -8,11 +9,9 @@ use std::time::Duration;
 use dynamics::sim::FrictionModel;
 use indicatif::{ProgressBar, ProgressStyle};
 use problems::control::{
-    corpus_from_sim, run_closed_loop, scenario_for_robot, Acceptance, ComReference,
-    ContactModelKind, ControllerKind, RunOptions, Scenario, SeriesWriter, Summary, TickRecord,
-    WbcHqpController, SCENARIO_NAMES,
+    run_closed_loop, scenario_for_robot, Acceptance, ComReference, ContactModelKind,
+    ControllerKind, RunOptions, Scenario, SeriesWriter, Summary, TickRecord, WbcHqpController,
 };
-use problems::corpus::write_corpus;
 use problems::wbc_hqp::{AngularMomentumTask, ContactTask, WbcHqpParams};
 use solvers::hqp::HqpCascade;
 use solvers::{Settings, ToleranceProfile};
@@ -20,7 +19,9 @@ use solvers::{Settings, ToleranceProfile};
 use crate::options::{
     solver_name, value_name, ComReferenceArg, ContactModelArg, ControllerArg, Tol,
 };
-use crate::plots::{panel_plot, Panel, Series};
+use crate::sim_plots::{plots, replot};
+
+pub use crate::sim_corpus::corpus_from_sim_cmd;
 
 /// Arguments of `hqpbench sim`.
 #[derive(clap::Args)]
@@ -149,11 +150,11 @@ enum ContactRows {
 }
 
 /// Everything a run needs, parsed from the command line.
-struct Setup {
-    scenario: Scenario,
-    controller: ControllerKind,
-    options: RunOptions,
-    settings: Settings,
+pub(crate) struct Setup {
+    pub(crate) scenario: Scenario,
+    pub(crate) controller: ControllerKind,
+    pub(crate) options: RunOptions,
+    pub(crate) settings: Settings,
 }
 
 /// The robot of `--robot` (the thesis humanoid without it).
@@ -165,23 +166,23 @@ pub(crate) fn robot_of(path: Option<&Path>) -> Result<problems::robot::Robot, St
 }
 
 /// What the command line chose for a run ([`setup`] checks it).
-struct Choice<'a> {
-    scenario: &'a str,
-    controller: Option<ControllerKind>,
-    duration: Option<f64>,
-    steps: Option<usize>,
-    contact_model: ContactModelKind,
-    friction: FrictionModel,
-    com_reference: ComReference,
-    tol: ToleranceProfile,
-    cold: bool,
-    time_limit_ms: Option<f64>,
-    accept_residuals: Option<f64>,
+pub(crate) struct Choice<'a> {
+    pub(crate) scenario: &'a str,
+    pub(crate) controller: Option<ControllerKind>,
+    pub(crate) duration: Option<f64>,
+    pub(crate) steps: Option<usize>,
+    pub(crate) contact_model: ContactModelKind,
+    pub(crate) friction: FrictionModel,
+    pub(crate) com_reference: ComReference,
+    pub(crate) tol: ToleranceProfile,
+    pub(crate) cold: bool,
+    pub(crate) time_limit_ms: Option<f64>,
+    pub(crate) accept_residuals: Option<f64>,
 }
 
 impl<'a> Choice<'a> {
     /// The defaults of `hqpbench sim` for `scenario`.
-    fn new(scenario: &'a str) -> Self {
+    pub(crate) fn new(scenario: &'a str) -> Self {
         Self {
             scenario,
             controller: None,
@@ -198,7 +199,7 @@ impl<'a> Choice<'a> {
     }
 }
 
-fn setup(
+pub(crate) fn setup(
     robot: problems::robot::Robot,
     choice: &Choice<'_>,
 ) -> Result<(Setup, dynamics::Model), String> {
@@ -259,7 +260,7 @@ fn setup(
     ))
 }
 
-fn progress(steps: usize, label: String) -> ProgressBar {
+pub(crate) fn progress(steps: usize, label: String) -> ProgressBar {
     ProgressBar::new(steps as u64)
         .with_style(
             ProgressStyle::with_template(
@@ -459,116 +460,6 @@ pub fn run(args: SimArgs) -> Result<(), String> {
     Ok(())
 }
 
-/// Reads a run's timeseries.csv back into records (the columns the plots use).
-fn read_series(path: &Path) -> Result<(Vec<TickRecord>, Vec<String>), String> {
-    let mut rd = csv::Reader::from_path(path).map_err(|e| format!("{}: {e}", path.display()))?;
-    let header: Vec<String> = rd
-        .headers()
-        .map_err(|e| e.to_string())?
-        .iter()
-        .map(str::to_string)
-        .collect();
-    let col = |name: &str| {
-        header
-            .iter()
-            .position(|h| h == name)
-            .ok_or_else(|| format!("{}: no column {name}", path.display()))
-    };
-    let points: Vec<(usize, String)> = header
-        .iter()
-        .enumerate()
-        .filter_map(|(i, h)| h.strip_prefix("fn_").map(|n| (i, n.to_string())))
-        .collect();
-    let names: Vec<String> = points.iter().map(|(_, n)| n.clone()).collect();
-    let idx = |n: &str| col(n);
-    let (step, time) = (idx("step")?, idx("time")?);
-    let com: Vec<usize> = ["com_x", "com_y", "com_z"]
-        .iter()
-        .map(|c| idx(c))
-        .collect::<Result<_, _>>()?;
-    let com_ref: Vec<usize> = ["com_ref_x", "com_ref_y", "com_ref_z"]
-        .iter()
-        .map(|c| idx(c))
-        .collect::<Result<_, _>>()?;
-    let herr: Vec<usize> = ["ang_x", "ang_y", "ang_z", "lin_x", "lin_y", "lin_z"]
-        .iter()
-        .map(|c| idx(&format!("hg_err_{c}")))
-        .collect::<Result<_, _>>()?;
-    let (solve, tick) = (idx("solve_time_us")?, idx("tick_time_us")?);
-    let mut out = Vec::new();
-    for (line, row) in rd.records().enumerate() {
-        let row = row.map_err(|e| format!("{}: {e}", path.display()))?;
-        let num = |i: usize| -> Result<f64, String> {
-            row.get(i)
-                .and_then(|v| v.parse::<f64>().ok())
-                .ok_or_else(|| {
-                    format!(
-                        "{}: row {}: column {i} is not a number",
-                        path.display(),
-                        line + 2
-                    )
-                })
-        };
-        let mut r = TickRecord {
-            step: num(step)? as usize,
-            time: num(time)?,
-            com: [num(com[0])?, num(com[1])?, num(com[2])?],
-            com_ref: [num(com_ref[0])?, num(com_ref[1])?, num(com_ref[2])?],
-            com_error: 0.0,
-            momentum: [0.0; 6],
-            momentum_error: [0.0; 6],
-            normal_forces: points
-                .iter()
-                .map(|(i, _)| num(*i))
-                .collect::<Result<_, _>>()?,
-            push: [0.0; 3],
-            status: solvers::Status::Solved,
-            failed: false,
-            accepted_unsolved: false,
-            iterations: 0,
-            solve_time_us: num(solve)?,
-            tick_time_us: num(tick)?,
-            sim_time_us: 0.0,
-            contacts: 0,
-            loaded_contacts: 0,
-            pgs_iterations: 0,
-            max_slip_speed: 0.0,
-            max_penetration: 0.0,
-            base_tilt_deg: 0.0,
-        };
-        for (k, &c) in herr.iter().enumerate() {
-            r.momentum_error[k] = num(c)?;
-        }
-        out.push(r);
-    }
-    Ok((out, names))
-}
-
-/// `--replot DIR`: the plots of a run from its files.
-fn replot(dir: &Path, robot: Option<&Path>) -> Result<(), String> {
-    let (records, names) = read_series(&dir.join("timeseries.csv"))?;
-    let text = std::fs::read_to_string(dir.join("summary.json"))
-        .map_err(|e| format!("{}: {e}", dir.join("summary.json").display()))?;
-    let summary: Summary = serde_json::from_str(&text)
-        .map_err(|e| format!("{}: {e}", dir.join("summary.json").display()))?;
-    let robot = robot_of(robot)?;
-    if robot.model.name() != summary.robot {
-        return Err(format!(
-            "{} is a run of the robot {}: give its description with --robot",
-            dir.display(),
-            summary.robot
-        ));
-    }
-    let sc = scenario_for_robot(&summary.scenario, &robot).map_err(|e| e.to_string())?;
-    plots(dir, &sc, &summary, &records, &names).map_err(|e| format!("plots: {e}"))?;
-    eprintln!(
-        "drew the plots of {} ticks in {}",
-        records.len(),
-        dir.display()
-    );
-    Ok(())
-}
-
 fn print_summary(s: &Summary) {
     println!(
         "{} / {} / {} / {} ({} steps of {} requested, {:.3} s)",
@@ -606,217 +497,4 @@ fn print_summary(s: &Summary) {
         "  tick time (µs):  mean {:.0}, p99 {:.0}, max {:.0}",
         s.tick_time_us.mean, s.tick_time_us.p99, s.tick_time_us.max
     );
-}
-
-/// Every k-th record (the first of each bucket) and, for the timing series, the bucket maxima,
-/// so that plots stay small without hiding spikes.
-fn buckets(n: usize) -> usize {
-    n.div_ceil(1000).max(1)
-}
-
-/// The plots of the thesis's figures 3.3–3.12 and 4.5–4.8 (COM and its reference; COM and
-/// momentum errors), and the contact normal forces and solver timing per tick.
-fn plots(
-    dir: &Path,
-    sc: &Scenario,
-    s: &Summary,
-    recs: &[TickRecord],
-    names: &[String],
-) -> Result<(), Box<dyn std::error::Error>> {
-    if recs.is_empty() {
-        return Ok(());
-    }
-    let k = buckets(recs.len());
-    let sampled: Vec<&TickRecord> = recs.iter().step_by(k).collect();
-    let series = |f: &dyn Fn(&TickRecord) -> f64| -> Vec<(f64, f64)> {
-        sampled.iter().map(|r| (r.time, f(r))).collect()
-    };
-    let tag = format!(
-        "{} ({}), {} / {}, {} contacts",
-        sc.name, sc.description, s.controller, s.solver, s.contact_model
-    );
-    let axes = ["x", "y", "z"];
-    let com_panels: Vec<Panel> = (0..3)
-        .map(|a| {
-            (
-                ["COM x (m)", "COM y (m)", "COM z (m)"][a],
-                vec![
-                    Series::new(format!("COM {}", axes[a]), series(&|r| r.com[a])),
-                    Series::new(format!("reference {}", axes[a]), series(&|r| r.com_ref[a])),
-                ],
-            )
-        })
-        .collect();
-    panel_plot(
-        &dir.join("com.svg"),
-        &format!("COM and its reference — {tag}"),
-        "t (s)",
-        &com_panels,
-    )?;
-    let norm3 = |v: &[f64]| (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
-    let err_panels: Vec<Panel> = vec![
-        (
-            "COM error (m)",
-            (0..3)
-                .map(|a| {
-                    Series::new(
-                        format!("e_{}", axes[a]),
-                        series(&|r| r.com[a] - r.com_ref[a]),
-                    )
-                })
-                .collect(),
-        ),
-        (
-            "linear momentum error (kg m/s)",
-            vec![Series::new(
-                "‖l − m ṙ_ref‖",
-                series(&|r| norm3(&r.momentum_error[3..])),
-            )],
-        ),
-        (
-            "angular momentum (kg m²/s)",
-            vec![Series::new(
-                "‖k‖",
-                series(&|r| norm3(&r.momentum_error[..3])),
-            )],
-        ),
-    ];
-    panel_plot(
-        &dir.join("errors.svg"),
-        &format!("COM, linear and angular momentum errors — {tag}"),
-        "t (s)",
-        &err_panels,
-    )?;
-    let feet: Vec<(String, Vec<usize>)> = ["foot1", "foot2"]
-        .iter()
-        .map(|f| {
-            (
-                format!("{f} normal force"),
-                names
-                    .iter()
-                    .enumerate()
-                    .filter(|(_, n)| n.starts_with(f))
-                    .map(|(i, _)| i)
-                    .collect(),
-            )
-        })
-        .collect();
-    let force_panels: Vec<Panel> = vec![(
-        "normal force (N)",
-        feet.iter()
-            .map(|(label, idx)| {
-                Series::new(
-                    label.clone(),
-                    series(&|r| idx.iter().map(|&i| r.normal_forces[i]).sum()),
-                )
-            })
-            .collect(),
-    )];
-    panel_plot(
-        &dir.join("forces.svg"),
-        &format!("Contact normal forces — {tag}"),
-        "t (s)",
-        &force_panels,
-    )?;
-    let maxima = |f: &dyn Fn(&TickRecord) -> f64| -> Vec<(f64, f64)> {
-        recs.chunks(k)
-            .map(|c| (c[0].time, c.iter().map(f).fold(0.0, f64::max)))
-            .collect()
-    };
-    let timing_panels: Vec<Panel> = vec![(
-        "time per tick (µs)",
-        vec![
-            Series::new("solve (setup + solve)", maxima(&|r| r.solve_time_us)),
-            Series::new("controller tick", maxima(&|r| r.tick_time_us)),
-        ],
-    )];
-    let note = if k > 1 {
-        format!(" (maximum over each {k} ticks)")
-    } else {
-        String::new()
-    };
-    panel_plot(
-        &dir.join("timing.svg"),
-        &format!("Solver and tick time{note} — {tag}"),
-        "t (s)",
-        &timing_panels,
-    )?;
-    Ok(())
-}
-
-/// `corpus generate --from-sim`: the instances of every `every`-th tick of a simulated run of
-/// `scenario`, written as a corpus in `out`.
-#[allow(clippy::too_many_arguments)]
-pub fn corpus_from_sim_cmd(
-    robot: Option<&Path>,
-    name: &str,
-    family: Option<&str>,
-    solver: &str,
-    every: usize,
-    steps: Option<usize>,
-    duration: Option<f64>,
-    contact_model: ContactModelKind,
-    out: &Path,
-) -> Result<(), String> {
-    if !SCENARIO_NAMES.contains(&name) {
-        return Err(format!(
-            "unknown scenario {name:?} (expected one of {})",
-            SCENARIO_NAMES.join(", ")
-        ));
-    }
-    let robot_arg = robot
-        .map(|p| format!(" --robot {}", p.display()))
-        .unwrap_or_default();
-    let robot = robot_of(robot)?;
-    let controller = match family {
-        None => None,
-        Some(c) => Some(
-            ControllerKind::from_name(c)
-                .ok_or_else(|| format!("unknown controller {c:?} (expected wbc-qp or wbc-hqp)"))?,
-        ),
-    };
-    let (s, model) = setup(
-        robot,
-        &Choice {
-            controller,
-            duration,
-            steps,
-            contact_model,
-            ..Choice::new(name)
-        },
-    )?;
-    let mut controller = s
-        .controller
-        .make(&model, solver, s.settings.clone())
-        .map_err(|e| e.to_string())?;
-    let bar = progress(
-        s.options.steps,
-        format!("{name} {} {solver}", s.controller.name()),
-    );
-    bar.set_position(0);
-    let (insts, summary) =
-        corpus_from_sim(&model, &s.scenario, controller.as_mut(), every, &s.options)
-            .map_err(|e| e.to_string())?;
-    bar.finish_and_clear();
-    let cmd = format!(
-        "hqpbench corpus generate --from-sim {name}{robot_arg} --family {} --solver {solver} --every {every} --steps {} --contact-model {}",
-        s.controller.name(),
-        s.options.steps,
-        contact_model.name()
-    );
-    write_corpus(out, &insts, &cmd).map_err(|e| e.to_string())?;
-    eprintln!(
-        "wrote {} instances to {} ({} of {} steps simulated{}, {} failed solves)",
-        insts.len(),
-        out.display(),
-        summary.steps_run,
-        summary.steps_requested,
-        if summary.fell {
-            format!(", fell at {:.3} s", summary.fell_at_s.unwrap_or(0.0))
-        } else {
-            String::new()
-        },
-        summary.failed_solves
-    );
-    Ok(())
 }
