@@ -13,6 +13,8 @@ mod csv_rows;
 mod environment;
 mod judge;
 mod model_cmd;
+mod model_inspect;
+mod model_scaling;
 mod options;
 mod peers_cmd;
 mod peers_export;
