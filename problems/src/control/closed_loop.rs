@@ -31,6 +31,7 @@ use dynamics::{centroidal_momentum, Data, Model};
 use serde::{Deserialize, Serialize};
 use solvers::Status;
 
+use super::summary::{Accumulator, Stats, Summary};
 use super::{
     BuiltInstance, CaptureReference, CaptureSettings, ComReference, Controller, Scenario, TickInput,
 };
@@ -169,120 +170,6 @@ pub struct TickRecord {
     pub base_tilt_deg: f64,
 }
 
-/// Mean, 99th percentile and maximum of a series.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
-pub struct Stats {
-    /// Mean.
-    pub mean: f64,
-    /// 99th percentile (nearest rank).
-    pub p99: f64,
-    /// Maximum.
-    pub max: f64,
-}
-
-impl Stats {
-    /// Of `values` (zeros when empty).
-    pub fn of(values: &[f64]) -> Self {
-        if values.is_empty() {
-            return Self::default();
-        }
-        let mut v = values.to_vec();
-        v.sort_by(|a, b| a.total_cmp(b));
-        let rank = ((0.99 * v.len() as f64).ceil() as usize).clamp(1, v.len());
-        Self {
-            mean: v.iter().sum::<f64>() / v.len() as f64,
-            p99: v[rank - 1],
-            max: v[v.len() - 1],
-        }
-    }
-}
-
-/// The outcome of a run.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct Summary {
-    /// Scenario.
-    pub scenario: String,
-    /// The robot (the model's name; summaries written before robots could be chosen are the
-    /// thesis humanoid's).
-    #[serde(default = "thesis_robot")]
-    pub robot: String,
-    /// Controller.
-    pub controller: String,
-    /// Solver.
-    pub solver: String,
-    /// Contact model.
-    pub contact_model: String,
-    /// Friction set of the unilateral model.
-    pub friction: String,
-    /// COM reference mode.
-    pub com_reference: String,
-    /// The solver's tolerance profile as named on the command line (`hqpbench sim --tol`;
-    /// `None` when the loop was run from code, whose settings the loop does not see).
-    #[serde(default)]
-    pub tolerance: Option<String>,
-    /// Time step (s).
-    pub dt: f64,
-    /// Steps asked for.
-    pub steps_requested: usize,
-    /// Steps simulated.
-    pub steps_run: usize,
-    /// Simulated time (s).
-    pub duration_s: f64,
-    /// Whether the robot fell (or the simulation broke down).
-    pub fell: bool,
-    /// When it first fell (s).
-    pub fell_at_s: Option<f64>,
-    /// Why (`com-height`, `base-tilt`, `simulation-error`).
-    pub fall_reason: Option<String>,
-    /// A simulation or controller error that stopped the run.
-    pub error: Option<String>,
-    /// Largest ‖COM − target‖ (m).
-    pub max_com_error: f64,
-    /// RMS of ‖COM − target‖ (m).
-    pub rms_com_error: f64,
-    /// Largest ‖linear momentum error‖ (kg m/s).
-    pub max_linear_momentum_error: f64,
-    /// Largest ‖angular momentum‖ error (kg m²/s).
-    pub max_angular_momentum_error: f64,
-    /// Ticks whose solve failed.
-    pub failed_solves: usize,
-    /// Longest run of consecutive failed solves.
-    pub longest_failure_streak: usize,
-    /// Ticks whose status was not `solved` but whose point was used on its residuals.
-    #[serde(default)]
-    pub accepted_unsolved: usize,
-    /// Which solves were used: `status` or `residuals <tol>`.
-    #[serde(default = "status_acceptance")]
-    pub acceptance: String,
-    /// Solver setup + solve time per tick (µs).
-    pub solve_time_us: Stats,
-    /// The solver's setup (numeric update) part of `solve_time_us` per tick (µs).
-    #[serde(default)]
-    pub solver_update_time_us: Stats,
-    /// The controller's dynamics time per tick (µs; [`super::TickResult::dynamics_time`]).
-    #[serde(default)]
-    pub dynamics_time_us: Stats,
-    /// The controller's problem-update time per tick (µs; [`super::TickResult::update_time`]).
-    #[serde(default)]
-    pub update_time_us: Stats,
-    /// Controller tick time per tick (µs).
-    pub tick_time_us: Stats,
-    /// Simulator step time (µs).
-    pub sim_time_us: Stats,
-    /// Solver iterations per tick.
-    pub iterations: Stats,
-    /// Deepest penetration / largest anchor offset over the run (m).
-    pub max_penetration: f64,
-    /// Largest slip speed of a loaded contact (m/s).
-    pub max_slip_speed: f64,
-    /// Statuses other than `solved` and how often.
-    pub failure_statuses: Vec<(String, usize)>,
-}
-
-fn status_acceptance() -> String {
-    "status".into()
-}
-
 /// An instance kept along the run, with the state that produced it.
 pub struct KeptInstance {
     /// Step index.
@@ -298,10 +185,6 @@ pub struct KeptInstance {
 /// What [`run_closed_loop`] calls after every tick: the record, and the instance when kept.
 pub type TickObserver<'a> =
     dyn FnMut(&TickRecord, Option<KeptInstance>) -> Result<(), ProblemError> + 'a;
-
-fn thesis_robot() -> String {
-    "thesis-humanoid".into()
-}
 
 /// The angle of the base's upward axis `up` (base coordinates) from the world's y.
 fn base_tilt_deg(q: &[f64], up: &Vector3<f64>) -> f64 {
@@ -416,11 +299,7 @@ pub fn run_closed_loop(
         max_slip_speed: 0.0,
         failure_statuses: Vec::new(),
     };
-    let (mut solve, mut tick, mut simt, mut iters) =
-        (Vec::new(), Vec::new(), Vec::new(), Vec::new());
-    let (mut solver_update, mut dynamics_time, mut update) = (Vec::new(), Vec::new(), Vec::new());
-    let mut sq_err = 0.0;
-    let mut streak = 0;
+    let mut acc = Accumulator::default();
     let mut state = RobotState {
         q: scenario.initial.q.clone(),
         v: scenario.initial.v.clone(),
@@ -530,42 +409,17 @@ pub fn run_closed_loop(
             max_penetration: info.max_penetration,
             base_tilt_deg: tilt,
         };
-        summary.steps_run = step + 1;
-        summary.duration_s = (step + 1) as f64 * scenario.dt;
-        summary.max_com_error = summary.max_com_error.max(rec.com_error);
-        sq_err += rec.com_error * rec.com_error;
-        let lin = (herr[3] * herr[3] + herr[4] * herr[4] + herr[5] * herr[5]).sqrt();
-        let ang = (herr[0] * herr[0] + herr[1] * herr[1] + herr[2] * herr[2]).sqrt();
-        summary.max_linear_momentum_error = summary.max_linear_momentum_error.max(lin);
-        summary.max_angular_momentum_error = summary.max_angular_momentum_error.max(ang);
-        if rec.failed {
-            summary.failed_solves += 1;
-            streak += 1;
-            summary.longest_failure_streak = summary.longest_failure_streak.max(streak);
-            let name = rec.status.name().to_string();
-            match summary
-                .failure_statuses
-                .iter_mut()
-                .find(|(n, _)| *n == name)
-            {
-                Some((_, c)) => *c += 1,
-                None => summary.failure_statuses.push((name, 1)),
-            }
-        } else {
-            streak = 0;
-        }
-        if rec.accepted_unsolved {
-            summary.accepted_unsolved += 1;
-        }
-        summary.max_penetration = summary.max_penetration.max(rec.max_penetration);
-        summary.max_slip_speed = summary.max_slip_speed.max(rec.max_slip_speed);
-        solve.push(rec.solve_time_us);
-        solver_update.push(us(result.solver_update_time));
-        dynamics_time.push(us(result.dynamics_time));
-        update.push(us(result.update_time));
-        tick.push(rec.tick_time_us);
-        simt.push(rec.sim_time_us);
-        iters.push(f64::from(rec.iterations));
+        acc.add(
+            &mut summary,
+            &rec,
+            &herr,
+            scenario.dt,
+            [
+                us(result.solver_update_time),
+                us(result.dynamics_time),
+                us(result.update_time),
+            ],
+        );
         let kept = result.instance.map(|instance| KeptInstance {
             step,
             time: t,
@@ -574,32 +428,13 @@ pub fn run_closed_loop(
         });
         on_tick(&rec, kept)?;
     }
-    if summary.steps_run > 0 {
-        summary.rms_com_error = (sq_err / summary.steps_run as f64).sqrt();
-    }
-    summary.solve_time_us = Stats::of(&solve);
-    summary.solver_update_time_us = Stats::of(&solver_update);
-    summary.dynamics_time_us = Stats::of(&dynamics_time);
-    summary.update_time_us = Stats::of(&update);
-    summary.tick_time_us = Stats::of(&tick);
-    summary.sim_time_us = Stats::of(&simt);
-    summary.iterations = Stats::of(&iters);
+    acc.finish(&mut summary);
     Ok(summary)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn stats_use_the_nearest_rank_percentile() {
-        let v: Vec<f64> = (1..=200).map(f64::from).collect();
-        let s = Stats::of(&v);
-        assert_eq!((s.mean, s.p99, s.max), (100.5, 198.0, 200.0));
-        let s = Stats::of(&[3.0, 1.0, 2.0]);
-        assert_eq!((s.mean, s.p99, s.max), (2.0, 3.0, 3.0));
-        assert_eq!(Stats::of(&[]), Stats::default());
-    }
 
     #[test]
     fn base_tilt_is_the_angle_of_the_pelvis_from_upright() {

@@ -21,13 +21,13 @@ mod closed_loop;
 mod corpus;
 mod scenarios;
 mod series;
+mod summary;
 mod wbc_hqp_controller;
 mod wbc_qp_controller;
 
 pub use capture::{CaptureReference, CaptureRequest, CaptureSettings};
 pub use closed_loop::{
-    run_closed_loop, ContactModelKind, KeptInstance, RunOptions, Stats, Summary, TickObserver,
-    TickRecord,
+    run_closed_loop, ContactModelKind, KeptInstance, RunOptions, TickObserver, TickRecord,
 };
 pub use corpus::corpus_from_sim;
 pub use scenarios::{
@@ -35,6 +35,7 @@ pub use scenarios::{
     Scenario, SCENARIO_NAMES,
 };
 pub use series::SeriesWriter;
+pub use summary::{Stats, Summary};
 pub use wbc_hqp_controller::WbcHqpController;
 pub use wbc_qp_controller::WbcQpController;
 
