@@ -285,29 +285,7 @@ pub fn plan(
     let q0 = initial_posture(model);
     let c0 = *com(model, &mut data, &q0)?;
     forward_kinematics(model, &mut data, &q0)?;
-    // Foot points (one per leg on the chapter 5 models), and where they start (plan frame).
-    let feet: Vec<(usize, usize)> = model
-        .contact_points()
-        .iter()
-        .enumerate()
-        .filter_map(|(i, cp)| {
-            let leg = if cp.name.starts_with("foot1") {
-                0
-            } else if cp.name.starts_with("foot2") {
-                1
-            } else {
-                return None;
-            };
-            Some((i, leg))
-        })
-        .collect();
-    let feet_start: Vec<Vector3<f64>> = feet
-        .iter()
-        .map(|&(i, _)| {
-            let cp = &model.contact_points()[i];
-            data.o_m_i[cp.body].act_point(&cp.position) - c0
-        })
-        .collect();
+    let (feet, feet_start) = feet_of(model, &data, c0);
     let mut qp_settings = Settings::for_profile(settings.profile);
     qp_settings.max_iterations = Some(2000);
     qp_settings.time_limit = settings.time_limit;
@@ -316,13 +294,25 @@ pub fn plan(
         qp_settings.clone(),
     );
     let eps = settings.ik_regularization;
-    let mut cascade = HqpCascade::new(hqp_solver, qp_settings.clone())
+    let cascade = HqpCascade::new(hqp_solver, qp_settings.clone())
         .map_err(|e| ProblemError::invalid(e.to_string()))?
         .with_regularization(eps);
-    let mut correction = HqpCascade::new(hqp_solver, qp_settings)
+    let correction = HqpCascade::new(hqp_solver, qp_settings)
         .map_err(|e| ProblemError::invalid(e.to_string()))?
         .with_regularization(eps);
-    let gain = PlanHqpParams { gain: 1.0 / dt };
+    let mut kinematic = Kinematic {
+        scenario,
+        settings,
+        gait: &gait,
+        feet: &feet,
+        feet_start: &feet_start,
+        c0,
+        q0: &q0,
+        gain: PlanHqpParams { gain: 1.0 / dt },
+        data,
+        cascade,
+        correction,
+    };
     let mut outer = Vec::new();
     let mut points = Vec::new();
     let mut converged = false;
@@ -355,6 +345,125 @@ pub fn plan(
         final_velocity_error =
             (PlanQp::block(x, n - 1, offsets::COM_VELOCITY) - scenario.params.com_final.1).norm();
         // Kinematic planner.
+        let pass = kinematic.pass(&targets, x, it, emit.as_deref_mut())?;
+        let (residual, com_change, momentum_change) =
+            exchange(scenario, settings, &mut targets, &pass);
+        points = pass.points;
+        outer.push(OuterIteration {
+            residual,
+            com_change,
+            momentum_change,
+            time: t_iter.elapsed(),
+            plan_qp_status: sol.status,
+            plan_qp_iterations: sol.iterations,
+            failed_ik: pass.failed_ik,
+        });
+        if residual < settings.tolerance {
+            converged = true;
+            break;
+        }
+    }
+    Ok(PlanResult {
+        scenario: scenario.name.clone(),
+        solver: match &settings.hqp_solver {
+            Some(h) if h != &settings.solver => format!("{}+{h}", settings.solver),
+            _ => settings.solver.clone(),
+        },
+        max_com_tracking_error: f64::NAN,
+        max_contact_error: f64::NAN,
+        max_level_slacks: [f64::NAN; 4],
+        points,
+        outer,
+        converged,
+        final_com_error,
+        final_velocity_error,
+        total_time: start.elapsed(),
+    }
+    .with_kinematic_maxima())
+}
+
+/// The foot points (one per leg on the chapter 5 models: the contact point index and the leg)
+/// and where they start, relative to the COM `c0` (plan frame); `data` holds the forward
+/// kinematics of the initial posture.
+fn feet_of(
+    model: &Model,
+    data: &Data,
+    c0: Vector3<f64>,
+) -> (Vec<(usize, usize)>, Vec<Vector3<f64>>) {
+    let feet: Vec<(usize, usize)> = model
+        .contact_points()
+        .iter()
+        .enumerate()
+        .filter_map(|(i, cp)| {
+            let leg = if cp.name.starts_with("foot1") {
+                0
+            } else if cp.name.starts_with("foot2") {
+                1
+            } else {
+                return None;
+            };
+            Some((i, leg))
+        })
+        .collect();
+    let feet_start: Vec<Vector3<f64>> = feet
+        .iter()
+        .map(|&(i, _)| {
+            let cp = &model.contact_points()[i];
+            data.o_m_i[cp.body].act_point(&cp.position) - c0
+        })
+        .collect();
+    (feet, feet_start)
+}
+
+/// The kinematic planner of one outer iteration: what stays the same from one iteration to
+/// the next, with its buffers and cascades.
+struct Kinematic<'a> {
+    scenario: &'a PlanScenario,
+    settings: &'a PlannerSettings,
+    gait: &'a Gait,
+    /// Foot points and their legs ([`feet_of`]).
+    feet: &'a [(usize, usize)],
+    /// Where the feet start, relative to `c0`.
+    feet_start: &'a [Vector3<f64>],
+    /// Initial COM.
+    c0: Vector3<f64>,
+    /// Initial posture.
+    q0: &'a DVector<f64>,
+    gain: PlanHqpParams,
+    data: Data,
+    /// The cascade of the plan-hqp of every point.
+    cascade: HqpCascade,
+    /// The cascade of the contact-only corrections.
+    correction: HqpCascade,
+}
+
+/// What a kinematic pass over the horizon gives.
+struct KinematicPass {
+    points: Vec<PlanPoint>,
+    /// Achieved COM of each point (relative to `c0`).
+    com: Vec<Vector3<f64>>,
+    /// Achieved angular momentum of each point (zero at the first).
+    momentum: Vec<Vector3<f64>>,
+    /// Points whose plan-hqp failed.
+    failed_ik: usize,
+}
+
+impl Kinematic<'_> {
+    /// The kinematic plan along (P1)'s solution `x`: at every point the plan-hqp towards its COM,
+    /// momentum, feet and posture, integrated, then the contact corrections.
+    fn pass(
+        &mut self,
+        targets: &PlanTargets,
+        x: &[f64],
+        it: usize,
+        mut emit: Option<&mut Vec<Instance>>,
+    ) -> Result<KinematicPass, ProblemError> {
+        let (scenario, settings, gait) = (self.scenario, self.settings, self.gait);
+        let (c0, q0) = (self.c0, self.q0);
+        let model = &scenario.model;
+        let n = scenario.horizon;
+        let dt = scenario.params.dt;
+        let data = &mut self.data;
         let mut q = q0.clone();
         let mut q_prev = q0.clone();
         let mut failed_ik = 0;
@@ -364,13 +473,14 @@ pub fn plan(
         for k in 0..n {
             let r = PlanQp::block(x, k, offsets::COM);
             let kmom = PlanQp::block(x, k, offsets::MOMENTUM);
-            let foot_targets: Vec<(usize, Vector3<f64>)> = feet
+            let foot_targets: Vec<(usize, Vector3<f64>)> = self
+                .feet
                 .iter()
-                .zip(&feet_start)
+                .zip(self.feet_start)
                 .map(|(&(i, leg), s)| {
                     (
                         i,
-                        c0 + foot_target(&targets, &gait, k, leg, scenario.lift, *s),
+                        c0 + foot_target(targets, gait, k, leg, scenario.lift, *s),
                     )
                 })
                 .collect();
@@ -385,11 +495,11 @@ pub fn plan(
                 momentum: kmom,
                 posture: posture.as_slice().to_vec(),
             };
-            let hqp = build_plan_hqp(model, &mut data, q.as_slice(), &t, &gain)?;
+            let hqp = build_plan_hqp(model, data, q.as_slice(), &t, &self.gain)?;
             if let Some(out) = emit.as_deref_mut() {
                 out.push(plan_hqp_instance(scenario, &hqp, it, k, &q));
             }
-            let s = cascade.solve(&hqp);
+            let s = self.cascade.solve(&hqp);
             let mut slacks = [f64::NAN; 4];
             for (l, r) in s.levels.iter().zip(slacks.iter_mut()) {
                 *r = l.eq_slack_norm;
@@ -401,43 +511,22 @@ pub fn plan(
                 integrate(model, &q, &s.x, dt, &mut next)?;
                 q = next;
             }
-            // Contact-only corrections of the feet's second-order drift.
-            for _ in 0..settings.contact_corrections {
-                if contact_error(model, &mut data, &q, &foot_targets)? < 1e-9 {
-                    break;
-                }
-                let t = PlanHqpTargets {
-                    feet: foot_targets.clone(),
-                    com: c0 + r,
-                    momentum: Vector3::zeros(),
-                    posture: q.as_slice().to_vec(),
-                };
-                let h = build_plan_hqp(
-                    model,
-                    &mut data,
-                    q.as_slice(),
-                    &t,
-                    &PlanHqpParams { gain: 1.0 },
-                )?;
-                let one = solvers::hqp::Hqp::new(
-                    h.n(),
-                    vec![h.levels()[0].clone(), h.levels()[1].clone()],
-                )?;
-                let c = correction.solve(&one);
-                if c.status != Status::Solved {
-                    break;
-                }
-                let mut next = q.clone();
-                integrate(model, &q, &c.x, 1.0, &mut next)?;
-                q = next;
-            }
-            let err = contact_error(model, &mut data, &q, &foot_targets)?;
+            correct_contacts(
+                model,
+                data,
+                &mut self.correction,
+                settings.contact_corrections,
+                &mut q,
+                &foot_targets,
+                c0 + r,
+            )?;
+            let err = contact_error(model, data, &q, &foot_targets)?;
             // Achieved COM and angular momentum of the kinematic plan.
-            let c = *com(model, &mut data, &q)? - c0;
+            let c = *com(model, data, &q)? - c0;
             let mut v = DVector::zeros(model.nv());
             difference(model, &q_prev, &q, &mut v)?;
             v /= dt;
-            let ag = centroidal_momentum_matrix(model, &mut data, &q)?;
+            let ag = centroidal_momentum_matrix(model, data, &q)?;
             let h = ag.rows(0, 3) * &v;
             let kin_momentum = Vector3::new(h[0], h[1], h[2]);
             q_prev = q.clone();
@@ -464,74 +553,107 @@ pub fn plan(
                 level_slacks: slacks,
             });
         }
-        // Exchange: the kinematic plan's COM and momentum become (P1)'s targets.
-        let com_change = (0..n)
-            .map(|k| (new_com[k] - targets.com[k]).norm())
-            .fold(0.0, f64::max);
-        let momentum_change = (0..n)
-            .map(|k| (new_momentum[k] - targets.momentum[k]).norm())
-            .fold(0.0, f64::max);
-        // Dimensionless: COM change over the COM height, momentum change over m·v·h (the
-        // momentum of the whole mass at walking speed about a lever arm of the COM height).
-        let h = scenario.params.com_height;
-        let speed = scenario.params.com_initial.1.norm().max(0.1);
-        let residual = (com_change / h).max(momentum_change / (scenario.params.mass * speed * h));
-        let w = settings.relaxation.clamp(0.0, 1.0);
-        for k in 0..n {
-            targets.com[k] = (1.0 - w) * targets.com[k] + w * new_com[k];
-            targets.momentum[k] = (1.0 - w) * targets.momentum[k] + w * new_momentum[k];
-        }
-        points = new_points;
-        outer.push(OuterIteration {
-            residual,
-            com_change,
-            momentum_change,
-            time: t_iter.elapsed(),
-            plan_qp_status: sol.status,
-            plan_qp_iterations: sol.iterations,
+        Ok(KinematicPass {
+            points: new_points,
+            com: new_com,
+            momentum: new_momentum,
             failed_ik,
-        });
-        if residual < settings.tolerance {
-            converged = true;
+        })
+    }
+}
+
+/// At most `corrections` contact-only corrections of the feet's second-order drift at `q`
+/// (the first two levels of the plan-hqp towards `foot_targets`, COM target `com_target`),
+/// stopping once the feet are within 1e-9 or a correction fails.
+fn correct_contacts(
+    model: &Model,
+    data: &mut Data,
+    correction: &mut HqpCascade,
+    corrections: usize,
+    q: &mut DVector<f64>,
+    foot_targets: &[(usize, Vector3<f64>)],
+    com_target: Vector3<f64>,
+) -> Result<(), ProblemError> {
+    for _ in 0..corrections {
+        if contact_error(model, data, q, foot_targets)? < 1e-9 {
             break;
         }
-    }
-    // No kinematic pass ran (the first plan-qp failed): the kinematic measures are unknown,
-    // not zero.
-    let none = points.is_empty();
-    let max_or_unknown = |v: f64| if none { f64::NAN } else { v };
-    let max_level_slacks = {
-        let mut m = [if none { f64::NAN } else { 0.0 }; 4];
-        for p in &points {
-            for (a, b) in m.iter_mut().zip(&p.level_slacks) {
-                *a = a.max(*b);
-            }
+        let t = PlanHqpTargets {
+            feet: foot_targets.to_vec(),
+            com: com_target,
+            momentum: Vector3::zeros(),
+            posture: q.as_slice().to_vec(),
+        };
+        let h = build_plan_hqp(model, data, q.as_slice(), &t, &PlanHqpParams { gain: 1.0 })?;
+        let one =
+            solvers::hqp::Hqp::new(h.n(), vec![h.levels()[0].clone(), h.levels()[1].clone()])?;
+        let c = correction.solve(&one);
+        if c.status != Status::Solved {
+            break;
         }
-        m
-    };
-    Ok(PlanResult {
-        scenario: scenario.name.clone(),
-        solver: match &settings.hqp_solver {
-            Some(h) if h != &settings.solver => format!("{}+{h}", settings.solver),
-            _ => settings.solver.clone(),
-        },
-        max_com_tracking_error: max_or_unknown(
+        let mut next = q.clone();
+        integrate(model, q, &c.x, 1.0, &mut next)?;
+        *q = next;
+    }
+    Ok(())
+}
+
+/// The exchange: the kinematic plan's COM and momentum become (P1)'s targets (relaxed by
+/// `settings.relaxation`). Returns the residual, the COM change and the momentum change.
+fn exchange(
+    scenario: &PlanScenario,
+    settings: &PlannerSettings,
+    targets: &mut PlanTargets,
+    pass: &KinematicPass,
+) -> (f64, f64, f64) {
+    let n = scenario.horizon;
+    let (new_com, new_momentum) = (&pass.com, &pass.momentum);
+    let com_change = (0..n)
+        .map(|k| (new_com[k] - targets.com[k]).norm())
+        .fold(0.0, f64::max);
+    let momentum_change = (0..n)
+        .map(|k| (new_momentum[k] - targets.momentum[k]).norm())
+        .fold(0.0, f64::max);
+    // Dimensionless: COM change over the COM height, momentum change over m·v·h (the
+    // momentum of the whole mass at walking speed about a lever arm of the COM height).
+    let h = scenario.params.com_height;
+    let speed = scenario.params.com_initial.1.norm().max(0.1);
+    let residual = (com_change / h).max(momentum_change / (scenario.params.mass * speed * h));
+    let w = settings.relaxation.clamp(0.0, 1.0);
+    for k in 0..n {
+        targets.com[k] = (1.0 - w) * targets.com[k] + w * new_com[k];
+        targets.momentum[k] = (1.0 - w) * targets.momentum[k] + w * new_momentum[k];
+    }
+    (residual, com_change, momentum_change)
+}
+
+impl PlanResult {
+    /// Fills the largest COM tracking error, contact error and level slacks over the points.
+    fn with_kinematic_maxima(mut self) -> Self {
+        let points = &self.points;
+        // No kinematic pass ran (the first plan-qp failed): the kinematic measures are unknown,
+        // not zero.
+        let none = points.is_empty();
+        let max_or_unknown = |v: f64| if none { f64::NAN } else { v };
+        self.max_level_slacks = {
+            let mut m = [if none { f64::NAN } else { 0.0 }; 4];
+            for p in points {
+                for (a, b) in m.iter_mut().zip(&p.level_slacks) {
+                    *a = a.max(*b);
+                }
+            }
+            m
+        };
+        self.max_com_tracking_error = max_or_unknown(
             points
                 .iter()
                 .map(|p| (p.kinematic_com - p.com).norm())
                 .fold(0.0, f64::max),
-        ),
-        max_contact_error: max_or_unknown(
-            points.iter().map(|p| p.contact_error).fold(0.0, f64::max),
-        ),
-        max_level_slacks,
-        points,
-        outer,
-        converged,
-        final_com_error,
-        final_velocity_error,
-        total_time: start.elapsed(),
-    })
+        );
+        self.max_contact_error =
+            max_or_unknown(points.iter().map(|p| p.contact_error).fold(0.0, f64::max));
+        self
+    }
 }
 
 /// Largest distance of a foot point from its target at q.
