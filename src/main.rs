@@ -13,6 +13,9 @@ mod csv_rows;
 mod environment;
 mod judge;
 mod model_cmd;
+mod model_inspect;
+mod model_scaling;
+mod options;
 mod peers_cmd;
 mod peers_export;
 mod plan_cmd;
@@ -31,6 +34,8 @@ mod shard;
 mod shard_jobs;
 mod shard_merge;
 mod sim_cmd;
+mod sim_corpus;
+mod sim_plots;
 mod solve_cmd;
 
 use clap::{Parser, Subcommand};
