@@ -86,6 +86,20 @@ enum CorpusCmd {
         /// Output folder.
         out: PathBuf,
     },
+    /// Copy a corpus with the objective of every QP instance multiplied by a factor (P and q):
+    /// the same minimisers, multipliers, dual residuals and duality gaps scaled by the factor.
+    /// A benchmark's absolute tolerances are in the objective's units; `bench --corpus` on the
+    /// copy shows what the units do to each solver's success. HQP instances are refused.
+    Rescale {
+        /// Factor on the objective (positive), e.g. 1e-6 for the elastic wbc-qp's γ = 1e6.
+        #[arg(long)]
+        cost: f64,
+        /// Corpus folder.
+        dir: PathBuf,
+        /// Output folder (a new corpus).
+        #[arg(long)]
+        out: PathBuf,
+    },
     /// List the instances of a corpus.
     List {
         /// Corpus folder.
@@ -187,6 +201,7 @@ pub fn run(args: CorpusArgs) -> Result<(), String> {
                 Ok(())
             }
         },
+        CorpusCmd::Rescale { cost, dir, out } => rescale(&dir, cost, &out),
         CorpusCmd::List { dir } => {
             let m = read_manifest(&dir).map_err(|e| e.to_string())?;
             println!("{} instances ({})", m.instances.len(), m.generator);
@@ -205,6 +220,34 @@ pub fn run(args: CorpusArgs) -> Result<(), String> {
             Ok(())
         }
     }
+}
+
+/// `corpus rescale`: every instance loaded, its objective scaled, written as a new corpus whose
+/// manifest records the command after the original generator's.
+fn rescale(dir: &std::path::Path, cost: f64, out: &std::path::Path) -> Result<(), String> {
+    if out.join("manifest.json").exists() || out == dir {
+        return Err(format!(
+            "{}: already holds a corpus (give a new folder)",
+            out.display()
+        ));
+    }
+    let manifest = read_manifest(dir).map_err(|e| e.to_string())?;
+    let mut insts = Vec::with_capacity(manifest.instances.len());
+    for p in instance_paths(dir).map_err(|e| e.to_string())? {
+        let inst = Instance::load(&p).map_err(|e| e.to_string())?;
+        insts.push(inst.with_cost_scale(cost).map_err(|e| e.to_string())?);
+    }
+    let cmd = format!(
+        "{}, then hqpbench corpus rescale --cost {cost:e}",
+        manifest.generator
+    );
+    write_corpus(out, &insts, &cmd).map_err(|e| e.to_string())?;
+    eprintln!(
+        "wrote {} instances to {} (objective × {cost:e})",
+        insts.len(),
+        out.display()
+    );
+    Ok(())
 }
 
 /// `corpus export --format npz`: qpsolvers' archives, the HQP levels held at the reference

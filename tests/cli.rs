@@ -236,3 +236,99 @@ fn a_closed_pipe_ends_the_program_without_a_panic() {
     assert!(!stderr.contains("panicked"), "{stderr}");
     assert_ne!(out.status.code(), Some(101), "{stderr}");
 }
+
+#[test]
+fn corpus_rescale_writes_a_new_corpus_and_refuses_what_it_cannot_scale() {
+    let d = tmp("rescale");
+    let src = d.join("src");
+    run_ok(
+        bin()
+            .args([
+                "corpus",
+                "generate",
+                "--family",
+                "wbc-qp",
+                "--classes",
+                "redundant-contacts",
+                "--count",
+                "1",
+                "--out",
+            ])
+            .arg(&src),
+    );
+    let out = d.join("scaled");
+    run_ok(
+        bin()
+            .args(["corpus", "rescale", "--cost", "1e-3"])
+            .arg(&src)
+            .arg("--out")
+            .arg(&out),
+    );
+    let manifest = std::fs::read_to_string(out.join("manifest.json")).unwrap();
+    assert!(
+        manifest.contains("then hqpbench corpus rescale --cost 1e-3"),
+        "{manifest}"
+    );
+    let listed = run_ok(bin().args(["corpus", "list"]).arg(&out));
+    assert!(
+        listed.contains("wbc-qp-redundant-contacts-0000"),
+        "{listed}"
+    );
+    // The scaled instance solves, its objective a thousandth of the original's.
+    let objective = |dir: &Path| {
+        let f = dir.join("instances/wbc-qp-redundant-contacts-0000.json");
+        let o = run_ok(
+            bin()
+                .args(["solve", "--solver", "active-set-dual", "--json"])
+                .arg(f),
+        );
+        let v: serde_json::Value = serde_json::from_str(&o).unwrap();
+        v["objective"].as_f64().unwrap()
+    };
+    let (a, b) = (objective(&src), objective(&out));
+    assert!((b - 1e-3 * a).abs() <= 1e-9 * a.abs(), "{a} {b}");
+    // Refused, with exit code 2 and nothing written: an existing corpus as the output, a factor
+    // that is not positive, an HQP corpus.
+    let hqp = d.join("hqp");
+    run_ok(
+        bin()
+            .args([
+                "corpus",
+                "generate",
+                "--family",
+                "wbc-hqp",
+                "--classes",
+                "redundant-contacts",
+                "--count",
+                "1",
+                "--out",
+            ])
+            .arg(&hqp),
+    );
+    for (args, dir, why) in [
+        (vec!["--cost", "1e-3"], &src, "already holds a corpus"),
+        (vec!["--cost=0"], &src, "must be positive"),
+        (vec!["--cost", "1e-3"], &hqp, "QP instances"),
+    ] {
+        let target = if why == "already holds a corpus" {
+            out.clone()
+        } else {
+            d.join("refused")
+        };
+        let o = bin()
+            .args(["corpus", "rescale"])
+            .args(&args)
+            .arg(dir)
+            .arg("--out")
+            .arg(&target)
+            .output()
+            .unwrap();
+        assert_eq!(o.status.code(), Some(2), "{why}");
+        assert!(
+            String::from_utf8_lossy(&o.stderr).contains(why),
+            "{why}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        assert!(!d.join("refused").exists());
+    }
+}

@@ -220,6 +220,42 @@ impl Instance {
     }
 }
 
+impl Instance {
+    /// The same instance with its objective multiplied by `factor` (P and q of a QP): the
+    /// minimiser is the same, the multipliers, the dual residual and the duality gap scale by
+    /// `factor`, the primal residual does not. A benchmark's absolute tolerances are in the
+    /// units of the objective, so this separates what a problem's units do to a solver's
+    /// success from what its method does (the elastic wbc-qp's γ = 1e6 makes its multipliers
+    /// 1e6). Recorded in `parameters["cost_scale"]` (multiplied into an earlier one). HQP
+    /// instances are refused: the cascade builds each level's objective from task rows, whose
+    /// scale is also the primal residual's.
+    pub fn with_cost_scale(&self, factor: f64) -> Result<Instance, ProblemError> {
+        if !(factor.is_finite() && factor > 0.0) {
+            return Err(ProblemError::invalid(format!(
+                "cost scale {factor} must be positive and finite"
+            )));
+        }
+        let Problem::Qp(qp) = &self.problem else {
+            return Err(ProblemError::invalid(format!(
+                "{}: a cost scale applies to QP instances, not to the HQP of a cascade",
+                self.id
+            )));
+        };
+        let mut scaled = qp.clone();
+        let bad = |e: solvers::QpError| {
+            ProblemError::invalid(format!("{}: cost scale {factor}: {e}", self.id))
+        };
+        let p: Vec<f64> = qp.p().values().iter().map(|v| v * factor).collect();
+        scaled.set_p_values(&p).map_err(bad)?;
+        let q: Vec<f64> = qp.q().iter().map(|v| v * factor).collect();
+        scaled.set_q(&q).map_err(bad)?;
+        let mut out = self.clone();
+        out.problem = Problem::Qp(scaled);
+        *out.parameters.entry("cost_scale".into()).or_insert(1.0) *= factor;
+        Ok(out)
+    }
+}
+
 /// One line of the manifest.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct ManifestEntry {

@@ -147,3 +147,68 @@ fn singular_classes_have_the_properties_they_are_named_for() {
     })
     .is_err());
 }
+
+#[test]
+fn a_cost_scale_keeps_the_minimiser_and_scales_the_dual_metrics() {
+    use solvers::{compute_metrics, solve_once, Settings, Status};
+    let inst = generate(&GenerateOptions {
+        family: Family::WbcQp,
+        classes: vec![StackClass::RedundantContacts],
+        count: 1,
+        seed: 3,
+    })
+    .unwrap()
+    .remove(0);
+    let f = 1e-3;
+    let scaled = inst.with_cost_scale(f).unwrap();
+    assert_eq!(scaled.parameters["cost_scale"], f);
+    assert_eq!(
+        scaled.with_cost_scale(10.0).unwrap().parameters["cost_scale"],
+        f * 10.0
+    );
+    let (Problem::Qp(qp), Problem::Qp(sq)) = (&inst.problem, &scaled.problem) else {
+        panic!("wbc-qp instances are QPs")
+    };
+    // The metrics of a point and of its multipliers scaled by f: the primal residual is the
+    // same, the dual residual, the gap and the objective scale by f.
+    let settings = Settings::default();
+    let sol = solve_once(
+        solvers::solver_by_name("active-set-dual").unwrap(),
+        qp,
+        &settings,
+    )
+    .unwrap();
+    assert_eq!(sol.status, Status::Solved);
+    let m = compute_metrics(qp, &sol.x, &sol.y, &sol.z, &sol.z_box);
+    let by = |v: &[f64]| v.iter().map(|x| x * f).collect::<Vec<_>>();
+    let ms = compute_metrics(sq, &sol.x, &by(&sol.y), &by(&sol.z), &by(&sol.z_box));
+    assert_eq!(ms.primal_residual, m.primal_residual);
+    let close = |a: f64, b: f64| (a - b).abs() <= 1e-9 * b.abs().max(1e-300);
+    assert!(close(ms.objective, f * m.objective), "{ms:?} {m:?}");
+    assert!(
+        (ms.dual_residual - f * m.dual_residual).abs()
+            <= 1e-12 * f * qp.q().iter().fold(0.0f64, |a, v| a.max(v.abs()))
+    );
+    // The same minimiser, solved afresh.
+    let s2 = solve_once(
+        solvers::solver_by_name("active-set-dual").unwrap(),
+        sq,
+        &settings,
+    )
+    .unwrap();
+    assert_eq!(s2.status, Status::Solved);
+    let norm = sol.x.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+    let diff = sol
+        .x
+        .iter()
+        .zip(&s2.x)
+        .fold(0.0f64, |a, (u, v)| a.max((u - v).abs()));
+    assert!(diff <= 1e-8 * norm, "x moved by {diff} (‖x‖ {norm})");
+    // Refused: a factor that is not positive and finite, and HQP instances.
+    for bad in [0.0, -1.0, f64::NAN, f64::INFINITY] {
+        assert!(inst.with_cost_scale(bad).is_err());
+    }
+    let hqp = generate(&opts(Family::WbcHqp, 1)).unwrap().remove(0);
+    let e = hqp.with_cost_scale(f).unwrap_err().to_string();
+    assert!(e.contains("QP instances"), "{e}");
+}
