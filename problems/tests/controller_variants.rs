@@ -46,3 +46,43 @@ fn on_a_moving_platform_the_capture_reference_stands_where_the_thesis_target_fal
         capture.max_com_error
     );
 }
+
+/// ch4-4 on the thesis's glued feet (both feet on platforms inclined ±20° moving oppositely,
+/// a push): the thesis's controller falls at about 3.3 s with no failed solve, the chapter 4
+/// controller with every variant together (capture reference, pelvis task, angular-momentum
+/// damping, CoP rows, six rows per foot) stands through the same 3.5 s — as in
+/// reports/sim/glued, whose full runs (16 s) stand with dr-ipm, Clarabel and active-set-dual.
+#[test]
+fn on_glued_feet_ch4_4_stands_with_the_variants_where_the_thesis_controller_falls() {
+    use problems::wbc_hqp::{AngularMomentumTask, ContactTask};
+    let run = |all: bool| {
+        let model = thesis_humanoid();
+        let mut sc = scenario("ch4-4", &model).unwrap();
+        let mut params = WbcHqpParams::default();
+        if all {
+            sc.com_reference = ComReference::Capture;
+            params.kp_base = 10.0;
+            params.base_weight = Some(10.0);
+            params.angular_momentum = AngularMomentumTask::Damping;
+            params.cop_margin = Some(0.02);
+            params.contact_task = ContactTask::Feet;
+        }
+        let cascade = HqpCascade::new("hqp-ns", Settings::default()).unwrap();
+        let mut controller = WbcHqpController::with_cascade(&model, cascade, params);
+        run_closed_loop(
+            &model,
+            &sc,
+            &mut controller,
+            &RunOptions::new(3500, ContactModelKind::Bilateral),
+            &mut |_, _| Ok(()),
+        )
+        .unwrap()
+    };
+    let thesis = run(false);
+    assert!(thesis.fell, "the thesis's controller: {thesis:?}");
+    assert_eq!(thesis.failed_solves, 0, "{thesis:?}");
+    let all = run(true);
+    assert!(!all.fell, "every variant: {all:?}");
+    assert_eq!(all.steps_run, 3500);
+    assert!(all.max_com_error < 0.1, "COM error {}", all.max_com_error);
+}
