@@ -1,9 +1,14 @@
 #!/usr/bin/env python3
 """Writes reports/sim/glued/REPORT.md from the summaries made by run.sh."""
+import importlib.util
 import json
 import os
 
 HERE = os.path.dirname(os.path.abspath(__file__))
+_spec = importlib.util.spec_from_file_location(
+    "variants_table", os.path.join(HERE, "..", "variants", "table.py"))
+VARIANTS_TABLE = importlib.util.module_from_spec(_spec)
+_spec.loader.exec_module(VARIANTS_TABLE)
 SCENARIOS = ["ch3-0", "ch3-1", "ch3-2", "ch3-3", "ch3-4", "ch4-1", "ch4-2", "ch4-3", "ch4-4"]
 HARD = {"ch3-3", "ch4-2", "ch4-3", "ch4-4"}
 SOLVERS = ["dr-ipm", "clarabel", "active-set-dual"]
@@ -18,15 +23,10 @@ def load(sc, solver, variant):
 
 
 def cell(s):
+    """A summary's cell, as reports/sim/variants writes it (its table.py's `cell`)."""
     if s is None:
         return "–"
-    if s.get("error"):
-        return "error"
-    out = f"fell {s['fell_at_s']:.2f} s" if s["fell"] else "**upright**"
-    out += f", {s['max_com_error']:.3f} m"
-    if s["failed_solves"]:
-        out += f", {s['failed_solves']} failed (run {s['longest_failure_streak']})"
-    return out
+    return VARIANTS_TABLE.cell_of(s)
 
 
 def main():

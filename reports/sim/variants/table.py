@@ -21,7 +21,11 @@ def cell(path):
     if not os.path.exists(path):
         return "–"
     with open(path) as f:
-        s = json.load(f)
+        return cell_of(json.load(f))
+
+
+def cell_of(s):
+    """Outcome, max COM error and failed solves (longest run) of one run's summary."""
     if s.get("error"):
         return "error"
     out = f"fell {s['fell_at_s']:.2f} s" if s["fell"] else "**upright**"
