@@ -69,12 +69,7 @@ def main():
         "",
         "Commit of the runs: " + ", ".join(sorted(str(c) for c in commits)) + ".",
     ]
-    notes = os.path.join(HERE, "NOTES.md")
-    if os.path.exists(notes):
-        with open(notes) as f:
-            md += ["", f.read()]
-    with open(os.path.join(HERE, "REPORT.md"), "w") as f:
-        f.write("\n".join(md) + "\n")
+    VARIANTS_TABLE.write_report(HERE, md)
 
 
 if __name__ == "__main__":

@@ -57,13 +57,18 @@ def main():
         for sc in SCENARIOS:
             cells = [cell(os.path.join(HERE, "summaries", f"{sc}-{cm}-{v}.json")) for v, _ in VARIANTS]
             md.append(f"| {sc} | " + " | ".join(cells) + " |")
-    notes = os.path.join(HERE, "NOTES.md")
+    write_report(HERE, md)
+    print("wrote reports/sim/variants/REPORT.md")
+
+
+def write_report(folder, md):
+    """Writes `md` (lines), then the folder's NOTES.md when there is one, to folder/REPORT.md."""
+    notes = os.path.join(folder, "NOTES.md")
     if os.path.exists(notes):
         with open(notes) as f:
-            md += ["", f.read()]
-    with open(os.path.join(HERE, "REPORT.md"), "w") as f:
+            md = md + ["", f.read()]
+    with open(os.path.join(folder, "REPORT.md"), "w") as f:
         f.write("\n".join(md) + "\n")
-    print("wrote reports/sim/variants/REPORT.md")
 
 
 if __name__ == "__main__":
