@@ -109,3 +109,22 @@ fn the_dense_subset_has_the_qpbenchmark_size() {
         .count();
     assert_eq!(dense, 62);
 }
+
+/// QSCSD1 (n = 760, 77 equalities, x ≥ 0; published optimum 8.66666674e0) at the high profile:
+/// after its ~900 iterations the dual active-set method's updated factors had drifted, so that
+/// the final refinement left free variables up to 2.4e-8 below their bounds and the point
+/// missed 1e-9. The method now resumes from a fresh factorisation of the final working set.
+#[test]
+fn the_dual_active_set_solves_qscsd1_at_the_high_profile() {
+    let p = maros::load(&data("QSCSD1")).unwrap();
+    let s = solve_once(
+        solver_by_name("active-set-dual").unwrap(),
+        &p.qp,
+        &Settings::for_profile(ToleranceProfile::High),
+    )
+    .unwrap();
+    assert_eq!(s.status, solvers::Status::Solved, "{:?}", s.message);
+    assert!(s.metrics.primal_residual <= 1e-9, "{:?}", s.metrics);
+    let f = s.metrics.objective + p.offset;
+    assert!((f - 8.66666674e0).abs() <= 1e-7, "{f}");
+}

@@ -38,7 +38,9 @@
 //!   moves. Redundant equalities (dependent and consistent) are skipped.
 //! - **Accuracy**: the final working set's KKT system is refined ([`DualActiveSetSettings::
 //!   refinement_steps`]) and the point judged by the suite's metrics with the shared relative
-//!   stopping test.
+//!   stopping test. When the refined point misses it because a constraint outside the working
+//!   set is now violated (the updated factors drift over hundreds of iterations), the iteration
+//!   resumes from a fresh factorisation of the final working set, at most twice.
 
 mod factor;
 mod settings;
@@ -713,55 +715,45 @@ fn run(
             Some("the Hessian is not positive definite even after regularisation"),
         );
     }
-    let mut iterations = 0u32;
-    let mut outer = 0u32;
+    let mut progress = Progress::default();
+    let mut rounds = 0u32;
+    let mut accepted = false;
     let end = loop {
-        let end = gi_loop(state, opts, common, &test, max_iter, &mut iterations, start);
-        if !matches!(end, End::Optimal) || state.eps == 0.0 {
+        let end = proximal_loop(state, opts, common, &test, max_iter, &mut progress, start);
+        if !matches!(end, End::Optimal) {
             break end;
         }
-        // Proximal outer iteration: the bias ε(x − x_k) of the regularised gradient.
-        let moved = state
-            .x
-            .iter()
-            .zip(&state.center)
-            .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
-        outer += 1;
-        // A step x − x_k along which the cost falls without bound (P d = 0, A d = 0,
-        // G d ≤ 0, the bounds open, qᵀd < 0) proves dual infeasibility: each proximal
-        // iteration then moves by O(1/ε) along it.
-        if outer > 1 && unbounded_step(state) {
-            break End::Unbounded;
-        }
-        if state.eps * moved <= 1e-3 * test.floor() || outer >= opts.max_proximal_iterations {
+        // The refinement moves the point by rounding, which can push a constraint outside the
+        // working set past the tolerance (seen on QSCSD1 at 1e-9: two free variables 2e-9 and
+        // 2.4e-8 below their bounds after 897 iterations): the iteration resumes from the
+        // refined point, which lets such a constraint enter, a bounded number of times.
+        refine(state, opts);
+        accepted = write_point(state, &test);
+        if accepted
+            || rounds >= MAX_POLISH_ROUNDS
+            || most_violated(state, 0.5 * test.floor(), false).is_none()
+        {
             break end;
         }
-        state.center.copy_from_slice(&state.x);
-        for i in 0..state.n {
-            state.q_eff[i] = state.scaled.q[i] - state.eps * state.center[i];
-        }
-        state.eqp();
-        if !restore_dual_feasibility(state) {
-            break End::Numerical("a freed variable broke the factorisation");
+        rounds += 1;
+        // Resume from a fresh factorisation of the final working set (the hot start's path):
+        // the updated factors have drifted over the iterations.
+        let last = std::mem::take(&mut state.last);
+        let started = start_point(state, opts, Some(&last));
+        state.last = last;
+        if !started {
+            break end;
         }
     };
+    let iterations = progress.iterations;
     match end {
-        End::Optimal => {
-            refine(state, opts);
-            let accepted = write_point(state, &test);
-            if accepted {
-                finish(state, Status::Solved, iterations, None)
-            } else {
-                finish(
-                    state,
-                    Status::NumericalError,
-                    iterations,
-                    Some(
-                        "the working set is optimal but the point misses the tolerance (rounding)",
-                    ),
-                )
-            }
-        }
+        End::Optimal if accepted => finish(state, Status::Solved, iterations, None),
+        End::Optimal => finish(
+            state,
+            Status::NumericalError,
+            iterations,
+            Some("the working set is optimal but the point misses the tolerance (rounding)"),
+        ),
         End::Infeasible(c, sigma) => {
             certificate(state, c, sigma);
             if certified(state) {
@@ -981,6 +973,120 @@ fn restore_dual_feasibility(state: &mut State) -> bool {
     }
 }
 
+/// Iterations counted across the proximal outer loop and the polishing rounds of one solve.
+#[derive(Default)]
+struct Progress {
+    /// Goldfarb–Idnani iterations.
+    iterations: u32,
+    /// Proximal outer iterations.
+    outer: u32,
+}
+
+/// The last polishing rounds after the refinement (see [`run`]).
+const MAX_POLISH_ROUNDS: u32 = 2;
+
+/// The GI loop inside the proximal outer iteration (when the Hessian was regularised, ε > 0).
+fn proximal_loop(
+    state: &mut State,
+    opts: &DualActiveSetSettings,
+    common: &Settings,
+    test: &StopTest,
+    max_iter: u32,
+    progress: &mut Progress,
+    start: Instant,
+) -> End {
+    loop {
+        let end = gi_loop(
+            state,
+            opts,
+            common,
+            test,
+            max_iter,
+            &mut progress.iterations,
+            start,
+        );
+        if !matches!(end, End::Optimal) || state.eps == 0.0 {
+            return end;
+        }
+        // Proximal outer iteration: the bias ε(x − x_k) of the regularised gradient.
+        let moved = state
+            .x
+            .iter()
+            .zip(&state.center)
+            .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+        progress.outer += 1;
+        // A step x − x_k along which the cost falls without bound (P d = 0, A d = 0,
+        // G d ≤ 0, the bounds open, qᵀd < 0) proves dual infeasibility: each proximal
+        // iteration then moves by O(1/ε) along it.
+        if progress.outer > 1 && unbounded_step(state) {
+            return End::Unbounded;
+        }
+        if state.eps * moved <= 1e-3 * test.floor()
+            || progress.outer >= opts.max_proximal_iterations
+        {
+            return end;
+        }
+        state.center.copy_from_slice(&state.x);
+        for i in 0..state.n {
+            state.q_eff[i] = state.scaled.q[i] - state.eps * state.center[i];
+        }
+        state.eqp();
+        if !restore_dual_feasibility(state) {
+            return End::Numerical("a freed variable broke the factorisation");
+        }
+    }
+}
+
+/// The entering inequality of the GI iteration: the most violated row of G or bound of a free
+/// variable outside the working set (violation over the normal's norm), past `primal_tol` in
+/// unscaled units; with `degenerate`, the first violated one (Bland's rule).
+fn most_violated(state: &mut State, primal_tol: f64, degenerate: bool) -> Option<Con> {
+    let n = state.n;
+    // Rows of G (values for all kept rows at once).
+    let g = &state.scaled.g.matrix;
+    let gx = &mut state.g_val;
+    gx.iter_mut().for_each(|v| *v = 0.0);
+    for j in 0..n {
+        let xj = state.x[j];
+        if xj != 0.0 {
+            for p in g.col_ptr()[j]..g.col_ptr()[j + 1] {
+                gx[g.row_idx()[p]] += g.values()[p] * xj;
+            }
+        }
+    }
+    let state = &*state;
+    let mut enter = None;
+    let mut best = 0.0;
+    let mut consider = |c: Con, s: f64| {
+        if s >= 0.0 || state.work.contains(&c) || -state.unscaled(c, s) <= primal_tol {
+            return;
+        }
+        let key = if degenerate {
+            // Bland: the first violated constraint.
+            if enter.is_some() {
+                return;
+            }
+            f64::INFINITY
+        } else {
+            -s / state.norm2(c).sqrt().max(1e-300)
+        };
+        if key > best {
+            best = key;
+            enter = Some(c);
+        }
+    };
+    for k in 0..state.mg {
+        consider(Con::Ineq(k), state.scaled.h[k] - state.g_val[k]);
+    }
+    for v in 0..n {
+        if state.var[v] == Var::Free {
+            consider(Con::Lower(v), state.x[v] - state.scaled.lb[v]);
+            consider(Con::Upper(v), state.scaled.ub[v] - state.x[v]);
+        }
+    }
+    enter
+}
+
 /// The Goldfarb–Idnani iteration from a dual feasible point.
 fn gi_loop(
     state: &mut State,
@@ -1002,64 +1108,12 @@ fn gi_loop(
             return End::Limit(Status::TimeLimit);
         }
         // The entering constraint: a pending equality, else the most violated inequality.
-        let mut enter: Option<(Con, f64)> = None;
-        if let Some(r) = state.eq_state.iter().position(|e| *e == EqState::Pending) {
+        let enter = if let Some(r) = state.eq_state.iter().position(|e| *e == EqState::Pending) {
             let s = state.slack(Con::Eq(r), 1.0);
-            let sigma = if s > 0.0 { -1.0 } else { 1.0 };
-            enter = Some((Con::Eq(r), sigma));
+            Some((Con::Eq(r), if s > 0.0 { -1.0 } else { 1.0 }))
         } else {
-            let mut best = 0.0;
-            // Rows of G (values for all kept rows at once).
-            state.g_val.iter_mut().for_each(|v| *v = 0.0);
-            for j in 0..n {
-                let xj = state.x[j];
-                if xj != 0.0 {
-                    for p in
-                        state.scaled.g.matrix.col_ptr()[j]..state.scaled.g.matrix.col_ptr()[j + 1]
-                    {
-                        state.g_val[state.scaled.g.matrix.row_idx()[p]] +=
-                            state.scaled.g.matrix.values()[p] * xj;
-                    }
-                }
-            }
-            let mut consider = |c: Con, s: f64, state: &State| {
-                if s >= 0.0 || -state.unscaled(c, s) <= primal_tol {
-                    return;
-                }
-                let key = if degenerate {
-                    // Bland: the first violated constraint.
-                    if enter.is_some() {
-                        return;
-                    }
-                    f64::INFINITY
-                } else {
-                    -s / state.norm2(c).sqrt().max(1e-300)
-                };
-                if key > best {
-                    best = key;
-                    enter = Some((c, 1.0));
-                }
-            };
-            for k in 0..state.mg {
-                let s = state.scaled.h[k] - state.g_val[k];
-                if s < 0.0 && !state.work.contains(&Con::Ineq(k)) {
-                    consider(Con::Ineq(k), s, state);
-                }
-            }
-            for v in 0..n {
-                if state.var[v] != Var::Free {
-                    continue;
-                }
-                let lo = state.x[v] - state.scaled.lb[v];
-                if lo < 0.0 && !state.work.contains(&Con::Lower(v)) {
-                    consider(Con::Lower(v), lo, state);
-                }
-                let up = state.scaled.ub[v] - state.x[v];
-                if up < 0.0 && !state.work.contains(&Con::Upper(v)) {
-                    consider(Con::Upper(v), up, state);
-                }
-            }
-        }
+            most_violated(state, primal_tol, degenerate).map(|c| (c, 1.0))
+        };
         let Some((p, sigma)) = enter else {
             // A skipped (redundant) equality was implied by the working set when it was met;
             // later changes may have broken it: it is pending again if it no longer holds.
