@@ -26,6 +26,32 @@ pub struct Scaling {
     pub c: f64,
 }
 
+/// What an equilibration does: `passes` Ruiz passes on the KKT matrix (none: the variables
+/// and rows keep their units), then, with `cost`, the cost factor c.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) struct Equilibrate {
+    pub passes: usize,
+    pub cost: bool,
+}
+
+impl Equilibrate {
+    /// OSQP's scaling: `passes` Ruiz passes and the cost factor (nothing with no pass).
+    pub fn ruiz(passes: usize) -> Self {
+        Self {
+            passes,
+            cost: passes > 0,
+        }
+    }
+
+    /// The cost factor alone (D = E = F = I).
+    pub fn cost_only() -> Self {
+        Self {
+            passes: 0,
+            cost: true,
+        }
+    }
+}
+
 fn limit(norm: f64) -> f64 {
     if norm < MIN_NORM {
         1.0
@@ -57,7 +83,7 @@ impl Scaling {
     ) -> Self {
         let mut s = Self::identity(p.ncols(), a.nrows(), g.nrows());
         let mut work = RuizWork::new(p.ncols(), a.nrows(), g.nrows());
-        s.equilibrate_in_place(p, q, a, g, iterations, &mut work);
+        s.equilibrate_in_place(p, q, a, g, Equilibrate::ruiz(iterations), &mut work);
         s
     }
 
@@ -69,7 +95,7 @@ impl Scaling {
         q: &mut [f64],
         a: &mut CscMatrix,
         g: &mut CscMatrix,
-        iterations: usize,
+        how: Equilibrate,
         w: &mut RuizWork,
     ) {
         let n = p.ncols();
@@ -77,7 +103,7 @@ impl Scaling {
         self.e.iter_mut().for_each(|v| *v = 1.0);
         self.f.iter_mut().for_each(|v| *v = 1.0);
         self.c = 1.0;
-        for _ in 0..iterations {
+        for _ in 0..how.passes {
             w.col.iter_mut().for_each(|v| *v = 0.0);
             w.row_a.iter_mut().for_each(|v| *v = 0.0);
             w.row_g.iter_mut().for_each(|v| *v = 0.0);
@@ -106,7 +132,7 @@ impl Scaling {
             self.f.iter_mut().zip(&w.df).for_each(|(v, x)| *v *= x);
         }
         // Cost scaling: bring the mean column norm of P and the norm of q near one.
-        if iterations > 0 {
+        if how.cost {
             w.col.iter_mut().for_each(|v| *v = 0.0);
             p.col_abs_max_into(&mut w.col);
             let mean = if n > 0 {
@@ -191,9 +217,9 @@ pub(crate) struct ScaledQp {
 }
 
 impl ScaledQp {
-    /// Stacks and scales `qp` (`iterations` Ruiz passes); with `fixed_as_equalities` the fixed
-    /// variables are equality rows after those of `A`.
-    pub fn new(qp: &Qp, layout: &RowLayout, fixed_as_equalities: bool, iterations: usize) -> Self {
+    /// Stacks and scales `qp` as `how` says; with `fixed_as_equalities` the fixed variables are
+    /// equality rows after those of `A`.
+    pub fn new(qp: &Qp, layout: &RowLayout, fixed_as_equalities: bool, how: Equilibrate) -> Self {
         let eq_rows = if fixed_as_equalities {
             layout.equality_rows()
         } else {
@@ -215,13 +241,13 @@ impl ScaledQp {
             scaling: Scaling::identity(qp.n(), me, mg),
             work: RuizWork::new(qp.n(), me, mg),
         };
-        s.refresh(qp, Some(iterations));
+        s.refresh(qp, Some(how));
         s
     }
 
-    /// Reloads the numbers of `qp` (the structure stacked): `Some(iterations)` equilibrates
-    /// afresh, `None` keeps the current scaling. Nothing is allocated.
-    pub fn refresh(&mut self, qp: &Qp, rescale: Option<usize>) {
+    /// Reloads the numbers of `qp` (the structure stacked): `Some(how)` equilibrates afresh,
+    /// `None` keeps the current scaling. Nothing is allocated.
+    pub fn refresh(&mut self, qp: &Qp, rescale: Option<Equilibrate>) {
         self.p.values_mut().copy_from_slice(qp.p().values());
         self.q.copy_from_slice(qp.q());
         self.a.refill(qp);
@@ -231,12 +257,12 @@ impl ScaledQp {
         self.lb.copy_from_slice(qp.lb());
         self.ub.copy_from_slice(qp.ub());
         match rescale {
-            Some(iterations) => self.scaling.equilibrate_in_place(
+            Some(how) => self.scaling.equilibrate_in_place(
                 &mut self.p,
                 &mut self.q,
                 &mut self.a.matrix,
                 &mut self.g.matrix,
-                iterations,
+                how,
                 &mut self.work,
             ),
             None => self.scaling.apply(

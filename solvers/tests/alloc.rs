@@ -1,12 +1,15 @@
 //! dr-ipm allocates nothing after its setup: a numeric update and a solve into an output of
-//! the right size make no allocation at all, however many iterations run.
+//! the right size make no allocation at all, however many iterations run (its second attempt
+//! with the fallback equilibration included).
 
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 
 use solvers::ldl::LdlBackend;
 use solvers::random::{RandomQpSpec, Rng};
-use solvers::{DrIpm, IpmSettings, Settings, Solver, SolverOutput, ToleranceProfile};
+use solvers::{
+    DrIpm, IpmEquilibration, IpmSettings, Settings, Solver, SolverOutput, ToleranceProfile,
+};
 
 struct Counting;
 
@@ -34,10 +37,15 @@ unsafe impl GlobalAlloc for Counting {
 #[global_allocator]
 static GLOBAL: Counting = Counting;
 
-fn allocations_of_a_solve(backend: LdlBackend, iterations: u32) -> (usize, u32) {
+fn allocations_of_a_solve(
+    backend: LdlBackend,
+    iterations: u32,
+    fallback: Option<IpmEquilibration>,
+) -> (usize, u32) {
     let (qp, _) = RandomQpSpec::semidefinite(40).generate(&mut Rng::new(11));
     let mut solver = DrIpm::new(IpmSettings {
         backend,
+        fallback_equilibration: fallback,
         ..IpmSettings::default()
     });
     let mut settings = Settings::for_profile(ToleranceProfile::High);
@@ -60,16 +68,20 @@ fn allocations_of_a_solve(backend: LdlBackend, iterations: u32) -> (usize, u32) 
 #[test]
 fn the_interior_point_allocates_nothing_after_setup() {
     for backend in [LdlBackend::Sparse, LdlBackend::Dense] {
-        for iterations in [2, 6] {
-            let (count, it) = allocations_of_a_solve(backend, iterations);
-            assert_eq!(
-                it, iterations,
-                "{backend:?}: the run stops at its iteration limit"
-            );
-            assert_eq!(
-                count, 0,
-                "{backend:?}: {count} allocations in an update and a solve of {it} iterations"
-            );
+        for (fallback, attempts) in [(None, 1), (Some(IpmEquilibration::Ruiz), 2)] {
+            for iterations in [2, 6] {
+                let (count, it) = allocations_of_a_solve(backend, iterations, fallback);
+                // At the iteration limit, the fallback equilibration runs a second attempt.
+                assert_eq!(
+                    it,
+                    attempts * iterations,
+                    "{backend:?}, {fallback:?}: the run stops at its iteration limit"
+                );
+                assert_eq!(
+                    count, 0,
+                    "{backend:?}: {count} allocations in an update and a solve of {it} iterations"
+                );
+            }
         }
     }
 }

@@ -128,3 +128,34 @@ fn the_dual_active_set_solves_qscsd1_at_the_high_profile() {
     let f = s.metrics.objective + p.offset;
     assert!((f - 8.66666674e0).abs() <= 1e-7, "{f}");
 }
+
+/// dr-ipm's two equilibrations fail on different problems, and the default (the cost factor
+/// first, the Ruiz passes as the fallback) solves both: QFORPLAN at mid needs the Ruiz passes,
+/// QBEACONF at high the cost factor alone.
+#[test]
+fn the_interior_point_falls_back_to_the_other_equilibration() {
+    use solvers::{DrIpm, IpmEquilibration, IpmSettings};
+    let only = |e: IpmEquilibration| {
+        Box::new(DrIpm::new(IpmSettings {
+            equilibration: e,
+            fallback_equilibration: None,
+            ..IpmSettings::default()
+        }))
+    };
+    for (name, profile, alone) in [
+        ("QFORPLAN", ToleranceProfile::Mid, IpmEquilibration::CostOnly),
+        ("QBEACONF", ToleranceProfile::High, IpmEquilibration::Ruiz),
+    ] {
+        let p = maros::load(&data(name)).unwrap();
+        let settings = Settings::for_profile(profile);
+        let single = solve_once(only(alone), &p.qp, &settings).unwrap();
+        assert_ne!(single.status, solvers::Status::Solved, "{name} with {alone:?} alone");
+        let s = solve_once(Box::new(DrIpm::default()), &p.qp, &settings).unwrap();
+        assert_eq!(s.status, solvers::Status::Solved, "{name}: {:?}", s.message);
+        assert!(
+            profile.success(s.status, &s.metrics),
+            "{name}: {:?}",
+            s.metrics
+        );
+    }
+}

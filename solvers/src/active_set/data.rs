@@ -12,7 +12,7 @@ use faer::linalg::cholesky::llt::factor::{
 use faer::{MatMut, MatRef, Par, Spec};
 
 use crate::layout::RowLayout;
-use crate::scaling::ScaledQp;
+use crate::scaling::{Equilibrate, ScaledQp};
 use crate::{CscMatrix, Qp, Scaling};
 
 /// What a row constrains.
@@ -118,12 +118,12 @@ impl AsData {
         let layout = RowLayout::new(qp);
         let scaled = match kept_scaling {
             Some(s) => {
-                let mut scaled = ScaledQp::new(qp, &layout, false, 0);
+                let mut scaled = ScaledQp::new(qp, &layout, false, Equilibrate::ruiz(0));
                 scaled.scaling = s;
                 scaled.refresh(qp, None);
                 scaled
             }
-            None => ScaledQp::new(qp, &layout, false, scaling_iterations),
+            None => ScaledQp::new(qp, &layout, false, Equilibrate::ruiz(scaling_iterations)),
         };
         let ScaledQp {
             p,

@@ -5,7 +5,7 @@
 //! structure in place.
 
 use crate::layout::{two_sided_into, Row, RowLayout, Source, Stacked};
-use crate::scaling::ScaledQp;
+use crate::scaling::{Equilibrate, ScaledQp};
 use crate::{CscMatrix, Qp, Scaling};
 
 /// Scaled problem data.
@@ -40,7 +40,7 @@ impl AdmmData {
     /// Scales `qp` and stacks its rows.
     pub fn new(qp: &Qp, scaling_iterations: usize) -> Self {
         let layout = RowLayout::new(qp);
-        let scaled = ScaledQp::new(qp, &layout, false, scaling_iterations);
+        let scaled = ScaledQp::new(qp, &layout, false, Equilibrate::ruiz(scaling_iterations));
         let rows = layout.two_sided_rows();
         let stacked = Stacked::new(qp, &rows);
         let c = stacked.matrix.clone();
@@ -73,8 +73,10 @@ impl AdmmData {
     /// the scaling of the last setup is kept (a sequence whose matrices stay fixed keeps its
     /// factorisation).
     pub fn refresh(&mut self, qp: &Qp, rescale: bool) {
-        self.scaled
-            .refresh(qp, rescale.then_some(self.scaling_iterations));
+        self.scaled.refresh(
+            qp,
+            rescale.then_some(Equilibrate::ruiz(self.scaling_iterations)),
+        );
         self.stacked.refill(qp);
         self.fill(qp);
     }

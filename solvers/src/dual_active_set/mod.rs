@@ -56,7 +56,7 @@ use faer::{Accum, ColMut, ColRef, Par};
 
 use crate::layout::RowLayout;
 use crate::metrics::StopTest;
-use crate::scaling::ScaledQp;
+use crate::scaling::{Equilibrate, ScaledQp};
 use crate::{
     ActiveConstraint, CscMatrix, MetricsWork, Qp, Settings, Solver, SolverError, SolverOutput,
     Status, WarmStart,
@@ -293,7 +293,12 @@ impl State {
             )));
         }
         let layout = RowLayout::new(qp);
-        let scaled = ScaledQp::new(qp, &layout, false, opts.scaling_iterations);
+        let scaled = ScaledQp::new(
+            qp,
+            &layout,
+            false,
+            Equilibrate::ruiz(opts.scaling_iterations),
+        );
         let (at, at_map) = scaled.a.matrix.transpose_with_map();
         let (gt, gt_map) = scaled.g.matrix.transpose_with_map();
         let me = scaled.a.matrix.nrows();
@@ -387,7 +392,7 @@ impl State {
     fn load(&mut self, qp: &Qp, opts: &DualActiveSetSettings) {
         // A sequence keeps the scaling of its first problem (as OSQP's updates do): the
         // numbers drift, and the Ruiz passes would cost more than the hot solve.
-        let rescale = (!opts.hot_start).then_some(opts.scaling_iterations);
+        let rescale = (!opts.hot_start).then_some(Equilibrate::ruiz(opts.scaling_iterations));
         self.scaled.refresh(qp, rescale);
         self.scaled
             .a

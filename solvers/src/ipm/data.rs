@@ -4,9 +4,19 @@
 //! bounds) in one vector Ĝ x ≤ ĥ of length m. [`IpmData::refresh`] reloads the numbers of a
 //! problem of the same structure in place.
 
+use crate::ipm::IpmEquilibration;
 use crate::layout::{add_duals, scatter_duals, Row, RowLayout, Source};
-use crate::scaling::ScaledQp;
+use crate::scaling::{Equilibrate, ScaledQp};
 use crate::{CscMatrix, Qp, Scaling};
+
+/// The scaling that `equilibration` means with `passes` Ruiz passes (none at all with 0).
+fn equilibrate(passes: usize, equilibration: IpmEquilibration) -> Equilibrate {
+    match equilibration {
+        _ if passes == 0 => Equilibrate::ruiz(0),
+        IpmEquilibration::Ruiz => Equilibrate::ruiz(passes),
+        IpmEquilibration::CostOnly => Equilibrate::cost_only(),
+    }
+}
 
 /// Scaled internal problem data.
 pub(crate) struct IpmData {
@@ -29,13 +39,17 @@ pub(crate) struct IpmData {
     /// Original number of `G` rows.
     pub mg_orig: usize,
     scaling_iterations: usize,
+    /// The equilibration of the last refresh.
+    equilibration: IpmEquilibration,
 }
 
 impl IpmData {
-    /// Converts and scales `qp`.
-    pub fn new(qp: &Qp, scaling_iterations: usize) -> Self {
+    /// Converts and scales `qp` (`scaling_iterations` Ruiz passes when `equilibration` asks
+    /// for them; 0: no scaling at all).
+    pub fn new(qp: &Qp, scaling_iterations: usize, equilibration: IpmEquilibration) -> Self {
         let layout = RowLayout::new(qp);
-        let scaled = ScaledQp::new(qp, &layout, true, scaling_iterations);
+        let how = equilibrate(scaling_iterations, equilibration);
+        let scaled = ScaledQp::new(qp, &layout, true, how);
         let me = scaled.eq_rows.len();
         let mg = scaled.g_rows.len();
         let m = mg + layout.lower.len() + layout.upper.len();
@@ -51,17 +65,26 @@ impl IpmData {
             mg_orig: qp.n_ineq(),
             layout,
             scaling_iterations,
+            equilibration,
         };
         d.fill_h_hat();
         d
     }
 
-    /// Reloads the numbers of `qp` (same structure), equilibrating afresh with `rescale`, or
-    /// keeping the scaling of the last setup.
-    pub fn refresh(&mut self, qp: &Qp, rescale: bool) {
-        self.scaled
-            .refresh(qp, rescale.then_some(self.scaling_iterations));
+    /// Reloads the numbers of `qp` (same structure), equilibrating afresh as `rescale` says,
+    /// or keeping the scaling of the last refresh (`None`).
+    pub fn refresh(&mut self, qp: &Qp, rescale: Option<IpmEquilibration>) {
+        if let Some(e) = rescale {
+            self.equilibration = e;
+        }
+        let how = rescale.map(|e| equilibrate(self.scaling_iterations, e));
+        self.scaled.refresh(qp, how);
         self.fill_h_hat();
+    }
+
+    /// The equilibration of the last refresh.
+    pub fn equilibration(&self) -> IpmEquilibration {
+        self.equilibration
     }
 
     fn fill_h_hat(&mut self) {

@@ -13,7 +13,7 @@ mod kkt;
 mod settings;
 mod variables;
 
-pub use settings::{IpmSettings, IpmStart};
+pub use settings::{IpmEquilibration, IpmSettings, IpmStart};
 
 use std::time::Instant;
 
@@ -52,6 +52,8 @@ struct State {
     metrics: MetricsWork,
     out: SolverOutput,
     best: BestPoint,
+    /// The first attempt's output while the fallback equilibration runs.
+    first: SolverOutput,
 }
 
 /// A copy of the best unscaled point met during a solve (buffers sized once).
@@ -139,7 +141,11 @@ impl Solver for DrIpm {
         self.settings.validate()?;
         self.common = settings.clone();
         self.has_warm = false;
-        let data = IpmData::new(qp, self.settings.scaling_iterations);
+        let data = IpmData::new(
+            qp,
+            self.settings.scaling_iterations,
+            self.settings.equilibration,
+        );
         let kkt = Kkt::new(
             &data,
             self.settings.backend,
@@ -166,6 +172,7 @@ impl Solver for DrIpm {
             kkt,
             best: BestPoint::new(&out, &it),
             it,
+            first: out.clone(),
             out,
         });
         Ok(())
@@ -176,7 +183,12 @@ impl Solver for DrIpm {
         if !state.qp.same_structure(qp) {
             return Err(SolverError::PatternMismatch);
         }
-        state.data.refresh(qp, self.settings.rescale_on_update);
+        state.data.refresh(
+            qp,
+            self.settings
+                .rescale_on_update
+                .then_some(self.settings.equilibration),
+        );
         state.kkt.reload(&state.data);
         state
             .qp
@@ -201,9 +213,62 @@ impl Solver for DrIpm {
             return;
         };
         let warm = std::mem::take(&mut self.has_warm).then_some(&self.warm);
-        run(state, &self.settings, &self.common, warm);
+        let opts = &self.settings;
+        let start = Instant::now();
+        // A fallback of the last solve left its scaling: back to the primary one.
+        if state.data.equilibration() != opts.equilibration {
+            state.data.refresh(&state.qp, Some(opts.equilibration));
+            state.kkt.reload(&state.data);
+        }
+        run(state, opts, &self.common, warm, start);
+        if let Some(fallback) = opts.fallback_equilibration {
+            let retry = matches!(
+                state.out.status,
+                Some(Status::NumericalError | Status::MaxIterations)
+            );
+            if retry && fallback != opts.equilibration {
+                second_attempt(state, opts, &self.common, fallback, start);
+            }
+        }
         out.copy_from(&state.out);
     }
+}
+
+/// The fallback equilibration's attempt after a failed solve (see
+/// [`IpmSettings::fallback_equilibration`]): from the thesis's cold start, within what is left
+/// of the time limit; the better point of the two is kept (the second when it is solved, else
+/// the one with the smaller largest residual), with the iterations and factorisations of both.
+fn second_attempt(
+    state: &mut State,
+    opts: &IpmSettings,
+    common: &Settings,
+    fallback: IpmEquilibration,
+    start: Instant,
+) {
+    state.first.copy_from(&state.out);
+    state.data.refresh(&state.qp, Some(fallback));
+    state.kkt.reload(&state.data);
+    run(state, opts, common, None, start);
+    let iterations = state.first.iterations + state.out.iterations;
+    let factorizations = state.first.factorizations + state.out.factorizations;
+    if state.out.status != Some(Status::Solved) {
+        let score = |metrics: &mut MetricsWork, qp: &Qp, o: &SolverOutput| {
+            let m = metrics.evaluate(qp, &o.x, &o.y, &o.z, &o.z_box);
+            let s = m.primal_residual.max(m.dual_residual).max(m.duality_gap);
+            if s.is_nan() {
+                f64::INFINITY
+            } else {
+                s
+            }
+        };
+        let first = score(&mut state.metrics, &state.qp, &state.first);
+        let second = score(&mut state.metrics, &state.qp, &state.out);
+        if first <= second {
+            state.out.copy_from(&state.first);
+        }
+    }
+    state.out.iterations = iterations;
+    state.out.factorizations = factorizations;
 }
 
 /// Unscales the iterate into `out`, evaluates the metrics on the original problem and builds
@@ -228,8 +293,13 @@ const MAX_RESTARTS: u32 = 3;
 const STALL_ITERATIONS: u32 = 10;
 
 /// The interior point loop (Fig. 3.2).
-fn run(state: &mut State, opts: &IpmSettings, common: &Settings, warm: Option<&WarmStart>) {
-    let start = Instant::now();
+fn run(
+    state: &mut State,
+    opts: &IpmSettings,
+    common: &Settings,
+    warm: Option<&WarmStart>,
+    start: Instant,
+) {
     let tol = crate::metrics::StopTest::new(
         common.eps_abs.unwrap_or(opts.default_eps_abs),
         common.eps_rel.unwrap_or(opts.default_eps_rel),
@@ -244,6 +314,7 @@ fn run(state: &mut State, opts: &IpmSettings, common: &Settings, warm: Option<&W
         metrics,
         out,
         best,
+        ..
     } = state;
     let target = tol.floor();
     out.message = None;

@@ -18,6 +18,22 @@ pub enum IpmStart {
     Warm,
 }
 
+/// How dr-ipm equilibrates a problem before iterating.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum IpmEquilibration {
+    /// [`IpmSettings::scaling_iterations`] Ruiz passes on the KKT matrix (variables and rows),
+    /// then the cost factor (OSQP's scaling, `solvers::Scaling`).
+    Ruiz,
+    /// The cost factor alone: the variables and rows keep their units. On the thesis-form
+    /// wbc-qp the Ruiz passes scale the variables whose P is 1e-6 (the elastic slacks, 256 of
+    /// 354) and their rows, and the endgame stalls on the duality gap; with the cost factor
+    /// alone the trajectory corpus of ch3-1 is solved 92/120 at mid instead of 85/120, the
+    /// seeded corpus with its objective × 1e-6 30/30 instead of 1/30 — but Maros–Meszaros
+    /// dense loses QFORPLAN at mid, which the Ruiz passes solve (hence
+    /// [`IpmSettings::fallback_equilibration`]).
+    CostOnly,
+}
+
 /// Options of [`crate::DrIpm`] beyond the common [`crate::Settings`].
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct IpmSettings {
@@ -59,8 +75,19 @@ pub struct IpmSettings {
     /// iterations on wbc-qp). Kept scaling made the flat momentum level of the wbc-hqp cascade
     /// diverge in closed loop: 681 failed cascades of 16000 on ch4-1, against 48 with it.
     pub rescale_on_update: bool,
-    /// Ruiz equilibration passes (0: no scaling).
+    /// Ruiz equilibration passes (0: no scaling at all, whatever
+    /// [`IpmSettings::equilibration`] says).
     pub scaling_iterations: usize,
+    /// The equilibration of a solve.
+    pub equilibration: IpmEquilibration,
+    /// When a solve ends without an answer (numerical error or the iteration limit; not the
+    /// time limit, not a certificate), it is run once more from the thesis's cold start with
+    /// this equilibration, and the better of the two points is returned, with the iterations
+    /// of both. `None`: no second attempt. The two scalings fail on different problems: with
+    /// the cost factor first and the Ruiz passes as the fallback, the ch3-1 trajectory corpus
+    /// is solved 98/120 at mid (85 with Ruiz alone, 92 with the cost factor alone) and
+    /// Maros–Meszaros dense 53/62 at high, 62/62 at mid (52 and 62 with Ruiz alone).
+    pub fallback_equilibration: Option<IpmEquilibration>,
     /// Factorisation backend (dense below a size, sparse above).
     pub backend: LdlBackend,
     /// Starting point.
@@ -91,6 +118,8 @@ impl Default for IpmSettings {
             eliminate_singletons: true,
             rescale_on_update: true,
             scaling_iterations: 10,
+            equilibration: IpmEquilibration::CostOnly,
+            fallback_equilibration: Some(IpmEquilibration::Ruiz),
             backend: LdlBackend::Auto(crate::ipm::DENSE_LIMIT),
             start: IpmStart::Warm,
             warm_margin: 1e-2,
