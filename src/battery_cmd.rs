@@ -27,14 +27,13 @@ use std::collections::{BTreeMap, HashMap, HashSet};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use indicatif::{ProgressBar, ProgressStyle};
 use problems::corpus::Problem;
 use solvers::{solve_once, solver_by_name, Settings, Solution, Status, ToleranceProfile};
 
 use crate::battery_gen::{battery_qp, BatteryQp};
 use crate::battery_judge::BatteryRow;
-use crate::csv_rows::{read_csv, write_csv, Appender};
-use crate::options::{qp_solver_name_or_all, Tol};
+use crate::options::{ResumableOut, SolveRunArgs};
+use crate::output::{read_csv, write_csv, Appender};
 use crate::peers_export::export;
 use crate::problem_run::Item;
 use crate::sequences_cmd::parse_solvers;
@@ -48,27 +47,16 @@ pub struct BatteryArgs {
     /// Seed.
     #[arg(long, default_value_t = 1)]
     seed: u64,
-    /// Built-in solvers, comma-separated, or `all`.
-    #[arg(long, default_value = "all", value_delimiter = ',', value_parser = qp_solver_name_or_all())]
-    solvers: Vec<String>,
-    /// Tolerance profile.
-    #[arg(long, default_value = "mid")]
-    tol: Tol,
-    /// Time limit of one solve (s).
-    #[arg(long, default_value_t = 1.0)]
-    time_limit: f64,
+    #[command(flatten)]
+    run: SolveRunArgs,
     /// Write the problems for the peers harness into this folder.
     #[arg(long)]
     export: Option<PathBuf>,
     /// Solutions of `peers/run_peers.py` on the `--export` folder: judged into `OUT/peers.csv`.
     #[arg(long, requires = "export")]
     peers: Option<PathBuf>,
-    /// Start over instead of resuming.
-    #[arg(long)]
-    fresh: bool,
-    /// Output folder.
-    #[arg(long)]
-    out: PathBuf,
+    #[command(flatten)]
+    dir: ResumableOut,
 }
 
 fn status_name(s: Status) -> String {
@@ -143,19 +131,19 @@ pub fn run(args: BatteryArgs) -> Result<(), String> {
     if args.count == 0 {
         return Err("--count must be at least 1".into());
     }
-    let solvers = parse_solvers(&args.solvers)?;
-    let profile = args.tol.0;
+    let solvers = parse_solvers(&args.run.solvers)?;
+    let profile = args.run.tol.0;
     let settings =
-        Settings::for_profile(profile).with_time_limit(parse_time_limit(args.time_limit)?);
-    let out = &args.out;
-    if args.fresh {
+        Settings::for_profile(profile).with_time_limit(parse_time_limit(args.run.time_limit)?);
+    let out = &args.dir.out;
+    if args.dir.fresh {
         for f in ["battery.csv", "peers.csv", "battery.json"] {
             let _ = std::fs::remove_file(out.join(f));
         }
     }
     std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
     let spec = serde_json::json!({"count": args.count, "seed": args.seed, "tol": profile.name(),
-                                  "time_limit_s": args.time_limit});
+                                  "time_limit_s": args.run.time_limit});
     let spec_path = out.join("battery.json");
     if let Ok(text) = std::fs::read_to_string(&spec_path) {
         let old: serde_json::Value = serde_json::from_str(&text).unwrap_or_default();
@@ -166,8 +154,7 @@ pub fn run(args: BatteryArgs) -> Result<(), String> {
             ));
         }
     } else {
-        std::fs::write(&spec_path, spec.to_string() + "\n")
-            .map_err(|e| format!("{}: {e}", spec_path.display()))?;
+        crate::output::write_text(&spec_path, &(spec.to_string() + "\n"))?;
     }
     let problems: Vec<BatteryQp> = (0..args.count)
         .map(|k| battery_qp(args.seed, k))
@@ -183,12 +170,7 @@ pub fn run(args: BatteryArgs) -> Result<(), String> {
     write_csv(&path, &old)?;
     let mut app = Appender::open(&path)?;
     let todo = problems.len() * solvers.len() - done.len().min(problems.len() * solvers.len());
-    let bar = ProgressBar::new(todo as u64).with_style(
-        ProgressStyle::with_template(
-            "battery {bar:40} {pos}/{len} solves [{elapsed_precise} < {eta_precise}] {msg}",
-        )
-        .expect("valid template"),
-    );
+    let bar = crate::output::progress(todo, "battery", "solves");
     let mut solved_now = 0;
     for b in &problems {
         for s in &solvers {
@@ -234,7 +216,13 @@ pub fn run(args: BatteryArgs) -> Result<(), String> {
             judge_peers(sol, dir, &problems, out)?;
         }
     }
-    crate::battery_report::write(out, &problems, profile.name(), args.seed, args.time_limit)?;
+    crate::battery_report::write(
+        out,
+        &problems,
+        profile.name(),
+        args.seed,
+        args.run.time_limit,
+    )?;
     eprintln!(
         "wrote {} in {:.1} s",
         out.join("REPORT.md").display(),
@@ -278,8 +266,6 @@ fn judge_peers(
         });
     }
     eprintln!("judged {} peer solves", rows.len());
-    let text = serde_json::to_string_pretty(&versions).map_err(|e| e.to_string())?;
-    std::fs::write(out.join("peers_versions.json"), text + "\n")
-        .map_err(|e| format!("{}: {e}", out.display()))?;
+    crate::output::write_json(&out.join("peers_versions.json"), &versions)?;
     write_csv(&out.join("peers.csv"), &rows)
 }

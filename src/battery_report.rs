@@ -8,8 +8,8 @@ use solvers::SOLVER_NAMES;
 
 use crate::battery_gen::BatteryQp;
 use crate::battery_judge::{classes, consensus, verdict, BatteryRow, Consensus, Verdict};
-use crate::csv_rows::read_csv;
 use crate::environment::{builtin_version, Environment};
+use crate::output::read_csv;
 use crate::sequences_report::Dist;
 
 /// Counts of one solver (over a set of problems).
@@ -286,5 +286,5 @@ pub fn write(
         }
     }
     let path = out.join("REPORT.md");
-    std::fs::write(&path, s).map_err(|e| format!("{}: {e}", path.display()))
+    crate::output::write_text(&path, &s)
 }

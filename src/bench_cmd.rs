@@ -6,7 +6,6 @@
 use std::panic::AssertUnwindSafe;
 use std::path::Path;
 
-use indicatif::{ProgressBar, ProgressStyle};
 use problems::corpus::Problem;
 use solvers::hqp::HqpCascade;
 
@@ -118,10 +117,7 @@ fn run_cells(
     let left_by_crash = inflight::read(out);
     let time_limit = parse_time_limit(plan.info.time_limit_s)?;
 
-    let bar = ProgressBar::new(cells.len() as u64).with_style(
-        ProgressStyle::with_template("{elapsed_precise} {bar:40} {pos}/{len} {msg}")
-            .expect("valid template"),
-    );
+    let bar = crate::output::progress(cells.len(), "bench", "solves");
     let mut writer = ResultsWriter::open(&csv_path)?;
     let mut rows = previous;
     let watchdog = plan

@@ -74,11 +74,7 @@ pub fn read(dir: &Path) -> Option<InFlight> {
 
 /// Writes the marker (through a rename, so that it is whole or absent).
 pub fn write(dir: &Path, marker: &InFlight) -> Result<(), String> {
-    let path = dir.join(FILE);
-    let tmp = dir.join(format!("{FILE}.tmp"));
-    let text = serde_json::to_string(marker).map_err(|e| e.to_string())?;
-    std::fs::write(&tmp, text).map_err(|e| format!("{}: {e}", tmp.display()))?;
-    std::fs::rename(&tmp, &path).map_err(|e| format!("{}: {e}", path.display()))
+    crate::output::write_text(&dir.join(FILE), &crate::output::json_line(marker)?)
 }
 
 /// Removes the marker (a missing one is fine).

@@ -5,7 +5,6 @@
 use std::ffi::OsString;
 use std::path::{Path, PathBuf};
 
-use indicatif::{ProgressBar, ProgressStyle};
 use problems::corpus::{self, Instance, Problem};
 use solvers::maros::{self, Subset};
 use solvers::{ToleranceProfile, SOLVER_NAMES};
@@ -222,10 +221,7 @@ pub fn test_set_items(
     if files.is_empty() {
         return Err(format!("no .mat files in {}", data.display()));
     }
-    let loading = ProgressBar::new(files.len() as u64).with_style(
-        ProgressStyle::with_template("loading  {bar:40} {pos}/{len} {msg}")
-            .expect("valid template"),
-    );
+    let loading = crate::output::progress(files.len(), "loading", "files");
     let mut items = Vec::new();
     for f in &files {
         let stem = f

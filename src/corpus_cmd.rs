@@ -2,7 +2,6 @@
 
 use std::path::PathBuf;
 
-use indicatif::{ProgressBar, ProgressStyle};
 use problems::corpus::{instance_paths, read_manifest, write_corpus, Instance, Problem};
 use problems::npz::export_qp;
 use problems::singular::{generate, GenerateOptions, StackClass};
@@ -143,9 +142,7 @@ pub fn run(args: CorpusArgs) -> Result<(), String> {
                 .into_iter()
                 .map(|c| c.0)
                 .collect();
-            let spinner =
-                ProgressBar::new_spinner().with_message(format!("generating {family} instances"));
-            spinner.enable_steady_tick(std::time::Duration::from_millis(120));
+            let spinner = crate::output::spinner(format!("generating {family} instances"));
             let insts = generate(&GenerateOptions {
                 family: fam,
                 classes: classes.clone(),
@@ -255,9 +252,7 @@ fn rescale(dir: &std::path::Path, cost: f64, out: &std::path::Path) -> Result<()
 fn export_npz(dir: &std::path::Path, out: &std::path::Path) -> Result<(), String> {
     std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
     let paths = instance_paths(dir).map_err(|e| e.to_string())?;
-    let bar = ProgressBar::new(paths.len() as u64).with_style(
-        ProgressStyle::with_template("export {bar:40} {pos}/{len} {msg}").expect("valid template"),
-    );
+    let bar = crate::output::progress(paths.len(), "export", "instances");
     let mut files = 0;
     let mut index = String::from("file,instance,family,class,level\n");
     for p in &paths {
@@ -303,7 +298,7 @@ fn export_npz(dir: &std::path::Path, out: &std::path::Path) -> Result<(), String
         }
     }
     bar.finish_and_clear();
-    std::fs::write(out.join("index.csv"), index).map_err(|e| e.to_string())?;
+    crate::output::write_text(&out.join("index.csv"), &index)?;
     eprintln!(
         "wrote {files} .npz files and index.csv to {}",
         out.display()

@@ -58,16 +58,6 @@ fn load_state(model: &Model, path: Option<&Path>) -> Result<(DVector<f64>, DVect
     Ok((q, v))
 }
 
-/// Writes `text` to standard output; a closed pipe (`| head`) is not an error.
-fn emit(text: &str) -> Result<(), String> {
-    use std::io::Write;
-    let mut out = std::io::stdout().lock();
-    match out.write_all(text.as_bytes()).and_then(|_| out.flush()) {
-        Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => Err(format!("cannot write: {e}")),
-        _ => Ok(()),
-    }
-}
-
 fn rows(m: &DMatrix<f64>) -> Value {
     Value::Array(
         (0..m.nrows())
@@ -129,8 +119,7 @@ pub(crate) fn inspect(args: InspectArgs) -> Result<(), String> {
             "b_G": vec_json(bg.as_slice()),
             "contacts": contacts,
         });
-        let text = serde_json::to_string(&out).map_err(|e| e.to_string())?;
-        return emit(&(text + "\n"));
+        return crate::output::print(&crate::output::json_line(&out)?);
     }
     let fmt = |x: &[f64]| {
         x.iter()
@@ -175,5 +164,5 @@ pub(crate) fn inspect(args: InspectArgs) -> Result<(), String> {
             fmt(data.contact_bias.rows(3 * c, 3).into_owned().as_slice())
         );
     }
-    emit(&o)
+    crate::output::print(&o)
 }

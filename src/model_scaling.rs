@@ -7,10 +7,12 @@ use dynamics::{
     centroidal_bias_reference, centroidal_dynamics, centroidal_momentum_matrix,
     random_configuration, random_velocity, Data, Model,
 };
-use plotters::prelude::*;
+
 use std::hint::black_box;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
+
+use crate::plots::{chart, Chart, Legend, Markers, RGBColor, Scale, Series};
 
 #[derive(clap::Args)]
 pub(crate) struct ScalingArgs {
@@ -233,11 +235,10 @@ pub(crate) fn scaling(args: ScalingArgs) -> Result<(), String> {
         ));
     }
     let csv_path = args.out.join("scaling.csv");
-    std::fs::write(&csv_path, csv)
-        .map_err(|e| format!("cannot write '{}': {e}", csv_path.display()))?;
+    crate::output::write_text(&csv_path, &csv)?;
 
     let svg_path = args.out.join("scaling.svg");
-    plot(&table, &svg_path).map_err(|e| format!("cannot draw '{}': {e}", svg_path.display()))?;
+    plot(&table, &svg_path)?;
 
     // Summary: exponents and ratios.
     let mut md = String::from("| structure | algorithm | exponent (N ≥ 100) |");
@@ -290,8 +291,7 @@ pub(crate) fn scaling(args: ScalingArgs) -> Result<(), String> {
          over all sizes: {worst_diff:.1e}.\n"
     ));
     let md_path = args.out.join("scaling.md");
-    std::fs::write(&md_path, &md)
-        .map_err(|e| format!("cannot write '{}': {e}", md_path.display()))?;
+    crate::output::write_text(&md_path, &md)?;
     println!("{md}");
     println!(
         "wrote {}, {} and {}",
@@ -302,37 +302,19 @@ pub(crate) fn scaling(args: ScalingArgs) -> Result<(), String> {
     Ok(())
 }
 
-fn plot(table: &[Row], path: &Path) -> Result<(), Box<dyn std::error::Error>> {
+fn plot(table: &[Row], path: &Path) -> Result<(), String> {
     let (xmin, xmax) = table.iter().fold((f64::MAX, 0.0f64), |a, r| {
         (a.0.min(r.bodies as f64), a.1.max(r.bodies as f64))
     });
     let (ymin, ymax) = table.iter().fold((f64::MAX, 0.0f64), |a, r| {
         (a.0.min(r.median_ns / 1e3), a.1.max(r.median_ns / 1e3))
     });
-    let root = SVGBackend::new(path, (820, 520)).into_drawing_area();
-    root.fill(&WHITE)?;
-    let mut chart = ChartBuilder::on(&root)
-        .caption(
-            "Centroidal momentum matrix and bias b_G: time per call vs bodies",
-            ("sans-serif", 20),
-        )
-        .margin(14)
-        .x_label_area_size(44)
-        .y_label_area_size(64)
-        .build_cartesian_2d(
-            (xmin * 0.8..xmax * 1.25).log_scale(),
-            (ymin * 0.6..ymax * 1.6).log_scale(),
-        )?;
-    chart
-        .configure_mesh()
-        .x_desc("number of bodies N")
-        .y_desc("time per call (µs)")
-        .draw()?;
     let colors = [
         RGBColor(200, 30, 30),
         RGBColor(30, 70, 200),
         RGBColor(20, 140, 60),
     ];
+    let mut series = Vec::new();
     for structure in ["chain", "tree"] {
         for (k, alg) in ALGORITHMS.iter().enumerate() {
             let pts: Vec<(f64, f64)> = table
@@ -340,21 +322,17 @@ fn plot(table: &[Row], path: &Path) -> Result<(), Box<dyn std::error::Error>> {
                 .filter(|r| r.structure == structure && r.algorithm == *alg)
                 .map(|r| (r.bodies as f64, r.median_ns / 1e3))
                 .collect();
-            let color = colors[k].to_rgba();
             let chain = structure == "chain";
-            let style = color.stroke_width(if chain { 2 } else { 1 });
-            chart
-                .draw_series(LineSeries::new(pts.clone(), style))?
-                .label(format!("{structure}: {alg}"))
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], style));
-            if chain {
-                chart.draw_series(pts.iter().map(|p| Circle::new(*p, 3, color.filled())))?;
-            } else {
-                chart.draw_series(
-                    pts.iter()
-                        .map(|p| Circle::new(*p, 3, color.stroke_width(1))),
-                )?;
-            }
+            series.push(
+                Series::new(format!("{structure}: {alg}"), pts)
+                    .color(colors[k])
+                    .width(if chain { 2 } else { 1 })
+                    .markers(if chain {
+                        Markers::Filled
+                    } else {
+                        Markers::Hollow
+                    }),
+            );
         }
     }
     // Guide lines ∝ N and ∝ N² through the largest chain points (the asymptotic regime).
@@ -365,7 +343,6 @@ fn plot(table: &[Row], path: &Path) -> Result<(), Box<dyn std::error::Error>> {
             .max_by_key(|r| r.bodies)
             .map(|r| (r.bodies as f64, r.median_ns / 1e3))
     };
-    let grey = RGBColor(150, 150, 150).to_rgba();
     for (alg, power, label) in [(ALGORITHMS[0], 1.0, "∝ N"), (ALGORITHMS[1], 2.0, "∝ N²")] {
         if let Some((n1, t1)) = last(alg) {
             let pts: Vec<(f64, f64)> = (0..=20)
@@ -375,18 +352,25 @@ fn plot(table: &[Row], path: &Path) -> Result<(), Box<dyn std::error::Error>> {
                 })
                 .filter(|p| p.1 >= ymin * 0.6)
                 .collect();
-            chart
-                .draw_series(LineSeries::new(pts, grey.stroke_width(1)))?
-                .label(label)
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], grey));
+            series.push(
+                Series::new(label, pts)
+                    .color(RGBColor(150, 150, 150))
+                    .width(1),
+            );
         }
     }
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::UpperLeft)
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .draw()?;
-    root.present()?;
-    Ok(())
+    let frame = Chart {
+        x_scale: Scale::Log,
+        y_scale: Scale::Log,
+        x_range: Some((xmin * 0.8, xmax * 1.25)),
+        y_range: Some((ymin * 0.6, ymax * 1.6)),
+        legend: Legend::UpperLeft,
+        size: (820, 520),
+        ..Chart::new(
+            "Centroidal momentum matrix and bias b_G: time per call vs bodies",
+            "number of bodies N",
+            "time per call (µs)",
+        )
+    };
+    chart(path, &frame, &series)
 }

@@ -150,3 +150,29 @@ pub fn qp_solver_name_or_all() -> Trimmed<PossibleValuesParser> {
             .copied(),
     ))
 }
+
+/// The argument group of a run of many solves (`battery`, `sequences`): which built-in solvers,
+/// at which profile, with which time limit per solve.
+#[derive(clap::Args, Clone, Debug)]
+pub struct SolveRunArgs {
+    /// Built-in solvers, comma-separated, or `all`.
+    #[arg(long, default_value = "all", value_delimiter = ',', value_parser = qp_solver_name_or_all())]
+    pub solvers: Vec<String>,
+    /// Tolerance profile of every solve (and of the success judgement).
+    #[arg(long, default_value = "mid")]
+    pub tol: Tol,
+    /// Time limit of one solve (s).
+    #[arg(long, default_value_t = 1.0)]
+    pub time_limit: f64,
+}
+
+/// The argument group of a resumable run's folder (`battery`, `sequences`).
+#[derive(clap::Args, Clone, Debug)]
+pub struct ResumableOut {
+    /// Output folder; a run resumes from what it holds.
+    #[arg(long)]
+    pub out: std::path::PathBuf,
+    /// Start over instead of resuming.
+    #[arg(long)]
+    pub fresh: bool,
+}

@@ -13,7 +13,6 @@
 
 use std::path::Path;
 
-use indicatif::{ProgressBar, ProgressStyle};
 use problems::corpus::Problem;
 use problems::npz::{export_peers_qp, PEERS_FORMAT};
 use serde::{Deserialize, Serialize};
@@ -157,9 +156,7 @@ pub fn export(items: &[Item], out: &Path, source: &str) -> Result<ExportSummary,
     let problems_dir = out.join("problems");
     std::fs::create_dir_all(&problems_dir)
         .map_err(|e| format!("{}: {e}", problems_dir.display()))?;
-    let bar = ProgressBar::new(items.len() as u64).with_style(
-        ProgressStyle::with_template("export {bar:40} {pos}/{len} {msg}").expect("valid template"),
-    );
+    let bar = crate::output::progress(items.len(), "export", "problems");
     let mut manifest = Manifest {
         format: PEERS_FORMAT.into(),
         source: source.into(),
@@ -215,9 +212,7 @@ pub fn export(items: &[Item], out: &Path, source: &str) -> Result<ExportSummary,
         bar.inc(1);
     }
     bar.finish_and_clear();
-    let text = serde_json::to_string_pretty(&manifest).map_err(|e| e.to_string())?;
-    let path = out.join(MANIFEST);
-    std::fs::write(&path, text + "\n").map_err(|e| format!("{}: {e}", path.display()))?;
+    crate::output::write_json(&out.join(MANIFEST), &manifest)?;
     Ok(ExportSummary {
         problems: manifest.problems.len(),
         hqps: manifest.hqps.len(),
@@ -266,6 +261,6 @@ pub fn check_module_name(name: &str) -> Result<(), String> {
 pub fn write_qpbenchmark_module(out: &Path, module: &str) -> Result<std::path::PathBuf, String> {
     check_module_name(module)?;
     let path = out.join(format!("{module}.py"));
-    std::fs::write(&path, QPBENCHMARK_MODULE).map_err(|e| format!("{}: {e}", path.display()))?;
+    crate::output::write_text(&path, QPBENCHMARK_MODULE)?;
     Ok(path)
 }

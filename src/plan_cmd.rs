@@ -123,7 +123,7 @@ fn write_outputs(
         csv.push_str(&row.join(","));
         csv.push('\n');
     }
-    std::fs::write(dir.join("trajectories.csv"), csv).map_err(|e| e.to_string())?;
+    crate::output::write_text(&dir.join("trajectories.csv"), &csv)?;
     let t = |f: &dyn Fn(&problems::planner::PlanPoint) -> f64| {
         r.points.iter().map(|p| (p.t, f(p))).collect::<Vec<_>>()
     };
@@ -254,11 +254,7 @@ fn run_one(
     std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
     write_outputs(dir, &sc, &result)?;
     let summary = summary_json(&result);
-    std::fs::write(
-        dir.join("summary.json"),
-        serde_json::to_string_pretty(&summary).expect("serialisable") + "\n",
-    )
-    .map_err(|e| e.to_string())?;
+    crate::output::write_json(&dir.join("summary.json"), &summary)?;
     if let Some(e) = emit {
         let cmd = format!(
             "hqpbench plan --scenario {scenario} --solver {solver} --horizon {horizon} --emit"
@@ -377,9 +373,8 @@ pub fn run(args: PlanArgs) -> Result<(), String> {
         return Err("tolerance must be positive and relaxation in (0, 1]".into());
     }
     if scenarios.len() == 1 && solvers.len() == 1 && horizons.len() == 1 {
-        let spinner = indicatif::ProgressBar::new_spinner()
-            .with_message(format!("planning {} with {}", scenarios[0], solvers[0]));
-        spinner.enable_steady_tick(std::time::Duration::from_millis(120));
+        let spinner =
+            crate::output::spinner(format!("planning {} with {}", scenarios[0], solvers[0]));
         let result = run_one(
             &args,
             &scenarios[0],
@@ -431,10 +426,7 @@ pub fn run(args: PlanArgs) -> Result<(), String> {
         return Ok(());
     }
     let total = scenarios.len() * solvers.len() * horizons.len();
-    let bar = indicatif::ProgressBar::new(total as u64).with_style(
-        indicatif::ProgressStyle::with_template("{elapsed_precise} {bar:40} {pos}/{len} {msg}")
-            .expect("valid template"),
-    );
+    let bar = crate::output::progress(total, "plan", "plans");
     let mut rows = Vec::new();
     let mut summaries = Vec::new();
     for sc in &scenarios {
@@ -457,10 +449,11 @@ pub fn run(args: PlanArgs) -> Result<(), String> {
     }
     bar.finish_and_clear();
     std::fs::create_dir_all(&args.out).map_err(|e| e.to_string())?;
-    std::fs::write(args.out.join("REPORT.md"), matrix_report(&rows, &args))
-        .map_err(|e| e.to_string())?;
+    crate::output::write_text(&args.out.join("REPORT.md"), &matrix_report(&rows, &args))?;
     if args.json {
-        println!("{}", serde_json::Value::Array(summaries));
+        crate::output::print(&crate::output::json_line(&serde_json::Value::Array(
+            summaries,
+        ))?)?;
     }
     eprintln!("wrote {}", args.out.join("REPORT.md").display());
     Ok(())

@@ -6,11 +6,11 @@ use std::collections::{BTreeMap, BTreeSet};
 use std::fmt::Write as _;
 use std::path::Path;
 
-use plotters::prelude::*;
 use serde::{Deserialize, Serialize};
 use solvers::ToleranceProfile;
 
 use crate::environment::{builtin_version, Environment};
+use crate::plots::{chart, Chart, Legend, Scale, Series};
 use crate::qpbenchmark::Published;
 pub(crate) use crate::report_stats::{common_problems, display_path, summarise, Summary, SHIFT};
 use crate::results::{ResultRow, SUITE_CLOCK};
@@ -351,10 +351,8 @@ pub fn write_report(dir: &Path, rows: &[ResultRow], ctx: &ReportContext) -> Resu
             );
         }
     }
-    std::fs::write(dir.join("REPORT.md"), md).map_err(|e| format!("{}: {e}", dir.display()))?;
-    let context = serde_json::to_string_pretty(ctx).map_err(|e| e.to_string())?;
-    std::fs::write(dir.join(CONTEXT_FILE), context + "\n")
-        .map_err(|e| format!("{}: {e}", dir.display()))
+    crate::output::write_text(&dir.join("REPORT.md"), &md)?;
+    crate::output::write_json(&dir.join(CONTEXT_FILE), ctx)
 }
 
 /// Dolan–Moré performance profile of successful runtimes, as an SVG.
@@ -364,7 +362,7 @@ fn performance_profile(
     solvers: &[String],
     profile: &str,
     problems: &BTreeSet<String>,
-) -> Result<(), Box<dyn std::error::Error>> {
+) -> Result<(), String> {
     let mut best: BTreeMap<&str, f64> = BTreeMap::new();
     for r in rows
         .iter()
@@ -393,45 +391,33 @@ fn performance_profile(
         }
         curves.push((s.clone(), ratios));
     }
-    let root = SVGBackend::new(path, (720, 440)).into_drawing_area();
-    root.fill(&WHITE)?;
-    let mut chart = ChartBuilder::on(&root)
-        .caption(
-            format!("Performance profile ({profile} profile)"),
-            ("sans-serif", 20),
+    let series: Vec<Series> = curves
+        .iter()
+        .map(|(name, ratios)| {
+            // A step function: the fraction solved within τ rises at each solve's ratio.
+            let mut pts = vec![(1.0, 0.0)];
+            for (i, &r) in ratios.iter().enumerate() {
+                pts.push((r, i as f64 / total));
+                pts.push((r, (i + 1) as f64 / total));
+            }
+            pts.push((max_ratio, ratios.len() as f64 / total));
+            Series::new(name.clone(), pts)
+        })
+        .collect();
+    let title = format!("Performance profile ({profile} profile)");
+    let frame = Chart {
+        x_scale: Scale::Log,
+        x_range: Some((1.0, max_ratio)),
+        y_range: Some((0.0, 1.0)),
+        legend: Legend::LowerRight,
+        size: (720, 440),
+        ..Chart::new(
+            &title,
+            "τ (runtime / best runtime)",
+            "fraction of problems solved",
         )
-        .margin(12)
-        .x_label_area_size(40)
-        .y_label_area_size(50)
-        .build_cartesian_2d((1.0f64..max_ratio).log_scale(), 0.0f64..1.0)?;
-    chart
-        .configure_mesh()
-        .x_desc("τ (runtime / best runtime)")
-        .y_desc("fraction of problems solved")
-        .draw()?;
-    for (k, (name, ratios)) in curves.iter().enumerate() {
-        let color = Palette99::pick(k).to_rgba();
-        let mut pts = vec![(1.0, 0.0)];
-        for (i, &r) in ratios.iter().enumerate() {
-            pts.push((r, i as f64 / total));
-            pts.push((r, (i + 1) as f64 / total));
-        }
-        pts.push((max_ratio, ratios.len() as f64 / total));
-        chart
-            .draw_series(LineSeries::new(pts, color.stroke_width(2)))?
-            .label(name.clone())
-            .legend(move |(x, y)| {
-                PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
-            });
-    }
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::LowerRight)
-        .background_style(WHITE.mix(0.8))
-        .border_style(BLACK)
-        .draw()?;
-    root.present()?;
-    Ok(())
+    };
+    chart(path, &frame, &series)
 }
 
 #[cfg(test)]

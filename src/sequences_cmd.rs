@@ -28,7 +28,7 @@ use std::time::{Duration, Instant};
 
 use dynamics::sample_models::thesis_humanoid;
 use dynamics::Model;
-use indicatif::{ProgressBar, ProgressStyle};
+use indicatif::ProgressBar;
 use problems::control::{
     run_closed_loop, scenario, ContactModelKind, RunOptions, Scenario, WbcQpController,
     SCENARIO_NAMES,
@@ -40,8 +40,8 @@ use solvers::{
     ToleranceProfile, WarmStart, SOLVER_ALIASES, SOLVER_NAMES,
 };
 
-use crate::csv_rows::{read_csv, write_csv, Appender};
-use crate::options::{qp_solver_name, qp_solver_name_or_all, ContactModelArg, Tol};
+use crate::options::{qp_solver_name, ContactModelArg, ResumableOut, SolveRunArgs};
+use crate::output::{read_csv, write_csv, Appender};
 use crate::peers_export::{export, Manifest};
 use crate::problem_run::Item;
 use crate::sequences_rows::{ReplayRow, RolloutRow, RolloutRun, RunSpec, MODES};
@@ -55,34 +55,23 @@ pub struct SequencesArgs {
     /// Ticks (1 ms each). Default 1500: ch3-1's push comes at 1 s.
     #[arg(long, default_value_t = 1500)]
     steps: usize,
-    /// Built-in solvers, comma-separated, or `all`.
-    #[arg(long, default_value = "all", value_delimiter = ',', value_parser = qp_solver_name_or_all())]
-    solvers: Vec<String>,
+    #[command(flatten)]
+    run: SolveRunArgs,
     /// `replay`, `rollout`, `both`, or `report` (write the report from the files, solve nothing).
     #[arg(long, default_value = "both")]
     mode: Mode,
-    /// Tolerance profile of every solve (and of the success judgement).
-    #[arg(long, default_value = "mid")]
-    tol: Tol,
     /// The solver whose closed loop records the replayed sequence.
     #[arg(long, default_value = "clarabel", value_parser = qp_solver_name())]
     reference: String,
     /// Contact model of the simulator: unilateral or bilateral.
     #[arg(long, default_value = "unilateral")]
     contact_model: ContactModelArg,
-    /// Time limit of one solve (s).
-    #[arg(long, default_value_t = 1.0)]
-    time_limit: f64,
     /// Solutions written by `peers/run_sequence.py` on `OUT/sequence`: judged into
     /// `peers_replay.csv` and the report.
     #[arg(long)]
     peers: Option<PathBuf>,
-    /// Start over instead of resuming.
-    #[arg(long)]
-    fresh: bool,
-    /// Output folder.
-    #[arg(long)]
-    out: PathBuf,
+    #[command(flatten)]
+    dir: ResumableOut,
 }
 
 /// What `hqpbench sequences` runs.
@@ -150,15 +139,8 @@ pub fn parse_solvers<S: AsRef<str>>(spec: &[S]) -> Result<Vec<String>, String> {
     Ok(out)
 }
 
-fn progress(len: usize, msg: String) -> ProgressBar {
-    ProgressBar::new(len as u64)
-        .with_style(
-            ProgressStyle::with_template(
-                "{msg} {bar:40} {pos}/{len} [{elapsed_precise} < {eta_precise}]",
-            )
-            .expect("valid template"),
-        )
-        .with_message(msg)
+fn progress(len: usize, label: String) -> ProgressBar {
+    crate::output::progress(len, &label, "steps")
 }
 
 /// Whether two QPs are the same, bit for bit (structure and every value).
@@ -459,7 +441,7 @@ pub fn run(args: SequencesArgs) -> Result<(), String> {
     if args.steps == 0 {
         return Err("--steps must be at least 1".into());
     }
-    let solvers = parse_solvers(&args.solvers)?;
+    let solvers = parse_solvers(&args.run.solvers)?;
     parse_solvers(std::slice::from_ref(&args.reference))
         .map_err(|e| format!("--reference: {e}"))
         .and_then(|r| {
@@ -472,15 +454,15 @@ pub fn run(args: SequencesArgs) -> Result<(), String> {
     let spec = RunSpec {
         scenario: args.scenario.clone(),
         steps: args.steps,
-        tol: args.tol.0.name().to_string(),
+        tol: args.run.tol.0.name().to_string(),
         reference: args.reference.clone(),
         contact_model: args.contact_model.0.name().to_string(),
-        time_limit_s: args.time_limit,
+        time_limit_s: args.run.time_limit,
     };
     world(&spec)?;
     settings_of(&spec, false)?;
-    let out = &args.out;
-    if args.fresh && out.exists() {
+    let out = &args.dir.out;
+    if args.dir.fresh && out.exists() {
         for f in [
             "sequences.json",
             "replay.csv",
@@ -502,17 +484,14 @@ pub fn run(args: SequencesArgs) -> Result<(), String> {
         }
         Some(_) => {}
         None => {
-            let text = serde_json::to_string_pretty(&spec).map_err(|e| e.to_string())?;
-            std::fs::write(out.join("sequences.json"), text + "\n")
-                .map_err(|e| format!("{}: {e}", out.display()))?;
+            crate::output::write_json(&out.join("sequences.json"), &spec)?;
         }
     }
     let seq_dir = out.join("sequence");
     let note_path = out.join("sequence_note.txt");
     if !seq_dir.join(crate::peers_export::MANIFEST).exists() {
         let (ticks, note) = record_sequence(&spec, &seq_dir)?;
-        std::fs::write(&note_path, format!("{note}\n"))
-            .map_err(|e| format!("{}: {e}", note_path.display()))?;
+        crate::output::write_text(&note_path, &format!("{note}\n"))?;
         eprintln!("recorded {ticks} ticks into {}", seq_dir.display());
     }
     let seq = load_sequence(&seq_dir)?;
@@ -578,10 +557,9 @@ fn rollout_all(solvers: &[String], first: &Qp, spec: &RunSpec, out: &Path) -> Re
     write_csv(&rows_path, &kept)?;
     let runs_text: String = runs
         .iter()
-        .map(|r| serde_json::to_string(r).map(|s| s + "\n"))
-        .collect::<Result<_, _>>()
-        .map_err(|e| e.to_string())?;
-    std::fs::write(&runs_path, runs_text).map_err(|e| format!("{}: {e}", runs_path.display()))?;
+        .map(crate::output::json_line)
+        .collect::<Result<_, _>>()?;
+    crate::output::write_text(&runs_path, &runs_text)?;
     let mut app = Appender::open(&rows_path)?;
     for s in solvers {
         for m in MODES {
@@ -607,8 +585,8 @@ fn rollout_all(solvers: &[String], first: &Qp, spec: &RunSpec, out: &Path) -> Re
                 .append(true)
                 .open(&runs_path)
                 .map_err(|e| format!("{}: {e}", runs_path.display()))?;
-            let line = serde_json::to_string(&run).map_err(|e| e.to_string())?;
-            writeln!(f, "{line}").map_err(|e| format!("{}: {e}", runs_path.display()))?;
+            f.write_all(crate::output::json_line(&run)?.as_bytes())
+                .map_err(|e| format!("{}: {e}", runs_path.display()))?;
         }
     }
     Ok(())
@@ -689,9 +667,7 @@ fn judge_peers(solutions: &Path, seq_dir: &Path, out: &Path) -> Result<(), Strin
             versions.insert(name.to_string(), ver.to_string());
         }
     }
-    let text = serde_json::to_string_pretty(&versions).map_err(|e| e.to_string())?;
-    std::fs::write(out.join("peers_versions.json"), text + "\n")
-        .map_err(|e| format!("{}: {e}", out.display()))?;
+    crate::output::write_json(&out.join("peers_versions.json"), &versions)?;
     eprintln!("judged {} peer solves", rows.len());
     write_csv(&out.join("peers_replay.csv"), &rows)
 }

@@ -7,8 +7,8 @@ use std::path::Path;
 
 use solvers::{Qp, SOLVER_NAMES};
 
-use crate::csv_rows::read_csv;
 use crate::environment::{builtin_version, Environment};
+use crate::output::read_csv;
 use crate::plots::{panel_plot, Series};
 use crate::report::display_path;
 use crate::sequences_rows::{ReplayRow, RolloutRow, RolloutRun, RunSpec, MODES};
@@ -388,7 +388,7 @@ pub fn write(
     }
     s.push_str("```\n");
     let path = out.join("REPORT.md");
-    std::fs::write(&path, s).map_err(|e| format!("{}: {e}", path.display()))
+    crate::output::write_text(&path, &s)
 }
 
 #[cfg(test)]

@@ -167,11 +167,7 @@ impl Manifest {
 
     /// Writes `DIR/shard.json` (through a temporary file and a rename).
     pub fn save(&self, dir: &Path) -> Result<(), String> {
-        let path = dir.join(MANIFEST_FILE);
-        let tmp = dir.join(format!("{MANIFEST_FILE}.tmp"));
-        let text = serde_json::to_string_pretty(self).map_err(|e| e.to_string())? + "\n";
-        std::fs::write(&tmp, text).map_err(|e| format!("{}: {e}", tmp.display()))?;
-        std::fs::rename(&tmp, &path).map_err(|e| format!("{}: {e}", path.display()))
+        crate::output::write_json(&dir.join(MANIFEST_FILE), self)
     }
 
     /// The first difference between this shard's matrix and cut and `other`'s, if any.

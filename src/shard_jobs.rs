@@ -14,8 +14,6 @@ use std::path::{Path, PathBuf};
 use std::process::{Child, Command, ExitStatus, Stdio};
 use std::time::Duration;
 
-use indicatif::{ProgressBar, ProgressStyle};
-
 use crate::bench_inflight as inflight;
 use crate::bench_plan::{prepare, shard_cells, BenchArgs};
 use crate::shard::ShardSpec;
@@ -180,10 +178,7 @@ pub fn run(args: &BenchArgs, jobs: usize) -> Result<(), String> {
         "{jobs} shard(s) running in {} (logs: log.txt in each)",
         shards_dir.display()
     );
-    let bar = ProgressBar::new(total as u64).with_style(
-        ProgressStyle::with_template("{elapsed_precise} {bar:40} {pos}/{len} {msg}")
-            .expect("valid template"),
-    );
+    let bar = crate::output::progress(total, "shards", "cells");
     loop {
         let mut running = 0;
         for job in all.iter_mut() {

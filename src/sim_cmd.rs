@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 use std::time::Duration;
 
 use dynamics::sim::FrictionModel;
-use indicatif::{ProgressBar, ProgressStyle};
+use indicatif::ProgressBar;
 use problems::control::{
     run_closed_loop, scenario_for_robot, Acceptance, ComReference, ContactModelKind,
     ControllerKind, RunOptions, Scenario, SeriesWriter, Summary, TickRecord, WbcHqpController,
@@ -261,14 +261,7 @@ pub(crate) fn setup(
 }
 
 pub(crate) fn progress(steps: usize, label: String) -> ProgressBar {
-    ProgressBar::new(steps as u64)
-        .with_style(
-            ProgressStyle::with_template(
-                "{msg} {bar:40} {pos}/{len} ticks [{elapsed_precise} < {eta_precise}]",
-            )
-            .expect("valid template"),
-        )
-        .with_message(label)
+    crate::output::progress(steps, &label, "ticks")
 }
 
 /// Runs `hqpbench sim`.
@@ -443,17 +436,12 @@ pub fn run(args: SimArgs) -> Result<(), String> {
             crate::environment::builtin_version(&args.solver).into(),
         );
     }
-    let text = serde_json::to_string_pretty(&record).map_err(|e| e.to_string())?;
-    std::fs::write(out.join("summary.json"), text + "\n")
-        .map_err(|e| format!("{}: {e}", out.display()))?;
+    crate::output::write_json(&out.join("summary.json"), &record)?;
     if !args.no_plots {
         plots(&out, &s.scenario, &summary, &records, &names).map_err(|e| format!("plots: {e}"))?;
     }
     if args.json {
-        println!(
-            "{}",
-            serde_json::to_string(&record).map_err(|e| e.to_string())?
-        );
+        crate::output::print(&crate::output::json_line(&record)?)?;
     } else {
         print_summary(&summary);
     }

@@ -41,17 +41,6 @@ impl Metrics {
     }
 }
 
-/// The largest data norm, max(1, ‖q‖∞, ‖b‖∞, ‖h‖∞ over finite rows): one scale for a relative
-/// tolerance on all three metrics (the admm solver's final check of its point).
-pub(crate) fn data_scale(qp: &Qp) -> f64 {
-    let inf = |v: &[f64]| {
-        v.iter()
-            .filter(|x| x.is_finite())
-            .fold(0.0f64, |m, x| m.max(x.abs()))
-    };
-    1.0_f64.max(inf(qp.q())).max(inf(qp.b())).max(inf(qp.h()))
-}
-
 /// The stopping test of the solvers written here, on the suite's metrics: each metric within
 /// eps_abs + eps_rel · max(1, its scale). The scale of each metric is the largest of the terms
 /// it sums — the level at which rounding alone leaves it: the primal residual against ‖Ax‖,

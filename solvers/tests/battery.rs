@@ -336,7 +336,9 @@ fn the_time_limit_is_a_status() {
 fn the_default_profile_is_relative_to_the_data_scale() {
     // min ½ s‖x − c‖² over the simplex, s = 1e10: the objective is ~1e10, so an absolute 1e-8
     // on the gap would ask for 18 digits. The default profile (each solver's own relative
-    // tolerances) must still end solved, at the minimiser of the unscaled problem.
+    // tolerances) must still end solved, at the minimiser of the unscaled problem. (admm held
+    // the suite's metrics to eps_rel times the largest data norm, 1e10 here, and reported a
+    // point 0.93 from the minimiser as solved; it now shares the others' per-metric test.)
     let n = 20;
     let c: Vec<f64> = (0..n).map(|i| ((i * 7) % 11) as f64 / 5.0 - 1.0).collect();
     let simplex = |s: f64| {
@@ -351,7 +353,13 @@ fn the_default_profile_is_relative_to_the_data_scale() {
     let reference = run("clarabel", &simplex(1.0), ToleranceProfile::High);
     assert!(ToleranceProfile::High.success(reference.status, &reference.metrics));
     let scaled = simplex(1e10);
-    for name in ["dr-ipm", "active-set-dual", "active-set-primal", "clarabel"] {
+    for name in [
+        "dr-ipm",
+        "active-set-dual",
+        "active-set-primal",
+        "admm",
+        "clarabel",
+    ] {
         let sol = run(name, &scaled, ToleranceProfile::Default);
         assert_eq!(sol.status, Status::Solved, "{name}: {:?}", sol.message);
         assert!(

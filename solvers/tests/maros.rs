@@ -143,13 +143,21 @@ fn the_interior_point_falls_back_to_the_other_equilibration() {
         }))
     };
     for (name, profile, alone) in [
-        ("QFORPLAN", ToleranceProfile::Mid, IpmEquilibration::CostOnly),
+        (
+            "QFORPLAN",
+            ToleranceProfile::Mid,
+            IpmEquilibration::CostOnly,
+        ),
         ("QBEACONF", ToleranceProfile::High, IpmEquilibration::Ruiz),
     ] {
         let p = maros::load(&data(name)).unwrap();
         let settings = Settings::for_profile(profile);
         let single = solve_once(only(alone), &p.qp, &settings).unwrap();
-        assert_ne!(single.status, solvers::Status::Solved, "{name} with {alone:?} alone");
+        assert_ne!(
+            single.status,
+            solvers::Status::Solved,
+            "{name} with {alone:?} alone"
+        );
         let s = solve_once(Box::new(DrIpm::default()), &p.qp, &settings).unwrap();
         assert_eq!(s.status, solvers::Status::Solved, "{name}: {:?}", s.message);
         assert!(

@@ -42,7 +42,7 @@ pub use settings::AdmmSettings;
 
 use std::time::Instant;
 
-use crate::metrics::data_scale;
+use crate::metrics::StopTest;
 use crate::{
     Metrics, MetricsWork, Qp, Settings, Solver, SolverError, SolverOutput, Status, WarmStart,
 };
@@ -294,9 +294,10 @@ fn run(state: &mut State, opts: &AdmmSettings, common: &Settings, warm: Option<&
     let start = Instant::now();
     let eps_abs = common.eps_abs.unwrap_or(opts.default_eps_abs);
     let eps_rel = common.eps_rel.unwrap_or(opts.default_eps_rel);
-    // OSQP's own test (relative to its residual norms) runs first; the suite's metrics are
-    // then held to one scalar, eps_abs + eps_rel · the largest data norm.
-    let target = eps_abs + eps_rel * data_scale(&state.qp);
+    // OSQP's own test (relative to its residual norms) picks the candidates; the suite's
+    // metrics then decide by the stopping test every solver written here shares (`StopTest`:
+    // eps_abs + eps_rel · each metric's own scale).
+    let test = StopTest::new(eps_abs, eps_rel, &state.qp);
     let max_iter = common.max_iterations.unwrap_or(opts.default_max_iterations);
     state.out.message = None;
     state.kkt.factorizations = 0;
@@ -339,7 +340,7 @@ fn run(state: &mut State, opts: &AdmmSettings, common: &Settings, warm: Option<&
             write_point(data, &it.x, &it.y, out);
             // A last polish: the active set is often right long before the residuals are.
             polish::guess(data, it, side);
-            if opts.polish && try_polish(data, side, opts, qp, metrics, out, target, polish) {
+            if opts.polish && try_polish(data, side, opts, qp, metrics, out, &test, polish) {
                 break (Status::Solved, "");
             }
             break (Status::MaxIterations, "");
@@ -372,11 +373,12 @@ fn run(state: &mut State, opts: &AdmmSettings, common: &Settings, warm: Option<&
             }
             // A candidate: OSQP's test passes, or the residuals are within the suite's
             // tolerance; the suite's metrics (the gap too) decide.
-            let converged = r.converged(eps_abs, eps_rel) || (r.prim <= target && r.dual <= target);
+            let converged =
+                r.converged(eps_abs, eps_rel) || (r.prim <= eps_abs && r.dual <= eps_abs);
             if converged {
                 write_point(data, &it.x, &it.y, out);
                 let m = metrics.evaluate(qp, &out.x, &out.y, &out.z, &out.z_box);
-                if m.within(target) {
+                if test.accept(&m, metrics, qp, &out.y, &out.z) {
                     break (Status::Solved, "");
                 }
             }
@@ -405,7 +407,7 @@ fn run(state: &mut State, opts: &AdmmSettings, common: &Settings, warm: Option<&
                 let settled_long = opts.polish_stable_checks > 0 && stable >= polish_wait;
                 if (settled_long && new_guess) || decade {
                     side_polished.copy_from_slice(side);
-                    if try_polish(data, side, opts, qp, metrics, out, target, polish) {
+                    if try_polish(data, side, opts, qp, metrics, out, &test, polish) {
                         break (Status::Solved, "");
                     }
                     if settled_long {
@@ -496,7 +498,7 @@ fn run(state: &mut State, opts: &AdmmSettings, common: &Settings, warm: Option<&
     finish(out, kkt, status, k, message);
 }
 
-/// Polishes the iterate; when the polished point meets `target` on the suite's metrics it is
+/// Polishes the iterate; when the polished point passes `test` on the suite's metrics it is
 /// written into `out` and true is returned (`out` is left as it was otherwise).
 #[allow(clippy::too_many_arguments)]
 fn try_polish(
@@ -506,7 +508,7 @@ fn try_polish(
     qp: &Qp,
     metrics: &mut MetricsWork,
     out: &mut SolverOutput,
-    target: f64,
+    test: &StopTest,
     cache: &mut Option<polish::PolishCache>,
 ) -> bool {
     let saved = out.clone();
@@ -530,7 +532,7 @@ fn try_polish(
         };
         write_point(data, &p.x, &p.y, out);
         let m: Metrics = metrics.evaluate(qp, &out.x, &out.y, &out.z, &out.z_box);
-        if m.within(target) {
+        if test.accept(&m, metrics, qp, &out.y, &out.z) {
             return true;
         }
         if delta_dual != opts.polish_delta {
