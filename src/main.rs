@@ -14,6 +14,7 @@ mod judge;
 mod model_cmd;
 mod model_inspect;
 mod model_scaling;
+mod models;
 mod options;
 mod output;
 mod peers_cmd;

@@ -1,13 +1,11 @@
 //! `hqpbench model ...`: inspect the dynamics quantities of a robot model at a state, and run the
 //! scaling study of the centroidal algorithms: the arguments, the built-in models and the
-//! dispatch; [`crate::model_inspect`] and [`crate::model_scaling`] are the two commands.
-
-use dynamics::sample_models;
-use dynamics::Model;
-use std::path::Path;
+//! dispatch; [`crate::model_inspect`] and [`crate::model_scaling`] are the two commands,
+//! [`crate::models`] the models they load by name.
 
 use crate::model_inspect::{inspect, InspectArgs};
 use crate::model_scaling::{scaling, ScalingArgs};
+use crate::models::BUILT_IN;
 
 /// Arguments of `hqpbench model`.
 #[derive(clap::Args)]
@@ -43,45 +41,6 @@ pub fn run(args: ModelArgs) -> Result<(), String> {
                 "PATH.urdf"
             );
             Ok(())
-        }
-    }
-}
-
-const BUILT_IN: [(&str, &str); 4] = [
-    (
-        "thesis-humanoid",
-        "annex C.2 humanoid, 80 kg, nv = 24, 8 foot contacts",
-    ),
-    (
-        "thesis-humanoid-noarms",
-        "ch. 5 model without arms, point feet, 67.5 kg, nv = 14",
-    ),
-    (
-        "thesis-humanoid-arms-ch5",
-        "ch. 5 model with arms, point feet, 77.5 kg, nv = 20",
-    ),
-    (
-        "simple-humanoid",
-        "embedded simple_humanoid.urdf, 130.8 kg, nv = 35",
-    ),
-];
-
-pub(crate) fn load_model(name: &str) -> Result<Model, String> {
-    match name {
-        "thesis-humanoid" => Ok(sample_models::thesis_humanoid()),
-        "thesis-humanoid-noarms" => Ok(sample_models::thesis_humanoid_noarms()),
-        "thesis-humanoid-arms-ch5" => Ok(sample_models::thesis_humanoid_arms_ch5()),
-        "simple-humanoid" => Ok(sample_models::simple_humanoid()),
-        path => {
-            let p = Path::new(path);
-            if !p.exists() {
-                let names: Vec<&str> = BUILT_IN.iter().map(|(n, _)| *n).collect();
-                return Err(format!(
-                    "unknown model '{path}': not a built-in model ({}) and no such file",
-                    names.join(", ")
-                ));
-            }
-            dynamics::urdf::load(p).map_err(|e| format!("cannot load '{path}': {e}"))
         }
     }
 }

@@ -8,7 +8,7 @@ use dynamics::{
 use serde_json::{json, Value};
 use std::path::{Path, PathBuf};
 
-use crate::model_cmd::load_model;
+use crate::models::load_model;
 
 #[derive(clap::Args)]
 pub(crate) struct InspectArgs {

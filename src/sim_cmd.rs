@@ -3,7 +3,7 @@
 //! ([`crate::sim_plots`]) and a summary. The corpus of the instances met along such a run
 //! (`corpus generate --from-sim`) is [`crate::sim_corpus`].
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::time::Duration;
 
 use dynamics::sim::FrictionModel;
@@ -16,6 +16,7 @@ use problems::wbc_hqp::{AngularMomentumTask, ContactTask, WbcHqpParams};
 use solvers::hqp::HqpCascade;
 use solvers::{Settings, ToleranceProfile};
 
+use crate::models::robot_of;
 use crate::options::{
     solver_name, value_name, ComReferenceArg, ContactModelArg, ControllerArg, Tol,
 };
@@ -155,14 +156,6 @@ pub(crate) struct Setup {
     pub(crate) controller: ControllerKind,
     pub(crate) options: RunOptions,
     pub(crate) settings: Settings,
-}
-
-/// The robot of `--robot` (the thesis humanoid without it).
-pub(crate) fn robot_of(path: Option<&Path>) -> Result<problems::robot::Robot, String> {
-    match path {
-        None => Ok(problems::robot::Robot::thesis()),
-        Some(p) => problems::robot::Robot::load(p).map_err(|e| e.to_string()),
-    }
 }
 
 /// What the command line chose for a run ([`setup`] checks it).

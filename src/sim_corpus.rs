@@ -5,7 +5,8 @@ use std::path::Path;
 use problems::control::{corpus_from_sim, ContactModelKind, ControllerKind, SCENARIO_NAMES};
 use problems::corpus::write_corpus;
 
-use crate::sim_cmd::{progress, robot_of, setup, Choice};
+use crate::models::robot_of;
+use crate::sim_cmd::{progress, setup, Choice};
 
 /// `corpus generate --from-sim`: the instances of every `every`-th tick of a simulated run of
 /// `scenario`, written as a corpus in `out`.

@@ -5,8 +5,8 @@ use std::path::Path;
 
 use problems::control::{scenario_for_robot, Scenario, Summary, TickRecord};
 
+use crate::models::robot_of;
 use crate::plots::{panel_plot, Panel, Series};
-use crate::sim_cmd::robot_of;
 
 /// Reads a run's timeseries.csv back into records (the columns the plots use).
 pub(crate) fn read_series(path: &Path) -> Result<(Vec<TickRecord>, Vec<String>), String> {

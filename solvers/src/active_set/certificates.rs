@@ -2,19 +2,18 @@
 //! constraints are inconsistent) and a ray of unboundedness of phase 2 (the objective is
 //! unbounded below).
 
-use super::data::{AsData, Kind};
-use super::phase1::PhaseOne;
-use super::phase2::scatter;
+use super::data::{scatter, AsData, Kind, Row};
 use super::working_set::Work;
 use crate::qp::norm_inf;
 use crate::{Qp, SolverOutput};
 
-/// Checks the phase-1 multipliers as a Farkas certificate on the original problem; when it
-/// holds, writes it (normalised) into `out.y`, `out.z`, `out.z_box` and returns true.
+/// Checks the phase-1 multipliers as a Farkas certificate on the original problem (`rows`:
+/// phase 1's rows); when it holds, writes it (normalised) into `out.y`, `out.z`, `out.z_box`
+/// and returns true.
 pub(super) fn farkas(
     data: &AsData,
     qp: &Qp,
-    phase1: &PhaseOne,
+    rows: &[Row],
     work: &Work,
     out: &mut SolverOutput,
     r: &mut [f64],
@@ -24,7 +23,7 @@ pub(super) fn farkas(
     out.z.iter_mut().for_each(|v| *v = 0.0);
     out.z_box.iter_mut().for_each(|v| *v = 0.0);
     for (pos, &i) in work.w.iter().enumerate() {
-        let row = &phase1.rows[i];
+        let row = &rows[i];
         if row.kind == Kind::TBound {
             continue;
         }

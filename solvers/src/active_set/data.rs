@@ -13,7 +13,7 @@ use faer::{MatMut, MatRef, Par, Spec};
 
 use crate::layout::RowLayout;
 use crate::scaling::{Equilibrate, ScaledQp};
-use crate::{CscMatrix, Qp, Scaling};
+use crate::{CscMatrix, Qp, Scaling, SolverOutput};
 
 /// What a row constrains.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -279,4 +279,17 @@ fn inverse_cholesky(p: &CscMatrix, eps0: f64) -> Result<(f64, Vec<f64>), DataErr
         eps *= 10.0;
     }
     Err(DataError::NotConvex)
+}
+
+/// Adds the multiplier `mult` of the row `row` (scaled) to the unscaled y, z, z_box.
+pub(super) fn scatter(data: &AsData, row: &Row, mult: f64, out: &mut SolverOutput) {
+    let s = &data.scaling;
+    let ic = 1.0 / s.c;
+    match row.kind {
+        Kind::Eq(r) => out.y[r] += s.e[r] * mult * ic,
+        Kind::Fixed(i) | Kind::Upper(i) => out.z_box[i] += mult * ic / s.d[i],
+        Kind::Lower(i) => out.z_box[i] -= mult * ic / s.d[i],
+        Kind::Ineq(k) => out.z[data.g_rows[k]] += s.f[k] * mult * ic,
+        Kind::TBound => {}
+    }
 }

@@ -159,7 +159,15 @@ pub(super) fn phase_one(
                     outcome = Ok(());
                     break;
                 }
-                if farkas(data, qp, phase1, work, out, tmp, opts.infeasibility_tol) {
+                if farkas(
+                    data,
+                    qp,
+                    &phase1.rows,
+                    work,
+                    out,
+                    tmp,
+                    opts.infeasibility_tol,
+                ) {
                     return Err((Status::PrimalInfeasible, ""));
                 }
                 work.center.copy_from_slice(&work.v);

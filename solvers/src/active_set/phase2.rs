@@ -5,26 +5,13 @@
 use std::time::Instant;
 
 use super::certificates::unbounded_ray;
-use super::data::{AsData, Kind, Row};
+use super::data::{scatter, AsData};
 use super::kkt::Factor;
 use super::working_set::{iterate, Budget, Inner, Phase, Work};
 use super::{ActiveSetSettings, State};
 use crate::metrics::StopTest;
 use crate::qp::norm_inf;
 use crate::{Settings, SolverOutput, Status};
-
-/// Adds the multiplier `mult` of the phase-2 row `row` (scaled) to the unscaled y, z, z_box.
-pub(super) fn scatter(data: &AsData, row: &Row, mult: f64, out: &mut SolverOutput) {
-    let s = &data.scaling;
-    let ic = 1.0 / s.c;
-    match row.kind {
-        Kind::Eq(r) => out.y[r] += s.e[r] * mult * ic,
-        Kind::Fixed(i) | Kind::Upper(i) => out.z_box[i] += mult * ic / s.d[i],
-        Kind::Lower(i) => out.z_box[i] -= mult * ic / s.d[i],
-        Kind::Ineq(k) => out.z[data.g_rows[k]] += s.f[k] * mult * ic,
-        Kind::TBound => {}
-    }
-}
 
 /// Phase 2 with outer proximal iterations, from the feasible point and working set in `work`.
 pub(super) fn phase_two(
