@@ -8,7 +8,7 @@ use problems::singular::{generate, GenerateOptions, StackClass};
 
 use crate::options::{list_of, solver_name, ClassArg, ContactModelArg, FamilyArg};
 use crate::peers_export::{check_module_name, write_qpbenchmark_module};
-use crate::reference_levels::reference_level_qps;
+use solvers::hqp::reference_level_qps;
 
 /// Arguments of `hqpbench corpus`.
 #[derive(clap::Args)]

@@ -23,7 +23,6 @@ mod plan_cmd;
 mod plots;
 mod problem_run;
 mod qpbenchmark;
-mod reference_levels;
 mod report;
 mod report_stats;
 mod report_unique;

@@ -7,7 +7,7 @@
 //! ```
 //!
 //! A QP is one problem; an HQP is one problem per level, `<id>.level<k>`, the level QPs (4.21)
-//! held at the reference cascade's points ([`crate::reference_levels`]). `hqps` (which the
+//! held at the reference cascade's points ([`solvers::hqp::reference_level_qps`]). `hqps` (which the
 //! harness does not read) lists each HQP with its dimensions and how many of its levels were
 //! exported, so that `hqpbench peers judge` can put the levels together again.
 
@@ -19,7 +19,7 @@ use serde::{Deserialize, Serialize};
 use solvers::Qp;
 
 use crate::problem_run::Item;
-use crate::reference_levels::reference_level_qps;
+use solvers::hqp::reference_level_qps;
 
 /// The manifest's file name.
 pub const MANIFEST: &str = "manifest.json";

@@ -2,12 +2,14 @@
 //! cascade of QPs over any [`crate::Solver`] ((4.21); DESIGN.md "Solver interface"), by the
 //! nested null-space method `hqp-ns` ([`NullspaceHqp`], also reachable through
 //! [`HqpCascade::new`]), or as one weighted QP (the chapter 3 alternative), and checked against
-//! a tight reference cascade.
+//! a tight reference cascade ([`judge_hqp`]; [`reference_level_qps`]: the level QPs at the
+//! reference's points, what exports of an HQP's levels are made of).
 
 mod cascade;
 mod lexicographic;
 mod nullspace;
 mod problem;
+mod reference_levels;
 mod weighted;
 
 pub use cascade::{
@@ -19,4 +21,5 @@ pub use lexicographic::{
 };
 pub use nullspace::{NullspaceHqp, NULLSPACE_HQP};
 pub use problem::{Hqp, HqpError, HqpLevel};
+pub use reference_levels::{reference_level_qps, ReferenceLevels};
 pub use weighted::weighted_qp;

@@ -1,11 +1,11 @@
 //! The level QPs of an HQP held at the reference cascade's points: level k's QP (4.21) as the
 //! plain cascade poses it (what the benchmark measures solvers on), with the earlier levels
 //! held at the point [`HqpCascade::reference`] reaches after level k − 1 — the reference with
-//! all its fallbacks, not a re-implementation of it. Exports for other tools (`corpus export`,
-//! `peers export`) are made of these.
+//! all its fallbacks, not a re-implementation of it. The program's exports for other tools
+//! (`hqpbench corpus export`, `hqpbench peers export`) are made of these.
 
-use solvers::hqp::{level_problem, Hqp, HqpCascade};
-use solvers::{Qp, Status};
+use super::{level_problem, Hqp, HqpCascade};
+use crate::{Qp, Status};
 
 /// The level QPs of one HQP.
 pub struct ReferenceLevels {
@@ -65,8 +65,8 @@ fn truncated(hqp: &Hqp, k: usize) -> Result<Hqp, String> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use solvers::hqp::HqpLevel;
-    use solvers::CscMatrix;
+    use crate::hqp::HqpLevel;
+    use crate::CscMatrix;
 
     #[test]
     fn the_last_level_is_held_at_the_reference_point() {
