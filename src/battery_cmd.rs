@@ -32,12 +32,11 @@ use solvers::{solve_once, solver_by_name, Settings, Solution, Status, ToleranceP
 
 use crate::battery_gen::{battery_qp, BatteryQp};
 use crate::battery_judge::BatteryRow;
+use crate::options::{parse_solvers, parse_time_limit};
 use crate::options::{ResumableOut, SolveRunArgs};
 use crate::output::{read_csv, write_csv, Appender};
 use crate::peers_export::export;
 use crate::problem_run::Item;
-use crate::sequences_cmd::parse_solvers;
-use crate::solve_cmd::parse_time_limit;
 
 #[derive(clap::Args)]
 pub struct BatteryArgs {

@@ -239,11 +239,11 @@ mod tests {
         for k in 0..16 {
             let a = battery_qp(7, k).unwrap();
             let b = battery_qp(7, k).unwrap();
-            assert!(crate::sequences_cmd::same_qp(&a.qp, &b.qp));
+            assert!(crate::problem_run::same_qp(&a.qp, &b.qp));
             assert_eq!(a.class, CLASSES[k % 8]);
             assert!(a.qp.n() >= 2 && a.qp.n() <= MAX_N);
         }
-        assert!(!crate::sequences_cmd::same_qp(
+        assert!(!crate::problem_run::same_qp(
             &battery_qp(7, 0).unwrap().qp,
             &battery_qp(8, 0).unwrap().qp
         ));

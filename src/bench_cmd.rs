@@ -13,10 +13,10 @@ use crate::bench_inflight::{self as inflight, InFlight};
 use crate::bench_matrix::{finish, Csv};
 use crate::bench_plan::{prepare, shard_cells, BenchAction, BenchArgs, Plan};
 use crate::environment::Environment;
+use crate::options::parse_time_limit;
 use crate::problem_run::{run_item, settings as run_settings};
 use crate::results::{done_keys, read_rows, ResultRow, ResultsWriter};
 use crate::shard::{self, Manifest, ShardSpec};
-use crate::solve_cmd::parse_time_limit;
 
 /// Runs `hqpbench bench`.
 pub fn run(args: BenchArgs) -> Result<(), String> {

@@ -11,11 +11,11 @@ use solvers::{ToleranceProfile, SOLVER_NAMES};
 
 use crate::bench_matrix::{CellKey, MatrixInfo};
 use crate::environment::Environment;
+use crate::options::parse_time_limit;
 use crate::options::{joined, list_of, solver_name, Tol};
 use crate::problem_run::{item_of, Item};
 use crate::report::display_path;
 use crate::shard::{self, Manifest, ShardSpec, MANIFEST_FORMAT};
-use crate::solve_cmd::parse_time_limit;
 
 /// Arguments of `hqpbench bench`.
 #[derive(clap::Args)]

@@ -123,7 +123,7 @@ pub fn run(args: CorpusArgs) -> Result<(), String> {
             robot,
         } => {
             if let Some(sc) = from_sim {
-                return crate::sim_cmd::corpus_from_sim_cmd(
+                return crate::sim_corpus::corpus_from_sim_cmd(
                     robot.as_deref(),
                     &sc,
                     family.map(|f| f.0.name()),

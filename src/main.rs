@@ -36,6 +36,7 @@ mod shard_merge;
 mod sim_cmd;
 mod sim_corpus;
 mod sim_plots;
+mod sim_setup;
 mod solve_cmd;
 
 use clap::{Parser, Subcommand};

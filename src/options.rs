@@ -10,12 +10,13 @@
 //! same way.
 
 use std::ffi::OsStr;
+use std::time::Duration;
 
 use clap::builder::{EnumValueParser, PossibleValue, PossibleValuesParser, TypedValueParser};
 use problems::control::{ComReference, ContactModelKind, ControllerKind};
 use problems::corpus::Family;
 use problems::singular::StackClass;
-use solvers::ToleranceProfile;
+use solvers::{ToleranceProfile, SOLVER_ALIASES, SOLVER_NAMES};
 
 /// A `ValueEnum` newtype over a library enum that has `ALL` (its values, in order) and
 /// `name(self) -> &'static str` (the spelling of each).
@@ -175,4 +176,73 @@ pub struct ResumableOut {
     /// Start over instead of resuming.
     #[arg(long)]
     pub fresh: bool,
+}
+
+/// Parses a tolerance profile name.
+pub fn parse_profile(s: &str) -> Result<ToleranceProfile, String> {
+    ToleranceProfile::from_name(s).ok_or_else(|| {
+        format!("unknown tolerance profile {s:?} (expected high, mid, low or default)")
+    })
+}
+
+/// Parses a time limit in seconds.
+pub fn parse_time_limit(t: f64) -> Result<Duration, String> {
+    if t.is_finite() && t > 0.0 {
+        Ok(Duration::from_secs_f64(t))
+    } else {
+        Err(format!(
+            "time limit must be a positive number of seconds, got {t}"
+        ))
+    }
+}
+
+/// Resolves a list of built-in solver names (`all` for every one; aliases resolved, each name
+/// once).
+pub fn parse_solvers<S: AsRef<str>>(spec: &[S]) -> Result<Vec<String>, String> {
+    let mut out: Vec<String> = Vec::new();
+    for raw in spec
+        .iter()
+        .map(|s| s.as_ref().trim())
+        .filter(|s| !s.is_empty())
+    {
+        let names: Vec<String> = if raw == "all" {
+            SOLVER_NAMES.iter().map(|s| s.to_string()).collect()
+        } else if let Some((_, to)) = SOLVER_ALIASES.iter().find(|(a, _)| *a == raw) {
+            vec![to.to_string()]
+        } else if SOLVER_NAMES.contains(&raw) {
+            vec![raw.to_string()]
+        } else {
+            return Err(format!(
+                "unknown solver {raw:?} (expected all or some of {})",
+                SOLVER_NAMES.join(", ")
+            ));
+        };
+        for n in names {
+            if !out.contains(&n) {
+                out.push(n);
+            }
+        }
+    }
+    if out.is_empty() {
+        return Err("no solver given".into());
+    }
+    Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn solver_lists_resolve_aliases_and_reject_unknown_names() {
+        assert_eq!(
+            parse_solvers(&["active-set", "dr-ipm", "active-set-dual"]).unwrap(),
+            vec!["active-set-dual", "dr-ipm"]
+        );
+        assert_eq!(parse_solvers(&["all"]).unwrap().len(), SOLVER_NAMES.len());
+        assert!(parse_solvers(&["gurobi"])
+            .unwrap_err()
+            .contains("unknown solver"));
+        assert!(parse_solvers(&[" ", ""]).is_err());
+    }
 }

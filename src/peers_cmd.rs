@@ -129,7 +129,7 @@ fn judge_cmd(
     out: &std::path::Path,
     time_limit: f64,
 ) -> Result<(), String> {
-    let time_limit = crate::solve_cmd::parse_time_limit(time_limit)?.as_secs_f64();
+    let time_limit = crate::options::parse_time_limit(time_limit)?.as_secs_f64();
     let manifest = Manifest::load(export_dir)?;
     let j = judge(solutions, export_dir)?;
     for w in &j.warnings {

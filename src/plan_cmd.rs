@@ -246,7 +246,7 @@ fn run_one(
         max_outer: args.max_outer.max(1),
         tolerance: args.tolerance,
         relaxation: args.relaxation,
-        time_limit: Some(crate::solve_cmd::parse_time_limit(args.time_limit)?),
+        time_limit: Some(crate::options::parse_time_limit(args.time_limit)?),
         ..PlannerSettings::default()
     };
     let mut emitted = Vec::new();

@@ -7,7 +7,7 @@ use std::time::Duration;
 use problems::corpus::{Instance, Problem};
 use solvers::hqp::{judge_hqp, HqpCascade, HqpLevelResult, HqpSolution, LexicographicReport};
 use solvers::{
-    maros, solver_by_name, Metrics, Runner, Settings, Solution, Status, ToleranceProfile,
+    maros, solver_by_name, Metrics, Qp, Runner, Settings, Solution, Status, ToleranceProfile,
 };
 
 /// A problem to run, with its labels.
@@ -154,4 +154,24 @@ pub fn run_item(
             })
         }
     }
+}
+
+/// Whether two QPs are the same, bit for bit (structure and every value).
+pub fn same_qp(a: &Qp, b: &Qp) -> bool {
+    let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<u64>>();
+    let mat = |m: &solvers::CscMatrix, n: &solvers::CscMatrix| {
+        m.nrows() == n.nrows()
+            && m.ncols() == n.ncols()
+            && m.col_ptr() == n.col_ptr()
+            && m.row_idx() == n.row_idx()
+            && bits(m.values()) == bits(n.values())
+    };
+    mat(a.p(), b.p())
+        && mat(a.g(), b.g())
+        && mat(a.a(), b.a())
+        && bits(a.q()) == bits(b.q())
+        && bits(a.h()) == bits(b.h())
+        && bits(a.b()) == bits(b.b())
+        && bits(a.lb()) == bits(b.lb())
+        && bits(a.ub()) == bits(b.ub())
 }

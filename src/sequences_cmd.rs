@@ -37,15 +37,16 @@ use problems::corpus::Problem;
 use problems::npz::read_peers_qp;
 use solvers::{
     solver_by_name, Qp, Runner, Settings, Solution, Solver, SolverError, SolverOutput, Status,
-    ToleranceProfile, WarmStart, SOLVER_ALIASES, SOLVER_NAMES,
+    ToleranceProfile, WarmStart,
 };
 
+use crate::options::{parse_profile, parse_solvers, parse_time_limit};
 use crate::options::{qp_solver_name, ContactModelArg, ResumableOut, SolveRunArgs};
 use crate::output::{read_csv, write_csv, Appender};
 use crate::peers_export::{export, Manifest};
+use crate::problem_run::same_qp;
 use crate::problem_run::Item;
 use crate::sequences_rows::{ReplayRow, RolloutRow, RolloutRun, RunSpec, MODES};
-use crate::solve_cmd::{parse_profile, parse_time_limit};
 
 #[derive(clap::Args)]
 pub struct SequencesArgs {
@@ -106,61 +107,8 @@ impl Solver for Fresh {
     }
 }
 
-/// Resolves a list of built-in solver names (`all` for every one; aliases resolved, each name
-/// once).
-pub fn parse_solvers<S: AsRef<str>>(spec: &[S]) -> Result<Vec<String>, String> {
-    let mut out: Vec<String> = Vec::new();
-    for raw in spec
-        .iter()
-        .map(|s| s.as_ref().trim())
-        .filter(|s| !s.is_empty())
-    {
-        let names: Vec<String> = if raw == "all" {
-            SOLVER_NAMES.iter().map(|s| s.to_string()).collect()
-        } else if let Some((_, to)) = SOLVER_ALIASES.iter().find(|(a, _)| *a == raw) {
-            vec![to.to_string()]
-        } else if SOLVER_NAMES.contains(&raw) {
-            vec![raw.to_string()]
-        } else {
-            return Err(format!(
-                "unknown solver {raw:?} (expected all or some of {})",
-                SOLVER_NAMES.join(", ")
-            ));
-        };
-        for n in names {
-            if !out.contains(&n) {
-                out.push(n);
-            }
-        }
-    }
-    if out.is_empty() {
-        return Err("no solver given".into());
-    }
-    Ok(out)
-}
-
 fn progress(len: usize, label: String) -> ProgressBar {
     crate::output::progress(len, &label, "steps")
-}
-
-/// Whether two QPs are the same, bit for bit (structure and every value).
-pub fn same_qp(a: &Qp, b: &Qp) -> bool {
-    let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<u64>>();
-    let mat = |m: &solvers::CscMatrix, n: &solvers::CscMatrix| {
-        m.nrows() == n.nrows()
-            && m.ncols() == n.ncols()
-            && m.col_ptr() == n.col_ptr()
-            && m.row_idx() == n.row_idx()
-            && bits(m.values()) == bits(n.values())
-    };
-    mat(a.p(), b.p())
-        && mat(a.g(), b.g())
-        && mat(a.a(), b.a())
-        && bits(a.q()) == bits(b.q())
-        && bits(a.h()) == bits(b.h())
-        && bits(a.b()) == bits(b.b())
-        && bits(a.lb()) == bits(b.lb())
-        && bits(a.ub()) == bits(b.ub())
 }
 
 /// The scenario, model and closed-loop options of a spec.
@@ -688,19 +636,6 @@ mod tests {
             assert_eq!(r.solve(qp, None).unwrap().status, Status::Solved);
         }
         assert_eq!(r.setups(), 3);
-    }
-
-    #[test]
-    fn solver_lists_resolve_aliases_and_reject_unknown_names() {
-        assert_eq!(
-            parse_solvers(&["active-set", "dr-ipm", "active-set-dual"]).unwrap(),
-            vec!["active-set-dual", "dr-ipm"]
-        );
-        assert_eq!(parse_solvers(&["all"]).unwrap().len(), SOLVER_NAMES.len());
-        assert!(parse_solvers(&["gurobi"])
-            .unwrap_err()
-            .contains("unknown solver"));
-        assert!(parse_solvers(&[" ", ""]).is_err());
     }
 
     #[test]

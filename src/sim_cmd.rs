@@ -1,28 +1,24 @@
 //! `hqpbench sim`: a closed-loop balance scenario — the chapter 3 or 4 controller over any
 //! solver against the contact simulator — writing the time series, plots
 //! ([`crate::sim_plots`]) and a summary. The corpus of the instances met along such a run
-//! (`corpus generate --from-sim`) is [`crate::sim_corpus`].
+//! (`corpus generate --from-sim`) is [`crate::sim_corpus`]; both set a run up by
+//! [`crate::sim_setup`].
 
 use std::path::PathBuf;
-use std::time::Duration;
 
 use dynamics::sim::FrictionModel;
-use indicatif::ProgressBar;
 use problems::control::{
-    run_closed_loop, scenario_for_robot, Acceptance, ComReference, ContactModelKind,
-    ControllerKind, RunOptions, Scenario, SeriesWriter, Summary, TickRecord, WbcHqpController,
+    run_closed_loop, ControllerKind, SeriesWriter, Summary, TickRecord, WbcHqpController,
 };
 use problems::wbc_hqp::{AngularMomentumTask, ContactTask, WbcHqpParams};
 use solvers::hqp::HqpCascade;
-use solvers::{Settings, ToleranceProfile};
 
 use crate::models::robot_of;
 use crate::options::{
     solver_name, value_name, ComReferenceArg, ContactModelArg, ControllerArg, Tol,
 };
 use crate::sim_plots::{plots, replot};
-
-pub use crate::sim_corpus::corpus_from_sim_cmd;
+use crate::sim_setup::{progress, setup, Choice};
 
 /// Arguments of `hqpbench sim`.
 #[derive(clap::Args)]
@@ -148,113 +144,6 @@ enum ContactRows {
     Points,
     /// Six per foot.
     Feet,
-}
-
-/// Everything a run needs, parsed from the command line.
-pub(crate) struct Setup {
-    pub(crate) scenario: Scenario,
-    pub(crate) controller: ControllerKind,
-    pub(crate) options: RunOptions,
-    pub(crate) settings: Settings,
-}
-
-/// What the command line chose for a run ([`setup`] checks it).
-pub(crate) struct Choice<'a> {
-    pub(crate) scenario: &'a str,
-    pub(crate) controller: Option<ControllerKind>,
-    pub(crate) duration: Option<f64>,
-    pub(crate) steps: Option<usize>,
-    pub(crate) contact_model: ContactModelKind,
-    pub(crate) friction: FrictionModel,
-    pub(crate) com_reference: ComReference,
-    pub(crate) tol: ToleranceProfile,
-    pub(crate) cold: bool,
-    pub(crate) time_limit_ms: Option<f64>,
-    pub(crate) accept_residuals: Option<f64>,
-}
-
-impl<'a> Choice<'a> {
-    /// The defaults of `hqpbench sim` for `scenario`.
-    pub(crate) fn new(scenario: &'a str) -> Self {
-        Self {
-            scenario,
-            controller: None,
-            duration: None,
-            steps: None,
-            contact_model: ContactModelKind::Unilateral,
-            friction: FrictionModel::Cone,
-            com_reference: ComReference::World,
-            tol: ToleranceProfile::Default,
-            cold: false,
-            time_limit_ms: None,
-            accept_residuals: None,
-        }
-    }
-}
-
-pub(crate) fn setup(
-    robot: problems::robot::Robot,
-    choice: &Choice<'_>,
-) -> Result<(Setup, dynamics::Model), String> {
-    let &Choice {
-        scenario: name,
-        controller,
-        duration,
-        steps,
-        contact_model,
-        friction,
-        com_reference,
-        tol,
-        cold,
-        time_limit_ms,
-        accept_residuals,
-    } = choice;
-    let mut sc = scenario_for_robot(name, &robot).map_err(|e| e.to_string())?;
-    let model = robot.model;
-    let kind = controller.unwrap_or(sc.controller);
-    sc.com_reference = com_reference;
-    let n = match (duration, steps) {
-        (Some(d), _) => {
-            if !(d.is_finite() && d > 0.0) {
-                return Err(format!("duration {d} must be positive"));
-            }
-            (d / sc.dt).round().max(1.0) as usize
-        }
-        (None, Some(0)) => return Err("--steps must be at least 1".into()),
-        (None, Some(s)) => s,
-        (None, None) => sc.steps,
-    };
-    let mut settings = Settings::for_profile(tol);
-    settings.warm_start = !cold;
-    if let Some(ms) = time_limit_ms {
-        if !(ms.is_finite() && ms > 0.0) {
-            return Err(format!("time limit {ms} ms must be positive"));
-        }
-        settings.time_limit = Some(Duration::from_secs_f64(ms * 1e-3));
-    }
-    let mut options = RunOptions::new(n, contact_model).with_friction(friction);
-    if let Some(tol) = accept_residuals {
-        if !(tol.is_finite() && tol > 0.0) {
-            return Err(format!("--accept-residuals {tol} must be positive"));
-        }
-        if kind != ControllerKind::WbcQp {
-            return Err("--accept-residuals applies to the wbc-qp controller only (the cascade does not return the point of a failed level)".into());
-        }
-        options.acceptance = Acceptance::Residuals(tol);
-    }
-    Ok((
-        Setup {
-            scenario: sc,
-            controller: kind,
-            options,
-            settings,
-        },
-        model,
-    ))
-}
-
-pub(crate) fn progress(steps: usize, label: String) -> ProgressBar {
-    crate::output::progress(steps, &label, "ticks")
 }
 
 /// Runs `hqpbench sim`.

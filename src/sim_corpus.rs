@@ -6,7 +6,7 @@ use problems::control::{corpus_from_sim, ContactModelKind, ControllerKind, SCENA
 use problems::corpus::write_corpus;
 
 use crate::models::robot_of;
-use crate::sim_cmd::{progress, setup, Choice};
+use crate::sim_setup::{progress, setup, Choice};
 
 /// `corpus generate --from-sim`: the instances of every `every`-th tick of a simulated run of
 /// `scenario`, written as a corpus in `out`.

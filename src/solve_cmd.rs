@@ -1,12 +1,11 @@
 //! `hqpbench solve`: one problem, one solver, one tolerance profile.
 
 use std::path::PathBuf;
-use std::time::Duration;
 
 use serde_json::json;
 use solvers::{Settings, ToleranceProfile};
 
-use crate::options::{solver_name, Tol};
+use crate::options::{parse_time_limit, solver_name, Tol};
 use crate::problem_run::{load_item, run_item, Item, Outcome};
 
 /// Arguments of `hqpbench solve`.
@@ -34,24 +33,6 @@ pub struct SolveArgs {
     /// Problem file: a Maros–Meszaros `.mat` file or a corpus instance `.json` (HQPs run
     /// through the cascade over the solver and are checked against the reference cascade).
     file: PathBuf,
-}
-
-/// Parses a tolerance profile name.
-pub fn parse_profile(s: &str) -> Result<ToleranceProfile, String> {
-    ToleranceProfile::from_name(s).ok_or_else(|| {
-        format!("unknown tolerance profile {s:?} (expected high, mid, low or default)")
-    })
-}
-
-/// Parses a time limit in seconds.
-pub fn parse_time_limit(t: f64) -> Result<Duration, String> {
-    if t.is_finite() && t > 0.0 {
-        Ok(Duration::from_secs_f64(t))
-    } else {
-        Err(format!(
-            "time limit must be a positive number of seconds, got {t}"
-        ))
-    }
 }
 
 /// The JSON record of a run.
