@@ -279,6 +279,17 @@ pub type Panel<'a> = (&'a str, Vec<Series>);
 /// Writes an SVG of panels stacked vertically under one title, sharing the x label (linear
 /// axes).
 pub fn panel_plot(path: &Path, title: &str, x_label: &str, panels: &[Panel]) -> Result<(), String> {
+    panel_plot_scaled(path, title, x_label, panels, Scale::Linear)
+}
+
+/// [`panel_plot`] with the panels' y axes on the scale `y_scale` (the x axis linear).
+pub fn panel_plot_scaled(
+    path: &Path,
+    title: &str,
+    x_label: &str,
+    panels: &[Panel],
+    y_scale: Scale,
+) -> Result<(), String> {
     let draw = || -> Result<(), Box<dyn std::error::Error>> {
         let height = 220 * panels.len() as u32 + 40;
         let root = SVGBackend::new(path, (900, height)).into_drawing_area();
@@ -289,6 +300,7 @@ pub fn panel_plot(path: &Path, title: &str, x_label: &str, panels: &[Panel]) -> 
             let frame = Chart {
                 title: None,
                 line_width: 1,
+                y_scale,
                 ..Chart::new("", x_label, y_label)
             };
             draw_on(area, &frame, series)?;

@@ -9,7 +9,7 @@ use solvers::{Qp, SOLVER_NAMES};
 
 use crate::environment::{builtin_version, Environment};
 use crate::output::read_csv;
-use crate::plots::{panel_plot, Series};
+use crate::plots::{panel_plot_scaled, Panel, Scale, Series};
 use crate::report::display_path;
 use crate::sequences_rows::{ReplayRow, RolloutRow, RolloutRun, RunSpec, MODES};
 
@@ -127,30 +127,41 @@ fn replay_table(rows: &[ReplayRow], warm_used: &BTreeMap<String, String>) -> Str
     s
 }
 
-fn replay_panels(rows: &[ReplayRow]) -> Vec<(&'static str, Vec<Series>)> {
+/// Setup + solve time per tick, one panel per start mode (cold, hot, warm) on a log axis, a
+/// curve per solver, from rows of (solver, mode, tick, µs); `solvers` gives the curves' order.
+fn time_panels(solvers: &[String], rows: &[(&str, &str, usize, f64)]) -> Vec<Panel<'static>> {
     MODES
         .iter()
         .map(|&mode| {
-            let series = order(rows.iter().map(|r| r.solver.clone()))
-                .into_iter()
+            let series = solvers
+                .iter()
                 .filter_map(|solver| {
                     let pts: Vec<(f64, f64)> = rows
                         .iter()
-                        .filter(|r| r.solver == solver && r.mode == mode && r.total_us > 0.0)
-                        .map(|r| (r.tick as f64, r.total_us.log10()))
+                        .filter(|r| r.0 == solver && r.1 == mode && r.3 > 0.0)
+                        .map(|r| (r.2 as f64, r.3))
                         .collect();
-                    (!pts.is_empty()).then(|| Series::new(solver, pts))
+                    (!pts.is_empty()).then(|| Series::new(solver.clone(), pts))
                 })
                 .collect();
             let label = match mode {
-                "cold" => "cold: log10 µs",
-                "hot" => "hot: log10 µs",
-                _ => "warm: log10 µs",
+                "cold" => "cold: µs",
+                "hot" => "hot: µs",
+                _ => "warm: µs",
             };
             (label, series)
         })
-        .filter(|(_, s): &(&str, Vec<Series>)| !s.is_empty())
+        .filter(|(_, s): &Panel| !s.is_empty())
         .collect()
+}
+
+fn replay_panels(rows: &[ReplayRow]) -> Vec<Panel<'static>> {
+    let solvers = order(rows.iter().map(|r| r.solver.clone()));
+    let points: Vec<_> = rows
+        .iter()
+        .map(|r| (r.solver.as_str(), r.mode.as_str(), r.tick, r.total_us))
+        .collect();
+    time_panels(&solvers, &points)
 }
 
 /// Writes `out/REPORT.md` and the SVGs.
@@ -255,11 +266,12 @@ pub fn write(
         s.push_str("## Replay: built-in solvers\n\n");
         s.push_str(&replay_table(&replay, &warm_used));
         s.push_str("\n![time per tick](replay.svg)\n\n");
-        panel_plot(
+        panel_plot_scaled(
             &out.join("replay.svg"),
             &format!("{} replay: setup + solve per tick", spec.scenario),
             "tick",
             &replay_panels(&replay),
+            Scale::Log,
         )?;
     }
     if !peers.is_empty() {
@@ -273,11 +285,12 @@ pub fn write(
         );
         s.push_str(&replay_table(&peers, &peer_warm));
         s.push_str("\n![time per tick](peers_replay.svg)\n\n");
-        panel_plot(
+        panel_plot_scaled(
             &out.join("peers_replay.svg"),
             &format!("{} replay, peers: setup + solve per tick", spec.scenario),
             "tick",
             &replay_panels(&peers),
+            Scale::Log,
         )?;
     }
     if !runs.is_empty() {
@@ -326,35 +339,18 @@ pub fn write(
                 );
             }
         }
-        let panels: Vec<(&str, Vec<Series>)> = MODES
+        let points: Vec<_> = rollout_rows
             .iter()
-            .map(|&mode| {
-                let series = order(runs.iter().map(|r| r.solver.clone()))
-                    .into_iter()
-                    .filter_map(|solver| {
-                        let pts: Vec<(f64, f64)> = rollout_rows
-                            .iter()
-                            .filter(|r| r.solver == solver && r.mode == mode && r.total_us > 0.0)
-                            .map(|r| (r.tick as f64, r.total_us.log10()))
-                            .collect();
-                        (!pts.is_empty()).then(|| Series::new(solver, pts))
-                    })
-                    .collect();
-                let label = match mode {
-                    "cold" => "cold: log10 µs",
-                    "hot" => "hot: log10 µs",
-                    _ => "warm: log10 µs",
-                };
-                (label, series)
-            })
-            .filter(|(_, s): &(&str, Vec<Series>)| !s.is_empty())
+            .map(|r| (r.solver.as_str(), r.mode.as_str(), r.tick, r.total_us))
             .collect();
+        let panels = time_panels(&order(runs.iter().map(|r| r.solver.clone())), &points);
         if !panels.is_empty() {
-            panel_plot(
+            panel_plot_scaled(
                 &out.join("rollout.svg"),
                 &format!("{} rollouts: setup + solve per tick", spec.scenario),
                 "tick",
                 &panels,
+                Scale::Log,
             )?;
             s.push_str("\n![time per tick](rollout.svg)\n\n");
         }

@@ -409,6 +409,14 @@ impl Qp {
                 .all(|((l1, u1), (l2, u2))| (l1 == u1) == (l2 == u2))
     }
 
+    /// Whether `other` has the same values in P, A and G (what a solver's factorisation and
+    /// scaling depend on): an update that passes this moves only q, b, h and the bounds.
+    pub fn same_matrix_values(&self, other: &Qp) -> bool {
+        self.p.values() == other.p.values()
+            && self.a.values() == other.a.values()
+            && self.g.values() == other.g.values()
+    }
+
     /// The objective ½ xᵀPx + qᵀx.
     pub fn objective(&self, x: &[f64]) -> f64 {
         let mut px = vec![0.0; self.n()];

@@ -205,9 +205,7 @@ impl Solver for ActiveSetSolver {
         }
         // Same matrices: keep the scaling and the factor of P + εI (a sequence in which only
         // q, b, h and the bounds move costs no refactorisation).
-        let same_matrices = state.qp.p().values() == qp.p().values()
-            && state.qp.a().values() == qp.a().values()
-            && state.qp.g().values() == qp.g().values();
+        let same_matrices = state.qp.same_matrix_values(qp);
         let keep = same_matrices.then(|| {
             (
                 state.data.scaling.clone(),

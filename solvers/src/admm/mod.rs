@@ -177,9 +177,7 @@ impl Solver for AdmmSolver {
         if !state.qp.same_structure(qp) {
             return Err(SolverError::PatternMismatch);
         }
-        let same_matrices = state.qp.p().values() == qp.p().values()
-            && state.qp.a().values() == qp.a().values()
-            && state.qp.g().values() == qp.g().values();
+        let same_matrices = state.qp.same_matrix_values(qp);
         if same_matrices {
             // Keep the scaling, the factorisation and ρ: only the vectors change.
             state.data.refresh(qp, false);
