@@ -116,15 +116,33 @@ pub struct Appender {
     w: csv::Writer<std::fs::File>,
 }
 
+/// Whether the last byte of the non-empty file `path` is a newline.
+fn ends_with_newline(path: &Path) -> Result<bool, String> {
+    use std::io::{Read, Seek, SeekFrom};
+    let err = |e: std::io::Error| format!("cannot read '{}': {e}", path.display());
+    let mut f = std::fs::File::open(path).map_err(err)?;
+    f.seek(SeekFrom::End(-1)).map_err(err)?;
+    let mut last = [0u8];
+    f.read_exact(&mut last).map_err(err)?;
+    Ok(last[0] == b'\n')
+}
+
 impl Appender {
-    /// Opens `path` for appending.
+    /// Opens `path` for appending. A last line cut by a kill (no newline at its end) is ended
+    /// first, so that the next row starts a line of its own (the cut one is then dropped on
+    /// reading, see [`read_csv`]).
     pub fn open(path: &Path) -> Result<Self, String> {
         let fresh = std::fs::metadata(path).map_or(true, |m| m.len() == 0);
-        let f = std::fs::OpenOptions::new()
+        let cut = !fresh && !ends_with_newline(path)?;
+        let mut f = std::fs::OpenOptions::new()
             .create(true)
             .append(true)
             .open(path)
             .map_err(|e| format!("cannot open '{}': {e}", path.display()))?;
+        if cut {
+            f.write_all(b"\n")
+                .map_err(|e| format!("cannot write '{}': {e}", path.display()))?;
+        }
         Ok(Self {
             w: csv::WriterBuilder::new().has_headers(fresh).from_writer(f),
         })
@@ -224,6 +242,17 @@ mod tests {
                 }
             ]
         );
+        // Appending after the cut line ends it first: the new row is read back, the cut one not.
+        Appender::open(&path)
+            .unwrap()
+            .push(&Row {
+                name: "d".into(),
+                value: 4.0,
+            })
+            .unwrap();
+        let rows: Vec<Row> = read_csv(&path).unwrap();
+        assert_eq!(rows.len(), 3, "{rows:?}");
+        assert_eq!(rows[2].name, "d");
         write_csv(&path, &rows[..1]).unwrap();
         assert_eq!(read_csv::<Row>(&path).unwrap().len(), 1);
         assert!(read_csv::<Row>(&dir.join("none.csv")).unwrap().is_empty());

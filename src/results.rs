@@ -2,8 +2,6 @@
 //! an interrupted run keeps its rows and resumes where it stopped.
 
 use std::collections::HashSet;
-use std::fs::{File, OpenOptions};
-use std::io::Write;
 use std::path::Path;
 
 use serde::{Deserialize, Serialize};
@@ -50,21 +48,13 @@ pub fn header() -> String {
 }
 
 /// Writes `rows` as the whole of a results file (through a temporary file and a rename, so a
-/// kill leaves the old file or the new one).
+/// kill leaves the old file or the new one); an empty one gets the header alone.
 pub fn write_rows(path: &Path, rows: &[ResultRow]) -> Result<(), String> {
-    let tmp = path.with_extension("csv.tmp");
-    {
-        let mut w = csv::Writer::from_path(&tmp).map_err(|e| format!("{}: {e}", tmp.display()))?;
-        for r in rows {
-            w.serialize(r).map_err(|e| e.to_string())?;
-        }
-        if rows.is_empty() {
-            w.write_record(header().split(','))
-                .map_err(|e| e.to_string())?;
-        }
-        w.flush().map_err(|e| format!("{}: {e}", tmp.display()))?;
+    if rows.is_empty() {
+        crate::output::write_text(path, &(header() + "\n"))
+    } else {
+        crate::output::write_csv(path, rows)
     }
-    std::fs::rename(&tmp, path).map_err(|e| format!("{}: {e}", path.display()))
 }
 
 /// One result row.
@@ -188,14 +178,14 @@ pub fn read_rows(path: &Path) -> Result<(Vec<ResultRow>, usize), String> {
 }
 
 /// Appends rows to a results file, writing the header when the file is new, flushing after
-/// every row.
+/// every row ([`crate::output::Appender`]).
 pub struct ResultsWriter {
-    writer: csv::Writer<File>,
+    app: crate::output::Appender,
 }
 
 impl ResultsWriter {
     /// Opens `path` for appending. A file written before the current columns existed is first
-    /// rewritten with them (its rows kept, the new columns empty).
+    /// rewritten with them (its rows kept, the new columns empty); a line cut by a kill is ended.
     pub fn open(path: &Path) -> Result<Self, String> {
         if path.exists() {
             let text =
@@ -206,32 +196,14 @@ impl ResultsWriter {
                 write_rows(path, &rows)?;
             }
         }
-        let fresh = !path.exists()
-            || std::fs::metadata(path)
-                .map(|m| m.len() == 0)
-                .unwrap_or(true);
-        let mut file = OpenOptions::new()
-            .create(true)
-            .append(true)
-            .open(path)
-            .map_err(|e| format!("{}: {e}", path.display()))?;
-        // A previous run killed mid-line leaves no trailing newline: end that line first.
-        if !fresh {
-            let bytes = std::fs::read(path).map_err(|e| format!("{}: {e}", path.display()))?;
-            if bytes.last() != Some(&b'\n') {
-                file.write_all(b"\n").map_err(|e| e.to_string())?;
-            }
-        }
-        let writer = csv::WriterBuilder::new()
-            .has_headers(fresh)
-            .from_writer(file);
-        Ok(Self { writer })
+        Ok(Self {
+            app: crate::output::Appender::open(path)?,
+        })
     }
 
     /// Writes one row and flushes it to disk.
     pub fn write(&mut self, row: &ResultRow) -> Result<(), String> {
-        self.writer.serialize(row).map_err(|e| e.to_string())?;
-        self.writer.flush().map_err(|e| e.to_string())
+        self.app.push(row)
     }
 }
 
