@@ -95,3 +95,59 @@ fn the_cascade_constructor_and_the_name_check_know_the_method() {
     assert_eq!(by_name.status, Status::Solved);
     assert_eq!(by_name.x, direct.x);
 }
+
+/// The low-rank path of a level (its mk × mk minimiser when the level has fewer task rows than
+/// null-space directions and violates no row) gives the dense method's point: every level's
+/// violation to 1e-9 and x to 1e-8 of its size, cold and hot, on every singular class; and it
+/// is taken (on the levels of fewer rows than directions).
+#[test]
+fn the_low_rank_levels_give_the_dense_methods_point() {
+    let mid = Settings::for_profile(ToleranceProfile::Mid);
+    let mut taken = 0;
+    let mut compared = 0;
+    for family in [Family::WbcHqp, Family::PlanHqp] {
+        for inst in instances(family, 11) {
+            let Problem::Hqp(hqp) = &inst.problem else {
+                panic!("{} is an HQP", family.name())
+            };
+            let mut fast = NullspaceHqp::new(mid.clone());
+            let mut dense = NullspaceHqp::new(mid.clone()).with_low_rank_levels(false);
+            let (mut a, mut b) = (
+                solvers::hqp::HqpSolution::empty(),
+                solvers::hqp::HqpSolution::empty(),
+            );
+            for pass in ["cold", "hot"] {
+                fast.solve_into(hqp, &mut a);
+                dense.solve_into(hqp, &mut b);
+                assert_eq!(a.status, b.status, "{} {pass}", inst.id);
+                if b.status != Status::Solved {
+                    continue;
+                }
+                compared += 1;
+                for (k, (la, lb)) in a.levels.iter().zip(&b.levels).enumerate() {
+                    assert!(
+                        (la.violation - lb.violation).abs() <= 1e-9 * (1.0 + lb.violation),
+                        "{} {pass}: level {k} violation {:e} (low rank) against {:e}",
+                        inst.id,
+                        la.violation,
+                        lb.violation
+                    );
+                }
+                let size = b.x.iter().fold(1.0f64, |m, v| m.max(v.abs()));
+                let moved =
+                    a.x.iter()
+                        .zip(&b.x)
+                        .fold(0.0f64, |m, (p, q)| m.max((p - q).abs()));
+                assert!(
+                    moved <= 1e-8 * size,
+                    "{} {pass}: x differs by {moved} (‖x‖∞ = {size})",
+                    inst.id
+                );
+            }
+            assert_eq!(dense.low_rank_solves(), 0);
+            taken += fast.low_rank_solves();
+        }
+    }
+    assert!(compared >= 16, "only {compared} solves compared");
+    assert!(taken > 0, "no level took the low-rank path");
+}

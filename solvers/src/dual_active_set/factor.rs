@@ -823,7 +823,7 @@ pub(crate) fn qr_with_guessed_rank(
 /// In-place Cholesky factorisation of the lower triangle of the n × n block of `l`
 /// (column-major, leading dimension `ld`), right-looking: each column is scaled and then
 /// subtracted from the later ones. False when a pivot is not positive.
-fn small_cholesky(l: &mut [f64], n: usize, ld: usize) -> bool {
+pub(crate) fn small_cholesky(l: &mut [f64], n: usize, ld: usize) -> bool {
     for k in 0..n {
         let d = l[k * ld + k];
         if !positive(d) {

@@ -45,7 +45,9 @@
 mod factor;
 mod settings;
 
-pub(crate) use factor::{qr_with_guessed_rank, qr_with_guessed_rank_scratch, Factor};
+pub(crate) use factor::{
+    qr_with_guessed_rank, qr_with_guessed_rank_scratch, small_cholesky, Factor,
+};
 
 pub use settings::DualActiveSetSettings;
 

@@ -29,6 +29,15 @@
 //! one structure (a controller's ticks) starts each level hot from the constraints that were
 //! active at that level the last time.
 //!
+//! A level with fewer task rows than null-space directions, no inequality task of its own and
+//! nothing active at its last solve — the chapter 4 controller's levels after the contacts, 6
+//! rows in 36 or 24 directions — is tried first without the r × r Hessian: its unconstrained
+//! minimiser from the thin QR of (A_k Z)ᵀ and an mk × mk Cholesky factorisation
+//! ([`NullspaceHqp::low_rank_level`]), the answer when it violates none of the level's rows
+//! (measured on 1500 ticks of ch4-1, replayed by problems/examples/hqp_replay.rs: median solve
+//! 131–134 µs → 102–105 µs, the same points; [`NullspaceHqp::with_low_rank_levels`] turns it
+//! off).
+//!
 //! It is judged as the cascade is: per level, the violation against the reference cascade,
 //! and lexicographic optimality within the profile's tolerance.
 
@@ -48,7 +57,9 @@ use faer::{Accum, Conj, MatMut, MatRef, Par, Spec};
 
 use super::cascade::{HqpLevelResult, HqpSolution};
 use super::Hqp;
-use crate::dual_active_set::{qr_with_guessed_rank, qr_with_guessed_rank_scratch, Factor};
+use crate::dual_active_set::{
+    qr_with_guessed_rank, qr_with_guessed_rank_scratch, small_cholesky, Factor,
+};
 use crate::{Metrics, Settings, Status};
 
 /// The name of the method for [`super::HqpCascade::new`] and the command line.
@@ -67,12 +78,18 @@ pub struct NullspaceHqp {
     settings: Settings,
     regularization: f64,
     rank_tol: f64,
+    /// Whether levels are tried first by [`NullspaceHqp::low_rank_level`].
+    low_rank_levels: bool,
+    /// Levels answered by the low-rank minimiser since the method was made.
+    low_rank_solves: u64,
     /// Per level: the rows active at its last solve (hot start), and how many rows it had.
     hot: Vec<(Vec<usize>, usize)>,
     /// Per level: the column order of its last null-space QR and the rank it found (the
     /// next update tries that order without pivoting, see [`NullspaceHqp::shrink`]).
     shrink_guess: Vec<(Vec<usize>, usize)>,
     gi: DenseGi,
+    /// Buffers of [`NullspaceHqp::low_rank_level`].
+    low_rank: LowRank,
     // Buffers (resized as needed, reused).
     /// Z (n × r, column-major) and its transpose Zᵀ (r × n, column-major: row j of Z
     /// contiguous, for the sparse products).
@@ -108,9 +125,12 @@ impl NullspaceHqp {
             settings,
             regularization: super::DEFAULT_REGULARIZATION,
             rank_tol: 1e-10,
+            low_rank_levels: true,
+            low_rank_solves: 0,
             hot: Vec::new(),
             shrink_guess: Vec::new(),
             gi: DenseGi::new(),
+            low_rank: LowRank::default(),
             z: Vec::new(),
             zt: Vec::new(),
             z_identity: true,
@@ -137,6 +157,21 @@ impl NullspaceHqp {
     pub fn with_regularization(mut self, epsilon: f64) -> Self {
         self.regularization = epsilon.max(0.0);
         self
+    }
+
+    /// Whether a level with fewer task rows than null-space directions, no inequality task
+    /// and nothing active at its last solve is tried first by its low-rank unconstrained
+    /// minimiser, an mk × mk system instead of the r × r Hessian (default: on; off runs every
+    /// level through the dense dual active-set method, for comparison).
+    pub fn with_low_rank_levels(mut self, on: bool) -> Self {
+        self.low_rank_levels = on;
+        self
+    }
+
+    /// How many levels the low-rank minimiser has answered since the method was made (see
+    /// [`NullspaceHqp::with_low_rank_levels`]).
+    pub fn low_rank_solves(&self) -> u64 {
+        self.low_rank_solves
     }
 
     /// The relative pivot below which a task row counts as dependent on those before it
@@ -205,80 +240,102 @@ impl NullspaceHqp {
             let dim = r + nv;
             self.build_rows(hqp, k, r, n, nv);
             let nrows = self.d.len();
-            // H = MᵀM + εI on w, I on v; c = (−Mᵀt + ε Zᵀx̄, 0).
-            self.h.clear();
-            self.h.resize(dim * dim, 0.0);
-            self.c.clear();
-            self.c.resize(dim, 0.0);
-            if r > 0 {
-                let mt = MatRef::from_column_major_slice(&self.m, r, mk);
-                matmul(
-                    MatMut::from_column_major_slice_with_stride_mut(&mut self.h, r, r, dim),
-                    Accum::Replace,
-                    mt,
-                    mt.transpose(),
-                    1.0,
-                    Par::Seq,
-                );
-                matmul(
-                    MatMut::from_column_major_slice_mut(&mut self.c[..r], r, 1),
-                    Accum::Replace,
-                    MatRef::from_column_major_slice(&self.zt, r, n),
-                    MatRef::from_column_major_slice(&self.xbar, n, 1),
-                    self.regularization,
-                    Par::Seq,
-                );
-                matmul(
-                    MatMut::from_column_major_slice_mut(&mut self.c[..r], r, 1),
-                    Accum::Add,
-                    mt,
-                    MatRef::from_column_major_slice(&self.t, mk, 1),
-                    -1.0,
-                    Par::Seq,
-                );
-            }
-            for a in 0..r {
-                self.h[a * dim + a] += self.regularization;
-            }
-            for i in r..dim {
-                self.h[i * dim + i] = 1.0;
-            }
-            let setup = t0.elapsed();
+            let nothing_hot = self.hot[k].1 != nrows || self.hot[k].0.is_empty();
+            // A level whose tasks have fewer rows than the null space has directions, with no
+            // inequality task of its own and nothing active at its last solve, is tried first
+            // by its low-rank unconstrained minimiser (see `low_rank_level`); it is the answer
+            // when it violates no row, and otherwise the dense method below runs.
             let t1 = Instant::now();
-            let (hot, hot_rows) = &mut self.hot[k];
-            let hot_set: &[usize] = if *hot_rows == nrows { hot } else { &[] };
-            // Every level after the first is feasible at w = 0 (see `DenseGi::solve`).
-            let mut res = self.gi.solve(
-                dim,
-                &self.h,
-                &self.c,
-                nrows,
-                &self.rows,
-                &self.d,
-                hot_set,
-                tol,
-                k > 0,
-            );
-            if res.status == Status::PrimalInfeasible && k > 0 && !hot_set.is_empty() {
-                // A level after the first cannot be infeasible (w = 0 holds every row): the
-                // hot path met a numerically dependent row; once more from the unconstrained
-                // minimiser.
-                res = self.gi.solve(
+            let fast = (self.low_rank_levels
+                && nv == 0
+                && mk < r
+                && nothing_hot
+                && self.regularization > 0.0)
+                .then(|| self.low_rank_level(r, mk, nrows, tol))
+                .flatten();
+            let (res, setup, solve) = if let Some(res) = fast {
+                self.low_rank_solves += 1;
+                (res, t1.duration_since(t0), t1.elapsed())
+            } else {
+                // H = MᵀM + εI on w, I on v; c = (−Mᵀt + ε Zᵀx̄, 0).
+                self.h.clear();
+                self.h.resize(dim * dim, 0.0);
+                self.c.clear();
+                self.c.resize(dim, 0.0);
+                if r > 0 {
+                    let mt = MatRef::from_column_major_slice(&self.m, r, mk);
+                    matmul(
+                        MatMut::from_column_major_slice_with_stride_mut(&mut self.h, r, r, dim),
+                        Accum::Replace,
+                        mt,
+                        mt.transpose(),
+                        1.0,
+                        Par::Seq,
+                    );
+                    matmul(
+                        MatMut::from_column_major_slice_mut(&mut self.c[..r], r, 1),
+                        Accum::Replace,
+                        MatRef::from_column_major_slice(&self.zt, r, n),
+                        MatRef::from_column_major_slice(&self.xbar, n, 1),
+                        self.regularization,
+                        Par::Seq,
+                    );
+                    matmul(
+                        MatMut::from_column_major_slice_mut(&mut self.c[..r], r, 1),
+                        Accum::Add,
+                        mt,
+                        MatRef::from_column_major_slice(&self.t, mk, 1),
+                        -1.0,
+                        Par::Seq,
+                    );
+                }
+                for a in 0..r {
+                    self.h[a * dim + a] += self.regularization;
+                }
+                for i in r..dim {
+                    self.h[i * dim + i] = 1.0;
+                }
+                let setup = t0.elapsed();
+                let t1 = Instant::now();
+                let hot_set: &[usize] = if self.hot[k].1 == nrows {
+                    &self.hot[k].0
+                } else {
+                    &[]
+                };
+                // Every level after the first is feasible at w = 0 (see `DenseGi::solve`).
+                let mut res = self.gi.solve(
                     dim,
                     &self.h,
                     &self.c,
                     nrows,
                     &self.rows,
                     &self.d,
-                    &[],
+                    hot_set,
                     tol,
-                    true,
+                    k > 0,
                 );
-                res.message = res.message.or(Some(
-                    "solved again cold after the hot start met a dependent row",
-                ));
-            }
-            let solve = t1.elapsed();
+                if res.status == Status::PrimalInfeasible && k > 0 && !hot_set.is_empty() {
+                    // A level after the first cannot be infeasible (w = 0 holds every row): the
+                    // hot path met a numerically dependent row; once more from the unconstrained
+                    // minimiser.
+                    res = self.gi.solve(
+                        dim,
+                        &self.h,
+                        &self.c,
+                        nrows,
+                        &self.rows,
+                        &self.d,
+                        &[],
+                        tol,
+                        true,
+                    );
+                    res.message = res.message.or(Some(
+                        "solved again cold after the hot start met a dependent row",
+                    ));
+                }
+                (res, setup, t1.elapsed())
+            };
+            let (hot, hot_rows) = &mut self.hot[k];
             let status = res.status;
             let mut message = res.message.map(str::to_string);
             if res.regularized > 0.0 {
@@ -345,6 +402,207 @@ impl NullspaceHqp {
         out.levels.truncate(reached);
         out.wall_time = start.elapsed();
         out.solver_time = out.wall_time;
+    }
+
+    /// Level k's unconstrained minimiser when its tasks have fewer rows mk than the null space
+    /// has directions r, from the thin QR of Mᵀ = Q₁R (r × mk, Householder) instead of the
+    /// Cholesky factorisation of the level's r × r Hessian H = εI + MᵀM: with Q = [Q₁ Q₂],
+    /// H = Q diag(εI + RRᵀ, εI) Qᵀ, so the minimiser of ½‖Mw − t‖² + ε/2 ‖x̄ + Zw‖² is
+    /// w = Q [(εI + RRᵀ)⁻¹(Rt − εu₁); −u₂] with u = Qᵀv, v = Zᵀx̄ — an mk × mk Cholesky (the
+    /// levels after the contacts: 6 rows in 36 or 24 directions). The inconsistent part of t
+    /// never enters the small system (R t is its projection on the range of M), so a
+    /// rank-deficient M loses nothing to the ε of the regularisation. It is the level's answer
+    /// when it violates none of the level's rows (the dual active-set method would then add
+    /// none and stop at the same point), and `None` otherwise, or when the small system does
+    /// not factorise: the dense method runs instead. The metrics are the dense method's: the
+    /// largest violation, ‖Hw + c‖ (Hw + c = Mᵀ(Mw − t) + ε(w + v)), gap 0.
+    fn low_rank_level(&mut self, r: usize, mk: usize, nrows: usize, tol: f64) -> Option<GiResult> {
+        let n = self.xbar.len();
+        let eps = self.regularization;
+        let lr = &mut self.low_rank;
+        // v = Zᵀx̄ (r).
+        lr.v.clear();
+        lr.v.resize(r, 0.0);
+        if self.z_identity {
+            lr.v.copy_from_slice(&self.xbar[..r]);
+        } else {
+            matmul(
+                MatMut::from_column_major_slice_mut(&mut lr.v, r, 1),
+                Accum::Replace,
+                MatRef::from_column_major_slice(&self.zt[..r * n], r, n),
+                MatRef::from_column_major_slice(&self.xbar, n, 1),
+                1.0,
+                Par::Seq,
+            );
+        }
+        // Householder QR of Mᵀ in place (reflector j below the diagonal of column j, its
+        // leading 1 implicit, and τⱼ).
+        lr.qr.clear();
+        lr.qr.extend_from_slice(&self.m[..r * mk]);
+        lr.tau.clear();
+        lr.tau.resize(mk, 0.0);
+        let a = &mut lr.qr;
+        for j in 0..mk {
+            let col = &mut a[j * r + j..(j + 1) * r];
+            let alpha = col[0];
+            let tail: f64 = col[1..].iter().map(|v| v * v).sum();
+            if tail == 0.0 {
+                continue;
+            }
+            let norm = (alpha * alpha + tail).sqrt();
+            let beta = if alpha > 0.0 { -norm } else { norm };
+            let scale = 1.0 / (alpha - beta);
+            col[1..].iter_mut().for_each(|v| *v *= scale);
+            col[0] = beta;
+            let tau = (beta - alpha) / beta;
+            lr.tau[j] = tau;
+            let (left, right) = a.split_at_mut((j + 1) * r);
+            let refl = &left[j * r + j + 1..(j + 1) * r];
+            for c in j + 1..mk {
+                let other = &mut right[(c - j - 1) * r + j..(c - j) * r];
+                let dot = other[0]
+                    + refl
+                        .iter()
+                        .zip(&other[1..])
+                        .map(|(p, q)| p * q)
+                        .sum::<f64>();
+                let f = tau * dot;
+                other[0] -= f;
+                for (o, p) in other[1..].iter_mut().zip(refl) {
+                    *o -= f * p;
+                }
+            }
+        }
+        // Applies the reflectors to a vector of length r: Qᵀx (`transpose`) or Qx.
+        let reflect = |a: &[f64], tau: &[f64], x: &mut [f64], transpose: bool| {
+            let mut apply = |j: usize| {
+                let refl = &a[j * r + j + 1..(j + 1) * r];
+                let dot = x[j]
+                    + refl
+                        .iter()
+                        .zip(&x[j + 1..])
+                        .map(|(p, q)| p * q)
+                        .sum::<f64>();
+                let f = tau[j] * dot;
+                x[j] -= f;
+                for (o, p) in x[j + 1..].iter_mut().zip(refl) {
+                    *o -= f * p;
+                }
+            };
+            if transpose {
+                (0..mk).for_each(&mut apply);
+            } else {
+                (0..mk).rev().for_each(&mut apply);
+            }
+        };
+        // u = Qᵀv; the small system's right-hand side Rt − εu₁ and matrix εI + RRᵀ.
+        lr.u.clear();
+        lr.u.extend_from_slice(&lr.v);
+        reflect(&lr.qr, &lr.tau, &mut lr.u, true);
+        let rr = |i: usize, j: usize| if i <= j { lr.qr[j * r + i] } else { 0.0 };
+        lr.a.clear();
+        lr.a.extend(
+            (0..mk).map(|i| (i..mk).map(|j| rr(i, j) * self.t[j]).sum::<f64>() - eps * lr.u[i]),
+        );
+        lr.c.clear();
+        lr.c.resize(mk * mk, 0.0);
+        for j in 0..mk {
+            for i in j..mk {
+                // (RRᵀ)_ij = Σ_{l ≥ i} R_il R_jl (i ≥ j).
+                lr.c[j * mk + i] = (i..mk).map(|l| rr(i, l) * rr(j, l)).sum::<f64>()
+                    + if i == j { eps } else { 0.0 };
+            }
+        }
+        if !small_cholesky(&mut lr.c, mk, mk) {
+            return None;
+        }
+        // a ← (εI + RRᵀ)⁻¹ a: L then Lᵀ.
+        let l = &lr.c;
+        for j in 0..mk {
+            let aj = lr.a[j] / l[j * mk + j];
+            lr.a[j] = aj;
+            for i in j + 1..mk {
+                lr.a[i] -= l[j * mk + i] * aj;
+            }
+        }
+        for j in (0..mk).rev() {
+            let mut aj = lr.a[j];
+            for i in j + 1..mk {
+                aj -= l[j * mk + i] * lr.a[i];
+            }
+            lr.a[j] = aj / l[j * mk + j];
+        }
+        if !lr.a.iter().all(|v| v.is_finite()) {
+            return None;
+        }
+        // w = Q [a; −u₂], into the dense method's solution vector.
+        let gi = &mut self.gi;
+        gi.y.clear();
+        gi.y.extend_from_slice(&lr.a);
+        gi.y.extend(lr.u[mk..].iter().map(|u| -u));
+        reflect(&lr.qr, &lr.tau, &mut gi.y, false);
+        let mt = MatRef::from_column_major_slice(&self.m[..r * mk], r, mk);
+        // Every row held: s = d − C w ≥ −tol.
+        gi.s.clear();
+        gi.s.extend_from_slice(&self.d[..nrows]);
+        if nrows > 0 && r > 0 {
+            matmul(
+                MatMut::from_column_major_slice_mut(&mut gi.s, nrows, 1),
+                Accum::Add,
+                MatRef::from_column_major_slice(&self.rows[..nrows * r], r, nrows).transpose(),
+                MatRef::from_column_major_slice(&gi.y, r, 1),
+                -1.0,
+                Par::Seq,
+            );
+        }
+        if gi.s.iter().any(|&s| s < -tol || s.is_nan()) {
+            return None;
+        }
+        // Hw + c = Mᵀ(Mw − t) + ε(w + v); objective wᵀ(½Hw + c) = ½‖Mw − t‖² + ε/2‖w + v‖²
+        // − ½‖t‖² − ε/2‖v‖² (the level's cost without its constants).
+        lr.e.clear();
+        lr.e.extend(self.t[..mk].iter().map(|t| -t));
+        if mk > 0 {
+            matmul(
+                MatMut::from_column_major_slice_mut(&mut lr.e, mk, 1),
+                Accum::Add,
+                mt.transpose(),
+                MatRef::from_column_major_slice(&gi.y, r, 1),
+                1.0,
+                Par::Seq,
+            );
+        }
+        lr.g.clear();
+        lr.g.extend(gi.y.iter().zip(&lr.v).map(|(w, v)| eps * (w + v)));
+        if mk > 0 {
+            matmul(
+                MatMut::from_column_major_slice_mut(&mut lr.g, r, 1),
+                Accum::Add,
+                mt,
+                MatRef::from_column_major_slice(&lr.e, mk, 1),
+                1.0,
+                Par::Seq,
+            );
+        }
+        let sq = |x: &[f64]| x.iter().map(|v| v * v).sum::<f64>();
+        let wv: f64 = gi.y.iter().zip(&lr.v).map(|(w, v)| (w + v) * (w + v)).sum();
+        let objective =
+            0.5 * sq(&lr.e) + 0.5 * eps * wv - 0.5 * sq(&self.t[..mk]) - 0.5 * eps * sq(&lr.v);
+        let primal = gi.s.iter().fold(0.0f64, |a, s| a.max(-s));
+        gi.active.clear();
+        gi.u.clear();
+        Some(GiResult {
+            status: Status::Solved,
+            iterations: 0,
+            metrics: Metrics {
+                primal_residual: primal.max(0.0),
+                dual_residual: lr.g.iter().fold(0.0f64, |a, v| a.max(v.abs())),
+                duality_gap: 0.0,
+                objective,
+            },
+            message: None,
+            regularized: 0.0,
+        })
     }
 
     /// The rows of level k's QP in (w, v), as nᵀy ≤ d stored row-major in `rows` (dim each)
@@ -578,6 +836,21 @@ impl NullspaceHqp {
             }
         }
     }
+}
+
+/// Scratch of the low-rank level solve: the QR of Mᵀ (reflectors and τ), u = Qᵀv, the small
+/// matrix εI + RRᵀ and its factor, the small system's solution a, v = Zᵀx̄, the task residual
+/// Mw − t and the gradient Hw + c.
+#[derive(Default)]
+struct LowRank {
+    qr: Vec<f64>,
+    tau: Vec<f64>,
+    u: Vec<f64>,
+    c: Vec<f64>,
+    a: Vec<f64>,
+    v: Vec<f64>,
+    e: Vec<f64>,
+    g: Vec<f64>,
 }
 
 /// What a dense GI solve gives.

@@ -358,6 +358,14 @@ fn run(
     let mut best_primal = f64::INFINITY;
     let mut primal_stall = 0;
     let mut restarts = 0;
+    // Whether an iterate has been primal (dual) feasible to the tolerance: a problem with such
+    // a point is not primal (dual) infeasible to it — an iterate with z ≥ 0 and a small dual
+    // residual bounds the objective below — so a certificate met after it comes from the
+    // endgame's nearly singular steps, not from the problem (seen on STADAT1 at mid: primal
+    // 2.8e-9 and dual 6.3e-9 at iteration 11, then a Newton direction of μ = 1e-30 that
+    // passed the ray test at iteration 19, reported dual_infeasible where Clarabel solves).
+    let mut seen_primal_feasible = false;
+    let mut seen_dual_feasible = false;
     let (status, message) = loop {
         let m = evaluate(qp, data, it, metrics, out);
         if common.verbose {
@@ -414,12 +422,17 @@ fn run(
             k += 1;
             continue;
         }
-        if m.primal_residual > target && it.primal_infeasible(data, opts.infeasibility_tol) {
+        seen_primal_feasible |= m.primal_residual <= target;
+        seen_dual_feasible |= m.dual_residual <= target;
+        if !seen_primal_feasible
+            && m.primal_residual > target
+            && it.primal_infeasible(data, opts.infeasibility_tol)
+        {
             it.certificate_primal(data, out);
             best.copy_point(out, it, k);
             break (Status::PrimalInfeasible, "");
         }
-        if it.dual_infeasible(data, opts.infeasibility_tol) {
+        if !seen_dual_feasible && it.dual_infeasible(data, opts.infeasibility_tol) {
             it.certificate_dual(data, out);
             best.copy_point(out, it, k);
             break (Status::DualInfeasible, "");
