@@ -21,6 +21,8 @@ use faer::linalg::cholesky::llt::factor::{
     cholesky_in_place, cholesky_in_place_scratch, LltParams, LltRegularization,
 };
 use faer::linalg::householder::{
+    apply_block_householder_on_the_left_in_place_scratch,
+    apply_block_householder_on_the_left_in_place_with_conj,
     apply_block_householder_sequence_on_the_right_in_place_scratch,
     apply_block_householder_sequence_on_the_right_in_place_with_conj,
     apply_block_householder_sequence_transpose_on_the_left_in_place_scratch,
@@ -113,6 +115,7 @@ impl Factor {
                     Spec::<ColPivQrParams, f64>::default(),
                 ),
                 apply_block_householder_sequence_on_the_right_in_place_scratch::<f64>(n, BLOCK, n),
+                apply_block_householder_on_the_left_in_place_scratch::<f64>(n, BLOCK, n),
             ])),
             hh: vec![0.0; BLOCK * n.max(1)],
             block: BLOCK,
@@ -414,7 +417,46 @@ impl Factor {
         // right: they make an orthogonal Q whose first columns span the kept normals. The
         // reflectors of the dependent columns are left out — those of columns that are zero
         // on the free variables are not even defined (NaN).
-        if rank > 0 {
+        if rank > 0 && self.l_diag {
+            // J = D is diagonal (H was): J Q = D Q, with Q formed from the identity by the
+            // blocks in reverse order, each applied only to the rows and columns from its first
+            // reflector on (before it the partial product is the identity there) — LAPACK's
+            // dorgqr order: (4/3)(nf³ − (nf − rank)³) flops instead of 4 nf² rank (on the
+            // thesis form's hot start, nf = 109 and rank = 83: 1.7 instead of 3.9 Mflop).
+            let basis = MatRef::from_column_major_slice(&m[..nf * k], nf, k);
+            let h = MatRef::from_column_major_slice_with_stride(&self.hh, hb, rank, bs);
+            for i in 0..nf {
+                self.tmp2[i] = self.j[i * cap + i];
+                self.j[i * cap + i] = 1.0;
+            }
+            let mut jm = MatMut::from_column_major_slice_with_stride_mut(&mut self.j, nf, nf, cap);
+            let mut end = rank;
+            let mut size = match rank % hb {
+                0 => hb,
+                r => r,
+            };
+            while end > 0 {
+                let begin = end - size;
+                size = hb;
+                apply_block_householder_on_the_left_in_place_with_conj(
+                    basis.get(begin.., begin..end),
+                    h.get(.., begin..end).subrows(0, end - begin),
+                    Conj::No,
+                    jm.as_mut().get_mut(begin.., begin..),
+                    Par::Seq,
+                    MemStack::new(&mut self.mem),
+                );
+                end = begin;
+            }
+            for c in 0..nf {
+                for (v, d) in self.j[c * cap..c * cap + nf]
+                    .iter_mut()
+                    .zip(&self.tmp2[..nf])
+                {
+                    *v *= d;
+                }
+            }
+        } else if rank > 0 {
             let basis = MatRef::from_column_major_slice(&m[..nf * k], nf, k);
             let h = MatRef::from_column_major_slice_with_stride(&self.hh, hb, rank, bs);
             let j = MatMut::from_column_major_slice_with_stride_mut(&mut self.j, nf, nf, cap);
