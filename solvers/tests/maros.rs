@@ -168,22 +168,24 @@ fn the_interior_point_falls_back_to_the_other_equilibration() {
     }
 }
 
-/// A problem that an iterate has met to the tolerance (primal and dual residuals) is not
-/// declared infeasible afterwards: STADAT1 at mid reached primal 2.8e-9 and dual 6.3e-9, and
-/// a Newton direction of the collapsed endgame passed dr-ipm's ray test (dual_infeasible,
-/// where Clarabel solves it).
+/// A problem that an iterate has met to the tolerance, or to the infeasibility test's own
+/// (1e-7), is not declared infeasible afterwards: STADAT1 reached primal 2.8e-9 and dual
+/// 6.3e-9, and a Newton direction of the collapsed endgame passed dr-ipm's ray test
+/// (dual_infeasible at high and mid, where Clarabel solves it at mid).
 #[test]
 fn the_interior_point_claims_no_infeasibility_after_a_feasible_iterate() {
     let p = maros::load(&data("STADAT1")).unwrap();
-    let settings = Settings::for_profile(ToleranceProfile::Mid);
-    let s = solve_once(solver_by_name("dr-ipm").unwrap(), &p.qp, &settings).unwrap();
-    assert!(
-        !matches!(
+    for profile in [ToleranceProfile::Mid, ToleranceProfile::High] {
+        let settings = Settings::for_profile(profile);
+        let s = solve_once(solver_by_name("dr-ipm").unwrap(), &p.qp, &settings).unwrap();
+        assert!(
+            !matches!(
+                s.status,
+                solvers::Status::DualInfeasible | solvers::Status::PrimalInfeasible
+            ),
+            "STADAT1 at {profile:?}: {:?} ({:?})",
             s.status,
-            solvers::Status::DualInfeasible | solvers::Status::PrimalInfeasible
-        ),
-        "STADAT1: {:?} ({:?})",
-        s.status,
-        s.message
-    );
+            s.message
+        );
+    }
 }

@@ -358,7 +358,8 @@ fn run(
     let mut best_primal = f64::INFINITY;
     let mut primal_stall = 0;
     let mut restarts = 0;
-    // Whether an iterate has been primal (dual) feasible to the tolerance: a problem with such
+    // Whether an iterate has been primal (dual) feasible to the tolerance, or to the
+    // infeasibility test's own (`IpmSettings::infeasibility_tol`) when that is looser: a problem with such
     // a point is not primal (dual) infeasible to it — an iterate with z ≥ 0 and a small dual
     // residual bounds the objective below — so a certificate met after it comes from the
     // endgame's nearly singular steps, not from the problem (seen on STADAT1 at mid: primal
@@ -422,8 +423,9 @@ fn run(
             k += 1;
             continue;
         }
-        seen_primal_feasible |= m.primal_residual <= target;
-        seen_dual_feasible |= m.dual_residual <= target;
+        let feasible = target.max(opts.infeasibility_tol);
+        seen_primal_feasible |= m.primal_residual <= feasible;
+        seen_dual_feasible |= m.dual_residual <= feasible;
         if !seen_primal_feasible
             && m.primal_residual > target
             && it.primal_infeasible(data, opts.infeasibility_tol)
