@@ -33,10 +33,11 @@
 //! nothing active at its last solve — the chapter 4 controller's levels after the contacts, 6
 //! rows in 36 or 24 directions — is tried first without the r × r Hessian: its unconstrained
 //! minimiser from the thin QR of (A_k Z)ᵀ and an mk × mk Cholesky factorisation
-//! ([`NullspaceHqp::low_rank_level`]), the answer when it violates none of the level's rows
-//! (measured on 1500 ticks of ch4-1, replayed by problems/examples/hqp_replay.rs: median solve
-//! 131–134 µs → 102–105 µs, the same points; [`NullspaceHqp::with_low_rank_levels`] turns it
-//! off).
+//! ([`NullspaceHqp::low_rank_level`]), the answer when it violates none of the level's rows;
+//! the null-space update then reuses that QR ([`NullspaceHqp::shrink_low_rank`]). Measured on
+//! 1500 ticks of ch4-1 replayed by problems/examples/hqp_replay.rs, in one session: median
+//! solve 131–134 µs → 102–105 µs with the low-rank minimiser, → 98–99 µs with the QR reused;
+//! the same points ([`NullspaceHqp::with_low_rank_levels`] turns both off).
 //!
 //! It is judged as the cascade is: per level, the violation against the reference cascade,
 //! and lexicographic optimality within the profile's tolerance.
@@ -253,6 +254,7 @@ impl NullspaceHqp {
                 && self.regularization > 0.0)
                 .then(|| self.low_rank_level(r, mk, nrows, tol))
                 .flatten();
+            let low_rank = fast.is_some();
             let (res, setup, solve) = if let Some(res) = fast {
                 self.low_rank_solves += 1;
                 (res, t1.duration_since(t0), t1.elapsed())
@@ -393,7 +395,10 @@ impl NullspaceHqp {
             // The null space of the levels so far: Z ← Z N, N spanning null(A_k Z) (not after
             // the last level: nothing uses it).
             if mk > 0 && r > 0 && k + 1 < levels.len() {
-                r = self.shrink(n, r, mk, k);
+                r = match low_rank.then(|| self.shrink_low_rank(n, r, mk)).flatten() {
+                    Some(left) => left,
+                    None => self.shrink(n, r, mk, k),
+                };
             }
         }
         // Everything here is the method's work (the null-space updates included): its solver
@@ -824,6 +829,64 @@ impl NullspaceHqp {
         self.refresh_zt(n, left);
         self.z_identity = false;
         left
+    }
+
+    /// The null-space update of a level the low-rank minimiser answered, from its own QR of
+    /// Mᵀ = Q₁R when that shows full row rank (every |R_ii| above the rank test of
+    /// [`NullspaceHqp::shrink`]'s unpivoted path): Z ← Z H₀⋯H_{mk−1}, its last r − mk
+    /// columns — the QR is not done twice. `None` (and [`NullspaceHqp::shrink`] runs) when a
+    /// row may be dependent.
+    fn shrink_low_rank(&mut self, n: usize, r: usize, mk: usize) -> Option<usize> {
+        if mk >= r {
+            return None;
+        }
+        let largest = (0..mk).fold(0.0f64, |m, c| {
+            let col = &self.m[c * r..(c + 1) * r];
+            m.max(col.iter().map(|v| v * v).sum::<f64>().sqrt())
+        });
+        let threshold = self.rank_tol * largest.max(1e-300);
+        let lr = &mut self.low_rank;
+        if (0..mk).any(|i| {
+            let rii = lr.qr[i * r + i].abs();
+            rii.is_nan() || rii <= threshold
+        }) {
+            return None;
+        }
+        lr.e.clear();
+        lr.e.resize(n, 0.0);
+        let z = &mut self.z[..n * r];
+        for j in 0..mk {
+            let tau = lr.tau[j];
+            if tau == 0.0 {
+                continue;
+            }
+            let refl = &lr.qr[j * r + j + 1..(j + 1) * r];
+            // w = Z[:, j..] v, then Z[:, j..] −= τ w vᵀ (v = [1; refl]).
+            let w = &mut lr.e;
+            w.copy_from_slice(&z[j * n..(j + 1) * n]);
+            for (c, &vc) in refl.iter().enumerate() {
+                let col = &z[(j + 1 + c) * n..(j + 2 + c) * n];
+                for (o, &zv) in w.iter_mut().zip(col) {
+                    *o += vc * zv;
+                }
+            }
+            for (o, &wv) in z[j * n..(j + 1) * n].iter_mut().zip(w.iter()) {
+                *o -= tau * wv;
+            }
+            for (c, &vc) in refl.iter().enumerate() {
+                let f = tau * vc;
+                for (o, &wv) in z[(j + 1 + c) * n..(j + 2 + c) * n].iter_mut().zip(w.iter()) {
+                    *o -= f * wv;
+                }
+            }
+        }
+        let left = r - mk;
+        self.z_next.clear();
+        self.z_next.extend_from_slice(&self.z[mk * n..r * n]);
+        std::mem::swap(&mut self.z, &mut self.z_next);
+        self.refresh_zt(n, left);
+        self.z_identity = false;
+        Some(left)
     }
 
     /// Zᵀ from Z (n × r).
