@@ -305,32 +305,16 @@ impl NullspaceHqp {
                     &[]
                 };
                 // Every level after the first is feasible at w = 0 (see `DenseGi::solve`).
-                let mut res = self.gi.solve(
-                    dim,
-                    &self.h,
-                    &self.c,
-                    nrows,
-                    &self.rows,
-                    &self.d,
-                    hot_set,
-                    tol,
-                    k > 0,
-                );
+                let (h, c, rows, d) = (&self.h, &self.c, &self.rows, &self.d);
+                let solve = |gi: &mut DenseGi, hot: &[usize]| {
+                    gi.solve(dim, h, c, nrows, rows, d, hot, tol, k > 0)
+                };
+                let mut res = solve(&mut self.gi, hot_set);
                 if res.status == Status::PrimalInfeasible && k > 0 && !hot_set.is_empty() {
                     // A level after the first cannot be infeasible (w = 0 holds every row): the
                     // hot path met a numerically dependent row; once more from the unconstrained
                     // minimiser.
-                    res = self.gi.solve(
-                        dim,
-                        &self.h,
-                        &self.c,
-                        nrows,
-                        &self.rows,
-                        &self.d,
-                        &[],
-                        tol,
-                        true,
-                    );
+                    res = solve(&mut self.gi, &[]);
                     res.message = res.message.or(Some(
                         "solved again cold after the hot start met a dependent row",
                     ));
