@@ -423,6 +423,8 @@ impl Factor {
             // reflector on (before it the partial product is the identity there) — LAPACK's
             // dorgqr order: (4/3)(nf³ − (nf − rank)³) flops instead of 4 nf² rank (on the
             // thesis form's hot start, nf = 109 and rank = 83: 1.7 instead of 3.9 Mflop).
+            // (The block is only added right after `reset`, so J is still L⁻ᵀ.)
+            debug_assert!((0..nf).all(|c| (0..nf).all(|i| i == c || self.j[c * cap + i] == 0.0)));
             let basis = MatRef::from_column_major_slice(&m[..nf * k], nf, k);
             let h = MatRef::from_column_major_slice_with_stride(&self.hh, hb, rank, bs);
             for i in 0..nf {
