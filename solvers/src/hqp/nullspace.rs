@@ -54,6 +54,9 @@ use faer::linalg::qr::col_pivoting::factor::{
     qr_in_place as col_piv_qr_in_place, qr_in_place_scratch as col_piv_qr_in_place_scratch,
     ColPivQrParams,
 };
+use faer::linalg::triangular_solve::{
+    solve_lower_triangular_in_place, solve_upper_triangular_in_place,
+};
 use faer::{Accum, Conj, MatMut, MatRef, Par, Spec};
 
 use super::cascade::{HqpLevelResult, HqpSolution};
@@ -506,21 +509,17 @@ impl NullspaceHqp {
             return None;
         }
         // a ← (εI + RRᵀ)⁻¹ a: L then Lᵀ.
-        let l = &lr.c;
-        for j in 0..mk {
-            let aj = lr.a[j] / l[j * mk + j];
-            lr.a[j] = aj;
-            for i in j + 1..mk {
-                lr.a[i] -= l[j * mk + i] * aj;
-            }
-        }
-        for j in (0..mk).rev() {
-            let mut aj = lr.a[j];
-            for i in j + 1..mk {
-                aj -= l[j * mk + i] * lr.a[i];
-            }
-            lr.a[j] = aj / l[j * mk + j];
-        }
+        let l = MatRef::from_column_major_slice(&lr.c, mk, mk);
+        solve_lower_triangular_in_place(
+            l,
+            MatMut::from_column_major_slice_mut(&mut lr.a, mk, 1),
+            Par::Seq,
+        );
+        solve_upper_triangular_in_place(
+            l.transpose(),
+            MatMut::from_column_major_slice_mut(&mut lr.a, mk, 1),
+            Par::Seq,
+        );
         if !lr.a.iter().all(|v| v.is_finite()) {
             return None;
         }
@@ -733,11 +732,7 @@ impl NullspaceHqp {
         }
         // The pivoted QR's rank test is |R_ii| ≤ rank_tol · |R_00|, and its first pivot R_00
         // is the largest column norm.
-        let largest = (0..mk).fold(0.0f64, |m, c| {
-            let col = &self.m[c * r..(c + 1) * r];
-            m.max(col.iter().map(|v| v * v).sum::<f64>().sqrt())
-        });
-        let threshold = self.rank_tol * largest.max(1e-300);
+        let threshold = self.rank_threshold(r, mk);
         // First the last update's column order and rank, unpivoted (rows of a level keep their
         // dependencies from tick to tick); the pivoted QR when that guess does not hold.
         let (order, guess) = &mut self.shrink_guess[level];
@@ -806,6 +801,12 @@ impl NullspaceHqp {
             Par::Seq,
             MemStack::new(&mut self.mem),
         );
+        self.keep_last_columns(n, r, rank)
+    }
+
+    /// Z ← its last r − rank columns (the null space left once Z Q is formed), Zᵀ with it;
+    /// returns r − rank.
+    fn keep_last_columns(&mut self, n: usize, r: usize, rank: usize) -> usize {
         let left = r - rank;
         self.z_next.clear();
         self.z_next.extend_from_slice(&self.z[rank * n..r * n]);
@@ -813,6 +814,16 @@ impl NullspaceHqp {
         self.refresh_zt(n, left);
         self.z_identity = false;
         left
+    }
+
+    /// The rank test's absolute threshold for Mᵀ (r × mk, in `m`): `rank_tol` times its largest
+    /// column norm (the pivoted QR's first pivot).
+    fn rank_threshold(&self, r: usize, mk: usize) -> f64 {
+        let largest = (0..mk).fold(0.0f64, |m, c| {
+            let col = &self.m[c * r..(c + 1) * r];
+            m.max(col.iter().map(|v| v * v).sum::<f64>().sqrt())
+        });
+        self.rank_tol * largest.max(1e-300)
     }
 
     /// The null-space update of a level the low-rank minimiser answered, from its own QR of
@@ -824,11 +835,7 @@ impl NullspaceHqp {
         if mk >= r {
             return None;
         }
-        let largest = (0..mk).fold(0.0f64, |m, c| {
-            let col = &self.m[c * r..(c + 1) * r];
-            m.max(col.iter().map(|v| v * v).sum::<f64>().sqrt())
-        });
-        let threshold = self.rank_tol * largest.max(1e-300);
+        let threshold = self.rank_threshold(r, mk);
         let lr = &mut self.low_rank;
         if (0..mk).any(|i| {
             let rii = lr.qr[i * r + i].abs();
@@ -864,13 +871,7 @@ impl NullspaceHqp {
                 }
             }
         }
-        let left = r - mk;
-        self.z_next.clear();
-        self.z_next.extend_from_slice(&self.z[mk * n..r * n]);
-        std::mem::swap(&mut self.z, &mut self.z_next);
-        self.refresh_zt(n, left);
-        self.z_identity = false;
-        Some(left)
+        Some(self.keep_last_columns(n, r, mk))
     }
 
     /// Zᵀ from Z (n × r).
