@@ -31,6 +31,7 @@ pub mod maros;
 mod matfile;
 mod metrics;
 mod osqp_adapter;
+mod polish;
 mod qp;
 pub mod random;
 mod scaling;

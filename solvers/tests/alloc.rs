@@ -43,9 +43,13 @@ fn allocations_of_a_solve(
     fallback: Option<IpmEquilibration>,
 ) -> (usize, u32) {
     let (qp, _) = RandomQpSpec::semidefinite(40).generate(&mut Rng::new(11));
+    // The crossover, tried only after a solve that failed (here: stopped at the iteration
+    // limit on purpose), builds the reduced KKT system of the face it guessed, a new pattern
+    // each time: it allocates, and is left out of this count of the iterations' path.
     let mut solver = DrIpm::new(IpmSettings {
         backend,
         fallback_equilibration: fallback,
+        polish: false,
         ..IpmSettings::default()
     });
     let mut settings = Settings::for_profile(ToleranceProfile::High);

@@ -189,3 +189,33 @@ fn the_interior_point_claims_no_infeasibility_after_a_feasible_iterate() {
         );
     }
 }
+
+/// dr-ipm's crossover onto the face its last iterate identified solves a problem whose
+/// endgame stalls at the high profile: QADLITTL ends numerical_error without it (dual
+/// residual 1.7e-9), and its crossover point has a gap of 3e-11, 30× inside the tolerance
+/// (of the three others it gains on the whole set, AUG2DQP, QISRAEL and QSCAGR25, whose
+/// objectives are 7e6–2e8, the crossover's gaps are 0 by rounding: not a margin to test on).
+#[test]
+fn the_interior_points_crossover_solves_stalled_problems() {
+    use solvers::{DrIpm, IpmSettings};
+    let settings = Settings::for_profile(ToleranceProfile::High);
+    let p = maros::load(&data("QADLITTL")).unwrap();
+    let without = DrIpm::new(IpmSettings {
+        polish: false,
+        ..IpmSettings::default()
+    });
+    let s = solve_once(Box::new(without), &p.qp, &settings).unwrap();
+    assert!(
+        !ToleranceProfile::High.success(s.status, &s.metrics),
+        "QADLITTL without the crossover: {:?}",
+        s.metrics
+    );
+    let s = solve_once(Box::new(DrIpm::default()), &p.qp, &settings).unwrap();
+    assert!(
+        ToleranceProfile::High.success(s.status, &s.metrics),
+        "QADLITTL: {:?} {:?} {:?}",
+        s.status,
+        s.metrics,
+        s.message
+    );
+}

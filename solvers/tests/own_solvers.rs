@@ -619,3 +619,50 @@ fn updates_with_new_vectors_or_new_matrices_stay_right() {
         }
     }
 }
+
+/// dr-ipm's crossover (`ipm/polish.rs`): stopped by a small iteration limit, the interior
+/// point's last iterate already tells the active rows apart (z > s), and the QP solved on them
+/// is the reference's solution to the high profile; without the crossover the same solve ends
+/// at the limit. Strictly convex and semidefinite problems (dependent equality rows, boxes).
+#[test]
+fn the_interior_points_crossover_finishes_from_an_identified_face() {
+    use solvers::{DrIpm, IpmSettings};
+    let mut rng = Rng::new(41);
+    let mut crossed = 0;
+    for n in [12, 30, 60] {
+        for spec in [
+            RandomQpSpec::strictly_convex(n),
+            RandomQpSpec::semidefinite(n),
+        ] {
+            let (qp, _) = spec.generate(&mut rng);
+            let r = reference(&qp);
+            let mut settings = high();
+            // Enough iterations to identify the face, too few to meet 1e-9.
+            settings.max_iterations = Some(7);
+            let with = solve_once(Box::new(DrIpm::default()), &qp, &settings).unwrap();
+            let without = solve_once(
+                Box::new(DrIpm::new(IpmSettings {
+                    polish: false,
+                    fallback_equilibration: None,
+                    ..IpmSettings::default()
+                })),
+                &qp,
+                &settings,
+            )
+            .unwrap();
+            if without.status == Status::Solved {
+                continue;
+            }
+            crossed += 1;
+            let name = format!("n = {n} rank {}", spec.rank);
+            assert_matches(&name, &with, &r, ToleranceProfile::High, 1e-9);
+            let dx = with
+                .x
+                .iter()
+                .zip(&r.x)
+                .fold(0.0f64, |a, (u, v)| a.max((u - v).abs()));
+            assert!(dx < 1e-6, "{name}: |x - x_ref| = {dx:e}");
+        }
+    }
+    assert!(crossed >= 2, "only {crossed} problems needed the crossover");
+}

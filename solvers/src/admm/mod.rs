@@ -74,7 +74,7 @@ struct State {
     out: SolverOutput,
     /// Scratch (n and m).
     /// The last polishing factorisation.
-    polish: Option<polish::PolishCache>,
+    polish: crate::polish::Polisher,
     /// The guessed active set at the last check, the one before, the last one polished.
     side: Vec<i8>,
     side_prev: Vec<i8>,
@@ -141,7 +141,7 @@ impl State {
                 z_box: vec![0.0; qp.n()],
                 ..SolverOutput::default()
             },
-            polish: None,
+            polish: crate::polish::Polisher::default(),
             side: vec![0; data.m],
             side_prev: vec![0; data.m],
             side_polished: vec![0; data.m],
@@ -185,7 +185,7 @@ impl Solver for AdmmSolver {
             // Same pattern: new scaling and values, the symbolic analysis and ρ kept.
             state.data.refresh(qp, true);
             state.kkt.reload(&state.data, self.settings.sigma);
-            state.polish = None;
+            state.polish.clear();
         }
         state
             .qp
@@ -507,7 +507,7 @@ fn try_polish(
     metrics: &mut MetricsWork,
     out: &mut SolverOutput,
     test: &StopTest,
-    cache: &mut Option<polish::PolishCache>,
+    cache: &mut crate::polish::Polisher,
 ) -> bool {
     let saved = out.clone();
     let mut guess = side.to_vec();

@@ -6,10 +6,12 @@
 //! The Newton systems are solved in reduced quasi-definite form ([`kkt`]) by LDLᵀ with the
 //! regularisation δ, and refined against the unregularised matrix. The iteration stops on
 //! the suite's own optimality metrics (DESIGN.md) of the unscaled iterate, and recognises
-//! primal and dual infeasibility from certificates built from the iterates.
+//! primal and dual infeasibility from certificates built from the iterates. A solve that
+//! ends without an answer crosses over onto the face its best iterate identified ([`polish`]).
 
 mod data;
 mod kkt;
+mod polish;
 mod settings;
 mod variables;
 
@@ -367,7 +369,7 @@ fn run(
     // passed the ray test at iteration 19, reported dual_infeasible where Clarabel solves).
     let mut seen_primal_feasible = false;
     let mut seen_dual_feasible = false;
-    let (status, message) = loop {
+    let (mut status, mut message) = loop {
         let m = evaluate(qp, data, it, metrics, out);
         if common.verbose {
             eprintln!(
@@ -468,8 +470,18 @@ fn run(
             break (Status::NumericalError, "no progress: step lengths vanish");
         }
     };
-    // Hand back the best point met (the last one when the method succeeded).
+    // Hand back the best point met (the last one when the method succeeded), or the
+    // crossover's from it when that meets the tolerance.
     best.restore_into(out);
+    if opts.polish && matches!(status, Status::NumericalError | Status::MaxIterations) {
+        it.restore(&best.inner);
+        let c = polish::crossover(data, qp, it, metrics, &tol, opts, out);
+        out.factorizations += c.factorizations;
+        if c.solved {
+            status = Status::Solved;
+            message = "";
+        }
+    }
     let its = k;
     finish(out, status, its, message);
 }

@@ -99,6 +99,21 @@ pub struct IpmSettings {
     pub warm_margin: f64,
     /// Relative tolerance of the infeasibility certificates.
     pub infeasibility_tol: f64,
+    /// When the iteration ends without meeting the tolerance (stalled, numerical error or the
+    /// iteration limit; not the time limit), cross over from the best iterate onto the face it
+    /// identified (the rows with z > s) and solve the QP there (`ipm/polish.rs`); the point is
+    /// kept when it meets the tolerance.
+    pub polish: bool,
+    /// Corrections of the crossover's guess (negative multipliers out, violated rows in).
+    pub polish_corrections: u32,
+    /// Regularisation of the crossover's KKT system on P's diagonal, and on the active rows
+    /// in its second attempt.
+    pub polish_delta: f64,
+    /// Regularisation of the active rows in the crossover's first attempt.
+    pub polish_delta_dual: f64,
+    /// Largest number of refinement steps of a crossover solve (stops once a step no longer
+    /// halves the residual).
+    pub polish_refine_iterations: u32,
 }
 
 impl Default for IpmSettings {
@@ -124,6 +139,11 @@ impl Default for IpmSettings {
             start: IpmStart::Warm,
             warm_margin: 1e-2,
             infeasibility_tol: 1e-7,
+            polish: true,
+            polish_corrections: 2,
+            polish_delta: 1e-9,
+            polish_delta_dual: 1e-6,
+            polish_refine_iterations: 25,
         }
     }
 }
@@ -152,6 +172,9 @@ impl IpmSettings {
         }
         if self.infeasibility_tol.is_nan() || self.infeasibility_tol <= 0.0 {
             return bad("infeasibility_tol must be positive");
+        }
+        if !(self.polish_delta > 0.0 && self.polish_delta_dual > 0.0) {
+            return bad("polish_delta and polish_delta_dual must be positive");
         }
         Ok(())
     }
