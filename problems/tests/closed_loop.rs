@@ -184,10 +184,12 @@ fn a_failed_solve_keeps_the_last_torques_and_is_counted() {
     }
     assert_eq!(calls.get(), 6);
 
-    // In the loop, failures are counted and, all in a row, drop the robot: a solver allowed one
-    // iteration never solves, the torques stay at zero, and the robot falls like a passive one.
+    // In the loop, failures are counted and, all in a row, drop the robot: a solver given a
+    // nanosecond never solves (it stops at its first check of the time limit, before any step;
+    // one iteration is not enough any more: dr-ipm's crossover solves some ticks from it), the
+    // torques stay at zero, and the robot falls like a passive one.
     let settings = Settings {
-        max_iterations: Some(1),
+        time_limit: Some(std::time::Duration::from_nanos(1)),
         ..Settings::default()
     };
     let mut never = ControllerKind::WbcQp

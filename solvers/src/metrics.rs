@@ -48,7 +48,8 @@ impl Metrics {
 /// ‖q‖, ‖Aᵀy‖, ‖Gᵀz‖ and ‖z_box‖; the duality gap against |xᵀPx|, |qᵀx|, |bᵀy|, |hᵀz| and the
 /// bound terms (as Clarabel and OSQP scale their residuals). The elastic wbc-qp shows why the
 /// gap needs it: its objective is 1e5 while bᵀy is far larger, and a point whose gap is at
-/// the rounding level of bᵀy was refused by a test relative to |objective|. With eps_rel = 0
+/// the rounding level of bᵀy was refused by a test relative to |objective|. The gap may also
+/// carry what the accepted equality residual implies, Σ|yᵢ||(Ax − b)ᵢ| (see `accept`). With eps_rel = 0
 /// (every tolerance profile) it is qpbenchmark's absolute test, [`Metrics::within`].
 #[derive(Clone, Debug)]
 pub(crate) struct StopTest {
@@ -90,10 +91,24 @@ impl StopTest {
             return m.within(self.abs);
         }
         let t = |scale: f64| self.abs + self.rel * scale.max(1.0);
-        if m.primal_residual > t(self.rhs_norm.max(work.primal_scale))
-            || m.duality_gap > t(m.objective.abs().max(work.gap_scale))
-        {
+        if m.primal_residual > t(self.rhs_norm.max(work.primal_scale)) {
             return false;
+        }
+        if m.duality_gap > t(m.objective.abs().max(work.gap_scale)) {
+            // The gap sums yᵀ(Ax − b) with the complementarity: the part the accepted equality
+            // residual implies, Σ|yᵢ||(Ax − b)ᵢ|, is not the gap's own error (computed only
+            // when the scale does not settle it). Seen on the posture level of ch4-1's wbc-hqp
+            // cascade: 42 held rows of rank 36, |y| up to 483, the primal residual 4e-11
+            // (accepted at 8e-6), the gap 5e-8 against 2.4e-8 — and the point lexicographically
+            // optimal.
+            let implied: f64 = y
+                .iter()
+                .zip(work.eq_vector())
+                .map(|(y, r)| (y * r).abs())
+                .sum();
+            if m.duality_gap > t(m.objective.abs().max(work.gap_scale)) + implied {
+                return false;
+            }
         }
         if m.dual_residual <= t(self.q_norm.max(work.dual_scale)) {
             return true;
@@ -316,6 +331,37 @@ pub fn compute_metrics(qp: &Qp, x: &[f64], y: &[f64], z: &[f64], z_box: &[f64]) 
 mod tests {
     use super::*;
     use crate::CscMatrix;
+
+    /// The gap of a point on dependent equality rows, consistent only to rounding, carries
+    /// the multipliers times the residual: with y = (500, −500) on x₀ = 1, x₀ = 1 + 1e-11, the
+    /// gap bᵀy = −5e-9 is what the primal residual 1e-11 implies, and the relative test at
+    /// 1e-9 accepts it; a gap beyond that part is still refused.
+    #[test]
+    fn the_stop_test_excuses_the_gap_the_accepted_residual_implies() {
+        let b = vec![1.0, 1.0 + 1e-11];
+        let qp = Qp::builder(CscMatrix::zeros(1, 1), vec![0.0])
+            .equalities(CscMatrix::from_dense(2, 1, &[1.0, 1.0]).unwrap(), b.clone())
+            .build()
+            .unwrap();
+        let test = StopTest::new(1e-9, 1e-9, &qp);
+        let mut work = MetricsWork::new(&qp);
+        let y = [500.0, -500.0];
+        let m = work.evaluate(&qp, &[1.0], &y, &[], &[0.0]);
+        assert!(m.duality_gap > 4e-9 && m.primal_residual < 2e-11, "{m:?}");
+        assert!(test.accept(&m, &work, &qp, &y, &[]));
+        // An inactive row x₀ ≤ 2 with a multiplier 1e-8 adds 2e-8 of complementarity to the
+        // gap, which no residual implies: refused.
+        let qp = Qp::builder(CscMatrix::zeros(1, 1), vec![0.0])
+            .equalities(CscMatrix::from_dense(2, 1, &[1.0, 1.0]).unwrap(), b)
+            .inequalities(CscMatrix::from_dense(1, 1, &[1.0]).unwrap(), vec![2.0])
+            .build()
+            .unwrap();
+        let test = StopTest::new(1e-9, 1e-9, &qp);
+        let mut work = MetricsWork::new(&qp);
+        let m = work.evaluate(&qp, &[1.0], &y, &[1e-8], &[0.0]);
+        assert!(m.duality_gap > 1e-8, "{m:?}");
+        assert!(!test.accept(&m, &work, &qp, &y, &[1e-8]), "{m:?}");
+    }
 
     #[test]
     fn metrics_of_known_solution() {

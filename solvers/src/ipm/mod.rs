@@ -373,13 +373,14 @@ fn run(
         let m = evaluate(qp, data, it, metrics, out);
         if common.verbose {
             eprintln!(
-                "dr-ipm {k:4} primal {:9.3e} dual {:9.3e} gap {:9.3e} mu {:9.3e} delta {:8.1e} step {:8.2e}",
+                "dr-ipm {k:4} primal {:9.3e} dual {:9.3e} gap {:9.3e} mu {:9.3e} delta {:8.1e} step {:8.2e} |y| {:.2e}",
                 m.primal_residual,
                 m.dual_residual,
                 m.duality_gap,
                 it.mu(),
                 kkt.delta,
-                last_alpha
+                last_alpha,
+                out.y.iter().fold(0.0f64, |a, v| a.max(v.abs()))
             );
         }
         let score = m.primal_residual.max(m.dual_residual).max(m.duality_gap);
