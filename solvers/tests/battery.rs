@@ -436,8 +436,10 @@ fn dr_ipm_eliminates_the_elastic_slacks_and_solves_the_same_problem() {
 }
 
 /// A closed-loop instance (tests/data/README.md) on which a fixed δ leaves the primal residual
-/// at δ's floor: dr-ipm lowers δ when the primal residual stalls and solves it at its default
-/// profile; held at δ = 1e-8 (delta_min = delta) it stalls.
+/// at δ's floor: dr-ipm lowers δ when the primal residual stalls and solves it at the mid
+/// profile; held at δ = 1e-8 (delta_min = delta) it stalls. (At the default profile both now
+/// answer: the stopping test lets the gap carry what the accepted residual implies, and the
+/// residual at δ's floor, 9e-9 on rows whose multipliers are 1e6, implies the gap 3e-3.)
 #[test]
 fn dr_ipm_lowers_delta_when_the_primal_residual_stalls_at_its_floor() {
     let text = std::fs::read_to_string(concat!(
@@ -446,7 +448,7 @@ fn dr_ipm_lowers_delta_when_the_primal_residual_stalls_at_its_floor() {
     ))
     .unwrap();
     let qp: Qp = serde_json::from_str(&text).unwrap();
-    let settings = Settings::for_profile(ToleranceProfile::Default);
+    let settings = Settings::for_profile(ToleranceProfile::Mid);
     let s = solve_once(Box::new(solvers::DrIpm::default()), &qp, &settings).unwrap();
     assert_eq!(s.status, Status::Solved, "{:?} {:?}", s.message, s.metrics);
     let fixed = solvers::IpmSettings {

@@ -56,6 +56,36 @@ struct State {
     best: BestPoint,
     /// The first attempt's output while the fallback equilibration runs.
     first: SolverOutput,
+    /// Message buffers, reused so that a failed attempt allocates nothing (see [`Messages`]).
+    messages: Messages,
+}
+
+/// Spare buffers for the outputs' messages: a solve whose first attempt fails and whose
+/// fallback answers is then allocation-free, as a closed-loop tick must be.
+struct Messages(Vec<String>);
+
+impl Messages {
+    fn new() -> Self {
+        Self((0..3).map(|_| String::with_capacity(96)).collect())
+    }
+
+    /// `slot` ← no message (its buffer kept).
+    fn clear(&mut self, slot: &mut Option<String>) {
+        if let Some(m) = slot.take() {
+            self.0.push(m);
+        }
+    }
+
+    /// `slot` ← `text` (`None`: no message), in a spare buffer.
+    fn set(&mut self, slot: &mut Option<String>, text: Option<&str>) {
+        self.clear(slot);
+        if let Some(t) = text {
+            let mut m = self.0.pop().unwrap_or_default();
+            m.clear();
+            m.push_str(t);
+            *slot = Some(m);
+        }
+    }
 }
 
 /// A copy of the best unscaled point met during a solve (buffers sized once).
@@ -176,6 +206,7 @@ impl Solver for DrIpm {
             it,
             first: out.clone(),
             out,
+            messages: Messages::new(),
         });
         Ok(())
     }
@@ -223,14 +254,22 @@ impl Solver for DrIpm {
             state.kkt.reload(&state.data);
         }
         run(state, opts, &self.common, warm, start);
-        if let Some(fallback) = opts.fallback_equilibration {
-            let retry = matches!(
-                state.out.status,
+        let unanswered = |s: &State| {
+            matches!(
+                s.out.status,
                 Some(Status::NumericalError | Status::MaxIterations)
-            );
-            if retry && fallback != opts.equilibration {
+            )
+        };
+        if let Some(fallback) = opts.fallback_equilibration {
+            if unanswered(state) && fallback != opts.equilibration {
                 second_attempt(state, opts, &self.common, fallback, start);
             }
+        }
+        // Last, the crossover from the last attempt's best iterate: after the fallback, which
+        // allocates nothing (the crossover builds a new pattern), so that a tick the fallback
+        // answers stays allocation-free.
+        if opts.polish && unanswered(state) {
+            crossover(state, opts, &self.common);
         }
         out.copy_from(&state.out);
     }
@@ -247,7 +286,7 @@ fn second_attempt(
     fallback: IpmEquilibration,
     start: Instant,
 ) {
-    state.first.copy_from(&state.out);
+    copy_output(&mut state.first, &state.out, &mut state.messages);
     state.data.refresh(&state.qp, Some(fallback));
     state.kkt.reload(&state.data);
     run(state, opts, common, None, start);
@@ -266,11 +305,48 @@ fn second_attempt(
         let first = score(&mut state.metrics, &state.qp, &state.first);
         let second = score(&mut state.metrics, &state.qp, &state.out);
         if first <= second {
-            state.out.copy_from(&state.first);
+            copy_output(&mut state.out, &state.first, &mut state.messages);
         }
     }
     state.out.iterations = iterations;
     state.out.factorizations = factorizations;
+}
+
+/// The crossover ([`polish`]) from the best iterate of the last run, in that run's scaling;
+/// the point and the status change only when it meets the tolerance.
+fn crossover(state: &mut State, opts: &IpmSettings, common: &Settings) {
+    let tol = crate::metrics::StopTest::new(
+        common.eps_abs.unwrap_or(opts.default_eps_abs),
+        common.eps_rel.unwrap_or(opts.default_eps_rel),
+        &state.qp,
+    );
+    state.it.restore(&state.best.inner);
+    let c = polish::crossover(
+        &state.data,
+        &state.qp,
+        &state.it,
+        &mut state.metrics,
+        &tol,
+        opts,
+        &mut state.out,
+    );
+    state.out.factorizations += c.factorizations;
+    if c.solved {
+        state.out.status = Some(Status::Solved);
+        state.messages.clear(&mut state.out.message);
+    }
+}
+
+/// `dst` ← `src`, the message through the spare buffers.
+fn copy_output(dst: &mut SolverOutput, src: &SolverOutput, messages: &mut Messages) {
+    dst.x.clone_from(&src.x);
+    dst.y.clone_from(&src.y);
+    dst.z.clone_from(&src.z);
+    dst.z_box.clone_from(&src.z_box);
+    dst.status = src.status;
+    dst.iterations = src.iterations;
+    dst.factorizations = src.factorizations;
+    messages.set(&mut dst.message, src.message.as_deref());
 }
 
 /// Unscales the iterate into `out`, evaluates the metrics on the original problem and builds
@@ -316,10 +392,11 @@ fn run(
         metrics,
         out,
         best,
+        messages,
         ..
     } = state;
     let target = tol.floor();
-    out.message = None;
+    messages.clear(&mut out.message);
     out.factorizations = 0;
     kkt.delta = opts.delta;
 
@@ -335,6 +412,7 @@ fn run(
             if !factorize(data, kkt, it, out) {
                 return finish(
                     out,
+                    messages,
                     Status::NumericalError,
                     0,
                     "factorisation failed at the start",
@@ -369,7 +447,7 @@ fn run(
     // passed the ray test at iteration 19, reported dual_infeasible where Clarabel solves).
     let mut seen_primal_feasible = false;
     let mut seen_dual_feasible = false;
-    let (mut status, mut message) = loop {
+    let (status, message) = loop {
         let m = evaluate(qp, data, it, metrics, out);
         if common.verbose {
             eprintln!(
@@ -471,20 +549,10 @@ fn run(
             break (Status::NumericalError, "no progress: step lengths vanish");
         }
     };
-    // Hand back the best point met (the last one when the method succeeded), or the
-    // crossover's from it when that meets the tolerance.
+    // Hand back the best point met (the last one when the method succeeded).
     best.restore_into(out);
-    if opts.polish && matches!(status, Status::NumericalError | Status::MaxIterations) {
-        it.restore(&best.inner);
-        let c = polish::crossover(data, qp, it, metrics, &tol, opts, out);
-        out.factorizations += c.factorizations;
-        if c.solved {
-            status = Status::Solved;
-            message = "";
-        }
-    }
     let its = k;
-    finish(out, status, its, message);
+    finish(out, messages, status, its, message);
 }
 
 /// Factors the KKT matrix for the current iterate, raising δ if a pivot breaks down.
@@ -500,10 +568,16 @@ fn factorize(data: &IpmData, kkt: &mut Kkt, it: &mut Iterate, out: &mut SolverOu
     false
 }
 
-fn finish(out: &mut SolverOutput, status: Status, iterations: u32, message: &str) {
+fn finish(
+    out: &mut SolverOutput,
+    messages: &mut Messages,
+    status: Status,
+    iterations: u32,
+    message: &str,
+) {
     out.status = Some(status);
     out.iterations = iterations;
     if !message.is_empty() {
-        out.message = Some(message.to_string());
+        messages.set(&mut out.message, Some(message));
     }
 }
