@@ -1,5 +1,6 @@
-//! A crossover from the interior point's last iterate onto the face it identified: when the
-//! iteration ends without meeting the tolerance (stalled or out of iterations), the rows with
+//! A crossover from the interior point's best iterate onto the face it identified: when a
+//! solve ends without meeting the tolerance (stalled or out of iterations, the fallback
+//! equilibration's attempt included), the rows with
 //! zⱼ > sⱼ are taken as active, the QP is solved with them as equalities
 //! ([`crate::polish::solve_on_active`]), and the point is accepted when the suite's metrics
 //! of the original problem meet the tolerance; else the guess is corrected — rows whose

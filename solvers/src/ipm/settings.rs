@@ -99,10 +99,11 @@ pub struct IpmSettings {
     pub warm_margin: f64,
     /// Relative tolerance of the infeasibility certificates.
     pub infeasibility_tol: f64,
-    /// When the iteration ends without meeting the tolerance (stalled, numerical error or the
-    /// iteration limit; not the time limit), cross over from the best iterate onto the face it
-    /// identified (the rows with z > s) and solve the QP there (`ipm/polish.rs`); the point is
-    /// kept when it meets the tolerance.
+    /// When a solve ends without meeting the tolerance (stalled, numerical error or the
+    /// iteration limit; not the time limit), after the fallback equilibration's attempt too,
+    /// cross over from the last attempt's best iterate onto the face it identified (the rows
+    /// with z > s) and solve the QP there (`ipm/polish.rs`); the point is kept when it meets
+    /// the tolerance. It allocates (a new pattern), the iterations do not.
     pub polish: bool,
     /// Corrections of the crossover's guess (negative multipliers out, violated rows in).
     pub polish_corrections: u32,
