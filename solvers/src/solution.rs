@@ -117,6 +117,13 @@ impl SolverOutput {
     /// Copies `other` into this output's buffers (reused: nothing is allocated once the sizes
     /// are reached).
     pub fn copy_from(&mut self, other: &SolverOutput) {
+        self.copy_all_but_message(other);
+        self.message.clone_from(&other.message);
+    }
+
+    /// Copies everything of `other` but its message (for a caller that keeps message buffers
+    /// of its own), reusing this output's buffers.
+    pub fn copy_all_but_message(&mut self, other: &SolverOutput) {
         self.x.clone_from(&other.x);
         self.y.clone_from(&other.y);
         self.z.clone_from(&other.z);
@@ -124,7 +131,6 @@ impl SolverOutput {
         self.status = other.status;
         self.iterations = other.iterations;
         self.factorizations = other.factorizations;
-        self.message.clone_from(&other.message);
     }
 
     /// The output of a solver asked to solve before it was set up.

@@ -339,13 +339,7 @@ fn crossover(state: &mut State, opts: &IpmSettings, common: &Settings) {
 
 /// `dst` ← `src`, the message through the spare buffers.
 fn copy_output(dst: &mut SolverOutput, src: &SolverOutput, messages: &mut Messages) {
-    dst.x.clone_from(&src.x);
-    dst.y.clone_from(&src.y);
-    dst.z.clone_from(&src.z);
-    dst.z_box.clone_from(&src.z_box);
-    dst.status = src.status;
-    dst.iterations = src.iterations;
-    dst.factorizations = src.factorizations;
+    dst.copy_all_but_message(src);
     messages.set(&mut dst.message, src.message.as_deref());
 }
 
