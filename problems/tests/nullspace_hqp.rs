@@ -96,29 +96,32 @@ fn the_cascade_constructor_and_the_name_check_know_the_method() {
     assert_eq!(by_name.x, direct.x);
 }
 
-/// The low-rank path of a level (its mk × mk minimiser when the level has fewer task rows than
-/// null-space directions and violates no row) gives the dense method's point: every level's
-/// violation to 1e-9 and x to 1e-8 of its size, cold and hot, on every singular class; and it
-/// is taken (on the levels of fewer rows than directions).
-#[test]
-fn the_low_rank_levels_give_the_dense_methods_point() {
+/// Solves every wbc-hqp and plan-hqp instance of the singular classes twice (cold, then hot
+/// on the same instance) with `fast` and `plain` (a fresh pair per instance) and checks they
+/// give the same point: every level's violation to 1e-9 and x to 1e-8 of its size. Returns
+/// the solves compared and the shortcut count that `taken` reads off `fast` (summed).
+fn same_points(
+    fast: impl Fn(Settings) -> NullspaceHqp,
+    plain: impl Fn(Settings) -> NullspaceHqp,
+    taken: impl Fn(&NullspaceHqp) -> u64,
+) -> (usize, u64) {
     let mid = Settings::for_profile(ToleranceProfile::Mid);
-    let mut taken = 0;
+    let mut count = 0;
     let mut compared = 0;
     for family in [Family::WbcHqp, Family::PlanHqp] {
         for inst in instances(family, 11) {
             let Problem::Hqp(hqp) = &inst.problem else {
                 panic!("{} is an HQP", family.name())
             };
-            let mut fast = NullspaceHqp::new(mid.clone());
-            let mut dense = NullspaceHqp::new(mid.clone()).with_low_rank_levels(false);
+            let mut a_method = fast(mid.clone());
+            let mut b_method = plain(mid.clone());
             let (mut a, mut b) = (
                 solvers::hqp::HqpSolution::empty(),
                 solvers::hqp::HqpSolution::empty(),
             );
             for pass in ["cold", "hot"] {
-                fast.solve_into(hqp, &mut a);
-                dense.solve_into(hqp, &mut b);
+                a_method.solve_into(hqp, &mut a);
+                b_method.solve_into(hqp, &mut b);
                 assert_eq!(a.status, b.status, "{} {pass}", inst.id);
                 if b.status != Status::Solved {
                     continue;
@@ -127,7 +130,7 @@ fn the_low_rank_levels_give_the_dense_methods_point() {
                 for (k, (la, lb)) in a.levels.iter().zip(&b.levels).enumerate() {
                     assert!(
                         (la.violation - lb.violation).abs() <= 1e-9 * (1.0 + lb.violation),
-                        "{} {pass}: level {k} violation {:e} (low rank) against {:e}",
+                        "{} {pass}: level {k} violation {:e} (shortcut) against {:e}",
                         inst.id,
                         la.violation,
                         lb.violation
@@ -144,10 +147,42 @@ fn the_low_rank_levels_give_the_dense_methods_point() {
                     inst.id
                 );
             }
-            assert_eq!(dense.low_rank_solves(), 0);
-            taken += fast.low_rank_solves();
+            assert_eq!(
+                taken(&b_method),
+                0,
+                "{}: the plain method took the shortcut",
+                inst.id
+            );
+            count += taken(&a_method);
         }
     }
+    (compared, count)
+}
+
+/// The low-rank path of a level (its mk × mk minimiser when the level has fewer task rows than
+/// null-space directions and violates no row) gives the dense method's point, cold and hot, on
+/// every singular class; and it is taken (on the levels of fewer rows than directions).
+#[test]
+fn the_low_rank_levels_give_the_dense_methods_point() {
+    let (compared, taken) = same_points(
+        NullspaceHqp::new,
+        |s| NullspaceHqp::new(s).with_low_rank_levels(false),
+        NullspaceHqp::low_rank_solves,
+    );
     assert!(compared >= 16, "only {compared} solves compared");
     assert!(taken > 0, "no level took the low-rank path");
+}
+
+/// The hot-set solve (a level started hot answered as the equality-constrained QP on its last
+/// active rows, when that is optimal) gives the point of the dual method adding those rows one
+/// by one; and it is taken (on the second, hot pass, by the levels with active rows).
+#[test]
+fn the_hot_set_solve_gives_the_dual_methods_point() {
+    let (compared, taken) = same_points(
+        NullspaceHqp::new,
+        |s| NullspaceHqp::new(s).with_hot_set_solves(false),
+        NullspaceHqp::hot_set_solves,
+    );
+    assert!(compared >= 16, "only {compared} solves compared");
+    assert!(taken > 0, "no level took the hot-set solve");
 }

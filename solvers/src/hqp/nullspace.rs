@@ -178,6 +178,20 @@ impl NullspaceHqp {
         self.low_rank_solves
     }
 
+    /// Whether a level that starts hot is first solved as the equality-constrained QP on its
+    /// hot set, kept when that is the dual method's answer (see `DenseGi::solve_on_hot_set`;
+    /// default: on; off adds the hot rows one by one, for comparison).
+    pub fn with_hot_set_solves(mut self, on: bool) -> Self {
+        self.gi.hot_set_enabled = on;
+        self
+    }
+
+    /// How many level solves the hot-set solve has answered since the method was made (see
+    /// [`NullspaceHqp::with_hot_set_solves`]).
+    pub fn hot_set_solves(&self) -> u64 {
+        self.gi.hot_set_solves
+    }
+
     /// The relative pivot below which a task row counts as dependent on those before it
     /// when the null space is updated.
     pub fn rank_tol(&self) -> f64 {
@@ -930,6 +944,14 @@ struct DenseGi {
     hreg: Vec<f64>,
     /// 0..dim, the free variables handed to the factorisation.
     free: Vec<usize>,
+    /// Buffers of [`DenseGi::solve_on_hot_set`]: L (H = LLᵀ), [W g] = L⁻¹[C_Aᵀ c] and
+    /// S = WᵀW (then its factor).
+    hot_l: Vec<f64>,
+    hot_w: Vec<f64>,
+    hot_s: Vec<f64>,
+    /// Whether [`DenseGi::solve_on_hot_set`] is tried, and the level solves it answered.
+    hot_set_enabled: bool,
+    hot_set_solves: u64,
 }
 
 impl DenseGi {
@@ -948,6 +970,11 @@ impl DenseGi {
             s: Vec::new(),
             hreg: Vec::new(),
             free: Vec::new(),
+            hot_l: Vec::new(),
+            hot_w: Vec::new(),
+            hot_s: Vec::new(),
+            hot_set_enabled: true,
+            hot_set_solves: 0,
         }
     }
 
@@ -985,6 +1012,15 @@ impl DenseGi {
         let mut set_aside = 0usize;
         self.active.clear();
         self.u.clear();
+        if self.hot_set_enabled && !hot.is_empty() {
+            if let Some(res) = self.solve_on_hot_set(dim, h, c, m, rows, d, hot, tol) {
+                self.hot_set_solves += 1;
+                return res;
+            }
+            self.active.clear();
+            self.u.clear();
+            self.in_active.iter_mut().for_each(|a| *a = false);
+        }
         // Cholesky of H (regularised tenfold from 1e-12 of its scale when it fails).
         self.hreg.clear();
         self.hreg.extend_from_slice(&h[..dim * dim]);
@@ -1176,8 +1212,30 @@ impl DenseGi {
                 }
             }
         }
-        // Metrics of the level QP: the largest violation, the stationarity residual
-        // ‖H y + c + Σ u_i C_iᵀ‖ (H without the fallback regularisation), |uᵀs|.
+        let metrics = self.metrics(dim, h, c, m, rows, d);
+        GiResult {
+            status: Status::Solved,
+            iterations,
+            metrics,
+            message: (set_aside > 0).then_some(
+                "rows numerically dependent on the active ones were set aside (their violation is in the metrics)",
+            ),
+            regularized: reg,
+        }
+    }
+
+    /// Metrics of the level QP at y with the active rows' multipliers u: the largest
+    /// violation, the stationarity residual ‖H y + c + Σ u_i C_iᵀ‖ (H without any fallback
+    /// regularisation), |uᵀs|, the objective; s holds the slacks d − C y after it.
+    fn metrics(
+        &mut self,
+        dim: usize,
+        h: &[f64],
+        c: &[f64],
+        m: usize,
+        rows: &[f64],
+        d: &[f64],
+    ) -> Metrics {
         self.s.copy_from_slice(&d[..m]);
         let hy = &mut self.r;
         hy.clear();
@@ -1216,20 +1274,209 @@ impl DenseGi {
             gap += self.u[k] * self.s[i];
         }
         let dual = g.iter().fold(0.0f64, |a, v| a.max(v.abs()));
-        GiResult {
-            status: Status::Solved,
-            iterations,
-            metrics: Metrics {
-                primal_residual: primal.max(0.0),
-                dual_residual: dual,
-                duality_gap: gap.abs(),
-                objective,
-            },
-            message: (set_aside > 0).then_some(
-                "rows numerically dependent on the active ones were set aside (their violation is in the metrics)",
-            ),
-            regularized: reg,
+        Metrics {
+            primal_residual: primal.max(0.0),
+            dual_residual: dual,
+            duality_gap: gap.abs(),
+            objective,
         }
+    }
+
+    /// The level QP answered on its hot set without an active-set iteration: when the rows
+    /// active at the level's last solve are active again (a controller's next tick, as a
+    /// rule), its solution is the equality-constrained minimiser on them,
+    ///
+    /// ```text
+    /// H = LLᵀ, W = L⁻¹C_Aᵀ, g = L⁻¹c:   (WᵀW) u = −(d_A + Wᵀg),   y = −L⁻ᵀ(g + W u),
+    /// ```
+    ///
+    /// one Cholesky factorisation of H (no J = L⁻ᵀ, no rotations) and one of the q × q matrix
+    /// WᵀW = C_A H⁻¹ C_Aᵀ. It is the answer when it is one of the dual method's: every
+    /// multiplier u ≥ 0, every other row held within `tol`, and the stationarity residual
+    /// within `tol` of the problem's scale; otherwise (or when either factorisation fails: a
+    /// dependent hot row, a singular H) `None`, and the dual method runs from the hot set.
+    #[allow(clippy::too_many_arguments)]
+    fn solve_on_hot_set(
+        &mut self,
+        dim: usize,
+        h: &[f64],
+        c: &[f64],
+        m: usize,
+        rows: &[f64],
+        d: &[f64],
+        hot: &[usize],
+        tol: f64,
+    ) -> Option<GiResult> {
+        let q = hot.len();
+        if dim == 0 || q > dim || hot.iter().any(|&i| i >= m) {
+            return None;
+        }
+        for &i in hot {
+            if self.in_active[i] {
+                return None;
+            }
+            self.in_active[i] = true;
+        }
+        // L: the lower triangle of H, factorised in place.
+        self.hot_l.clear();
+        self.hot_l.extend_from_slice(&h[..dim * dim]);
+        let hmax = (0..dim).fold(0.0f64, |a, i| a.max(h[i * dim + i].abs()));
+        if !small_cholesky(&mut self.hot_l, dim, dim)
+            || (0..dim).any(|i| {
+                let l = self.hot_l[i * dim + i];
+                !(l * l > 1e-14 * hmax)
+            })
+        {
+            return None;
+        }
+        let l = MatRef::from_column_major_slice(&self.hot_l, dim, dim);
+        // W = L⁻¹C_Aᵀ (dim × q) and g = L⁻¹c, in one triangular solve.
+        self.hot_w.clear();
+        for &i in hot {
+            self.hot_w.extend_from_slice(&rows[i * dim..(i + 1) * dim]);
+        }
+        self.hot_w.extend_from_slice(&c[..dim]);
+        solve_lower_triangular_in_place(
+            l,
+            MatMut::from_column_major_slice_mut(&mut self.hot_w, dim, q + 1),
+            Par::Seq,
+        );
+        let (w, g) = self.hot_w.split_at(dim * q);
+        // S = WᵀW (lower triangle used) and the right-hand side −(d_A + Wᵀg).
+        self.hot_s.clear();
+        self.hot_s.resize(q * q, 0.0);
+        let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
+        let mut smax = 0.0f64;
+        for j in 0..q {
+            for i in j..q {
+                let v = dot(&w[i * dim..(i + 1) * dim], &w[j * dim..(j + 1) * dim]);
+                self.hot_s[j * q + i] = v;
+            }
+            smax = smax.max(self.hot_s[j * q + j]);
+        }
+        if !small_cholesky(&mut self.hot_s, q, q)
+            || (0..q).any(|i| {
+                let l = self.hot_s[i * q + i];
+                !(l * l > 1e-12 * smax)
+            })
+        {
+            return None;
+        }
+        self.u.clear();
+        self.u.extend(
+            hot.iter()
+                .enumerate()
+                .map(|(k, &i)| -(d[i] + dot(&w[k * dim..(k + 1) * dim], g))),
+        );
+        let ls = MatRef::from_column_major_slice(&self.hot_s, q, q);
+        let u = MatMut::from_column_major_slice_mut(&mut self.u, q, 1);
+        solve_lower_triangular_in_place(ls, u, Par::Seq);
+        solve_upper_triangular_in_place(
+            ls.transpose(),
+            MatMut::from_column_major_slice_mut(&mut self.u, q, 1),
+            Par::Seq,
+        );
+        if self.u.iter().any(|&u| !(u >= 0.0)) {
+            return None;
+        }
+        // y = −L⁻ᵀ(g + W u).
+        self.y.clear();
+        self.y.extend_from_slice(g);
+        matmul(
+            MatMut::from_column_major_slice_mut(&mut self.y, dim, 1),
+            Accum::Add,
+            MatRef::from_column_major_slice(w, dim, q),
+            MatRef::from_column_major_slice(&self.u, q, 1),
+            1.0,
+            Par::Seq,
+        );
+        self.y.iter_mut().for_each(|v| *v = -*v);
+        solve_upper_triangular_in_place(
+            l.transpose(),
+            MatMut::from_column_major_slice_mut(&mut self.y, dim, 1),
+            Par::Seq,
+        );
+        // One step of iterative refinement on the KKT system [H C_Aᵀ; C_A 0]: WᵀW squares
+        // the conditioning of W, and the levels' H = MᵀM + εI is ill-conditioned in the flat
+        // directions. With r₁ = Hy + c + C_Aᵀu, r₂ = C_A y − d_A: p = L⁻¹r₁,
+        // (WᵀW) δu = r₂ − Wᵀp, δy = −L⁻ᵀ(p + W δu).
+        let p_buf = &mut self.dvec;
+        p_buf.clear();
+        p_buf.extend_from_slice(&c[..dim]);
+        matmul(
+            MatMut::from_column_major_slice_mut(p_buf, dim, 1),
+            Accum::Add,
+            MatRef::from_column_major_slice(&h[..dim * dim], dim, dim),
+            MatRef::from_column_major_slice(&self.y, dim, 1),
+            1.0,
+            Par::Seq,
+        );
+        for (k, &i) in hot.iter().enumerate() {
+            let uk = self.u[k];
+            for (o, &v) in p_buf.iter_mut().zip(&rows[i * dim..(i + 1) * dim]) {
+                *o += uk * v;
+            }
+        }
+        solve_lower_triangular_in_place(
+            l,
+            MatMut::from_column_major_slice_mut(p_buf, dim, 1),
+            Par::Seq,
+        );
+        let du = &mut self.r;
+        du.clear();
+        du.extend(hot.iter().enumerate().map(|(k, &i)| {
+            dot(&rows[i * dim..(i + 1) * dim], &self.y)
+                - d[i]
+                - dot(&w[k * dim..(k + 1) * dim], p_buf)
+        }));
+        solve_lower_triangular_in_place(
+            ls,
+            MatMut::from_column_major_slice_mut(du, q, 1),
+            Par::Seq,
+        );
+        solve_upper_triangular_in_place(
+            ls.transpose(),
+            MatMut::from_column_major_slice_mut(du, q, 1),
+            Par::Seq,
+        );
+        matmul(
+            MatMut::from_column_major_slice_mut(p_buf, dim, 1),
+            Accum::Add,
+            MatRef::from_column_major_slice(w, dim, q),
+            MatRef::from_column_major_slice(du, q, 1),
+            1.0,
+            Par::Seq,
+        );
+        solve_upper_triangular_in_place(
+            l.transpose(),
+            MatMut::from_column_major_slice_mut(p_buf, dim, 1),
+            Par::Seq,
+        );
+        for (y, p) in self.y.iter_mut().zip(p_buf.iter()) {
+            *y -= p;
+        }
+        for (u, du) in self.u.iter_mut().zip(du.iter()) {
+            *u += du;
+        }
+        if self.u.iter().any(|&u| !(u >= 0.0)) {
+            return None;
+        }
+        self.active.clear();
+        self.active.extend_from_slice(hot);
+        let metrics = self.metrics(dim, h, c, m, rows, d);
+        let ymax = self.y.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+        let cmax = c[..dim].iter().fold(0.0f64, |a, v| a.max(v.abs()));
+        let scale = 1.0 + cmax + hmax * ymax;
+        if !(metrics.primal_residual <= tol && metrics.dual_residual <= tol * scale) {
+            return None;
+        }
+        Some(GiResult {
+            status: Status::Solved,
+            iterations: 0,
+            metrics,
+            message: None,
+            regularized: 0.0,
+        })
     }
 
     /// d_i − C_i y (negative: violated).
