@@ -1012,7 +1012,7 @@ impl DenseGi {
         let mut set_aside = 0usize;
         self.active.clear();
         self.u.clear();
-        if self.hot_set_enabled && !hot.is_empty() {
+        if self.hot_set_enabled {
             if let Some(res) = self.solve_on_hot_set(dim, h, c, m, rows, d, hot, tol) {
                 self.hot_set_solves += 1;
                 return res;
@@ -1284,7 +1284,8 @@ impl DenseGi {
 
     /// The level QP answered on its hot set without an active-set iteration: when the rows
     /// active at the level's last solve are active again (a controller's next tick, as a
-    /// rule), its solution is the equality-constrained minimiser on them,
+    /// rule; with an empty hot set, when the unconstrained minimiser holds every row), its
+    /// solution is the equality-constrained minimiser on them,
     ///
     /// ```text
     /// H = LLᵀ, W = L⁻¹C_Aᵀ, g = L⁻¹c:   (WᵀW) u = −(d_A + Wᵀg),   y = −L⁻ᵀ(g + W u),
