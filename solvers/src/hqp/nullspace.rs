@@ -39,6 +39,19 @@
 //! solve 131–134 µs → 102–105 µs with the low-rank minimiser, → 98–99 µs with the QR reused;
 //! the same points ([`NullspaceHqp::with_low_rank_levels`] turns both off).
 //!
+//! A level that starts hot (a controller's ticks: the rows active at its last solve) is first
+//! solved as the equality-constrained QP on that hot set — one Cholesky factorisation of the
+//! level's Hessian, one of C_A H⁻¹ C_Aᵀ and a refinement step (`DenseGi::solve_on_hot_set`) —
+//! and kept when it is the dual method's answer (every multiplier ≥ 0, every other row held,
+//! stationarity within the tolerance); otherwise the dual method adds the hot rows one by one
+//! as before ([`NullspaceHqp::with_hot_set_solves`] turns it off). With an empty hot set the
+//! same path is the unconstrained minimiser without J = L⁻ᵀ. On the 1500 replayed ticks of
+//! ch4-1, whose contact level holds 8 friction rows active every tick: median 101–106 µs →
+//! 84–86 µs, the contact level's solve 34.5 → 16 µs, the same points. Where a tick's 85 µs go
+//! then (`hqp_replay --levels` and `perf`): the four levels' setup and solve 4 + 4, 9 + 16,
+//! 6 + 3.5 and 6 + 6 µs; the three null-space updates (Z ← Z N, n × r × rank work, about 80
+//! thousand flops) most of the remaining 25 µs.
+//!
 //! It is judged as the cascade is: per level, the violation against the reference cascade,
 //! and lexicographic optimality within the profile's tolerance.
 
