@@ -10,7 +10,7 @@ pub struct DualActiveSetSettings {
     /// Absolute tolerance when the common settings leave it to the solver.
     pub default_eps_abs: f64,
     /// Relative tolerance when the common settings leave it to the solver (the same relative
-    /// test as dr-ipm's, [`crate::metrics`]'s `StopTest`).
+    /// test as dr-ipm's: the `StopTest` of the crate's metrics module).
     pub default_eps_rel: f64,
     /// Iteration limit (working-set changes) when the common settings leave it to the solver.
     pub default_max_iterations: u32,
