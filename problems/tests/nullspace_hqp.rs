@@ -186,3 +186,44 @@ fn the_hot_set_solve_gives_the_dual_methods_point() {
     assert!(compared >= 16, "only {compared} solves compared");
     assert!(taken > 0, "no level took the hot-set solve");
 }
+
+/// One method solves every instance of a family in turn, so that each level starts hot from
+/// the active rows another instance left (the hot-set solve then meets sets that are not
+/// optimal, and the dual method goes on from them, adding and dropping rows): every point is
+/// still lexicographically optimal against the reference, and the dual method ran after a
+/// refused hot-set solve along the way.
+#[test]
+fn a_hot_start_from_another_instance_still_gives_the_lexicographic_optimum() {
+    let mid = Settings::for_profile(ToleranceProfile::Mid);
+    let mut judged = 0;
+    let mut refused = 0;
+    for family in [Family::WbcHqp, Family::PlanHqp] {
+        let mut method = NullspaceHqp::new(mid.clone());
+        let mut sol = solvers::hqp::HqpSolution::empty();
+        for seed in [11, 12] {
+            for inst in instances(family, seed) {
+                let Problem::Hqp(hqp) = &inst.problem else {
+                    panic!("{} is an HQP", family.name())
+                };
+                method.solve_into(hqp, &mut sol);
+                // A level with iterations went through the dual method, which runs only once
+                // the hot-set solve (tried first on every dense level) has refused.
+                refused += sol.levels.iter().filter(|l| l.iterations > 0).count();
+                let reference = HqpCascade::reference().solve(hqp);
+                if reference.status != Status::Solved {
+                    continue;
+                }
+                assert_eq!(sol.status, Status::Solved, "{}: {:?}", inst.id, sol.levels);
+                let lex = check_lexicographic(hqp, &sol.x, &reference.x, 10.0 * 1e-6);
+                assert!(
+                    lex.is_optimal(),
+                    "{} after another instance: {lex:?}",
+                    inst.id
+                );
+                judged += 1;
+            }
+        }
+    }
+    assert!(judged >= 16, "only {judged} instances could be judged");
+    assert!(refused > 0, "the hot-set solve was never refused");
+}

@@ -1008,32 +1008,16 @@ impl DenseGi {
             self.cap = self.cap.max(dim).max(1);
             self.factor = Factor::new(self.cap, m.max(self.cap));
         }
-        self.y.clear();
-        self.y.resize(dim, 0.0);
-        self.dvec.clear();
-        self.dvec.resize(self.cap + 1, 0.0);
-        self.z.clear();
-        self.z.resize(self.cap + 1, 0.0);
-        self.r.clear();
-        self.r.resize(self.cap + 1, 0.0);
-        self.s.clear();
-        self.s.resize(m, 0.0);
-        self.in_active.clear();
-        self.in_active.resize(m, false);
-        self.set_aside.clear();
-        self.set_aside.resize(m, false);
-        let mut set_aside = 0usize;
-        self.active.clear();
-        self.u.clear();
+        self.reset_work(dim, m);
         if self.hot_set_enabled {
             if let Some(res) = self.solve_on_hot_set(dim, h, c, m, rows, d, hot, tol) {
                 self.hot_set_solves += 1;
                 return res;
             }
-            self.active.clear();
-            self.u.clear();
-            self.in_active.iter_mut().for_each(|a| *a = false);
+            // The hot-set attempt used the buffers as scratch (with other lengths).
+            self.reset_work(dim, m);
         }
+        let mut set_aside = 0usize;
         // Cholesky of H (regularised tenfold from 1e-12 of its scale when it fails).
         self.hreg.clear();
         self.hreg.extend_from_slice(&h[..dim * dim]);
@@ -1237,6 +1221,27 @@ impl DenseGi {
         }
     }
 
+    /// The solve's working buffers at their lengths for a QP of `dim` variables and `m` rows,
+    /// with an empty working set.
+    fn reset_work(&mut self, dim: usize, m: usize) {
+        self.y.clear();
+        self.y.resize(dim, 0.0);
+        self.dvec.clear();
+        self.dvec.resize(self.cap + 1, 0.0);
+        self.z.clear();
+        self.z.resize(self.cap + 1, 0.0);
+        self.r.clear();
+        self.r.resize(self.cap + 1, 0.0);
+        self.s.clear();
+        self.s.resize(m, 0.0);
+        self.in_active.clear();
+        self.in_active.resize(m, false);
+        self.set_aside.clear();
+        self.set_aside.resize(m, false);
+        self.active.clear();
+        self.u.clear();
+    }
+
     /// Metrics of the level QP at y with the active rows' multipliers u: the largest
     /// violation, the stationarity residual ‖H y + c + Σ u_i C_iᵀ‖ (H without any fallback
     /// regularisation), |uᵀs|, the objective; s holds the slacks d − C y after it.
@@ -1338,7 +1343,7 @@ impl DenseGi {
         if !small_cholesky(&mut self.hot_l, dim, dim)
             || (0..dim).any(|i| {
                 let l = self.hot_l[i * dim + i];
-                !(l * l > 1e-14 * hmax)
+                l.is_nan() || l * l <= 1e-14 * hmax
             })
         {
             return None;
@@ -1371,7 +1376,7 @@ impl DenseGi {
         if !small_cholesky(&mut self.hot_s, q, q)
             || (0..q).any(|i| {
                 let l = self.hot_s[i * q + i];
-                !(l * l > 1e-12 * smax)
+                l.is_nan() || l * l <= 1e-12 * smax
             })
         {
             return None;
@@ -1390,7 +1395,7 @@ impl DenseGi {
             MatMut::from_column_major_slice_mut(&mut self.u, q, 1),
             Par::Seq,
         );
-        if self.u.iter().any(|&u| !(u >= 0.0)) {
+        if self.u.iter().any(|&u| u.is_nan() || u < 0.0) {
             return None;
         }
         // y = −L⁻ᵀ(g + W u).
@@ -1472,7 +1477,7 @@ impl DenseGi {
         for (u, du) in self.u.iter_mut().zip(du.iter()) {
             *u += du;
         }
-        if self.u.iter().any(|&u| !(u >= 0.0)) {
+        if self.u.iter().any(|&u| u.is_nan() || u < 0.0) {
             return None;
         }
         self.active.clear();
@@ -1481,7 +1486,8 @@ impl DenseGi {
         let ymax = self.y.iter().fold(0.0f64, |a, v| a.max(v.abs()));
         let cmax = c[..dim].iter().fold(0.0f64, |a, v| a.max(v.abs()));
         let scale = 1.0 + cmax + hmax * ymax;
-        if !(metrics.primal_residual <= tol && metrics.dual_residual <= tol * scale) {
+        let (primal, dual) = (metrics.primal_residual, metrics.dual_residual);
+        if primal.is_nan() || dual.is_nan() || primal > tol || dual > tol * scale {
             return None;
         }
         Some(GiResult {
@@ -1517,6 +1523,80 @@ impl DenseGi {
             MatRef::from_column_major_slice(&self.dvec[..nf], nf, 1),
             -1.0,
             Par::Seq,
+        );
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::random::Rng;
+
+    /// Random dense QPs min ½yᵀHy + cᵀy s.t. Cy ≤ d, each solved cold by the dual method, then
+    /// hot from a random subset of rows (often not the optimal set: the hot-set solve refuses,
+    /// sometimes only after its refinement step, and the dual method goes on from the rows it
+    /// can use, adding more than the hot set held) and hot from the cold solve's own active set
+    /// (the hot-set solve answers): always the cold point.
+    #[test]
+    fn hot_starts_from_any_set_give_the_cold_point() {
+        let mut rng = Rng::new(7);
+        let mut gi = DenseGi::new();
+        let (mut answered, mut refused) = (0, 0);
+        for trial in 0..400 {
+            let dim = 2 + rng.below(7);
+            let m = 1 + rng.below(3 * dim);
+            // H = BᵀB + 0.1 I, some rows of B near-dependent so that H is ill-conditioned.
+            let b: Vec<f64> = (0..dim * dim).map(|_| rng.normal()).collect();
+            let mut h = vec![0.0; dim * dim];
+            for i in 0..dim {
+                for j in 0..dim {
+                    let v: f64 = (0..dim).map(|k| b[i * dim + k] * b[j * dim + k]).sum();
+                    h[j * dim + i] = v + if i == j { 0.1 } else { 0.0 };
+                }
+            }
+            let c: Vec<f64> = (0..dim).map(|_| 3.0 * rng.normal()).collect();
+            let rows: Vec<f64> = (0..m * dim).map(|_| rng.normal()).collect();
+            // Feasible: y0 = 0 holds every row with a random margin (0 for some: degenerate).
+            let d: Vec<f64> = (0..m)
+                .map(|_| {
+                    if rng.below(4) == 0 {
+                        0.0
+                    } else {
+                        rng.uniform()
+                    }
+                })
+                .collect();
+            let solve = |gi: &mut DenseGi, hot: &[usize], on: bool| {
+                gi.hot_set_enabled = on;
+                let res = gi.solve(dim, &h, &c, m, &rows, &d, hot, 1e-9, true);
+                (res.status, gi.y.clone(), gi.active.clone())
+            };
+            let (status, y_cold, active) = solve(&mut gi, &[], false);
+            assert_eq!(status, Status::Solved, "trial {trial}");
+            let size = y_cold.iter().fold(1.0f64, |a, v| a.max(v.abs()));
+            let random_set: Vec<usize> = (0..m).filter(|_| rng.below(2) == 0).collect();
+            for (label, hot) in [("random set", random_set), ("own set", active)] {
+                let before = gi.hot_set_solves;
+                let (status, y, _) = solve(&mut gi, &hot, true);
+                if gi.hot_set_solves > before {
+                    answered += 1;
+                } else {
+                    refused += 1;
+                }
+                assert_eq!(status, Status::Solved, "trial {trial}, {label}");
+                let moved = y
+                    .iter()
+                    .zip(&y_cold)
+                    .fold(0.0f64, |a, (p, q)| a.max((p - q).abs()));
+                assert!(
+                    moved <= 1e-7 * size,
+                    "trial {trial}, {label} {hot:?}: y moved by {moved:e} (|y| {size:e})"
+                );
+            }
+        }
+        assert!(
+            answered > 100 && refused > 100,
+            "answered {answered}, refused {refused}"
         );
     }
 }
