@@ -193,7 +193,8 @@ impl NullspaceHqp {
 
     /// Whether a level that starts hot is first solved as the equality-constrained QP on its
     /// hot set, kept when that is the dual method's answer (see `DenseGi::solve_on_hot_set`;
-    /// default: on; off adds the hot rows one by one, for comparison).
+    /// default: on; off adds the hot rows one by one, for comparison). A level it answers
+    /// reports 0 iterations: the iterations count the dual method's working-set changes.
     pub fn with_hot_set_solves(mut self, on: bool) -> Self {
         self.gi.hot_set_enabled = on;
         self
