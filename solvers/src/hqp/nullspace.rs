@@ -77,6 +77,7 @@ use super::Hqp;
 use crate::dual_active_set::{
     qr_with_guessed_rank, qr_with_guessed_rank_scratch, small_cholesky, Factor,
 };
+use crate::qp::dot;
 use crate::{Metrics, Settings, Status};
 
 /// The name of the method for [`super::HqpCascade::new`] and the command line.
@@ -338,7 +339,19 @@ impl NullspaceHqp {
                 // Every level after the first is feasible at w = 0 (see `DenseGi::solve`).
                 let (h, c, rows, d) = (&self.h, &self.c, &self.rows, &self.d);
                 let solve = |gi: &mut DenseGi, hot: &[usize]| {
-                    gi.solve(dim, h, c, nrows, rows, d, hot, tol, k > 0)
+                    gi.solve(
+                        LevelQp {
+                            dim,
+                            h,
+                            c,
+                            m: nrows,
+                            rows,
+                            d,
+                        },
+                        hot,
+                        tol,
+                        k > 0,
+                    )
                 };
                 let mut res = solve(&mut self.gi, hot_set);
                 if res.status == Status::PrimalInfeasible && k > 0 && !hot_set.is_empty() {
@@ -939,6 +952,18 @@ struct GiResult {
     regularized: f64,
 }
 
+/// A level's dense QP min ½yᵀHy + cᵀy s.t. C y ≤ d: H (dim × dim, column-major), c, and
+/// the m rows of C stored row after row (dim each) with d.
+#[derive(Clone, Copy)]
+struct LevelQp<'a> {
+    dim: usize,
+    h: &'a [f64],
+    c: &'a [f64],
+    m: usize,
+    rows: &'a [f64],
+    d: &'a [f64],
+}
+
 /// The Goldfarb–Idnani dual active-set method for a dense QP min ½yᵀHy + cᵀy s.t. C y ≤ d,
 /// on the factorisation of [`Factor`].
 struct DenseGi {
@@ -992,26 +1017,28 @@ impl DenseGi {
         }
     }
 
-    #[allow(clippy::too_many_arguments)]
     fn solve(
         &mut self,
-        dim: usize,
-        h: &[f64],
-        c: &[f64],
-        m: usize,
-        rows: &[f64],
-        d: &[f64],
+        qp: LevelQp,
         hot: &[usize],
         tol: f64,
         feasible_by_construction: bool,
     ) -> GiResult {
+        let LevelQp {
+            dim,
+            h,
+            c,
+            m,
+            rows,
+            d,
+        } = qp;
         if dim > self.cap || self.factor.capacity_rows() < m {
             self.cap = self.cap.max(dim).max(1);
             self.factor = Factor::new(self.cap, m.max(self.cap));
         }
         self.reset_work(dim, m);
         if self.hot_set_enabled {
-            if let Some(res) = self.solve_on_hot_set(dim, h, c, m, rows, d, hot, tol) {
+            if let Some(res) = self.solve_on_hot_set(qp, hot, tol) {
                 self.hot_set_solves += 1;
                 return res;
             }
@@ -1210,7 +1237,7 @@ impl DenseGi {
                 }
             }
         }
-        let metrics = self.metrics(dim, h, c, m, rows, d);
+        let metrics = self.metrics(qp);
         GiResult {
             status: Status::Solved,
             iterations,
@@ -1246,15 +1273,15 @@ impl DenseGi {
     /// Metrics of the level QP at y with the active rows' multipliers u: the largest
     /// violation, the stationarity residual ‖H y + c + Σ u_i C_iᵀ‖ (H without any fallback
     /// regularisation), |uᵀs|, the objective; s holds the slacks d − C y after it.
-    fn metrics(
-        &mut self,
-        dim: usize,
-        h: &[f64],
-        c: &[f64],
-        m: usize,
-        rows: &[f64],
-        d: &[f64],
-    ) -> Metrics {
+    fn metrics(&mut self, qp: LevelQp) -> Metrics {
+        let LevelQp {
+            dim,
+            h,
+            c,
+            m,
+            rows,
+            d,
+        } = qp;
         self.s.copy_from_slice(&d[..m]);
         let hy = &mut self.r;
         hy.clear();
@@ -1315,18 +1342,15 @@ impl DenseGi {
     /// multiplier u ≥ 0, every other row held within `tol`, and the stationarity residual
     /// within `tol` of the problem's scale; otherwise (or when either factorisation fails: a
     /// dependent hot row, a singular H) `None`, and the dual method runs from the hot set.
-    #[allow(clippy::too_many_arguments)]
-    fn solve_on_hot_set(
-        &mut self,
-        dim: usize,
-        h: &[f64],
-        c: &[f64],
-        m: usize,
-        rows: &[f64],
-        d: &[f64],
-        hot: &[usize],
-        tol: f64,
-    ) -> Option<GiResult> {
+    fn solve_on_hot_set(&mut self, qp: LevelQp, hot: &[usize], tol: f64) -> Option<GiResult> {
+        let LevelQp {
+            dim,
+            h,
+            c,
+            m,
+            rows,
+            d,
+        } = qp;
         let q = hot.len();
         if dim == 0 || q > dim || hot.iter().any(|&i| i >= m) {
             return None;
@@ -1365,7 +1389,6 @@ impl DenseGi {
         // S = WᵀW (lower triangle used) and the right-hand side −(d_A + Wᵀg).
         self.hot_s.clear();
         self.hot_s.resize(q * q, 0.0);
-        let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
         let mut smax = 0.0f64;
         for j in 0..q {
             for i in j..q {
@@ -1483,7 +1506,7 @@ impl DenseGi {
         }
         self.active.clear();
         self.active.extend_from_slice(hot);
-        let metrics = self.metrics(dim, h, c, m, rows, d);
+        let metrics = self.metrics(qp);
         let ymax = self.y.iter().fold(0.0f64, |a, v| a.max(v.abs()));
         let cmax = c[..dim].iter().fold(0.0f64, |a, v| a.max(v.abs()));
         let scale = 1.0 + cmax + hmax * ymax;
@@ -1502,11 +1525,7 @@ impl DenseGi {
 
     /// d_i − C_i y (negative: violated).
     fn slack(&self, i: usize, rows: &[f64], d: &[f64], dim: usize) -> f64 {
-        d[i] - rows[i * dim..(i + 1) * dim]
-            .iter()
-            .zip(&self.y)
-            .map(|(a, b)| a * b)
-            .sum::<f64>()
+        d[i] - dot(&rows[i * dim..(i + 1) * dim], &self.y)
     }
 
     /// y = −J Jᵀ c (the unconstrained minimiser; J = L⁻ᵀ with an empty working set).
@@ -1569,7 +1588,15 @@ mod tests {
                 .collect();
             let solve = |gi: &mut DenseGi, hot: &[usize], on: bool| {
                 gi.hot_set_enabled = on;
-                let res = gi.solve(dim, &h, &c, m, &rows, &d, hot, 1e-9, true);
+                let qp = LevelQp {
+                    dim,
+                    h: &h,
+                    c: &c,
+                    m,
+                    rows: &rows,
+                    d: &d,
+                };
+                let res = gi.solve(qp, hot, 1e-9, true);
                 (res.status, gi.y.clone(), gi.active.clone())
             };
             let (status, y_cold, active) = solve(&mut gi, &[], false);
