@@ -1,6 +1,7 @@
 //! Replays a recorded sequence of HQP instances (`hqpbench corpus generate --from-sim SCENARIO
 //! --family wbc-hqp --every 1`) through one HQP method in order, hot-started from tick to tick
-//! as in the closed loop, and prints the per-tick solve time of the fastest of several passes
+//! as in the closed loop — or of QP instances (`--family wbc-qp`) through one solver, each
+//! tick warm-started from the last solved one as the wbc-qp controller does — and prints the per-tick solve time of the fastest of several passes
 //! (median, mean, p99 over the ticks, in µs) — for comparing two builds of a method on the same
 //! ticks without the simulator's share of a closed-loop run, which a shared machine makes noisy.
 //!
@@ -12,24 +13,27 @@
 //! reports for it, and its mean iterations (the rest of a tick is the method's own work between
 //! levels, e.g. hqp-ns's null-space updates).
 //!
-//! The files are solved in the order given (sort them by tick). Every pass starts from a new
+//! `--method` names an HQP method (default hqp-ns) or, for QP instances, a solver (default
+//! active-set-dual). The files are solved in the order given (sort them by tick). Every pass starts from a new
 //! method, so that each pass sees the same hot starts.
 
 use std::time::Instant;
 
 use problems::corpus::{Instance, Problem};
 use solvers::hqp::{HqpCascade, HqpSolution};
-use solvers::{Settings, Status, ToleranceProfile};
+use solvers::{
+    solver_by_name, Qp, Runner, Settings, Solution, Status, ToleranceProfile, WarmStart,
+};
 
 fn main() {
-    let mut method = "hqp-ns".to_string();
+    let mut method = None;
     let mut passes = 5usize;
     let mut per_level = false;
     let mut files = Vec::new();
     let mut args = std::env::args().skip(1);
     while let Some(a) = args.next() {
         match a.as_str() {
-            "--method" => method = args.next().expect("--method needs a name"),
+            "--method" => method = Some(args.next().expect("--method needs a name")),
             "--levels" => per_level = true,
             "--passes" => {
                 passes = args
@@ -40,18 +44,35 @@ fn main() {
             _ => files.push(a),
         }
     }
-    let hqps: Vec<_> = files
+    let problems: Vec<_> = files
         .iter()
         .map(|f| {
-            let inst = Instance::load(std::path::Path::new(f)).expect("a corpus instance");
-            match inst.problem {
-                Problem::Hqp(h) => h,
-                Problem::Qp(_) => panic!("{f} is a QP, not an HQP"),
-            }
+            Instance::load(std::path::Path::new(f))
+                .expect("a corpus instance")
+                .problem
         })
         .collect();
-    assert!(!hqps.is_empty(), "no instances given");
+    assert!(!problems.is_empty(), "no instances given");
     let settings = Settings::for_profile(ToleranceProfile::Mid);
+    if let Problem::Qp(_) = &problems[0] {
+        let qps: Vec<Qp> = problems
+            .into_iter()
+            .map(|p| match p {
+                Problem::Qp(q) => q,
+                Problem::Hqp(_) => panic!("the files mix QP and HQP instances"),
+            })
+            .collect();
+        let method = method.unwrap_or_else(|| "active-set-dual".to_string());
+        return replay_qps(&method, &qps, passes, settings);
+    }
+    let hqps: Vec<_> = problems
+        .into_iter()
+        .map(|p| match p {
+            Problem::Hqp(h) => h,
+            Problem::Qp(_) => panic!("the files mix QP and HQP instances"),
+        })
+        .collect();
+    let method = method.unwrap_or_else(|| "hqp-ns".to_string());
     let mut best: Option<Vec<f64>> = None;
     // Per level of the fastest pass: summed setup and solve time (µs) and iterations.
     let mut best_levels: Vec<(String, f64, f64, usize)> = Vec::new();
@@ -84,16 +105,7 @@ fn main() {
             best_levels = levels;
         }
     }
-    let mut t = best.expect("at least one pass");
-    let mean = t.iter().sum::<f64>() / t.len() as f64;
-    t.sort_by(f64::total_cmp);
-    let at = |q: f64| t[((t.len() - 1) as f64 * q).round() as usize];
-    println!(
-        "{method}: {} ticks, {failed} not solved; fastest of {passes} passes: median {:.1} µs, mean {mean:.1} µs, p99 {:.1} µs",
-        t.len(),
-        at(0.5),
-        at(0.99)
-    );
+    print_times(&method, best.expect("at least one pass"), failed, passes);
     if per_level {
         let ticks = hqps.len() as f64;
         for (name, setup, solve, iterations) in &best_levels {
@@ -105,4 +117,62 @@ fn main() {
             );
         }
     }
+}
+
+/// Prints the median, mean and p99 of one pass's per-tick times.
+fn print_times(method: &str, mut t: Vec<f64>, failed: usize, passes: usize) {
+    let mean = t.iter().sum::<f64>() / t.len() as f64;
+    t.sort_by(f64::total_cmp);
+    let at = |q: f64| t[((t.len() - 1) as f64 * q).round() as usize];
+    println!(
+        "{method}: {} ticks, {failed} not solved; fastest of {passes} passes: median {:.1} µs, mean {mean:.1} µs, p99 {:.1} µs",
+        t.len(),
+        at(0.5),
+        at(0.99)
+    );
+}
+
+/// The QP replay: one solver through a [`Runner`] (update + solve per tick, the time
+/// measured), warm-started from the last solved tick as the wbc-qp controller does.
+fn replay_qps(method: &str, qps: &[Qp], passes: usize, settings: Settings) {
+    let mut best: Option<Vec<f64>> = None;
+    let mut best_iterations = 0u64;
+    let mut best_idle = 0usize;
+    let mut failed = 0;
+    for _ in 0..passes {
+        let solver = solver_by_name(method).expect("a solver name");
+        let mut runner = Runner::new(solver, settings.clone());
+        let mut sol = Solution::empty();
+        let mut warm = WarmStart::default();
+        let mut has_warm = false;
+        let mut times = Vec::with_capacity(qps.len());
+        let mut iterations = 0u64;
+        let mut idle = 0usize;
+        failed = 0;
+        for qp in qps {
+            let start = Instant::now();
+            let w = has_warm.then_some(&warm);
+            let ok = runner.solve_into(qp, w, &mut sol).is_ok() && sol.status == Status::Solved;
+            times.push(start.elapsed().as_secs_f64() * 1e6);
+            iterations += sol.iterations as u64;
+            idle += usize::from(sol.iterations == 0);
+            if ok {
+                warm.copy_from_solution(&sol);
+            } else {
+                failed += 1;
+            }
+            has_warm = ok;
+        }
+        let total: f64 = times.iter().sum();
+        if best.as_ref().is_none_or(|b| total < b.iter().sum::<f64>()) {
+            best = Some(times);
+            best_iterations = iterations;
+            best_idle = idle;
+        }
+    }
+    print_times(method, best.expect("at least one pass"), failed, passes);
+    println!(
+        "  {:.2} iterations per tick; {best_idle} ticks with none",
+        best_iterations as f64 / qps.len() as f64
+    );
 }

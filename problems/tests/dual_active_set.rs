@@ -4,12 +4,18 @@
 //! cycling under its degeneracy rule (Bland's least-index rule while steps have zero length) —
 //! and at the optimum: wbc-qp instances meet the mid profile with Clarabel's objective at the
 //! high profile, wbc-hqp and plan-hqp cascades are lexicographically optimal against the
-//! reference cascade. A hot start from the previous solution reaches the same point.
+//! reference cascade. A hot start from the previous solution reaches the same point, and so
+//! does the reuse of the last solve's factors along a closed loop's ticks.
 
+use dynamics::sample_models::thesis_humanoid;
+use problems::control::{corpus_from_sim, scenario, ContactModelKind, ControllerKind, RunOptions};
 use problems::corpus::{Family, Problem};
 use problems::singular::{generate, GenerateOptions};
 use solvers::hqp::{check_lexicographic, HqpCascade};
-use solvers::{solve_once, solver_by_name, Runner, Settings, Status, ToleranceProfile, WarmStart};
+use solvers::{
+    solve_once, solver_by_name, DualActiveSetSettings, DualActiveSetSolver, Qp, Runner, Settings,
+    Solver, SolverOutput, Status, ToleranceProfile, WarmStart,
+};
 
 fn instances(family: Family) -> Vec<problems::corpus::Instance> {
     generate(&GenerateOptions {
@@ -91,5 +97,80 @@ fn every_hierarchical_class_is_lexicographically_optimal() {
             let lex = check_lexicographic(hqp, &hot.x, &reference.x, 10.0 * 1e-6);
             assert!(lex.is_optimal(), "{}: hot levels {lex:?}", inst.id);
         }
+    }
+}
+
+/// The ticks of a closed loop (ch3-1, the push, thesis form, from its first tick), each
+/// solved hot from the last tick's solution by a solver that reuses the last factors and by
+/// one that factorises afresh: the same points, and the reuse taken on most ticks (the
+/// skipped dependent equalities of the contact rows checked each time).
+#[test]
+fn reusing_the_last_factors_along_a_closed_loop_gives_the_fresh_points() {
+    let model = thesis_humanoid();
+    let sc = scenario("ch3-1", &model).unwrap();
+    let mut settings = Settings::for_profile(ToleranceProfile::Mid);
+    settings.warm_start = true;
+    let mut controller = ControllerKind::WbcQp
+        .make(&model, "active-set-dual", settings.clone())
+        .unwrap();
+    let steps = 120;
+    let (insts, summary) = corpus_from_sim(
+        &model,
+        &sc,
+        controller.as_mut(),
+        1,
+        &RunOptions::new(steps, ContactModelKind::Unilateral),
+    )
+    .unwrap();
+    assert_eq!(summary.failed_solves, 0);
+    let qps: Vec<&Qp> = insts
+        .iter()
+        .map(|i| match &i.problem {
+            Problem::Qp(q) => q,
+            Problem::Hqp(_) => panic!("wbc-qp instances are QPs"),
+        })
+        .collect();
+    assert_eq!(qps.len(), steps);
+    let replay = |reuse: bool| {
+        let mut solver = DualActiveSetSolver::new(DualActiveSetSettings {
+            reuse_factors: reuse,
+            ..DualActiveSetSettings::default()
+        });
+        let mut out = SolverOutput::default();
+        let mut outs: Vec<SolverOutput> = Vec::with_capacity(qps.len());
+        for (k, qp) in qps.iter().enumerate() {
+            if k == 0 {
+                solver.setup(qp, &settings).unwrap();
+            } else {
+                solver.update(qp).unwrap();
+                let last = &outs[k - 1];
+                solver.warm_start(&WarmStart {
+                    x: Some(last.x.clone()),
+                    y: Some(last.y.clone()),
+                    z: Some(last.z.clone()),
+                    z_box: Some(last.z_box.clone()),
+                });
+            }
+            solver.solve(&mut out);
+            outs.push(out.clone());
+        }
+        (outs, solver.reused_solves())
+    };
+    let (on, reused) = replay(true);
+    let (off, none) = replay(false);
+    assert_eq!(none, 0);
+    assert!(reused >= 90, "{reused} of {} hot ticks reused", steps - 1);
+    for (k, (a, b)) in on.iter().zip(&off).enumerate() {
+        assert_eq!(a.status, Some(Status::Solved), "tick {k}: {:?}", a.message);
+        assert_eq!(b.status, Some(Status::Solved), "tick {k}: {:?}", b.message);
+        let scale = 1.0 + b.x.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        let dx =
+            a.x.iter()
+                .zip(&b.x)
+                .fold(0.0f64, |m, (u, v)| m.max((u - v).abs()));
+        assert!(
+            dx <= 1e-8 * scale,
+            "tick {k}: x moved {dx:e} (scale {scale:e})"
+        );
     }
 }

@@ -32,6 +32,15 @@
 //!   dependent (structural in a whole-body QP: 13 of the thesis form's 96 rows, every tick)
 //!   are put last and the guess is checked (their residuals after the others), so the
 //!   column-pivoted QR runs only when the guess fails.
+//! - **Reuse of the last factors** ([`DualActiveSetSettings::reuse_factors`]): a hot start
+//!   from the last solve's own working set (a controller's next tick) first solves the new
+//!   data's KKT system on that set by iterative refinement against the last solve's factors,
+//!   without factorising; the point is kept only when it is the method's answer (every
+//!   working and fixed-bound multiplier non-negative, the skipped dependent equalities still
+//!   holding, nothing else violated, the stopping test met), and the solve reports 0
+//!   iterations. Otherwise the hot start factorises afresh. On the thesis form's closed loop
+//!   (ch3-1) the working set changes in fewer than one tick in ten, and the factorisation
+//!   (a QR of L⁻¹N, 109 × 96) was 85 % of a hot solve.
 //! - **Degeneracy**: the entering constraint is the most violated one (violation over the norm
 //!   of its normal); ties and degenerate steps (partial steps of length zero) switch to
 //!   Bland's least-index rule for both the entering and the leaving constraint until a step
@@ -157,6 +166,16 @@ struct State {
     /// The working set at the end of the last solve (for hot starts).
     last: Vec<ActiveConstraint>,
     last_valid: bool,
+    /// Whether `factor` (with `work`, `var`, `u` and `eq_state`) is the final factorisation
+    /// of the last solve, which was solved without regularisation: a hot start from the
+    /// same working set can reuse it (see [`DualActiveSetSettings::reuse_factors`]).
+    reusable: bool,
+    /// Marks for comparing a hot set with `last` (bounds: 1 lower, 2 upper), all clear
+    /// between uses.
+    mark_bound: Vec<u8>,
+    mark_ineq: Vec<bool>,
+    /// Solves answered by the reuse of the last factors since setup.
+    reuses: u64,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -192,6 +211,12 @@ impl DualActiveSetSolver {
     /// The active inequalities and bounds at the end of the last solve.
     pub fn working_set(&self) -> &[ActiveConstraint] {
         self.state.as_ref().map_or(&[], |s| &s.last)
+    }
+
+    /// How many solves since the last setup were answered by reusing the last solve's
+    /// factors (see [`DualActiveSetSettings::reuse_factors`]).
+    pub fn reused_solves(&self) -> u64 {
+        self.state.as_ref().map_or(0, |s| s.reuses)
     }
 
     /// Starts the next solve hot from the working set `set` (after setup).
@@ -383,6 +408,10 @@ impl State {
             },
             last: Vec::new(),
             last_valid: false,
+            reusable: false,
+            mark_bound: vec![0; n],
+            mark_ineq: vec![false; qp.n_ineq()],
+            reuses: 0,
             scaled,
         };
         s.fill_dense();
@@ -586,6 +615,52 @@ impl State {
     }
 
     /// Adds the working-set constraint `c` (side σ) with multiplier `u` — d must hold Jᵀn.
+    /// Whether the hot set `set` is the last solve's working set (`last`), in any order.
+    fn is_last_set(&mut self, set: &[ActiveConstraint]) -> bool {
+        if set.len() != self.last.len() {
+            return false;
+        }
+        for &a in &self.last {
+            match a {
+                ActiveConstraint::Inequality(i) => self.mark_ineq[i] = true,
+                ActiveConstraint::Lower(v) => self.mark_bound[v] = 1,
+                ActiveConstraint::Upper(v) => self.mark_bound[v] = 2,
+            }
+        }
+        // Each entry of `set` clears its mark, so that a repeated entry does not match twice.
+        let mut same = true;
+        for &a in set {
+            let hit = match a {
+                ActiveConstraint::Inequality(i) => {
+                    i < self.mark_ineq.len() && std::mem::take(&mut self.mark_ineq[i])
+                }
+                ActiveConstraint::Lower(v) => {
+                    v < self.n && self.mark_bound[v] == 1 && {
+                        self.mark_bound[v] = 0;
+                        true
+                    }
+                }
+                ActiveConstraint::Upper(v) => {
+                    v < self.n && self.mark_bound[v] == 2 && {
+                        self.mark_bound[v] = 0;
+                        true
+                    }
+                }
+            };
+            if !hit {
+                same = false;
+                break;
+            }
+        }
+        for &a in &self.last {
+            match a {
+                ActiveConstraint::Inequality(i) => self.mark_ineq[i] = false,
+                ActiveConstraint::Lower(v) | ActiveConstraint::Upper(v) => self.mark_bound[v] = 0,
+            }
+        }
+        same
+    }
+
     fn push_active(&mut self, c: Con, sigma: f64, u: f64) {
         let mut d = std::mem::take(&mut self.d);
         self.factor.add(&mut d);
@@ -706,6 +781,18 @@ fn run(
     state.eps = 0.0;
     state.q_eff.copy_from_slice(&state.scaled.q);
     state.center.iter_mut().for_each(|v| *v = 0.0);
+    if std::mem::take(&mut state.reusable)
+        && opts.reuse_factors
+        && match hot {
+            Some(s) => state.is_last_set(s),
+            None => from_last,
+        }
+        && reuse_last_factors(state, opts, &test)
+    {
+        state.reusable = true;
+        state.reuses += 1;
+        return finish(state, Status::Solved, 0, None);
+    }
     let last = std::mem::take(&mut state.last);
     let set: Option<&[ActiveConstraint]> = match hot {
         Some(s) => Some(s),
@@ -754,7 +841,10 @@ fn run(
     };
     let iterations = progress.iterations;
     match end {
-        End::Optimal if accepted => finish(state, Status::Solved, iterations, None),
+        End::Optimal if accepted => {
+            state.reusable = state.eps == 0.0;
+            finish(state, Status::Solved, iterations, None)
+        }
         End::Optimal => finish(
             state,
             Status::NumericalError,
@@ -1380,50 +1470,144 @@ fn j_products(factor: &Factor, g: &[f64], r: &[f64], d: &mut [f64], zf: &mut [f6
 
 fn refine(state: &mut State, opts: &DualActiveSetSettings) {
     for _ in 0..opts.refinement_steps {
-        let nf = state.factor.nf();
-        let q = state.factor.q;
-        state.gradient();
-        let mut g = std::mem::take(&mut state.grad);
-        for (k, &c) in state.work.iter().enumerate() {
-            let uk = state.u[k];
-            let sg = state.sign[k];
-            state.for_normal(c, sg, |v, a| g[v] -= a * uk);
-        }
-        // −r_p into r (then R⁻ᵀ in place).
-        for k in 0..q {
-            let c = state.work[k];
-            state.r[k] = -state.slack(c, state.sign[k]);
-        }
-        state.factor.solve_rt(&mut state.r);
-        // d = Jᵀ g_F, then zf = J₁ r − J₂ d₂.
-        j_products(&state.factor, &g, &state.r, &mut state.d, &mut state.zf);
-        for (p, &v) in state.factor.free.iter().enumerate() {
-            state.x[v] += state.zf[p];
-        }
-        for i in 0..q {
-            state.d[i] += state.r[i];
-        }
-        state.z[..q].copy_from_slice(&state.d[..q]);
-        state.factor.solve_r(&mut state.z);
-        for i in 0..q {
-            state.u[i] += state.z[i];
-        }
-        state.grad = g;
         // Converged to rounding: the step moved nothing that a further one could improve.
-        let xmag = state
-            .factor
-            .free
-            .iter()
-            .fold(1.0f64, |m, &v| m.max(state.x[v].abs()));
-        let umag = state.u.iter().fold(1.0f64, |m, v| m.max(v.abs()));
-        let dx = state.zf[..nf].iter().fold(0.0f64, |m, v| m.max(v.abs()));
-        let du = state.z[..q].iter().fold(0.0f64, |m, v| m.max(v.abs()));
-        if dx <= 1e-15 * xmag && du <= 1e-15 * umag {
+        if refine_step(state) <= 1e-15 {
             break;
         }
     }
     state.fixed_multipliers();
 }
+
+/// One step of iterative refinement on the working set's KKT system with the factors held
+/// (the residual from the current data, the correction from the factors); returns the
+/// largest change of a free variable or a multiplier relative to the largest of each (at
+/// least 1).
+fn refine_step(state: &mut State) -> f64 {
+    let nf = state.factor.nf();
+    let q = state.factor.q;
+    state.gradient();
+    let mut g = std::mem::take(&mut state.grad);
+    for (k, &c) in state.work.iter().enumerate() {
+        let uk = state.u[k];
+        let sg = state.sign[k];
+        state.for_normal(c, sg, |v, a| g[v] -= a * uk);
+    }
+    // −r_p into r (then R⁻ᵀ in place).
+    for k in 0..q {
+        let c = state.work[k];
+        state.r[k] = -state.slack(c, state.sign[k]);
+    }
+    state.factor.solve_rt(&mut state.r);
+    // d = Jᵀ g_F, then zf = J₁ r − J₂ d₂.
+    j_products(&state.factor, &g, &state.r, &mut state.d, &mut state.zf);
+    for (p, &v) in state.factor.free.iter().enumerate() {
+        state.x[v] += state.zf[p];
+    }
+    for i in 0..q {
+        state.d[i] += state.r[i];
+    }
+    state.z[..q].copy_from_slice(&state.d[..q]);
+    state.factor.solve_r(&mut state.z);
+    for i in 0..q {
+        state.u[i] += state.z[i];
+    }
+    state.grad = g;
+    let xmag = state
+        .factor
+        .free
+        .iter()
+        .fold(1.0f64, |m, &v| m.max(state.x[v].abs()));
+    let umag = state.u.iter().fold(1.0f64, |m, v| m.max(v.abs()));
+    let dx = state.zf[..nf].iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let du = state.z[..q].iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    (dx / xmag).max(du / umag)
+}
+
+/// The last solve's working set and factors on the new data (see
+/// [`DualActiveSetSettings::reuse_factors`]): the fixed variables at their new bounds, the
+/// free ones and the multipliers refined from the last point against the old factors. True,
+/// with the point written, when it is the method's answer; false otherwise (the caller then
+/// factorises afresh, which recomputes everything this touched).
+fn reuse_last_factors(state: &mut State, opts: &DualActiveSetSettings, test: &StopTest) -> bool {
+    let n = state.n;
+    if state.work.len() != state.factor.q || state.u.len() != state.factor.q {
+        return false;
+    }
+    for v in 0..n {
+        match state.var[v] {
+            Var::AtLower | Var::Fixed => state.x[v] = state.scaled.lb[v],
+            Var::AtUpper => state.x[v] = state.scaled.ub[v],
+            Var::Free => {}
+        }
+    }
+    // The old factors invert the old KKT matrix: each correction contracts by about the
+    // data's relative change. Converged when a correction is at rounding level, or when the
+    // corrections stop contracting there (the refinement's floor with inexact factors).
+    let mut last = f64::INFINITY;
+    let mut converged = false;
+    for _ in 0..opts.max_reuse_steps {
+        let c = refine_step(state);
+        if c.is_nan() {
+            return false;
+        }
+        if c <= 1e-15 {
+            converged = true;
+            break;
+        }
+        if c > 0.5 * last {
+            converged = last <= REUSE_FLOOR;
+            break;
+        }
+        last = c;
+    }
+    if !converged {
+        return false;
+    }
+    state.fixed_multipliers();
+    // Dual feasibility, judged as a hot start's is (restore_dual_feasibility).
+    let scale = state
+        .u
+        .iter()
+        .chain(&state.ub_mult)
+        .fold(1.0f64, |m, v| m.max(v.abs()));
+    let floor = -1e-13 * scale;
+    let negative_working = state
+        .work
+        .iter()
+        .zip(&state.u)
+        .any(|(c, &u)| !matches!(c, Con::Eq(_)) && (u.is_nan() || u < floor));
+    let negative_bound = (0..n).any(|v| {
+        matches!(state.var[v], Var::AtLower | Var::AtUpper)
+            && (state.ub_mult[v].is_nan() || state.ub_mult[v] < floor)
+    });
+    if negative_working || negative_bound {
+        return false;
+    }
+    // The dependent equalities the last solve skipped must still hold, and nothing outside
+    // the working set may be violated.
+    let primal_tol = 0.5 * test.floor();
+    for r in 0..state.me {
+        match state.eq_state[r] {
+            EqState::Active => {}
+            EqState::Pending => return false,
+            EqState::Redundant => {
+                let s = state.slack(Con::Eq(r), 1.0);
+                let e = state.unscaled(Con::Eq(r), s).abs();
+                if e.is_nan() || e > primal_tol {
+                    return false;
+                }
+            }
+        }
+    }
+    if most_violated(state, primal_tol, false).is_some() {
+        return false;
+    }
+    write_point(state, test)
+}
+
+/// The relative correction below which refinement against old factors counts as converged
+/// once its corrections stop contracting (see [`reuse_last_factors`]).
+const REUSE_FLOOR: f64 = 1e-12;
 
 /// Writes the unscaled point and multipliers into `out`, remembers the working set, and
 /// returns whether the suite's stopping test accepts them.
@@ -1567,4 +1751,146 @@ fn finish(state: &mut State, status: Status, iterations: u32, message: Option<&s
     state.out.iterations = iterations;
     state.out.factorizations = 0;
     state.out.message = message.map(str::to_string);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::random::{RandomQpSpec, Rng};
+    use crate::ToleranceProfile;
+
+    /// A strictly convex random QP every number of which drifts smoothly along `steps`
+    /// steps, as a controller's QP does from tick to tick: P (a common scale and its
+    /// diagonal), A and G by about 0.1 % per step, q and h enough to change the working set
+    /// now and then.
+    fn drifting(n: usize, steps: usize, seed: u64) -> Vec<Qp> {
+        let mut rng = Rng::new(seed);
+        let spec = RandomQpSpec {
+            n_dependent: 0,
+            ..RandomQpSpec::strictly_convex(n)
+        };
+        let (base, _) = spec.generate(&mut rng);
+        let mut phase = |len: usize| -> Vec<f64> {
+            (0..len)
+                .map(|_| rng.range(0.0, std::f64::consts::TAU))
+                .collect()
+        };
+        let (pp, ap, gp) = (
+            phase(base.p().values().len()),
+            phase(base.a().values().len()),
+            phase(base.g().values().len()),
+        );
+        let (qph, hph) = (phase(base.n()), phase(base.n_ineq()));
+        let wave = |v: &[f64], ph: &[f64], t: f64, a: f64| -> Vec<f64> {
+            v.iter()
+                .zip(ph)
+                .map(|(v, p)| v * (1.0 + a * (t + p).sin()))
+                .collect()
+        };
+        (0..steps)
+            .map(|k| {
+                let t = k as f64 * 0.05;
+                let mut qp = base.clone();
+                // P: scaled as a whole, its diagonal raised (it stays positive definite).
+                let p = base.p();
+                let mut pv: Vec<f64> = p
+                    .values()
+                    .iter()
+                    .map(|v| v * (1.0 + 0.02 * t.sin()))
+                    .collect();
+                for j in 0..base.n() {
+                    for i in p.col_ptr()[j]..p.col_ptr()[j + 1] {
+                        if p.row_idx()[i] == j {
+                            pv[i] += 0.005 * (1.0 + (t + pp[i]).sin());
+                        }
+                    }
+                }
+                qp.set_p_values(&pv).unwrap();
+                qp.set_a_values(&wave(base.a().values(), &ap, t, 0.02))
+                    .unwrap();
+                qp.set_g_values(&wave(base.g().values(), &gp, t, 0.02))
+                    .unwrap();
+                let q: Vec<f64> = base
+                    .q()
+                    .iter()
+                    .zip(&qph)
+                    .map(|(v, p)| v + 0.3 * (t + p).sin())
+                    .collect();
+                qp.set_q(&q).unwrap();
+                let h: Vec<f64> = base
+                    .h()
+                    .iter()
+                    .zip(&hph)
+                    .map(|(v, p)| v + 0.05 * (1.0 + (0.7 * t + p).sin()))
+                    .collect();
+                qp.set_h(&h).unwrap();
+                qp
+            })
+            .collect()
+    }
+
+    /// The sequence solved by one solver hot-started from each step's solution; the outputs
+    /// and how many solves reused the last factors.
+    fn replay(seq: &[Qp], reuse: bool) -> (Vec<SolverOutput>, u64) {
+        let mut solver = DualActiveSetSolver::new(DualActiveSetSettings {
+            reuse_factors: reuse,
+            ..DualActiveSetSettings::default()
+        });
+        let settings = Settings::for_profile(ToleranceProfile::High);
+        let mut out = SolverOutput::default();
+        let mut outs = Vec::with_capacity(seq.len());
+        for (k, qp) in seq.iter().enumerate() {
+            if k == 0 {
+                solver.setup(qp, &settings).unwrap();
+            } else {
+                solver.update(qp).unwrap();
+                let last: &SolverOutput = &outs[k - 1];
+                assert!(solver.warm_start(&WarmStart {
+                    x: Some(last.x.clone()),
+                    y: Some(last.y.clone()),
+                    z: Some(last.z.clone()),
+                    z_box: Some(last.z_box.clone()),
+                }));
+            }
+            solver.solve(&mut out);
+            outs.push(out.clone());
+        }
+        (outs, solver.reused_solves())
+    }
+
+    #[test]
+    fn reusing_the_last_factors_gives_the_points_of_a_fresh_factorisation() {
+        for seed in 0..4 {
+            let seq = drifting(30, 150, seed);
+            let (on, reused) = replay(&seq, true);
+            let (off, none) = replay(&seq, false);
+            assert_eq!(none, 0);
+            // Taken on most steps (126–144 of the 149 hot ones for these seeds), and refused
+            // where the working set changes (a multiplier turns negative, or a constraint
+            // outside the set is violated: the fresh start then drops or adds it).
+            let changed = on.iter().filter(|o| o.iterations > 0).count() as u64;
+            assert!(reused >= 100, "seed {seed}: {reused} of 149 reused");
+            assert!(changed > 0, "seed {seed}: the working set never changed");
+            assert!(
+                reused + changed <= 149,
+                "seed {seed}: a reused solve iterated"
+            );
+            for (k, (a, b)) in on.iter().zip(&off).enumerate() {
+                assert_eq!(a.status, Some(Status::Solved), "seed {seed} step {k}");
+                assert_eq!(b.status, Some(Status::Solved), "seed {seed} step {k}");
+                let scale = 1.0 + b.x.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+                let dx =
+                    a.x.iter()
+                        .zip(&b.x)
+                        .fold(0.0f64, |m, (u, v)| m.max((u - v).abs()));
+                assert!(dx <= 1e-9 * scale, "seed {seed} step {k}: x moved {dx:e}");
+                let zscale = 1.0 + b.z.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+                let dz =
+                    a.z.iter()
+                        .zip(&b.z)
+                        .fold(0.0f64, |m, (u, v)| m.max((u - v).abs()));
+                assert!(dz <= 1e-7 * zscale, "seed {seed} step {k}: z moved {dz:e}");
+            }
+        }
+    }
 }

@@ -6,6 +6,7 @@ use crate::SolverError;
 
 /// Options of [`crate::DualActiveSetSolver`] beyond the common [`crate::Settings`].
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
 pub struct DualActiveSetSettings {
     /// Absolute tolerance when the common settings leave it to the solver.
     pub default_eps_abs: f64,
@@ -34,6 +35,19 @@ pub struct DualActiveSetSettings {
     /// Use the warm start handed over (its working set, read from the multipliers), or the
     /// working set of the last solve of the same structure when none is handed over.
     pub hot_start: bool,
+    /// A hot start from the last solve's own working set first tries that solve's factors:
+    /// the new data's optimum on the same working set by iterative refinement against the
+    /// old factorisation (the new KKT residual, corrected with the old factors, at most
+    /// `max_reuse_steps` times, each correction required to contract). The point is kept
+    /// only when it is the method's answer on the new data — every working multiplier and
+    /// fixed bound's multiplier non-negative, the skipped dependent equalities still
+    /// holding, nothing outside the working set violated, the stopping test met — and the
+    /// solve then reports 0 iterations; otherwise the hot start factorises afresh as before.
+    /// In closed loop the data move little per tick and the working set rarely changes, and
+    /// this skips the factorisation that dominates the hot start.
+    pub reuse_factors: bool,
+    /// Most refinement steps against the old factors (see `reuse_factors`).
+    pub max_reuse_steps: u32,
 }
 
 impl Default for DualActiveSetSettings {
@@ -49,6 +63,8 @@ impl Default for DualActiveSetSettings {
             dependence_tol: 1e-11,
             refinement_steps: 4,
             hot_start: true,
+            reuse_factors: true,
+            max_reuse_steps: 12,
         }
     }
 }
@@ -71,6 +87,9 @@ impl DualActiveSetSettings {
         }
         if !(self.dependence_tol > 0.0 && self.dependence_tol < 1.0) {
             return bad("dependence_tol must lie in (0, 1)");
+        }
+        if self.reuse_factors && self.max_reuse_steps == 0 {
+            return bad("max_reuse_steps must be positive when reuse_factors is on");
         }
         Ok(())
     }
