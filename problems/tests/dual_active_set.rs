@@ -103,7 +103,8 @@ fn every_hierarchical_class_is_lexicographically_optimal() {
 /// The ticks of a closed loop (ch3-1, the push, thesis form, from its first tick), each
 /// solved hot from the last tick's solution by a solver that reuses the last factors and by
 /// one that factorises afresh: the same points, and the reuse taken on most ticks (the
-/// skipped dependent equalities of the contact rows checked each time).
+/// skipped dependent equalities of the contact rows checked each time; a changed working set
+/// found on the old factors counts as a reuse).
 #[test]
 fn reusing_the_last_factors_along_a_closed_loop_gives_the_fresh_points() {
     let model = thesis_humanoid();
@@ -154,12 +155,12 @@ fn reusing_the_last_factors_along_a_closed_loop_gives_the_fresh_points() {
             solver.solve(&mut out);
             outs.push(out.clone());
         }
-        (outs, solver.reused_solves())
+        (outs, solver.reused_solves() + solver.continued_solves())
     };
     let (on, reused) = replay(true);
     let (off, none) = replay(false);
     assert_eq!(none, 0);
-    assert!(reused >= 90, "{reused} of {} hot ticks reused", steps - 1);
+    assert!(reused >= 100, "{reused} of {} hot ticks reused", steps - 1);
     for (k, (a, b)) in on.iter().zip(&off).enumerate() {
         assert_eq!(a.status, Some(Status::Solved), "tick {k}: {:?}", a.message);
         assert_eq!(b.status, Some(Status::Solved), "tick {k}: {:?}", b.message);

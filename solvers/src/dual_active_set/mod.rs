@@ -38,9 +38,11 @@
 //!   without factorising; the point is kept only when it is the method's answer (every
 //!   working and fixed-bound multiplier non-negative, the skipped dependent equalities still
 //!   holding, nothing else violated, the stopping test met), and the solve reports 0
-//!   iterations. Otherwise the hot start factorises afresh. On the thesis form's closed loop
-//!   (ch3-1) the working set changes in fewer than one tick in ten, and the factorisation
-//!   (a QR of L⁻¹N, 109 × 96) was 85 % of a hot solve.
+//!   iterations. When the set is no longer optimal, the iteration continues on the old
+//!   factors and its end is refined and judged the same way. Otherwise the hot start
+//!   factorises afresh. On the thesis form's closed loop (ch3-1) the working set changes in
+//!   fewer than one tick in ten, and the factorisation (a QR of L⁻¹N, 109 × 96) was 85 % of a
+//!   hot solve.
 //! - **Degeneracy**: the entering constraint is the most violated one (violation over the norm
 //!   of its normal); ties and degenerate steps (partial steps of length zero) switch to
 //!   Bland's least-index rule for both the entering and the leaving constraint until a step
@@ -148,6 +150,8 @@ struct State {
     rate: Vec<f64>,
     zf: Vec<f64>,
     g_val: Vec<f64>,
+    /// A x of the scaled equalities (the refinement's residuals, all rows at once).
+    e_val: Vec<f64>,
     center: Vec<f64>,
     q_eff: Vec<f64>,
     /// The start's block of constraints: candidates, L⁻¹N, and the ones kept.
@@ -174,8 +178,10 @@ struct State {
     /// between uses.
     mark_bound: Vec<u8>,
     mark_ineq: Vec<bool>,
-    /// Solves answered by the reuse of the last factors since setup.
+    /// Solves answered by the reuse of the last factors since setup, without and with
+    /// changes of the working set.
     reuses: u64,
+    continued: u64,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -217,6 +223,12 @@ impl DualActiveSetSolver {
     /// factors (see [`DualActiveSetSettings::reuse_factors`]).
     pub fn reused_solves(&self) -> u64 {
         self.state.as_ref().map_or(0, |s| s.reuses)
+    }
+
+    /// How many solves since the last setup changed the working set on the last solve's
+    /// factors and were answered so (see [`DualActiveSetSettings::reuse_factors`]).
+    pub fn continued_solves(&self) -> u64 {
+        self.state.as_ref().map_or(0, |s| s.continued)
     }
 
     /// Starts the next solve hot from the working set `set` (after setup).
@@ -389,6 +401,7 @@ impl State {
             rate: vec![0.0; n],
             zf: vec![0.0; n],
             g_val: vec![0.0; mg],
+            e_val: vec![0.0; me],
             center: vec![0.0; n],
             q_eff: vec![0.0; n],
             cands: Vec::with_capacity(me + mg),
@@ -412,6 +425,7 @@ impl State {
             mark_bound: vec![0; n],
             mark_ineq: vec![false; qp.n_ineq()],
             reuses: 0,
+            continued: 0,
             scaled,
         };
         s.fill_dense();
@@ -781,17 +795,30 @@ fn run(
     state.eps = 0.0;
     state.q_eff.copy_from_slice(&state.scaled.q);
     state.center.iter_mut().for_each(|v| *v = 0.0);
-    if std::mem::take(&mut state.reusable)
+    let reuse = std::mem::take(&mut state.reusable)
         && opts.reuse_factors
         && match hot {
             Some(s) => state.is_last_set(s),
             None => from_last,
+        };
+    if reuse {
+        match reuse_last_factors(state, opts, &test) {
+            Verdict::Optimal => {
+                state.reusable = true;
+                state.reuses += 1;
+                return finish(state, Status::Solved, 0, None);
+            }
+            Verdict::SetChanged => {
+                if let Some(iterations) =
+                    continue_on_last_factors(state, opts, common, &test, max_iter, start)
+                {
+                    state.reusable = true;
+                    state.continued += 1;
+                    return finish(state, Status::Solved, iterations, None);
+                }
+            }
+            Verdict::Rejected => {}
         }
-        && reuse_last_factors(state, opts, &test)
-    {
-        state.reusable = true;
-        state.reuses += 1;
-        return finish(state, Status::Solved, 0, None);
     }
     let last = std::mem::take(&mut state.last);
     let set: Option<&[ActiveConstraint]> = match hot {
@@ -1492,10 +1519,28 @@ fn refine_step(state: &mut State) -> f64 {
         let sg = state.sign[k];
         state.for_normal(c, sg, |v, a| g[v] -= a * uk);
     }
-    // −r_p into r (then R⁻ᵀ in place).
+    // −r_p into r (then R⁻ᵀ in place), the rows' values by two sparse products.
+    state.e_val.iter_mut().for_each(|v| *v = 0.0);
+    state.g_val.iter_mut().for_each(|v| *v = 0.0);
+    state
+        .scaled
+        .a
+        .matrix
+        .mul_add(1.0, &state.x, &mut state.e_val);
+    state
+        .scaled
+        .g
+        .matrix
+        .mul_add(1.0, &state.x, &mut state.g_val);
     for k in 0..q {
-        let c = state.work[k];
-        state.r[k] = -state.slack(c, state.sign[k]);
+        let sg = state.sign[k];
+        let slack = match state.work[k] {
+            Con::Eq(r) => sg * (state.e_val[r] - state.scaled.b[r]),
+            Con::Ineq(i) => state.scaled.h[i] - state.g_val[i],
+            Con::Lower(v) => state.x[v] - state.scaled.lb[v],
+            Con::Upper(v) => state.scaled.ub[v] - state.x[v],
+        };
+        state.r[k] = -slack;
     }
     state.factor.solve_rt(&mut state.r);
     // d = Jᵀ g_F, then zf = J₁ r − J₂ d₂.
@@ -1523,26 +1568,78 @@ fn refine_step(state: &mut State) -> f64 {
     (dx / xmag).max(du / umag)
 }
 
+/// What the refinement against the last factors found (see [`reuse_last_factors`]).
+#[derive(Debug, PartialEq)]
+enum Verdict {
+    /// The point is the method's answer on the new data (written, the test met).
+    Optimal,
+    /// The point is the optimum on the working set, but the set is no longer optimal: a
+    /// multiplier is negative, a skipped dependent equality broken, or a constraint outside
+    /// the set violated.
+    SetChanged,
+    /// The refinement did not converge, or the point misses the stopping test.
+    Rejected,
+}
+
 /// The last solve's working set and factors on the new data (see
 /// [`DualActiveSetSettings::reuse_factors`]): the fixed variables at their new bounds, the
-/// free ones and the multipliers refined from the last point against the old factors. True,
-/// with the point written, when it is the method's answer; false otherwise (the caller then
-/// factorises afresh, which recomputes everything this touched).
-fn reuse_last_factors(state: &mut State, opts: &DualActiveSetSettings, test: &StopTest) -> bool {
-    let n = state.n;
+/// free ones and the multipliers refined from the last point against the old factors, then
+/// judged. Whatever the verdict, a fresh start recomputes everything this touched.
+fn reuse_last_factors(state: &mut State, opts: &DualActiveSetSettings, test: &StopTest) -> Verdict {
     if state.work.len() != state.factor.q || state.u.len() != state.factor.q {
-        return false;
+        return Verdict::Rejected;
     }
-    for v in 0..n {
+    for v in 0..state.n {
         match state.var[v] {
             Var::AtLower | Var::Fixed => state.x[v] = state.scaled.lb[v],
             Var::AtUpper => state.x[v] = state.scaled.ub[v],
             Var::Free => {}
         }
     }
-    // The old factors invert the old KKT matrix: each correction contracts by about the
-    // data's relative change. Converged when a correction is at rounding level, or when the
-    // corrections stop contracting there (the refinement's floor with inexact factors).
+    if !refine_on_held_factors(state, opts) {
+        return Verdict::Rejected;
+    }
+    judge(state, test)
+}
+
+/// When the last working set is no longer optimal on the new data: the Goldfarb–Idnani
+/// iteration continued from the point [`reuse_last_factors`] reached, with the old factors
+/// (updated by each change of the working set as usual). Their directions are those of the
+/// old data, so the iteration's end is refined against the new data and judged as the reuse
+/// is; Some(iterations) when that is the method's answer, None otherwise (the caller then
+/// factorises afresh).
+fn continue_on_last_factors(
+    state: &mut State,
+    opts: &DualActiveSetSettings,
+    common: &Settings,
+    test: &StopTest,
+    max_iter: u32,
+    start: Instant,
+) -> Option<u32> {
+    if !restore_dual_feasibility(state) || !refine_on_held_factors(state, opts) {
+        return None;
+    }
+    let mut iterations = 0;
+    let limit = max_iter.min(CONTINUE_MAX_ITERATIONS);
+    let end = gi_loop(state, opts, common, test, limit, &mut iterations, start);
+    if !matches!(end, End::Optimal) || !refine_on_held_factors(state, opts) {
+        return None;
+    }
+    (judge(state, test) == Verdict::Optimal).then_some(iterations)
+}
+
+/// Most iterations [`continue_on_last_factors`] takes before it leaves the rest to a fresh
+/// factorisation: a working set that changes this much is better served by exact factors
+/// (on ch3-1's push, 82 of the 91 changed ticks took at most 8 iterations on the old ones).
+const CONTINUE_MAX_ITERATIONS: u32 = 16;
+
+/// Iterative refinement of the working set's optimum with factors that may belong to older
+/// data. Such factors invert the old KKT matrix: each correction contracts by about the
+/// data's relative change. Converged when a correction is below REUSE_TOL, or when the
+/// corrections stop contracting below REUSE_FLOOR (the refinement's floor with inexact
+/// factors); the stopping test has the last word ([`judge`]). Ends with the fixed bounds'
+/// multipliers.
+fn refine_on_held_factors(state: &mut State, opts: &DualActiveSetSettings) -> bool {
     let mut last = f64::INFINITY;
     let mut converged = false;
     for _ in 0..opts.max_reuse_steps {
@@ -1550,7 +1647,7 @@ fn reuse_last_factors(state: &mut State, opts: &DualActiveSetSettings, test: &St
         if c.is_nan() {
             return false;
         }
-        if c <= 1e-15 {
+        if c <= REUSE_TOL {
             converged = true;
             break;
         }
@@ -1560,11 +1657,16 @@ fn reuse_last_factors(state: &mut State, opts: &DualActiveSetSettings, test: &St
         }
         last = c;
     }
-    if !converged {
-        return false;
-    }
     state.fixed_multipliers();
-    // Dual feasibility, judged as a hot start's is (restore_dual_feasibility).
+    converged
+}
+
+/// Whether the point, the optimum on the working set, is the method's answer: every working
+/// inequality's and fixed bound's multiplier non-negative (judged as a hot start's are, in
+/// [`restore_dual_feasibility`]), the dependent equalities skipped still holding, nothing
+/// outside the working set violated, and the stopping test met (the point then written).
+fn judge(state: &mut State, test: &StopTest) -> Verdict {
+    let n = state.n;
     let scale = state
         .u
         .iter()
@@ -1581,32 +1683,37 @@ fn reuse_last_factors(state: &mut State, opts: &DualActiveSetSettings, test: &St
             && (state.ub_mult[v].is_nan() || state.ub_mult[v] < floor)
     });
     if negative_working || negative_bound {
-        return false;
+        return Verdict::SetChanged;
     }
-    // The dependent equalities the last solve skipped must still hold, and nothing outside
-    // the working set may be violated.
     let primal_tol = 0.5 * test.floor();
     for r in 0..state.me {
         match state.eq_state[r] {
             EqState::Active => {}
-            EqState::Pending => return false,
+            EqState::Pending => return Verdict::SetChanged,
             EqState::Redundant => {
                 let s = state.slack(Con::Eq(r), 1.0);
                 let e = state.unscaled(Con::Eq(r), s).abs();
                 if e.is_nan() || e > primal_tol {
-                    return false;
+                    return Verdict::SetChanged;
                 }
             }
         }
     }
     if most_violated(state, primal_tol, false).is_some() {
-        return false;
+        return Verdict::SetChanged;
     }
-    write_point(state, test)
+    if write_point(state, test) {
+        Verdict::Optimal
+    } else {
+        Verdict::Rejected
+    }
 }
 
-/// The relative correction below which refinement against old factors counts as converged
-/// once its corrections stop contracting (see [`reuse_last_factors`]).
+/// The relative correction at which refinement against old factors has converged, and the
+/// one below which it counts as converged once its corrections stop contracting (see
+/// [`reuse_last_factors`]). A fresh factorisation's refinement goes to 1e-15 (see
+/// [`refine`]); a correction of 1e-13 of the largest entry is far inside every profile.
+const REUSE_TOL: f64 = 1e-13;
 const REUSE_FLOOR: f64 = 1e-12;
 
 /// Writes the unscaled point and multipliers into `out`, remembers the working set, and
@@ -1831,7 +1938,7 @@ mod tests {
 
     /// The sequence solved by one solver hot-started from each step's solution; the outputs
     /// and how many solves reused the last factors.
-    fn replay(seq: &[Qp], reuse: bool) -> (Vec<SolverOutput>, u64) {
+    fn replay(seq: &[Qp], reuse: bool) -> (Vec<SolverOutput>, u64, u64) {
         let mut solver = DualActiveSetSolver::new(DualActiveSetSettings {
             reuse_factors: reuse,
             ..DualActiveSetSettings::default()
@@ -1855,16 +1962,18 @@ mod tests {
             solver.solve(&mut out);
             outs.push(out.clone());
         }
-        (outs, solver.reused_solves())
+        (outs, solver.reused_solves(), solver.continued_solves())
     }
 
     #[test]
     fn reusing_the_last_factors_gives_the_points_of_a_fresh_factorisation() {
+        let mut total_continued = 0;
         for seed in 0..4 {
             let seq = drifting(30, 150, seed);
-            let (on, reused) = replay(&seq, true);
-            let (off, none) = replay(&seq, false);
-            assert_eq!(none, 0);
+            let (on, reused, continued) = replay(&seq, true);
+            let (off, none, none_continued) = replay(&seq, false);
+            assert_eq!((none, none_continued), (0, 0));
+            total_continued += continued;
             // Taken on most steps (126–144 of the 149 hot ones for these seeds), and refused
             // where the working set changes (a multiplier turns negative, or a constraint
             // outside the set is violated: the fresh start then drops or adds it).
@@ -1892,5 +2001,7 @@ mod tests {
                 assert!(dz <= 1e-7 * zscale, "seed {seed} step {k}: z moved {dz:e}");
             }
         }
+        // Some of the changed working sets were found on the old factors.
+        assert!(total_continued > 0);
     }
 }

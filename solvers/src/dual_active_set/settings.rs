@@ -42,9 +42,11 @@ pub struct DualActiveSetSettings {
     /// only when it is the method's answer on the new data — every working multiplier and
     /// fixed bound's multiplier non-negative, the skipped dependent equalities still
     /// holding, nothing outside the working set violated, the stopping test met — and the
-    /// solve then reports 0 iterations; otherwise the hot start factorises afresh as before.
-    /// In closed loop the data move little per tick and the working set rarely changes, and
-    /// this skips the factorisation that dominates the hot start.
+    /// solve then reports 0 iterations. When the set is no longer optimal, the iteration
+    /// continues on the old factors (at most 16 working-set changes), and its end is refined
+    /// and judged the same way. Otherwise the hot start factorises afresh as before. In
+    /// closed loop the data move little per tick and the working set rarely changes, and this
+    /// skips the factorisation that dominates the hot start.
     pub reuse_factors: bool,
     /// Most refinement steps against the old factors (see `reuse_factors`).
     pub max_reuse_steps: u32,
