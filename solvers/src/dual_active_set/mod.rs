@@ -801,6 +801,8 @@ fn run(
             Some(s) => state.is_last_set(s),
             None => from_last,
         };
+    // Iterations spent on the old factors before a fresh start (reported with its own).
+    let mut spent = 0;
     if reuse {
         match reuse_last_factors(state, opts, &test) {
             Verdict::Optimal => {
@@ -809,12 +811,13 @@ fn run(
                 return finish(state, Status::Solved, 0, None);
             }
             Verdict::SetChanged => {
-                if let Some(iterations) =
-                    continue_on_last_factors(state, opts, common, &test, max_iter, start)
-                {
-                    state.reusable = true;
-                    state.continued += 1;
-                    return finish(state, Status::Solved, iterations, None);
+                match continue_on_last_factors(state, opts, common, &test, max_iter, start) {
+                    Ok(iterations) => {
+                        state.reusable = true;
+                        state.continued += 1;
+                        return finish(state, Status::Solved, iterations, None);
+                    }
+                    Err(iterations) => spent = iterations,
                 }
             }
             Verdict::Rejected => {}
@@ -836,7 +839,10 @@ fn run(
             Some("the Hessian is not positive definite even after regularisation"),
         );
     }
-    let mut progress = Progress::default();
+    let mut progress = Progress {
+        iterations: spent,
+        ..Progress::default()
+    };
     let mut rounds = 0u32;
     let mut accepted = false;
     let end = loop {
@@ -1606,8 +1612,8 @@ fn reuse_last_factors(state: &mut State, opts: &DualActiveSetSettings, test: &St
 /// iteration continued from the point [`reuse_last_factors`] reached, with the old factors
 /// (updated by each change of the working set as usual). Their directions are those of the
 /// old data, so the iteration's end is refined against the new data and judged as the reuse
-/// is; Some(iterations) when that is the method's answer, None otherwise (the caller then
-/// factorises afresh).
+/// is; Ok(iterations) when that is the method's answer, otherwise Err(the iterations spent)
+/// (the caller then factorises afresh).
 fn continue_on_last_factors(
     state: &mut State,
     opts: &DualActiveSetSettings,
@@ -1615,17 +1621,20 @@ fn continue_on_last_factors(
     test: &StopTest,
     max_iter: u32,
     start: Instant,
-) -> Option<u32> {
+) -> Result<u32, u32> {
     if !restore_dual_feasibility(state) || !refine_on_held_factors(state, opts) {
-        return None;
+        return Err(0);
     }
     let mut iterations = 0;
     let limit = max_iter.min(CONTINUE_MAX_ITERATIONS);
     let end = gi_loop(state, opts, common, test, limit, &mut iterations, start);
     if !matches!(end, End::Optimal) || !refine_on_held_factors(state, opts) {
-        return None;
+        return Err(iterations);
     }
-    (judge(state, test) == Verdict::Optimal).then_some(iterations)
+    match judge(state, test) {
+        Verdict::Optimal => Ok(iterations),
+        _ => Err(iterations),
+    }
 }
 
 /// Most iterations [`continue_on_last_factors`] takes before it leaves the rest to a fresh
