@@ -1173,17 +1173,12 @@ fn proximal_loop(
 fn most_violated(state: &mut State, primal_tol: f64, degenerate: bool) -> Option<Con> {
     let n = state.n;
     // Rows of G (values for all kept rows at once).
-    let g = &state.scaled.g.matrix;
-    let gx = &mut state.g_val;
-    gx.iter_mut().for_each(|v| *v = 0.0);
-    for j in 0..n {
-        let xj = state.x[j];
-        if xj != 0.0 {
-            for p in g.col_ptr()[j]..g.col_ptr()[j + 1] {
-                gx[g.row_idx()[p]] += g.values()[p] * xj;
-            }
-        }
-    }
+    state.g_val.iter_mut().for_each(|v| *v = 0.0);
+    state
+        .scaled
+        .g
+        .matrix
+        .mul_add(1.0, &state.x, &mut state.g_val);
     let state = &*state;
     let mut enter = None;
     let mut best = 0.0;
