@@ -16,10 +16,16 @@
 //! `--method` names an HQP method (default hqp-ns) or, for QP instances, a solver (default
 //! active-set-dual). The files are solved in the order given (sort them by tick). Every pass starts from a new
 //! method, so that each pass sees the same hot starts.
+//!
+//! For QP sequences the ticks the first pass did not solve are listed with their status,
+//! residuals and message, and with the duality gap of the returned point recomputed in
+//! double-double (and the sum of its terms' magnitudes): a gap the f64 evaluation reports but
+//! the point does not have would show there.
 
 use std::time::Instant;
 
 use problems::corpus::{Instance, Problem};
+use solvers::dd::DoubleDouble;
 use solvers::hqp::{HqpCascade, HqpSolution};
 use solvers::{
     solver_by_name, Qp, Runner, Settings, Solution, Status, ToleranceProfile, WarmStart,
@@ -139,7 +145,9 @@ fn replay_qps(method: &str, qps: &[Qp], passes: usize, settings: Settings) {
     let mut best_iterations = 0u64;
     let mut best_idle = 0usize;
     let mut failed = 0;
-    for _ in 0..passes {
+    // The failures of the first pass: tick, status, iterations, message.
+    let mut failures = Vec::new();
+    for pass in 0..passes {
         let solver = solver_by_name(method).expect("a solver name");
         let mut runner = Runner::new(solver, settings.clone());
         let mut sol = Solution::empty();
@@ -149,7 +157,7 @@ fn replay_qps(method: &str, qps: &[Qp], passes: usize, settings: Settings) {
         let mut iterations = 0u64;
         let mut idle = 0usize;
         failed = 0;
-        for qp in qps {
+        for (tick, qp) in qps.iter().enumerate() {
             let start = Instant::now();
             let w = has_warm.then_some(&warm);
             let ok = runner.solve_into(qp, w, &mut sol).is_ok() && sol.status == Status::Solved;
@@ -160,6 +168,16 @@ fn replay_qps(method: &str, qps: &[Qp], passes: usize, settings: Settings) {
                 warm.copy_from_solution(&sol);
             } else {
                 failed += 1;
+                if pass == 0 {
+                    failures.push((
+                        tick,
+                        sol.status,
+                        sol.iterations,
+                        sol.metrics,
+                        exact_gap(qp, &sol),
+                        sol.message.clone(),
+                    ));
+                }
             }
             has_warm = ok;
         }
@@ -175,4 +193,57 @@ fn replay_qps(method: &str, qps: &[Qp], passes: usize, settings: Settings) {
         "  {:.2} iterations per tick; {best_idle} ticks with none",
         best_iterations as f64 / qps.len() as f64
     );
+    for (tick, status, iterations, m, (exact, size), message) in failures {
+        println!(
+            "  not solved: file {tick} in the order given, {status:?} after {iterations} iterations \
+             (primal {:.1e}, dual {:.1e}, gap {:.1e} ({exact:.1e} in double-double, its terms' sum {size:.1e}), objective {:.6e}): {}",
+            m.primal_residual,
+            m.dual_residual,
+            m.duality_gap,
+            m.objective,
+            message.as_deref().unwrap_or("(no message)")
+        );
+    }
+}
+
+/// The duality gap of (x, y, z, z_box) on `qp` as [`solvers::compute_metrics`] defines it, in
+/// double-double arithmetic: the gap of the point itself, without the rounding of its evaluation.
+fn exact_gap(qp: &Qp, sol: &Solution) -> (f64, f64) {
+    let mut g = DoubleDouble::default();
+    let mut size = 0.0;
+    for (i, j, v) in qp.p().iter() {
+        size += (v * sol.x[i] * sol.x[j]).abs();
+    }
+    size += dot_abs(qp.q(), &sol.x) + dot_abs(qp.b(), &sol.y);
+    for (i, j, v) in qp.p().iter() {
+        // v·xᵢ exactly as p + e, then times xⱼ.
+        let p = v * sol.x[i];
+        g.add_prod(p, sol.x[j]);
+        g.add_prod(v.mul_add(sol.x[i], -p), sol.x[j]);
+    }
+    for (q, x) in qp.q().iter().zip(&sol.x) {
+        g.add_prod(*q, *x);
+    }
+    for (b, y) in qp.b().iter().zip(&sol.y) {
+        g.add_prod(*b, *y);
+    }
+    for (h, z) in qp.h().iter().zip(&sol.z) {
+        if h.is_finite() {
+            g.add_prod(*h, *z);
+        }
+    }
+    for i in 0..qp.n() {
+        let zb = sol.z_box[i];
+        if zb < 0.0 && qp.lb()[i].is_finite() {
+            g.add_prod(qp.lb()[i], zb);
+        }
+        if zb > 0.0 && qp.ub()[i].is_finite() {
+            g.add_prod(qp.ub()[i], zb);
+        }
+    }
+    (g.value().abs(), size)
+}
+
+fn dot_abs(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(a, b)| (a * b).abs()).sum()
 }

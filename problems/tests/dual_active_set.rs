@@ -175,3 +175,57 @@ fn reusing_the_last_factors_along_a_closed_loop_gives_the_fresh_points() {
         );
     }
 }
+
+/// Three recorded ch3-4 ticks (`problems/fixtures/late-ch3-4`, with how they were made): tick
+/// 0, whose scaling a sequence keeps, then ticks 7674 and 7675, where the objective is 2.7e8
+/// and the mid profile's absolute gap of 1e-6 is 8e-16 of the gap's terms — replayed as the
+/// controller solves them, each warm-started from the last. With f64 residuals alone the
+/// refinement left tick 7674 at a gap of 1.07e-6 (numerical_error); the refinement with
+/// double-double residuals brings every tick inside the profile, and to the same point as
+/// Clarabel at high.
+#[test]
+fn late_ch3_4_ticks_meet_the_mid_profile() {
+    use std::io::Read;
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("fixtures/late-ch3-4");
+    let qps: Vec<Qp> = ["t000000", "t007674", "t007675"]
+        .iter()
+        .map(|t| {
+            let path = dir.join(format!("{t}.json.gz"));
+            let mut text = String::new();
+            flate2::read::GzDecoder::new(std::fs::File::open(&path).unwrap())
+                .read_to_string(&mut text)
+                .unwrap();
+            match problems::corpus::Instance::from_json(&text, &path)
+                .unwrap()
+                .problem
+            {
+                Problem::Qp(qp) => qp,
+                Problem::Hqp(_) => panic!("a wbc-qp tick"),
+            }
+        })
+        .collect();
+    let mid = Settings::for_profile(ToleranceProfile::Mid);
+    let high = Settings::for_profile(ToleranceProfile::High);
+    let mut runner = Runner::new(solver_by_name("active-set-dual").unwrap(), mid);
+    let mut sol = solvers::Solution::empty();
+    let mut warm = WarmStart::default();
+    for (k, qp) in qps.iter().enumerate() {
+        runner
+            .solve_into(qp, (k > 0).then_some(&warm), &mut sol)
+            .unwrap();
+        assert!(
+            ToleranceProfile::Mid.success(sol.status, &sol.metrics),
+            "tick {k}: {:?} {:?} {:?}",
+            sol.status,
+            sol.message,
+            sol.metrics
+        );
+        let r = solve_once(solver_by_name("clarabel").unwrap(), qp, &high).unwrap();
+        let (a, b) = (sol.metrics.objective, r.metrics.objective);
+        assert!(
+            (a - b).abs() <= 1e-9 * b.abs(),
+            "tick {k}: objective {a} vs Clarabel's {b}"
+        );
+        warm.copy_from_solution(&sol);
+    }
+}

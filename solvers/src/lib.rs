@@ -21,6 +21,7 @@ mod active_set;
 mod admm;
 mod clarabel_adapter;
 mod csc;
+pub mod dd;
 mod dual_active_set;
 pub mod hqp;
 mod ipm;

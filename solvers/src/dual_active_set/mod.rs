@@ -67,6 +67,7 @@ use std::time::Instant;
 use faer::linalg::matmul::matmul;
 use faer::{Accum, ColMut, ColRef, Par};
 
+use crate::dd::DoubleDouble;
 use crate::layout::RowLayout;
 use crate::metrics::StopTest;
 use crate::scaling::{Equilibrate, ScaledQp};
@@ -152,6 +153,8 @@ struct State {
     g_val: Vec<f64>,
     /// A x of the scaled equalities (the refinement's residuals, all rows at once).
     e_val: Vec<f64>,
+    /// The stationarity residual in double-double (see [`refine_extended`]).
+    dd: Vec<DoubleDouble>,
     center: Vec<f64>,
     q_eff: Vec<f64>,
     /// The start's block of constraints: candidates, L⁻¹N, and the ones kept.
@@ -402,6 +405,7 @@ impl State {
             zf: vec![0.0; n],
             g_val: vec![0.0; mg],
             e_val: vec![0.0; me],
+            dd: vec![DoubleDouble::default(); n],
             center: vec![0.0; n],
             q_eff: vec![0.0; n],
             cands: Vec::with_capacity(me + mg),
@@ -530,15 +534,61 @@ impl State {
         }
     }
 
-    /// Multipliers of the fixed bounds from the gradient: u_v = σ_v (∇f − N u)_v.
-    fn fixed_multipliers(&mut self) {
-        self.gradient();
-        let mut g = std::mem::take(&mut self.grad);
+    /// The stationarity residual ∇f − N u of the working set into `grad`, each entry in
+    /// f64 or (`extended`) summed in double-double and rounded once.
+    fn stationarity(&mut self, extended: bool) {
+        if !extended {
+            self.gradient();
+            let mut g = std::mem::take(&mut self.grad);
+            for (k, &c) in self.work.iter().enumerate() {
+                let uk = self.u[k];
+                let sg = self.sign[k];
+                self.for_normal(c, sg, |v, a| g[v] -= a * uk);
+            }
+            self.grad = g;
+            return;
+        }
+        let dd = &mut self.dd;
+        for (d, &q) in dd.iter_mut().zip(&self.q_eff) {
+            *d = DoubleDouble::new(q);
+        }
+        let p = &self.scaled.p;
+        for j in 0..self.n {
+            let xj = self.x[j];
+            if xj != 0.0 {
+                for k in p.col_ptr()[j]..p.col_ptr()[j + 1] {
+                    dd[p.row_idx()[k]].add_prod(p.values()[k], xj);
+                }
+                dd[j].add_prod(self.eps, xj);
+            }
+        }
         for (k, &c) in self.work.iter().enumerate() {
             let uk = self.u[k];
-            let sg = self.sign[k];
-            self.for_normal(c, sg, |v, a| g[v] -= a * uk);
+            normal_entries(&self.at, &self.gt, c, self.sign[k], |v, a| {
+                dd[v].add_prod(-a, uk)
+            });
         }
+        for (g, d) in self.grad.iter_mut().zip(dd.iter()) {
+            *g = d.value();
+        }
+    }
+
+    /// nᵀx − b of a working constraint, in double-double and rounded once.
+    fn slack_extended(&self, c: Con, sigma: f64) -> f64 {
+        let mut s = DoubleDouble::new(-self.rhs(c, sigma));
+        self.for_normal(c, sigma, |v, a| s.add_prod(a, self.x[v]));
+        s.value()
+    }
+
+    /// Multipliers of the fixed bounds from the gradient: u_v = σ_v (∇f − N u)_v.
+    fn fixed_multipliers(&mut self) {
+        self.fixed_multipliers_from(false);
+    }
+
+    /// [`State::fixed_multipliers`] with the residual in f64 or double-double.
+    fn fixed_multipliers_from(&mut self, extended: bool) {
+        self.stationarity(extended);
+        let g = &self.grad;
         for v in 0..self.n {
             self.ub_mult[v] = match self.var[v] {
                 Var::AtLower | Var::Fixed => g[v],
@@ -546,7 +596,6 @@ impl State {
                 Var::Free => 0.0,
             };
         }
-        self.grad = g;
     }
 
     /// The optimum on the working set as equalities: x_F = J₁R⁻ᵀb̃ − J₂J₂ᵀ g_F and
@@ -856,6 +905,10 @@ fn run(
         // refined point, which lets such a constraint enter, a bounded number of times.
         refine(state, opts);
         accepted = write_point(state, &test);
+        if !accepted && opts.extended_refinement {
+            refine_extended(state, opts.refinement_steps);
+            accepted = write_point(state, &test);
+        }
         if accepted
             || rounds >= MAX_POLISH_ROUNDS
             || most_violated(state, 0.5 * test.floor(), false).is_none()
@@ -1506,42 +1559,70 @@ fn refine(state: &mut State, opts: &DualActiveSetSettings) {
     state.fixed_multipliers();
 }
 
+/// Refinement with its residuals summed in double-double (mixed-precision iterative
+/// refinement: the correction from the f64 factors, the residual exact to about 2⁻¹⁰⁴ of its
+/// terms), then the fixed bounds' multipliers from the same exact residual. For a point
+/// the f64 refinement left short of the stopping test by rounding alone: on the thesis form
+/// late in ch3-4 the objective is 2.7e8 and the gap's terms sum to 1.3e9, so a gap of 1e-6
+/// (the mid profile's absolute test) is 8e-16 of them — at f64's floor for a residual that
+/// cancels them, not for the point, which extended residuals bring to within an ulp or two.
+/// At most `steps` steps, fewer when a correction is below 1e-16 or stops contracting (held
+/// factors of older data contract by the data's change, fresh ones at once).
+fn refine_extended(state: &mut State, steps: u32) {
+    let mut last = f64::INFINITY;
+    for _ in 0..steps {
+        let c = refine_step_from(state, true);
+        if c.is_nan() || c <= 1e-16 || c > 0.5 * last {
+            break;
+        }
+        last = c;
+    }
+    state.fixed_multipliers_from(true);
+}
+
 /// One step of iterative refinement on the working set's KKT system with the factors held
 /// (the residual from the current data, the correction from the factors); returns the
 /// largest change of a free variable or a multiplier relative to the largest of each (at
 /// least 1).
 fn refine_step(state: &mut State) -> f64 {
+    refine_step_from(state, false)
+}
+
+/// [`refine_step`] with its residuals in f64 or (`extended`) in double-double (see
+/// [`refine_extended`]).
+fn refine_step_from(state: &mut State, extended: bool) -> f64 {
     let nf = state.factor.nf();
     let q = state.factor.q;
-    state.gradient();
-    let mut g = std::mem::take(&mut state.grad);
-    for (k, &c) in state.work.iter().enumerate() {
-        let uk = state.u[k];
-        let sg = state.sign[k];
-        state.for_normal(c, sg, |v, a| g[v] -= a * uk);
-    }
-    // −r_p into r (then R⁻ᵀ in place), the rows' values by two sparse products.
-    state.e_val.iter_mut().for_each(|v| *v = 0.0);
-    state.g_val.iter_mut().for_each(|v| *v = 0.0);
-    state
-        .scaled
-        .a
-        .matrix
-        .mul_add(1.0, &state.x, &mut state.e_val);
-    state
-        .scaled
-        .g
-        .matrix
-        .mul_add(1.0, &state.x, &mut state.g_val);
-    for k in 0..q {
-        let sg = state.sign[k];
-        let slack = match state.work[k] {
-            Con::Eq(r) => sg * (state.e_val[r] - state.scaled.b[r]),
-            Con::Ineq(i) => state.scaled.h[i] - state.g_val[i],
-            Con::Lower(v) => state.x[v] - state.scaled.lb[v],
-            Con::Upper(v) => state.scaled.ub[v] - state.x[v],
-        };
-        state.r[k] = -slack;
+    state.stationarity(extended);
+    let g = std::mem::take(&mut state.grad);
+    // −r_p into r (then R⁻ᵀ in place); in f64 the rows' values by two sparse products.
+    if extended {
+        for k in 0..q {
+            state.r[k] = -state.slack_extended(state.work[k], state.sign[k]);
+        }
+    } else {
+        state.e_val.iter_mut().for_each(|v| *v = 0.0);
+        state.g_val.iter_mut().for_each(|v| *v = 0.0);
+        state
+            .scaled
+            .a
+            .matrix
+            .mul_add(1.0, &state.x, &mut state.e_val);
+        state
+            .scaled
+            .g
+            .matrix
+            .mul_add(1.0, &state.x, &mut state.g_val);
+        for k in 0..q {
+            let sg = state.sign[k];
+            let slack = match state.work[k] {
+                Con::Eq(r) => sg * (state.e_val[r] - state.scaled.b[r]),
+                Con::Ineq(i) => state.scaled.h[i] - state.g_val[i],
+                Con::Lower(v) => state.x[v] - state.scaled.lb[v],
+                Con::Upper(v) => state.scaled.ub[v] - state.x[v],
+            };
+            state.r[k] = -slack;
+        }
     }
     state.factor.solve_rt(&mut state.r);
     // d = Jᵀ g_F, then zf = J₁ r − J₂ d₂.
@@ -1600,7 +1681,7 @@ fn reuse_last_factors(state: &mut State, opts: &DualActiveSetSettings, test: &St
     if !refine_on_held_factors(state, opts) {
         return Verdict::Rejected;
     }
-    judge(state, test)
+    judge_refined(state, opts, test)
 }
 
 /// When the last working set is no longer optimal on the new data: the Goldfarb–Idnani
@@ -1626,7 +1707,7 @@ fn continue_on_last_factors(
     if !matches!(end, End::Optimal) || !refine_on_held_factors(state, opts) {
         return Err(iterations);
     }
-    match judge(state, test) {
+    match judge_refined(state, opts, test) {
         Verdict::Optimal => Ok(iterations),
         _ => Err(iterations),
     }
@@ -1663,6 +1744,18 @@ fn refine_on_held_factors(state: &mut State, opts: &DualActiveSetSettings) -> bo
     }
     state.fixed_multipliers();
     converged
+}
+
+/// [`judge`], and when only the stopping test refused the point, again after a refinement
+/// with extended residuals on the held factors (see [`refine_extended`]).
+fn judge_refined(state: &mut State, opts: &DualActiveSetSettings, test: &StopTest) -> Verdict {
+    match judge(state, test) {
+        Verdict::Rejected if opts.extended_refinement => {
+            refine_extended(state, opts.max_reuse_steps);
+            judge(state, test)
+        }
+        v => v,
+    }
 }
 
 /// Whether the point, the optimum on the working set, is the method's answer: every working

@@ -50,6 +50,13 @@ pub struct DualActiveSetSettings {
     pub reuse_factors: bool,
     /// Most refinement steps against the old factors (see `reuse_factors`).
     pub max_reuse_steps: u32,
+    /// When a refined point misses the stopping test, refine it again with its residuals
+    /// summed in double-double before giving up (mixed-precision iterative refinement; the
+    /// factors stay f64). It costs nothing on the points f64 refinement settles. On the
+    /// thesis form late in ch3-4 the objective reaches 2.7e8 and an absolute gap of 1e-6 is
+    /// 8e-16 of the gap's terms: with f64 residuals 12 of 7700 ticks missed it, with these
+    /// none.
+    pub extended_refinement: bool,
 }
 
 impl Default for DualActiveSetSettings {
@@ -67,6 +74,7 @@ impl Default for DualActiveSetSettings {
             hot_start: true,
             reuse_factors: true,
             max_reuse_steps: 12,
+            extended_refinement: true,
         }
     }
 }
