@@ -17,6 +17,12 @@
 //! active-set-dual). The files are solved in the order given (sort them by tick). Every pass starts from a new
 //! method, so that each pass sees the same hot starts.
 //!
+//! `--ab JSON JSON` (QP sequences) compares two configurations of active-set-dual
+//! (`DualActiveSetSettings` as JSON, e.g. `'{}' '{"refactor_after_steps": 12}'`) tick by tick.
+//!
+//! `--dump FILE` (QP sequences) writes the fastest pass's ticks as CSV: time, iterations,
+//! whether solved.
+//!
 //! For QP sequences the ticks the first pass did not solve are listed with their status,
 //! residuals and message, and with the duality gap of the returned point recomputed in
 //! double-double (and the sum of its terms' magnitudes): a gap the f64 evaluation reports but
@@ -28,19 +34,28 @@ use problems::corpus::{Instance, Problem};
 use solvers::dd::DoubleDouble;
 use solvers::hqp::{HqpCascade, HqpSolution};
 use solvers::{
-    solver_by_name, Qp, Runner, Settings, Solution, Status, ToleranceProfile, WarmStart,
+    solver_by_name, DualActiveSetSettings, DualActiveSetSolver, Qp, Runner, Settings, Solution,
+    Status, ToleranceProfile, WarmStart,
 };
 
 fn main() {
     let mut method = None;
     let mut passes = 5usize;
     let mut per_level = false;
+    let mut dump = None;
+    let mut ab: Option<(String, String)> = None;
     let mut files = Vec::new();
     let mut args = std::env::args().skip(1);
     while let Some(a) = args.next() {
         match a.as_str() {
             "--method" => method = Some(args.next().expect("--method needs a name")),
             "--levels" => per_level = true,
+            "--dump" => dump = Some(args.next().expect("--dump needs a file")),
+            "--ab" => {
+                let a = args.next().expect("--ab needs two settings");
+                let b = args.next().expect("--ab needs two settings");
+                ab = Some((a, b));
+            }
             "--passes" => {
                 passes = args
                     .next()
@@ -68,8 +83,11 @@ fn main() {
                 Problem::Hqp(_) => panic!("the files mix QP and HQP instances"),
             })
             .collect();
+        if let Some((a, b)) = ab {
+            return replay_ab(&qps, &a, &b, passes, settings);
+        }
         let method = method.unwrap_or_else(|| "active-set-dual".to_string());
-        return replay_qps(&method, &qps, passes, settings);
+        return replay_qps(&method, &qps, passes, settings, dump.as_deref());
     }
     let hqps: Vec<_> = problems
         .into_iter()
@@ -126,6 +144,69 @@ fn main() {
 }
 
 /// Prints the median, mean and p99 of one pass's per-tick times.
+/// Two configurations of `active-set-dual` (`DualActiveSetSettings` as JSON, the fields not
+/// given at their defaults) over the same ticks, alternating tick by tick (and which goes
+/// first), each tick's fastest of the passes kept: on a shared machine whose speed drifts
+/// over minutes, a comparison within each tick.
+fn replay_ab(qps: &[Qp], a: &str, b: &str, passes: usize, settings: Settings) {
+    let configs = [a, b].map(|j| -> DualActiveSetSettings {
+        serde_json::from_str(j).expect("DualActiveSetSettings as JSON")
+    });
+    let mut best = [
+        vec![f64::INFINITY; qps.len()],
+        vec![f64::INFINITY; qps.len()],
+    ];
+    let mut failed = [0usize; 2];
+    for _ in 0..passes {
+        let mut runners = configs.clone().map(|c| {
+            (
+                Runner::new(Box::new(DualActiveSetSolver::new(c)), settings.clone()),
+                Solution::empty(),
+                WarmStart::default(),
+                false,
+            )
+        });
+        failed = [0; 2];
+        for (tick, qp) in qps.iter().enumerate() {
+            for i in [tick % 2, 1 - tick % 2] {
+                let (runner, sol, warm, has_warm) = &mut runners[i];
+                let start = Instant::now();
+                let ok = runner
+                    .solve_into(qp, has_warm.then_some(&*warm), sol)
+                    .is_ok()
+                    && sol.status == Status::Solved;
+                best[i][tick] = best[i][tick].min(start.elapsed().as_secs_f64() * 1e6);
+                if ok {
+                    warm.copy_from_solution(sol);
+                } else {
+                    failed[i] += 1;
+                }
+                *has_warm = ok;
+            }
+        }
+    }
+    let mut means = [0.0; 2];
+    for (i, (t, j)) in best.iter().zip([a, b]).enumerate() {
+        let mut sorted = t.clone();
+        sorted.sort_by(f64::total_cmp);
+        let at = |q: f64| sorted[((sorted.len() - 1) as f64 * q).round() as usize];
+        means[i] = sorted.iter().sum::<f64>() / sorted.len() as f64;
+        println!(
+            "{j}: {} ticks, {} not solved; each tick's fastest of {passes} passes: median {:.1} µs, mean {:.1} µs, p99 {:.1} µs, {} ticks > 500 µs",
+            t.len(),
+            failed[i],
+            at(0.5),
+            means[i],
+            at(0.99),
+            sorted.iter().filter(|&&v| v > 500.0).count()
+        );
+    }
+    println!(
+        "  mean of the second / the first: {:.3}",
+        means[1] / means[0]
+    );
+}
+
 fn print_times(method: &str, mut t: Vec<f64>, failed: usize, passes: usize) {
     let mean = t.iter().sum::<f64>() / t.len() as f64;
     t.sort_by(f64::total_cmp);
@@ -140,10 +221,13 @@ fn print_times(method: &str, mut t: Vec<f64>, failed: usize, passes: usize) {
 
 /// The QP replay: one solver through a [`Runner`] (update + solve per tick, the time
 /// measured), warm-started from the last solved tick as the wbc-qp controller does.
-fn replay_qps(method: &str, qps: &[Qp], passes: usize, settings: Settings) {
+fn replay_qps(method: &str, qps: &[Qp], passes: usize, settings: Settings, dump: Option<&str>) {
     let mut best: Option<Vec<f64>> = None;
     let mut best_iterations = 0u64;
     let mut best_idle = 0usize;
+    let mut best_per_tick = Vec::new();
+    // Each tick's fastest time over the passes (the noise of a shared machine only adds).
+    let mut tick_min = vec![f64::INFINITY; qps.len()];
     let mut failed = 0;
     // The failures of the first pass: tick, status, iterations, message.
     let mut failures = Vec::new();
@@ -156,6 +240,7 @@ fn replay_qps(method: &str, qps: &[Qp], passes: usize, settings: Settings) {
         let mut times = Vec::with_capacity(qps.len());
         let mut iterations = 0u64;
         let mut idle = 0usize;
+        let mut per_tick = Vec::with_capacity(qps.len());
         failed = 0;
         for (tick, qp) in qps.iter().enumerate() {
             let start = Instant::now();
@@ -164,6 +249,7 @@ fn replay_qps(method: &str, qps: &[Qp], passes: usize, settings: Settings) {
             times.push(start.elapsed().as_secs_f64() * 1e6);
             iterations += sol.iterations as u64;
             idle += usize::from(sol.iterations == 0);
+            per_tick.push((sol.iterations, ok));
             if ok {
                 warm.copy_from_solution(&sol);
             } else {
@@ -181,14 +267,36 @@ fn replay_qps(method: &str, qps: &[Qp], passes: usize, settings: Settings) {
             }
             has_warm = ok;
         }
+        for (m, t) in tick_min.iter_mut().zip(&times) {
+            *m = m.min(*t);
+        }
         let total: f64 = times.iter().sum();
         if best.as_ref().is_none_or(|b| total < b.iter().sum::<f64>()) {
             best = Some(times);
             best_iterations = iterations;
             best_idle = idle;
+            best_per_tick = per_tick;
         }
     }
-    print_times(method, best.expect("at least one pass"), failed, passes);
+    let best = best.expect("at least one pass");
+    if let Some(path) = dump {
+        let mut text = String::from("tick,time_us,iterations,solved\n");
+        for (k, (t, (it, ok))) in best.iter().zip(&best_per_tick).enumerate() {
+            text.push_str(&format!("{k},{t:.2},{it},{}\n", u8::from(*ok)));
+        }
+        std::fs::write(path, text).expect("the dump file is writable");
+    }
+    print_times(method, best, failed, passes);
+    let mut sorted = tick_min.clone();
+    sorted.sort_by(f64::total_cmp);
+    let at = |q: f64| sorted[((sorted.len() - 1) as f64 * q).round() as usize];
+    println!(
+        "  each tick's fastest of the passes: median {:.1} µs, mean {:.1} µs, p99 {:.1} µs, {} ticks > 500 µs",
+        at(0.5),
+        sorted.iter().sum::<f64>() / sorted.len() as f64,
+        at(0.99),
+        sorted.iter().filter(|&&t| t > 500.0).count()
+    );
     println!(
         "  {:.2} iterations per tick; {best_idle} ticks with none",
         best_iterations as f64 / qps.len() as f64

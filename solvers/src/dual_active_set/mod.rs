@@ -185,6 +185,8 @@ struct State {
     /// changes of the working set.
     reuses: u64,
     continued: u64,
+    /// The most refinement steps one refinement on held factors took in this solve.
+    reuse_steps: u32,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -430,6 +432,7 @@ impl State {
             mark_ineq: vec![false; qp.n_ineq()],
             reuses: 0,
             continued: 0,
+            reuse_steps: 0,
             scaled,
         };
         s.fill_dense();
@@ -852,17 +855,20 @@ fn run(
         };
     // Iterations spent on the old factors before a fresh start (reported with its own).
     let mut spent = 0;
+    state.reuse_steps = 0;
     if reuse {
+        // Factors that needed many refinement steps have aged: the answer stands, the next
+        // hot start factorises afresh.
         match reuse_last_factors(state, opts, &test) {
             Verdict::Optimal => {
-                state.reusable = true;
+                state.reusable = state.reuse_steps <= opts.refactor_after_steps;
                 state.reuses += 1;
                 return finish(state, Status::Solved, 0, None);
             }
             Verdict::SetChanged => {
                 match continue_on_last_factors(state, opts, common, &test, max_iter, start) {
                     Ok(iterations) => {
-                        state.reusable = true;
+                        state.reusable = state.reuse_steps <= opts.refactor_after_steps;
                         state.continued += 1;
                         return finish(state, Status::Solved, iterations, None);
                     }
@@ -1727,8 +1733,9 @@ const CONTINUE_MAX_ITERATIONS: u32 = 16;
 fn refine_on_held_factors(state: &mut State, opts: &DualActiveSetSettings) -> bool {
     let mut last = f64::INFINITY;
     let mut converged = false;
-    for _ in 0..opts.max_reuse_steps {
+    for step in 1..=opts.max_reuse_steps {
         let c = refine_step(state);
+        state.reuse_steps = state.reuse_steps.max(step);
         if c.is_nan() {
             return false;
         }
@@ -2036,10 +2043,17 @@ mod tests {
     /// The sequence solved by one solver hot-started from each step's solution; the outputs
     /// and how many solves reused the last factors.
     fn replay(seq: &[Qp], reuse: bool) -> (Vec<SolverOutput>, u64, u64) {
-        let mut solver = DualActiveSetSolver::new(DualActiveSetSettings {
-            reuse_factors: reuse,
-            ..DualActiveSetSettings::default()
-        });
+        replay_with(
+            seq,
+            DualActiveSetSettings {
+                reuse_factors: reuse,
+                ..DualActiveSetSettings::default()
+            },
+        )
+    }
+
+    fn replay_with(seq: &[Qp], opts: DualActiveSetSettings) -> (Vec<SolverOutput>, u64, u64) {
+        let mut solver = DualActiveSetSolver::new(opts);
         let settings = Settings::for_profile(ToleranceProfile::High);
         let mut out = SolverOutput::default();
         let mut outs = Vec::with_capacity(seq.len());
@@ -2100,5 +2114,37 @@ mod tests {
         }
         // Some of the changed working sets were found on the old factors.
         assert!(total_continued > 0);
+    }
+
+    /// Factors that needed more than `refactor_after_steps` refinement steps are replaced by
+    /// a fresh factorisation at the next hot start: with a limit of 1 most reuses are
+    /// followed by one, so fewer solves reuse, and every point is still the fresh one.
+    #[test]
+    fn aged_factors_are_replaced_and_the_points_stay_the_same() {
+        let seq = drifting(30, 150, 1);
+        let (fresh, _, _) = replay(&seq, false);
+        let (default, reused, _) = replay(&seq, true);
+        let (eager, eager_reused, _) = replay_with(
+            &seq,
+            DualActiveSetSettings {
+                refactor_after_steps: 1,
+                ..DualActiveSetSettings::default()
+            },
+        );
+        assert!(
+            eager_reused < reused,
+            "{eager_reused} reuses with refreshed factors against {reused}"
+        );
+        for (k, ((a, b), c)) in eager.iter().zip(&default).zip(&fresh).enumerate() {
+            assert_eq!(a.status, Some(Status::Solved), "step {k}");
+            let scale = 1.0 + c.x.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            for o in [a, b] {
+                let dx =
+                    o.x.iter()
+                        .zip(&c.x)
+                        .fold(0.0f64, |m, (u, v)| m.max((u - v).abs()));
+                assert!(dx <= 1e-9 * scale, "step {k}: x moved {dx:e}");
+            }
+        }
     }
 }

@@ -50,6 +50,15 @@ pub struct DualActiveSetSettings {
     pub reuse_factors: bool,
     /// Most refinement steps against the old factors (see `reuse_factors`).
     pub max_reuse_steps: u32,
+    /// A reuse whose refinement took more than this many steps is kept (it passed every
+    /// check), but its factors count as aged: the next hot start factorises afresh. Each step
+    /// contracts by about the data's change since the factorisation, which grows with the
+    /// factors' age (on ch3-0, 1e-3 fifteen ticks after a factorisation, 0.06 after 135, 0.13
+    /// after 700, when every tick takes the 12 steps allowed); one fresh factorisation then
+    /// costs less than the steps it saves over the ticks that follow. At 10 against 12 (never),
+    /// ch3-0 and ch3-2 replayed tick by tick (`hqp_replay --ab`): mean 0.92× and 0.94×, ticks
+    /// over 0.5 ms 10 → 19 and 930 → 855 of 8000.
+    pub refactor_after_steps: u32,
     /// When a refined point misses the stopping test, refine it again with its residuals
     /// summed in double-double before giving up (mixed-precision iterative refinement; the
     /// factors stay f64). It costs nothing on the points f64 refinement settles. On the
@@ -74,6 +83,7 @@ impl Default for DualActiveSetSettings {
             hot_start: true,
             reuse_factors: true,
             max_reuse_steps: 12,
+            refactor_after_steps: 10,
             extended_refinement: true,
         }
     }
