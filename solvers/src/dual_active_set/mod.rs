@@ -1125,6 +1125,13 @@ fn start_point(
 /// negative first, until the point is dual feasible (recomputing the optimum on the working
 /// set after each change).
 fn restore_dual_feasibility(state: &mut State) -> bool {
+    restore_dual_feasibility_within(state, usize::MAX)
+}
+
+/// [`restore_dual_feasibility`] with at most `max_changes` drops and frees: false when more
+/// are needed (or a freed variable broke the factorisation).
+fn restore_dual_feasibility_within(state: &mut State, max_changes: usize) -> bool {
+    let mut changes = 0;
     loop {
         let mut worst = 0.0;
         let mut which: Option<(bool, usize)> = None;
@@ -1149,6 +1156,10 @@ fn restore_dual_feasibility(state: &mut State) -> bool {
         if worst >= -1e-13 * scale {
             return true;
         }
+        if changes == max_changes {
+            return false;
+        }
+        changes += 1;
         match which {
             Some((true, k)) => state.drop_active(k),
             Some((false, v)) => {
@@ -1704,7 +1715,9 @@ fn continue_on_last_factors(
     max_iter: u32,
     start: Instant,
 ) -> Result<u32, u32> {
-    if !restore_dual_feasibility(state) || !refine_on_held_factors(state, opts) {
+    if !restore_dual_feasibility_within(state, opts.max_continue_drops)
+        || !refine_on_held_factors(state, opts)
+    {
         return Err(0);
     }
     let mut iterations = 0;
@@ -2118,12 +2131,26 @@ mod tests {
 
     /// Factors that needed more than `refactor_after_steps` refinement steps are replaced by
     /// a fresh factorisation at the next hot start: with a limit of 1 most reuses are
-    /// followed by one, so fewer solves reuse, and every point is still the fresh one.
+    /// followed by one, so fewer solves reuse. With `max_continue_drops` 0 a changed set that
+    /// needs a drop is factorised afresh instead of continued. Every point is still the fresh
+    /// one.
     #[test]
-    fn aged_factors_are_replaced_and_the_points_stay_the_same() {
+    fn aged_factors_and_large_changes_go_fresh_and_the_points_stay_the_same() {
         let seq = drifting(30, 150, 1);
         let (fresh, _, _) = replay(&seq, false);
-        let (default, reused, _) = replay(&seq, true);
+        let (default, reused, continued) = replay(&seq, true);
+        // Continuations that would drop a constraint are left to a fresh factorisation.
+        let (strict, _, strict_continued) = replay_with(
+            &seq,
+            DualActiveSetSettings {
+                max_continue_drops: 0,
+                ..DualActiveSetSettings::default()
+            },
+        );
+        assert!(
+            strict_continued < continued,
+            "{strict_continued} continuations without drops against {continued}"
+        );
         let (eager, eager_reused, _) = replay_with(
             &seq,
             DualActiveSetSettings {
@@ -2135,10 +2162,17 @@ mod tests {
             eager_reused < reused,
             "{eager_reused} reuses with refreshed factors against {reused}"
         );
-        for (k, ((a, b), c)) in eager.iter().zip(&default).zip(&fresh).enumerate() {
+        for (k, (((a, b), d), c)) in eager
+            .iter()
+            .zip(&default)
+            .zip(&strict)
+            .zip(&fresh)
+            .enumerate()
+        {
             assert_eq!(a.status, Some(Status::Solved), "step {k}");
+            assert_eq!(d.status, Some(Status::Solved), "step {k}");
             let scale = 1.0 + c.x.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-            for o in [a, b] {
+            for o in [a, b, d] {
                 let dx =
                     o.x.iter()
                         .zip(&c.x)

@@ -59,6 +59,12 @@ pub struct DualActiveSetSettings {
     /// ch3-0 and ch3-2 replayed tick by tick (`hqp_replay --ab`): mean 0.92× and 0.94×, ticks
     /// over 0.5 ms 10 → 19 and 930 → 855 of 8000.
     pub refactor_after_steps: u32,
+    /// Most constraints a continuation on the old factors (see `reuse_factors`) drops, or
+    /// bounds it frees, to restore dual feasibility before it leaves the change to a fresh
+    /// factorisation. On 4000 recorded ch3-4 ticks the continuation succeeded 241 times in 271
+    /// after at most one drop, 12 in 28 after two or three, and once in 32 after four or
+    /// more, each failure spending about 0.7 ms on the old factors before the fresh start.
+    pub max_continue_drops: usize,
     /// When a refined point misses the stopping test, refine it again with its residuals
     /// summed in double-double before giving up (mixed-precision iterative refinement; the
     /// factors stay f64). It costs nothing on the points f64 refinement settles. On the
@@ -84,6 +90,7 @@ impl Default for DualActiveSetSettings {
             reuse_factors: true,
             max_reuse_steps: 12,
             refactor_after_steps: 10,
+            max_continue_drops: 3,
             extended_refinement: true,
         }
     }
