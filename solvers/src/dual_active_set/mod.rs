@@ -42,7 +42,9 @@
 //!   factors and its end is refined and judged the same way. Otherwise the hot start
 //!   factorises afresh. On the thesis form's closed loop (ch3-1) the working set changes in
 //!   fewer than one tick in ten, and the factorisation (a QR of L⁻¹N, 109 × 96) was 85 % of a
-//!   hot solve.
+//!   hot solve. Factors that needed more than [`DualActiveSetSettings::refactor_after_steps`]
+//!   refinement steps are replaced at the next hot start, and a continuation that must drop
+//!   more than [`DualActiveSetSettings::max_continue_drops`] constraints goes fresh at once.
 //! - **Degeneracy**: the entering constraint is the most violated one (violation over the norm
 //!   of its normal); ties and degenerate steps (partial steps of length zero) switch to
 //!   Bland's least-index rule for both the entering and the leaving constraint until a step
@@ -51,7 +53,11 @@
 //!   refinement_steps`]) and the point judged by the suite's metrics with the shared relative
 //!   stopping test. When the refined point misses it because a constraint outside the working
 //!   set is now violated (the updated factors drift over hundreds of iterations), the iteration
-//!   resumes from a fresh factorisation of the final working set, at most twice.
+//!   resumes from a fresh factorisation of the final working set, at most twice. A point that
+//!   misses the test by rounding alone is refined once more with its residuals summed in
+//!   double-double ([`DualActiveSetSettings::extended_refinement`]; the factors stay f64): late
+//!   in ch3-4 the thesis form's objective is 2.7e8 and the mid profile's absolute gap of 1e-6
+//!   is 8e-16 of the gap's terms, below what an f64 residual resolves.
 
 mod factor;
 mod settings;
