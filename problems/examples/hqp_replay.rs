@@ -143,7 +143,6 @@ fn main() {
     }
 }
 
-/// Prints the median, mean and p99 of one pass's per-tick times.
 /// Two configurations of `active-set-dual` (`DualActiveSetSettings` as JSON, the fields not
 /// given at their defaults) over the same ticks, alternating tick by tick (and which goes
 /// first), each tick's fastest of the passes kept: on a shared machine whose speed drifts
@@ -207,6 +206,7 @@ fn replay_ab(qps: &[Qp], a: &str, b: &str, passes: usize, settings: Settings) {
     );
 }
 
+/// Prints the median, mean and p99 of one pass's per-tick times.
 fn print_times(method: &str, mut t: Vec<f64>, failed: usize, passes: usize) {
     let mean = t.iter().sum::<f64>() / t.len() as f64;
     t.sort_by(f64::total_cmp);
@@ -229,7 +229,8 @@ fn replay_qps(method: &str, qps: &[Qp], passes: usize, settings: Settings, dump:
     // Each tick's fastest time over the passes (the noise of a shared machine only adds).
     let mut tick_min = vec![f64::INFINITY; qps.len()];
     let mut failed = 0;
-    // The failures of the first pass: tick, status, iterations, message.
+    // The failures of the first pass: tick, status, iterations, metrics, the gap recomputed
+    // in double-double with the sum of its terms, message.
     let mut failures = Vec::new();
     for pass in 0..passes {
         let solver = solver_by_name(method).expect("a solver name");
