@@ -61,8 +61,8 @@ pub struct DualActiveSetSettings {
     pub refactor_after_steps: u32,
     /// Most constraints a continuation on the old factors (see `reuse_factors`) drops, or
     /// bounds it frees, to restore dual feasibility before it leaves the change to a fresh
-    /// factorisation. On 4000 recorded ch3-4 ticks the continuation succeeded 241 times in 271
-    /// after at most one drop, 12 in 28 after two or three, and once in 32 after four or
+    /// factorisation. On 4000 recorded ch3-4 ticks the continuation succeeded 241 times in 272
+    /// after at most one drop, 12 in 20 after two or three, and once in 32 after four or
     /// more, each failure spending about 0.7 ms on the old factors before the fresh start.
     pub max_continue_drops: usize,
     /// When a refined point misses the stopping test, refine it again with its residuals
