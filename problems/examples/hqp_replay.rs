@@ -31,11 +31,10 @@
 use std::time::Instant;
 
 use problems::corpus::{Instance, Problem};
-use solvers::dd::DoubleDouble;
 use solvers::hqp::{HqpCascade, HqpSolution};
 use solvers::{
-    solver_by_name, DualActiveSetSettings, DualActiveSetSolver, Qp, Runner, Settings, Solution,
-    Status, ToleranceProfile, WarmStart,
+    duality_gap_extended, solver_by_name, DualActiveSetSettings, DualActiveSetSolver, Qp, Runner,
+    Settings, Solution, Status, ToleranceProfile, WarmStart,
 };
 
 fn main() {
@@ -261,7 +260,8 @@ fn replay_qps(method: &str, qps: &[Qp], passes: usize, settings: Settings, dump:
                         sol.status,
                         sol.iterations,
                         sol.metrics,
-                        exact_gap(qp, &sol),
+                        duality_gap_extended(qp, &sol.x, &sol.y, &sol.z, &sol.z_box)
+                            .unwrap_or((f64::NAN, f64::NAN)),
                         sol.message.clone(),
                     ));
                 }
@@ -313,46 +313,4 @@ fn replay_qps(method: &str, qps: &[Qp], passes: usize, settings: Settings, dump:
             message.as_deref().unwrap_or("(no message)")
         );
     }
-}
-
-/// The duality gap of (x, y, z, z_box) on `qp` as [`solvers::compute_metrics`] defines it, in
-/// double-double arithmetic: the gap of the point itself, without the rounding of its evaluation.
-fn exact_gap(qp: &Qp, sol: &Solution) -> (f64, f64) {
-    let mut g = DoubleDouble::default();
-    let mut size = 0.0;
-    for (i, j, v) in qp.p().iter() {
-        size += (v * sol.x[i] * sol.x[j]).abs();
-    }
-    size += dot_abs(qp.q(), &sol.x) + dot_abs(qp.b(), &sol.y);
-    for (i, j, v) in qp.p().iter() {
-        // v·xᵢ exactly as p + e, then times xⱼ.
-        let p = v * sol.x[i];
-        g.add_prod(p, sol.x[j]);
-        g.add_prod(v.mul_add(sol.x[i], -p), sol.x[j]);
-    }
-    for (q, x) in qp.q().iter().zip(&sol.x) {
-        g.add_prod(*q, *x);
-    }
-    for (b, y) in qp.b().iter().zip(&sol.y) {
-        g.add_prod(*b, *y);
-    }
-    for (h, z) in qp.h().iter().zip(&sol.z) {
-        if h.is_finite() {
-            g.add_prod(*h, *z);
-        }
-    }
-    for i in 0..qp.n() {
-        let zb = sol.z_box[i];
-        if zb < 0.0 && qp.lb()[i].is_finite() {
-            g.add_prod(qp.lb()[i], zb);
-        }
-        if zb > 0.0 && qp.ub()[i].is_finite() {
-            g.add_prod(qp.ub()[i], zb);
-        }
-    }
-    (g.value().abs(), size)
-}
-
-fn dot_abs(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(a, b)| (a * b).abs()).sum()
 }

@@ -49,7 +49,7 @@ pub use csc::CscMatrix;
 pub use dual_active_set::{DualActiveSetSettings, DualActiveSetSolver};
 pub use ipm::{DrIpm, IpmEquilibration, IpmSettings, IpmStart};
 pub use matfile::{MatArray, MatError, MatFile};
-pub use metrics::{compute_metrics, Metrics, MetricsWork, ToleranceProfile};
+pub use metrics::{compute_metrics, duality_gap_extended, Metrics, MetricsWork, ToleranceProfile};
 pub use osqp_adapter::OsqpSolver;
 pub use qp::{Qp, QpBuilder, QpError};
 pub use scaling::Scaling;

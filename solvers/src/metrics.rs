@@ -327,6 +327,57 @@ pub fn compute_metrics(qp: &Qp, x: &[f64], y: &[f64], z: &[f64], z_box: &[f64]) 
     MetricsWork::new(qp).evaluate(qp, x, y, z, z_box)
 }
 
+/// The duality gap of (x, y, z, z_box) on `qp` as [`MetricsWork::evaluate`] defines it, summed
+/// in double-double ([`crate::dd::DoubleDouble`]): the gap of the point itself, without the
+/// rounding of its f64 evaluation. Returns (|gap|, the sum of its terms' magnitudes — the scale
+/// an f64 evaluation rounds against); `None` for vectors of the wrong length. For telling a gap
+/// the point has from one its evaluation adds (`problems/examples/hqp_replay.rs`).
+pub fn duality_gap_extended(
+    qp: &Qp,
+    x: &[f64],
+    y: &[f64],
+    z: &[f64],
+    z_box: &[f64],
+) -> Option<(f64, f64)> {
+    let n = qp.n();
+    if x.len() != n || y.len() != qp.n_eq() || z.len() != qp.n_ineq() || z_box.len() != n {
+        return None;
+    }
+    let mut g = crate::dd::DoubleDouble::default();
+    let mut size = 0.0;
+    let mut term = |g: &mut crate::dd::DoubleDouble, a: f64, b: f64| {
+        g.add_prod(a, b);
+        size += (a * b).abs();
+    };
+    for (i, j, v) in qp.p().iter() {
+        // v·xᵢ exactly as p + e, then each times xⱼ.
+        let p = v * x[i];
+        term(&mut g, p, x[j]);
+        g.add_prod(v.mul_add(x[i], -p), x[j]);
+    }
+    for (&q, &xi) in qp.q().iter().zip(x) {
+        term(&mut g, q, xi);
+    }
+    for (&b, &yi) in qp.b().iter().zip(y) {
+        term(&mut g, b, yi);
+    }
+    for (&h, &zi) in qp.h().iter().zip(z) {
+        if h.is_finite() {
+            term(&mut g, h, zi);
+        }
+    }
+    for i in 0..n {
+        let zb = z_box[i];
+        if zb < 0.0 && qp.lb()[i].is_finite() {
+            term(&mut g, qp.lb()[i], zb);
+        }
+        if zb > 0.0 && qp.ub()[i].is_finite() {
+            term(&mut g, qp.ub()[i], zb);
+        }
+    }
+    Some((g.value().abs(), size))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -383,7 +434,33 @@ mod tests {
         let m = compute_metrics(&qp, &[0.7, 0.3], &[1.0], &[2.0], &[3.0, 0.0]);
         let expected = (0.49 + 0.09) - 0.7 + 1.0 + 0.2 * 2.0 + 0.7 * 3.0;
         assert!((m.duality_gap - expected).abs() < 1e-14);
+        let (gap, size) =
+            duality_gap_extended(&qp, &[0.7, 0.3], &[1.0], &[2.0], &[3.0, 0.0]).unwrap();
+        assert!((gap - expected).abs() < 1e-14, "{gap}");
+        assert!(
+            (size - (0.49 + 0.09 + 0.7 + 1.0 + 0.4 + 2.1)).abs() < 1e-14,
+            "{size}"
+        );
+        assert!(duality_gap_extended(&qp, &[0.7], &[1.0], &[2.0], &[3.0, 0.0]).is_none());
         assert!((m.objective - (0.29 - 0.7)).abs() < 1e-15);
+    }
+
+    /// A gap whose terms cancel below f64's rounding: qᵀx = 1e17 and bᵀy = −1e17 + 3 (as the
+    /// sum of two products). The f64 evaluation reports 0, the double-double one 3.
+    #[test]
+    fn the_extended_gap_keeps_what_f64_rounds_away() {
+        let qp = Qp::builder(CscMatrix::zeros(1, 1), vec![1e17])
+            .equalities(
+                CscMatrix::from_dense(2, 1, &[1.0, 1.0]).unwrap(),
+                vec![1.0, 1.0],
+            )
+            .build()
+            .unwrap();
+        let (x, y) = ([1.0], [-1e17, 3.0]);
+        assert_eq!(compute_metrics(&qp, &x, &y, &[], &[0.0]).duality_gap, 0.0);
+        let (gap, size) = duality_gap_extended(&qp, &x, &y, &[], &[0.0]).unwrap();
+        assert_eq!(gap, 3.0);
+        assert_eq!(size, 2e17 + 3.0);
     }
 
     #[test]
