@@ -25,6 +25,7 @@ pub mod dd;
 mod dual_active_set;
 pub mod hqp;
 mod ipm;
+mod kernels;
 mod kkt_pattern;
 mod layout;
 pub mod ldl;

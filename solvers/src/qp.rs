@@ -600,9 +600,9 @@ fn check_vector(
     }
 }
 
-/// Dot product.
+/// Dot product (of the common length; see [`crate::kernels::dot`]).
 pub(crate) fn dot(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| x * y).sum()
+    crate::kernels::dot(a, b)
 }
 
 /// Infinity norm.

@@ -39,6 +39,8 @@ use faer::linalg::triangular_solve::{
 };
 use faer::{Accum, Conj, MatMut, MatRef, Par, Spec};
 
+use crate::kernels::{axpy, dot};
+
 /// Dense Goldfarb–Idnani factors over the free variables.
 pub(crate) struct Factor {
     /// Capacity (number of variables of the problem).
@@ -548,6 +550,11 @@ impl Factor {
         );
     }
 
+    /// J's storage and leading dimension (J is |F| × |F|, column-major).
+    pub fn j_raw(&self) -> (&[f64], usize) {
+        (&self.j, self.cap)
+    }
+
     /// J (|F| × |F|) as a matrix view.
     pub fn j_mat(&self) -> MatRef<'_, f64> {
         let nf = self.nf();
@@ -581,10 +588,7 @@ impl Factor {
             let bi = b[i] / self.r[i * cap + i];
             b[i] = bi;
             if bi != 0.0 {
-                let col = &self.r[i * cap..i * cap + i];
-                for (o, &rv) in b[..i].iter_mut().zip(col) {
-                    *o -= rv * bi;
-                }
+                axpy(-bi, &self.r[i * cap..i * cap + i], &mut b[..i]);
             }
         }
     }
@@ -593,8 +597,7 @@ impl Factor {
     pub fn solve_rt(&self, b: &mut [f64]) {
         let cap = self.cap;
         for i in 0..self.q {
-            let col = &self.r[i * cap..i * cap + i];
-            let s: f64 = col.iter().zip(&b[..i]).map(|(rv, bv)| rv * bv).sum();
+            let s = dot(&self.r[i * cap..i * cap + i], &b[..i]);
             b[i] = (b[i] - s) / self.r[i * cap + i];
         }
     }

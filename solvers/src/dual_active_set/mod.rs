@@ -45,6 +45,11 @@
 //!   hot solve. Factors that needed more than [`DualActiveSetSettings::refactor_after_steps`]
 //!   refinement steps are replaced at the next hot start, and a continuation that must drop
 //!   more than [`DualActiveSetSettings::max_continue_drops`] constraints goes fresh at once.
+//!   A reuse after reuses on the same set starts from the extrapolation of the last points
+//!   ([`DualActiveSetSettings::reuse_extrapolation`], up to cubic): the refinement then
+//!   corrects the path's fourth difference, not its first, and takes 3–4 steps instead of
+//!   5–6 on the thesis form. The refinement's kernels (the fused pass over J, the triangular
+//!   solves with R) are the crate's `kernels`, vectorised at run time where AVX2 is.
 //! - **Degeneracy**: the entering constraint is the most violated one (violation over the norm
 //!   of its normal); ties and degenerate steps (partial steps of length zero) switch to
 //!   Bland's least-index rule for both the entering and the leaving constraint until a step
@@ -70,10 +75,8 @@ pub use settings::DualActiveSetSettings;
 
 use std::time::Instant;
 
-use faer::linalg::matmul::matmul;
-use faer::{Accum, ColMut, ColRef, Par};
-
 use crate::dd::DoubleDouble;
+use crate::kernels;
 use crate::layout::RowLayout;
 use crate::metrics::StopTest;
 use crate::scaling::{Equilibrate, ScaledQp};
@@ -156,6 +159,8 @@ struct State {
     grad: Vec<f64>,
     rate: Vec<f64>,
     zf: Vec<f64>,
+    /// The gradient gathered on the free variables (see [`j_products`]).
+    gf: Vec<f64>,
     g_val: Vec<f64>,
     /// A x of the scaled equalities (the refinement's residuals, all rows at once).
     e_val: Vec<f64>,
@@ -193,6 +198,13 @@ struct State {
     continued: u64,
     /// The most refinement steps one refinement on held factors took in this solve.
     reuse_steps: u32,
+    /// Refinement steps on held factors since setup (see [`DualActiveSetSolver::held_refinement_steps`]).
+    held_steps: u64,
+    /// The points of the last solves answered on the working set and factors held, newest
+    /// first, each as the free variables by position (n entries) then the multipliers (n),
+    /// and how many of them are known (see [`DualActiveSetSettings::reuse_extrapolation`]).
+    past: Vec<f64>,
+    history: usize,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -240,6 +252,12 @@ impl DualActiveSetSolver {
     /// factors and were answered so (see [`DualActiveSetSettings::reuse_factors`]).
     pub fn continued_solves(&self) -> u64 {
         self.state.as_ref().map_or(0, |s| s.continued)
+    }
+
+    /// Refinement steps taken on held factors since setup (the reuse of the last factors and
+    /// the continuation on them; see [`DualActiveSetSettings::reuse_factors`]).
+    pub fn held_refinement_steps(&self) -> u64 {
+        self.state.as_ref().map_or(0, |s| s.held_steps)
     }
 
     /// Starts the next solve hot from the working set `set` (after setup).
@@ -411,6 +429,7 @@ impl State {
             grad: vec![0.0; n],
             rate: vec![0.0; n],
             zf: vec![0.0; n],
+            gf: vec![0.0; n],
             g_val: vec![0.0; mg],
             e_val: vec![0.0; me],
             dd: vec![DoubleDouble::default(); n],
@@ -439,6 +458,9 @@ impl State {
             reuses: 0,
             continued: 0,
             reuse_steps: 0,
+            held_steps: 0,
+            past: vec![0.0; 2 * n * MAX_EXTRAPOLATION],
+            history: 0,
             scaled,
         };
         s.fill_dense();
@@ -635,7 +657,14 @@ impl State {
         }
         self.factor.solve_rt(&mut self.r);
         // d = Jᵀ g_F, x_F = J₁ v1 − J₂ d₂.
-        j_products(&self.factor, &self.grad, &self.r, &mut self.d, &mut self.zf);
+        j_products(
+            &self.factor,
+            &self.grad,
+            &self.r,
+            &mut self.d,
+            &mut self.zf,
+            &mut self.gf,
+        );
         for (p, &v) in self.factor.free.iter().enumerate() {
             self.x[v] = self.zf[p];
         }
@@ -872,6 +901,7 @@ fn run(
                 return finish(state, Status::Solved, 0, None);
             }
             Verdict::SetChanged => {
+                state.history = 0;
                 match continue_on_last_factors(state, opts, common, &test, max_iter, start) {
                     Ok(iterations) => {
                         state.reusable = state.reuse_steps <= opts.refactor_after_steps;
@@ -884,6 +914,7 @@ fn run(
             Verdict::Rejected => {}
         }
     }
+    state.history = 0;
     let last = std::mem::take(&mut state.last);
     let set: Option<&[ActiveConstraint]> = match hot {
         Some(s) => Some(s),
@@ -1535,41 +1566,23 @@ fn unbounded_step(state: &mut State) -> bool {
 /// The two products with J of an EQP solve on the working set: d = Jᵀ g_F (g over all
 /// variables, read on the free ones) and z_F = J₁ r − J₂ d₂ (r: the q entries R⁻ᵀ b̃), as
 /// dense matrix–vector products on J's columns (into `d[..nf]` and `zf[..nf]`).
-fn j_products(factor: &Factor, g: &[f64], r: &[f64], d: &mut [f64], zf: &mut [f64]) {
+fn j_products(
+    factor: &Factor,
+    g: &[f64],
+    r: &[f64],
+    d: &mut [f64],
+    zf: &mut [f64],
+    gf: &mut [f64],
+) {
     let nf = factor.nf();
-    let q = factor.q;
     if nf == 0 {
         return;
     }
     for (p, &v) in factor.free.iter().enumerate() {
-        zf[p] = g[v];
+        gf[p] = g[v];
     }
-    let j = factor.j_mat();
-    matmul(
-        ColMut::from_slice_mut(&mut d[..nf]),
-        Accum::Replace,
-        j.transpose(),
-        ColRef::from_slice(&zf[..nf]),
-        1.0,
-        Par::Seq,
-    );
-    let mut z = ColMut::from_slice_mut(&mut zf[..nf]);
-    matmul(
-        z.as_mut(),
-        Accum::Replace,
-        j.subcols(0, q),
-        ColRef::from_slice(&r[..q]),
-        1.0,
-        Par::Seq,
-    );
-    matmul(
-        z.as_mut(),
-        Accum::Add,
-        j.subcols(q, nf - q),
-        ColRef::from_slice(&d[q..nf]),
-        -1.0,
-        Par::Seq,
-    );
+    let (j, ld) = factor.j_raw();
+    kernels::jt_then_j(j, ld, nf, factor.q, gf, r, d, zf);
 }
 
 fn refine(state: &mut State, opts: &DualActiveSetSettings) {
@@ -1649,7 +1662,14 @@ fn refine_step_from(state: &mut State, extended: bool) -> f64 {
     }
     state.factor.solve_rt(&mut state.r);
     // d = Jᵀ g_F, then zf = J₁ r − J₂ d₂.
-    j_products(&state.factor, &g, &state.r, &mut state.d, &mut state.zf);
+    j_products(
+        &state.factor,
+        &g,
+        &state.r,
+        &mut state.d,
+        &mut state.zf,
+        &mut state.gf,
+    );
     for (p, &v) in state.factor.free.iter().enumerate() {
         state.x[v] += state.zf[p];
     }
@@ -1701,11 +1721,57 @@ fn reuse_last_factors(state: &mut State, opts: &DualActiveSetSettings, test: &St
             Var::Free => {}
         }
     }
+    extrapolate(state, opts.reuse_extrapolation);
     if !refine_on_held_factors(state, opts) {
         return Verdict::Rejected;
     }
     judge_refined(state, opts, test)
 }
+
+/// The start of a reuse: the last point, or its extrapolation from the points of the solves
+/// before it that were answered on the same working set and factors too — linear
+/// (2x_k − x_{k−1}) after one, quadratic (3x_k − 3x_{k−1} + x_{k−2}) after two, cubic after
+/// three, up to `order`; the multipliers alike. The last points are kept for the next reuse.
+/// The refinement then corrects the path's higher difference instead of its first (see
+/// [`DualActiveSetSettings::reuse_extrapolation`]).
+fn extrapolate(state: &mut State, order: usize) {
+    let order = order.min(MAX_EXTRAPOLATION);
+    let known = state.history.min(order);
+    state.history = (known + 1).min(order);
+    if order == 0 {
+        return;
+    }
+    let n = state.n;
+    let q = state.factor.q;
+    // Newton's backward differences: x_{k+1} ≈ Σ_{i=0}^{known} (−1)^i C(known + 1, i + 1) x_{k−i}.
+    let coef: &[f64] = match known {
+        0 => &[1.0],
+        1 => &[2.0, -1.0],
+        2 => &[3.0, -3.0, 1.0],
+        _ => &[4.0, -6.0, 4.0, -1.0],
+    };
+    let past = &mut state.past;
+    let mut next = |now: f64, slot: usize| -> f64 {
+        let mut value = coef[0] * now;
+        for (i, c) in coef.iter().enumerate().skip(1) {
+            value += c * past[(i - 1) * 2 * n + slot];
+        }
+        for i in (1..order).rev() {
+            past[i * 2 * n + slot] = past[(i - 1) * 2 * n + slot];
+        }
+        past[slot] = now;
+        value
+    };
+    for (p, &v) in state.factor.free.iter().enumerate() {
+        state.x[v] = next(state.x[v], p);
+    }
+    for (k, u) in state.u[..q].iter_mut().enumerate() {
+        *u = next(*u, n + k);
+    }
+}
+
+/// Highest order of [`extrapolate`].
+const MAX_EXTRAPOLATION: usize = 3;
 
 /// When the last working set is no longer optimal on the new data: the Goldfarb–Idnani
 /// iteration continued from the point [`reuse_last_factors`] reached, with the old factors
@@ -1754,6 +1820,7 @@ fn refine_on_held_factors(state: &mut State, opts: &DualActiveSetSettings) -> bo
     let mut converged = false;
     for step in 1..=opts.max_reuse_steps {
         let c = refine_step(state);
+        state.held_steps += 1;
         state.reuse_steps = state.reuse_steps.max(step);
         if c.is_nan() {
             return false;
@@ -2072,6 +2139,16 @@ mod tests {
     }
 
     fn replay_with(seq: &[Qp], opts: DualActiveSetSettings) -> (Vec<SolverOutput>, u64, u64) {
+        let (outs, solver) = replay_solver(seq, opts);
+        (outs, solver.reused_solves(), solver.continued_solves())
+    }
+
+    /// The sequence solved in order, each step warm-started from the last; the points and the
+    /// solver as it ends.
+    fn replay_solver(
+        seq: &[Qp],
+        opts: DualActiveSetSettings,
+    ) -> (Vec<SolverOutput>, DualActiveSetSolver) {
         let mut solver = DualActiveSetSolver::new(opts);
         let settings = Settings::for_profile(ToleranceProfile::High);
         let mut out = SolverOutput::default();
@@ -2092,7 +2169,7 @@ mod tests {
             solver.solve(&mut out);
             outs.push(out.clone());
         }
-        (outs, solver.reused_solves(), solver.continued_solves())
+        (outs, solver)
     }
 
     #[test]
@@ -2186,5 +2263,52 @@ mod tests {
                 assert!(dx <= 1e-9 * scale, "step {k}: x moved {dx:e}");
             }
         }
+    }
+
+    /// The reuse's start extrapolated from the last points (linear, quadratic, cubic): on a
+    /// smoothly drifting sequence each order takes fewer refinement steps on held factors
+    /// than the one below, and every point is still the fresh factorisation's.
+    #[test]
+    fn extrapolated_reuse_starts_take_fewer_steps_to_the_same_points() {
+        let seq = drifting(30, 150, 2);
+        let (fresh, _, _) = replay(&seq, false);
+        let mut steps = Vec::new();
+        for order in 0..=3 {
+            let (outs, solver) = replay_solver(
+                &seq,
+                DualActiveSetSettings {
+                    reuse_extrapolation: order,
+                    ..DualActiveSetSettings::default()
+                },
+            );
+            assert!(solver.reused_solves() >= 100, "order {order}");
+            steps.push((solver.held_refinement_steps(), solver.reused_solves()));
+            for (k, (o, c)) in outs.iter().zip(&fresh).enumerate() {
+                assert_eq!(o.status, Some(Status::Solved), "order {order}, step {k}");
+                let scale = 1.0 + c.x.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+                let dx =
+                    o.x.iter()
+                        .zip(&c.x)
+                        .fold(0.0f64, |m, (u, v)| m.max((u - v).abs()));
+                assert!(
+                    dx <= 1e-9 * scale,
+                    "order {order}, step {k}: x moved {dx:e}"
+                );
+            }
+        }
+        // Steps per reuse, each order against the one below.
+        let per = |(s, r): (u64, u64)| s as f64 / r as f64;
+        for order in 1..=3 {
+            assert!(
+                per(steps[order]) < per(steps[order - 1]),
+                "steps (held, reuses) by order: {steps:?}"
+            );
+        }
+        assert!(DualActiveSetSettings {
+            reuse_extrapolation: 4,
+            ..DualActiveSetSettings::default()
+        }
+        .validate()
+        .is_err());
     }
 }

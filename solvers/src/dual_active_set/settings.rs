@@ -72,6 +72,16 @@ pub struct DualActiveSetSettings {
     /// 8e-16 of the gap's terms: with f64 residuals 12 of 7700 ticks missed it, with these
     /// none.
     pub extended_refinement: bool,
+    /// A reuse of the last factors (see `reuse_factors`) that follows others on the same
+    /// working set starts its refinement from the extrapolation of the last points instead
+    /// of the last point: linear (2x_k − x_{k−1}, multipliers alike) after one such solve,
+    /// quadratic after two, cubic after three, up to this order (0: the last point; at most
+    /// 3). In closed loop the solution moves smoothly from tick to tick and the refinement
+    /// then corrects the path's fourth difference instead of its first: on ch3-2 the first
+    /// correction falls from 1.7e-3 to about 1e-9 and a reuse takes 3–4 steps instead of
+    /// 5–6. A jump of the data costs steps, not accuracy (the refinement converges from any
+    /// start and the point is judged the same way).
+    pub reuse_extrapolation: usize,
 }
 
 impl Default for DualActiveSetSettings {
@@ -92,6 +102,7 @@ impl Default for DualActiveSetSettings {
             refactor_after_steps: 10,
             max_continue_drops: 3,
             extended_refinement: true,
+            reuse_extrapolation: 3,
         }
     }
 }
@@ -114,6 +125,9 @@ impl DualActiveSetSettings {
         }
         if !(self.dependence_tol > 0.0 && self.dependence_tol < 1.0) {
             return bad("dependence_tol must lie in (0, 1)");
+        }
+        if self.reuse_extrapolation > 3 {
+            return bad("reuse_extrapolation must be at most 3");
         }
         if self.reuse_factors && self.max_reuse_steps == 0 {
             return bad("max_reuse_steps must be positive when reuse_factors is on");
