@@ -600,9 +600,12 @@ fn check_vector(
     }
 }
 
-/// Dot product (of the common length; see [`crate::kernels::dot`]).
+/// Dot product, summed in order. (The dual active-set method's factorisation uses
+/// [`crate::kernels::dot`]; the metrics and the other solvers keep this sum: with it in its
+/// place dr-ipm's closed-loop failures moved with the rounding, 3682 → 5022 of 8000 on
+/// ch3-4, and nothing there got faster.)
 pub(crate) fn dot(a: &[f64], b: &[f64]) -> f64 {
-    crate::kernels::dot(a, b)
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
 }
 
 /// Infinity norm.
