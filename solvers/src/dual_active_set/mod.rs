@@ -1564,8 +1564,9 @@ fn unbounded_step(state: &mut State) -> bool {
 /// step could not improve them. The products with J are dense matrix–vector products on
 /// its columns.
 /// The two products with J of an EQP solve on the working set: d = Jᵀ g_F (g over all
-/// variables, read on the free ones) and z_F = J₁ r − J₂ d₂ (r: the q entries R⁻ᵀ b̃), as
-/// dense matrix–vector products on J's columns (into `d[..nf]` and `zf[..nf]`).
+/// variables, gathered on the free ones into `gf`) and z_F = J₁ r − J₂ d₂ (r: the q entries
+/// R⁻ᵀ b̃), in one pass over J's columns ([`kernels::jt_then_j`]; into `d[..nf]` and
+/// `zf[..nf]`).
 fn j_products(
     factor: &Factor,
     g: &[f64],
