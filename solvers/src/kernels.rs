@@ -82,14 +82,14 @@ fn jt_then_j_body<const FMA: bool>(
     // Four columns at a time: their dot products with g are four independent sums (a vector
     // register each, four rows a step); then their axpys into z while they are in the
     // first-level cache.
-    let body = nf / 4 * 4;
-    let rows = nf / 4 * 4;
+    // J is square: as many whole groups of four columns as of four rows.
+    let whole = nf / 4 * 4;
     let mut c = 0;
-    while c < body {
+    while c < whole {
         let cols: [&[f64]; 4] = std::array::from_fn(|t| &j[(c + t) * ld..(c + t) * ld + nf]);
         let mut acc = [[0.0f64; 4]; 4];
         let mut i = 0;
-        while i < rows {
+        while i < whole {
             for t in 0..4 {
                 for l in 0..4 {
                     acc[t][l] = madd::<FMA>(cols[t][i + l], g[i + l], acc[t][l]);
@@ -99,7 +99,7 @@ fn jt_then_j_body<const FMA: bool>(
         }
         for t in 0..4 {
             let mut s = (acc[t][0] + acc[t][2]) + (acc[t][1] + acc[t][3]);
-            for (x, y) in cols[t][rows..].iter().zip(&g[rows..]) {
+            for (x, y) in cols[t][whole..].iter().zip(&g[whole..]) {
                 s = madd::<FMA>(*x, *y, s);
             }
             d[c + t] = s;
@@ -112,7 +112,7 @@ fn jt_then_j_body<const FMA: bool>(
         }
         c += 4;
     }
-    for c in body..nf {
+    for c in whole..nf {
         let col = &j[c * ld..c * ld + nf];
         let dc = dot_body::<FMA>(col, g);
         d[c] = dc;
@@ -123,75 +123,56 @@ fn jt_then_j_body<const FMA: bool>(
     }
 }
 
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2,fma")]
-fn dot_wide(a: &[f64], b: &[f64]) -> f64 {
-    dot_body::<true>(a, b)
+/// A kernel's public entry point, and its body compiled for AVX2 + FMA, which the entry point
+/// runs when the processor has both (`$body::<true>`) instead of the baseline build
+/// (`$body::<false>`).
+macro_rules! dispatched {
+    ($(#[$doc:meta])* fn $name:ident / $wide:ident = $body:ident($($arg:ident: $ty:ty),*) $(-> $ret:ty)?) => {
+        #[cfg(target_arch = "x86_64")]
+        #[target_feature(enable = "avx2,fma")]
+        #[allow(clippy::too_many_arguments)]
+        fn $wide($($arg: $ty),*) $(-> $ret)? {
+            $body::<true>($($arg),*)
+        }
+
+        $(#[$doc])*
+        #[allow(clippy::too_many_arguments)]
+        pub(crate) fn $name($($arg: $ty),*) $(-> $ret)? {
+            #[cfg(target_arch = "x86_64")]
+            if wide() {
+                // SAFETY: the processor has AVX2 and FMA (checked at run time just above).
+                return unsafe { $wide($($arg),*) };
+            }
+            $body::<false>($($arg),*)
+        }
+    };
 }
 
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2,fma")]
-fn axpy_wide(alpha: f64, x: &[f64], y: &mut [f64]) {
-    axpy_body::<true>(alpha, x, y)
+dispatched! {
+    /// Σ aᵢbᵢ over the common length.
+    fn dot / dot_wide = dot_body(a: &[f64], b: &[f64]) -> f64
 }
 
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2,fma")]
-#[allow(clippy::too_many_arguments)]
-fn jt_then_j_wide(
-    j: &[f64],
-    ld: usize,
-    nf: usize,
-    q: usize,
-    g: &[f64],
-    r: &[f64],
-    d: &mut [f64],
-    z: &mut [f64],
-) {
-    jt_then_j_body::<true>(j, ld, nf, q, g, r, d, z)
+dispatched! {
+    /// y ← y + αx over the common length.
+    fn axpy / axpy_wide = axpy_body(alpha: f64, x: &[f64], y: &mut [f64])
 }
 
-/// Σ aᵢbᵢ over the common length.
-pub(crate) fn dot(a: &[f64], b: &[f64]) -> f64 {
-    #[cfg(target_arch = "x86_64")]
-    if wide() {
-        // SAFETY: the processor has AVX2 and FMA (checked at run time just above).
-        return unsafe { dot_wide(a, b) };
-    }
-    dot_body::<false>(a, b)
-}
-
-/// y ← y + αx over the common length.
-pub(crate) fn axpy(alpha: f64, x: &[f64], y: &mut [f64]) {
-    #[cfg(target_arch = "x86_64")]
-    if wide() {
-        // SAFETY: the processor has AVX2 and FMA (checked at run time just above).
-        return unsafe { axpy_wide(alpha, x, y) };
-    }
-    axpy_body::<false>(alpha, x, y)
-}
-
-/// The two products of a Goldfarb–Idnani step in one pass over J (nf × nf, column-major with
-/// leading dimension `ld`, its first q columns J₁): d = Jᵀg, then z = J₁r − J₂d₂, each
-/// column used for both while it is in cache. `g` and `z` must not overlap (they are
-/// different slices).
-#[allow(clippy::too_many_arguments)]
-pub(crate) fn jt_then_j(
-    j: &[f64],
-    ld: usize,
-    nf: usize,
-    q: usize,
-    g: &[f64],
-    r: &[f64],
-    d: &mut [f64],
-    z: &mut [f64],
-) {
-    #[cfg(target_arch = "x86_64")]
-    if wide() {
-        // SAFETY: the processor has AVX2 and FMA (checked at run time just above).
-        return unsafe { jt_then_j_wide(j, ld, nf, q, g, r, d, z) };
-    }
-    jt_then_j_body::<false>(j, ld, nf, q, g, r, d, z)
+dispatched! {
+    /// The two products of a Goldfarb–Idnani step in one pass over J (nf × nf, column-major with
+    /// leading dimension `ld`, its first q columns J₁): d = Jᵀg, then z = J₁r − J₂d₂, each
+    /// column used for both while it is in cache. `g` and `z` must not overlap (they are
+    /// different slices).
+    fn jt_then_j / jt_then_j_wide = jt_then_j_body(
+        j: &[f64],
+        ld: usize,
+        nf: usize,
+        q: usize,
+        g: &[f64],
+        r: &[f64],
+        d: &mut [f64],
+        z: &mut [f64]
+    )
 }
 
 #[cfg(test)]
