@@ -20,6 +20,9 @@
 //! `--ab JSON JSON` (QP sequences) compares two configurations of active-set-dual
 //! (`DualActiveSetSettings` as JSON, e.g. `'{}' '{"refactor_after_steps": 12}'`) tick by tick.
 //!
+//! `--cold` solves every tick from a new solver (or HQP method), without a warm start: setup
+//! and solve timed together, as the corpus benchmark times a cold solve.
+//!
 //! `--dump FILE` (QP sequences) writes the fastest pass's ticks as CSV: time, iterations,
 //! whether solved.
 //!
@@ -41,6 +44,7 @@ fn main() {
     let mut method = None;
     let mut passes = 5usize;
     let mut per_level = false;
+    let mut cold = false;
     let mut dump = None;
     let mut ab: Option<(String, String)> = None;
     let mut files = Vec::new();
@@ -49,6 +53,7 @@ fn main() {
         match a.as_str() {
             "--method" => method = Some(args.next().expect("--method needs a name")),
             "--levels" => per_level = true,
+            "--cold" => cold = true,
             "--dump" => dump = Some(args.next().expect("--dump needs a file")),
             "--ab" => {
                 let a = args.next().expect("--ab needs two settings");
@@ -83,10 +88,10 @@ fn main() {
             })
             .collect();
         if let Some((a, b)) = ab {
-            return replay_ab(&qps, &a, &b, passes, settings);
+            return replay_ab(&qps, &a, &b, passes, settings, cold);
         }
         let method = method.unwrap_or_else(|| "active-set-dual".to_string());
-        return replay_qps(&method, &qps, passes, settings, dump.as_deref());
+        return replay_qps(&method, &qps, passes, settings, dump.as_deref(), cold);
     }
     let hqps: Vec<_> = problems
         .into_iter()
@@ -108,6 +113,9 @@ fn main() {
         failed = 0;
         for h in &hqps {
             let start = Instant::now();
+            if cold {
+                cascade = HqpCascade::new(&method, settings.clone()).expect("an HQP method");
+            }
             cascade.solve_into(h, &mut sol);
             times.push(start.elapsed().as_secs_f64() * 1e6);
             for (k, l) in sol.levels.iter().enumerate() {
@@ -145,8 +153,8 @@ fn main() {
 /// Two configurations of `active-set-dual` (`DualActiveSetSettings` as JSON, the fields not
 /// given at their defaults) over the same ticks, alternating tick by tick (and which goes
 /// first), each tick's fastest of the passes kept: on a shared machine whose speed drifts
-/// over minutes, a comparison within each tick.
-fn replay_ab(qps: &[Qp], a: &str, b: &str, passes: usize, settings: Settings) {
+/// over minutes, a comparison within each tick. `cold`: every tick from a new solver.
+fn replay_ab(qps: &[Qp], a: &str, b: &str, passes: usize, settings: Settings, cold: bool) {
     let configs = [a, b].map(|j| -> DualActiveSetSettings {
         serde_json::from_str(j).expect("DualActiveSetSettings as JSON")
     });
@@ -169,6 +177,13 @@ fn replay_ab(qps: &[Qp], a: &str, b: &str, passes: usize, settings: Settings) {
             for i in [tick % 2, 1 - tick % 2] {
                 let (runner, sol, warm, has_warm) = &mut runners[i];
                 let start = Instant::now();
+                if cold {
+                    *runner = Runner::new(
+                        Box::new(DualActiveSetSolver::new(configs[i].clone())),
+                        settings.clone(),
+                    );
+                    *has_warm = false;
+                }
                 let ok = runner
                     .solve_into(qp, has_warm.then_some(&*warm), sol)
                     .is_ok()
@@ -219,8 +234,16 @@ fn print_times(method: &str, mut t: Vec<f64>, failed: usize, passes: usize) {
 }
 
 /// The QP replay: one solver through a [`Runner`] (update + solve per tick, the time
-/// measured), warm-started from the last solved tick as the wbc-qp controller does.
-fn replay_qps(method: &str, qps: &[Qp], passes: usize, settings: Settings, dump: Option<&str>) {
+/// measured), warm-started from the last solved tick as the wbc-qp controller does — or,
+/// `cold`, every tick from a new solver (setup and solve timed together).
+fn replay_qps(
+    method: &str,
+    qps: &[Qp],
+    passes: usize,
+    settings: Settings,
+    dump: Option<&str>,
+    cold: bool,
+) {
     let mut best: Option<Vec<f64>> = None;
     let mut best_iterations = 0u64;
     let mut best_idle = 0usize;
@@ -244,6 +267,13 @@ fn replay_qps(method: &str, qps: &[Qp], passes: usize, settings: Settings, dump:
         failed = 0;
         for (tick, qp) in qps.iter().enumerate() {
             let start = Instant::now();
+            if cold {
+                runner = Runner::new(
+                    solver_by_name(method).expect("a solver name"),
+                    settings.clone(),
+                );
+                has_warm = false;
+            }
             let w = has_warm.then_some(&warm);
             let ok = runner.solve_into(qp, w, &mut sol).is_ok() && sol.status == Status::Solved;
             times.push(start.elapsed().as_secs_f64() * 1e6);

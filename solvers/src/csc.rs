@@ -480,6 +480,64 @@ impl CscMatrix {
         }
     }
 
+    /// `col_out[j] ← max(col_out[j], max_i |A_ij|)` for every column and, when given,
+    /// `row_out[i] ← max(row_out[i], max_j |A_ij|)` for every row, in one pass over the
+    /// entries.
+    pub fn abs_max_into(&self, col_out: &mut [f64], row_out: Option<&mut [f64]>) {
+        match row_out {
+            None => self.col_abs_max_into(col_out),
+            Some(row_out) => {
+                for j in 0..self.ncols {
+                    let mut m = col_out[j];
+                    for p in self.col_ptr[j]..self.col_ptr[j + 1] {
+                        let v = self.values[p].abs();
+                        m = m.max(v);
+                        let i = self.row_idx[p];
+                        row_out[i] = row_out[i].max(v);
+                    }
+                    col_out[j] = m;
+                }
+            }
+        }
+    }
+
+    /// [`CscMatrix::scale`] (A ← diag(row) A diag(col)), then [`CscMatrix::abs_max_into`] of
+    /// the scaled matrix, in one pass over the entries: the same numbers as the two calls.
+    pub fn scale_abs_max_into(
+        &mut self,
+        row: &[f64],
+        col: &[f64],
+        col_out: &mut [f64],
+        row_out: Option<&mut [f64]>,
+    ) {
+        match row_out {
+            None => {
+                for j in 0..self.ncols {
+                    let mut m = col_out[j];
+                    for p in self.col_ptr[j]..self.col_ptr[j + 1] {
+                        let v = self.values[p] * (row[self.row_idx[p]] * col[j]);
+                        self.values[p] = v;
+                        m = m.max(v.abs());
+                    }
+                    col_out[j] = m;
+                }
+            }
+            Some(row_out) => {
+                for j in 0..self.ncols {
+                    let mut m = col_out[j];
+                    for p in self.col_ptr[j]..self.col_ptr[j + 1] {
+                        let i = self.row_idx[p];
+                        let v = self.values[p] * (row[i] * col[j]);
+                        self.values[p] = v;
+                        m = m.max(v.abs());
+                        row_out[i] = row_out[i].max(v.abs());
+                    }
+                    col_out[j] = m;
+                }
+            }
+        }
+    }
+
     /// `out[j] ← max(out[j], max_i |A_ij|)` for every column.
     pub fn col_abs_max_into(&self, out: &mut [f64]) {
         for j in 0..self.ncols {

@@ -103,15 +103,21 @@ impl Scaling {
         self.e.iter_mut().for_each(|v| *v = 1.0);
         self.f.iter_mut().for_each(|v| *v = 1.0);
         self.c = 1.0;
-        for _ in 0..how.passes {
+        // The maxima of the unscaled matrices; then each pass scales and, in the same sweep
+        // over the entries, takes the maxima the next pass needs (after the last one, only
+        // P's column maxima, for the cost factor): the numbers of separate sweeps.
+        let zero = |w: &mut RuizWork| {
             w.col.iter_mut().for_each(|v| *v = 0.0);
             w.row_a.iter_mut().for_each(|v| *v = 0.0);
             w.row_g.iter_mut().for_each(|v| *v = 0.0);
-            p.col_abs_max_into(&mut w.col);
-            a.col_abs_max_into(&mut w.col);
-            g.col_abs_max_into(&mut w.col);
-            a.row_abs_max_into(&mut w.row_a);
-            g.row_abs_max_into(&mut w.row_g);
+        };
+        if how.passes > 0 {
+            zero(w);
+            p.abs_max_into(&mut w.col, None);
+            a.abs_max_into(&mut w.col, Some(&mut w.row_a));
+            g.abs_max_into(&mut w.col, Some(&mut w.row_g));
+        }
+        for pass in 0..how.passes {
             for (o, &v) in w.dd.iter_mut().zip(&w.col) {
                 *o = 1.0 / limit(v).sqrt();
             }
@@ -121,9 +127,15 @@ impl Scaling {
             for (o, &v) in w.df.iter_mut().zip(&w.row_g) {
                 *o = 1.0 / limit(v).sqrt();
             }
-            p.scale(&w.dd, &w.dd);
-            a.scale(&w.de, &w.dd);
-            g.scale(&w.df, &w.dd);
+            zero(w);
+            p.scale_abs_max_into(&w.dd, &w.dd, &mut w.col, None);
+            if pass + 1 < how.passes {
+                a.scale_abs_max_into(&w.de, &w.dd, &mut w.col, Some(&mut w.row_a));
+                g.scale_abs_max_into(&w.df, &w.dd, &mut w.col, Some(&mut w.row_g));
+            } else {
+                a.scale(&w.de, &w.dd);
+                g.scale(&w.df, &w.dd);
+            }
             for (qi, di) in q.iter_mut().zip(&w.dd) {
                 *qi *= di;
             }
@@ -133,8 +145,10 @@ impl Scaling {
         }
         // Cost scaling: bring the mean column norm of P and the norm of q near one.
         if how.cost {
-            w.col.iter_mut().for_each(|v| *v = 0.0);
-            p.col_abs_max_into(&mut w.col);
+            if how.passes == 0 {
+                w.col.iter_mut().for_each(|v| *v = 0.0);
+                p.col_abs_max_into(&mut w.col);
+            }
             let mean = if n > 0 {
                 w.col.iter().sum::<f64>() / n as f64
             } else {
@@ -299,6 +313,85 @@ mod tests {
         for j in 0..2 {
             let colmax = (p.get(j, j) / s.c).abs().max(a.get(0, j).abs());
             assert!(colmax > 0.3 && colmax < 3.0, "column {j}: {colmax}");
+        }
+    }
+
+    /// The passes as separate sweeps (maxima, then scaling), as written before they were
+    /// fused: the fused passes must give the same numbers, bit for bit.
+    fn separate_sweeps(
+        p: &mut CscMatrix,
+        q: &mut [f64],
+        a: &mut CscMatrix,
+        g: &mut CscMatrix,
+        how: Equilibrate,
+    ) -> Scaling {
+        let (n, me, mi) = (p.ncols(), a.nrows(), g.nrows());
+        let mut s = Scaling::identity(n, me, mi);
+        for _ in 0..how.passes {
+            let (mut col, mut ra, mut rg) = (vec![0.0; n], vec![0.0; me], vec![0.0; mi]);
+            p.col_abs_max_into(&mut col);
+            a.col_abs_max_into(&mut col);
+            g.col_abs_max_into(&mut col);
+            a.row_abs_max_into(&mut ra);
+            g.row_abs_max_into(&mut rg);
+            let inv =
+                |v: &Vec<f64>| -> Vec<f64> { v.iter().map(|&x| 1.0 / limit(x).sqrt()).collect() };
+            let (dd, de, df) = (inv(&col), inv(&ra), inv(&rg));
+            p.scale(&dd, &dd);
+            a.scale(&de, &dd);
+            g.scale(&df, &dd);
+            q.iter_mut().zip(&dd).for_each(|(v, x)| *v *= x);
+            s.d.iter_mut().zip(&dd).for_each(|(v, x)| *v *= x);
+            s.e.iter_mut().zip(&de).for_each(|(v, x)| *v *= x);
+            s.f.iter_mut().zip(&df).for_each(|(v, x)| *v *= x);
+        }
+        if !how.cost {
+            return s;
+        }
+        let mut col = vec![0.0; n];
+        p.col_abs_max_into(&mut col);
+        let qn = q.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        let c = 1.0 / limit((col.iter().sum::<f64>() / n as f64).max(qn));
+        p.values_mut().iter_mut().for_each(|v| *v *= c);
+        q.iter_mut().for_each(|v| *v *= c);
+        s.c = c;
+        s
+    }
+
+    #[test]
+    fn fused_passes_give_the_numbers_of_separate_sweeps() {
+        let mut rng = crate::random::Rng::new(7);
+        let sparse = |rng: &mut crate::random::Rng, m: usize, n: usize| {
+            let mut dense = vec![0.0; m * n];
+            for v in dense.iter_mut() {
+                if rng.uniform() < 0.3 {
+                    // Entries over twelve orders of magnitude, either sign.
+                    *v = rng.normal() * 10f64.powf(rng.range(-6.0, 6.0));
+                }
+            }
+            CscMatrix::from_dense(m, n, &dense).unwrap()
+        };
+        for (passes, cost) in [0, 1, 2, 10]
+            .into_iter()
+            .flat_map(|k| [(k, false), (k, true)])
+        {
+            let how = Equilibrate { passes, cost };
+            let (n, me, mi) = (9, 4, 6);
+            let p0 = sparse(&mut rng, n, n);
+            let a0 = sparse(&mut rng, me, n);
+            let g0 = sparse(&mut rng, mi, n);
+            let q0: Vec<f64> = (0..n).map(|_| rng.normal() * 1e3).collect();
+            let (mut p1, mut a1, mut g1, mut q1) = (p0.clone(), a0.clone(), g0.clone(), q0.clone());
+            let mut s1 = Scaling::identity(n, me, mi);
+            let mut work = RuizWork::new(n, me, mi);
+            s1.equilibrate_in_place(&mut p1, &mut q1, &mut a1, &mut g1, how, &mut work);
+            let (mut p2, mut a2, mut g2, mut q2) = (p0, a0, g0, q0);
+            let s2 = separate_sweeps(&mut p2, &mut q2, &mut a2, &mut g2, how);
+            assert_eq!(s1, s2, "{how:?}");
+            assert_eq!(p1.values(), p2.values());
+            assert_eq!(a1.values(), a2.values());
+            assert_eq!(g1.values(), g2.values());
+            assert_eq!(q1, q2);
         }
     }
 }

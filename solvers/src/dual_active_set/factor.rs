@@ -13,8 +13,10 @@
 //! change of the working set's multipliers r = R⁻¹ J₁ᵀ n. Every change is an O(|F|²) update:
 //! adding a constraint (Givens rotations of the columns of J₂), dropping one (rotations that
 //! restore R's triangle), and freeing an eliminated variable (a new row of L, a new column of
-//! J, and the new row of L⁻¹N rotated into R). All matrices are dense, column-major, with a
-//! leading dimension of n (the capacity), allocated once.
+//! J, and the new row of L⁻¹N rotated into R). All matrices are dense and column-major, with
+//! one leading dimension that grows with the free variables (up to n): a whole-body QP with
+//! 354 variables factorises 98 free ones, and three 354 × 354 matrices allocated and zeroed
+//! at setup would cost a tenth of a cold solve.
 
 use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
 use faer::linalg::cholesky::llt::factor::{
@@ -43,8 +45,10 @@ use crate::kernels::{axpy, dot};
 
 /// Dense Goldfarb–Idnani factors over the free variables.
 pub(crate) struct Factor {
-    /// Capacity (number of variables of the problem).
+    /// Leading dimension of L, J and R: at least the number of free variables, at most `n`.
     cap: usize,
+    /// Number of variables of the problem (the most that can be free).
+    n: usize,
     /// Free variables, by position.
     pub free: Vec<usize>,
     /// Position of each variable in `free` (`usize::MAX` when fixed).
@@ -78,6 +82,10 @@ const NONE: usize = usize::MAX;
 /// Relative size below which a Cholesky pivot is taken as zero (see [`Factor::reset`]).
 const PIVOT_FLOOR: f64 = 1e-12;
 
+/// Leading dimension of a new factorisation's matrices (grown on demand, see
+/// [`Factor::reserve`]).
+const INITIAL_LD: usize = 64;
+
 /// Block size of the Householder factors.
 const BLOCK: usize = 16;
 
@@ -95,13 +103,15 @@ impl Factor {
     /// Buffers for `n` variables and up to `max_rows` constraints added in one block.
     pub fn new(n: usize, max_rows: usize) -> Self {
         let kmax = max_rows.max(n) + 1;
+        let cap = n.min(INITIAL_LD);
         Self {
-            cap: n,
+            cap,
+            n,
             free: Vec::with_capacity(n),
             pos: vec![NONE; n],
-            l: vec![0.0; n * n],
-            j: vec![0.0; n * n],
-            r: vec![0.0; n * n],
+            l: vec![0.0; cap * cap],
+            j: vec![0.0; cap * cap],
+            r: vec![0.0; cap * cap],
             q: 0,
             l_diag: false,
             tmp: vec![0.0; kmax],
@@ -124,6 +134,26 @@ impl Factor {
             perm: vec![0; 2 * kmax],
             copy: Vec::new(),
         }
+    }
+
+    /// Makes room for `needed` free variables: a larger leading dimension (at least twice the
+    /// last, at most n), the factors' columns moved to it when `keep`, else left zero.
+    fn reserve(&mut self, needed: usize, keep: bool) {
+        if needed <= self.cap {
+            return;
+        }
+        let old = self.cap;
+        let cap = needed.max(2 * old).min(self.n);
+        for m in [&mut self.l, &mut self.j, &mut self.r] {
+            let mut grown = vec![0.0; cap * cap];
+            if keep {
+                for c in 0..old {
+                    grown[c * cap..c * cap + old].copy_from_slice(&m[c * old..(c + 1) * old]);
+                }
+            }
+            *m = grown;
+        }
+        self.cap = cap;
     }
 
     /// Most constraints [`Factor::add_block`] takes at once.
@@ -164,6 +194,7 @@ impl Factor {
         diagonal: bool,
         h: impl Fn(usize, usize) -> f64,
     ) -> Result<(), FactorError> {
+        self.reserve(free.len(), false);
         let cap = self.cap;
         for &v in &self.free {
             self.pos[v] = NONE;
@@ -693,6 +724,7 @@ impl Factor {
         row: impl Fn(usize) -> f64,
     ) -> bool {
         let nf = self.nf();
+        self.reserve(nf + 1, true);
         let cap = self.cap;
         let q = self.q;
         // hv = H_F,v into tmp2; w = L⁻¹ hv (forward substitution, column-oriented) into tmp.
@@ -953,19 +985,24 @@ mod tests {
         h
     }
 
-    /// Checks H_FF⁻¹ = J Jᵀ and J₁ᵀ N_F = R for the normals `normals` (dense, by variable).
+    /// Checks H_FF⁻¹ = J Jᵀ (as Jᵀ H_FF J = I, J square) and J₁ᵀ N_F = R for the normals
+    /// `normals` (dense, by variable).
     fn check(f: &Factor, h: &[f64], n: usize, normals: &[Vec<f64>]) {
         let nf = f.nf();
-        // (J Jᵀ) H_FF = I.
+        // H_FF J, column by column, then Jᵀ (H_FF J).
+        let mut hj = vec![0.0; nf * nf];
+        for k in 0..nf {
+            for a in 0..nf {
+                hj[k * nf + a] = (0..nf)
+                    .map(|c| h[f.free[c] * n + f.free[a]] * f.j_at(c, k))
+                    .sum();
+            }
+        }
         for a in 0..nf {
             for b in 0..nf {
-                let mut s = 0.0;
-                for c in 0..nf {
-                    let jjt: f64 = (0..nf).map(|k| f.j_at(a, k) * f.j_at(c, k)).sum();
-                    s += jjt * h[f.free[b] * n + f.free[c]];
-                }
+                let s: f64 = (0..nf).map(|c| f.j_at(c, a) * hj[b * nf + c]).sum();
                 let want = if a == b { 1.0 } else { 0.0 };
-                assert!((s - want).abs() < 1e-9, "JJᵀH at ({a}, {b}) = {s}");
+                assert!((s - want).abs() < 1e-9, "JᵀHJ at ({a}, {b}) = {s}");
             }
         }
         for (k, nk) in normals.iter().enumerate() {
@@ -1058,5 +1095,58 @@ mod tests {
         let ok = f.free_variable(5, |u| hcopy[5 * n + u], hcopy[5 * n + 5], |k| rest[k][5]);
         assert!(ok);
         check(&f, &h, n, &rest);
+    }
+
+    #[test]
+    fn the_leading_dimension_grows_with_the_free_variables() {
+        // 150 variables: the factors start at a leading dimension of 64 and grow, with their
+        // columns kept, as variables are freed one by one (64 → 128 → 150).
+        let n = 150;
+        let h = spd(n);
+        let mut f = Factor::new(n, 4);
+        assert_eq!(f.cap, INITIAL_LD);
+        let first: Vec<usize> = (0..40).collect();
+        f.reset(&first, false, |i, j| h[j * n + i]).unwrap();
+        let normals: Vec<Vec<f64>> = (0..3)
+            .map(|k| {
+                (0..n)
+                    .map(|v| (((v * 5 + k * 3) % 7) as f64) - 3.0)
+                    .collect()
+            })
+            .collect();
+        let mut d = vec![0.0; n + 1];
+        for nk in &normals {
+            f.jt_times(
+                |g: &mut dyn FnMut(usize, f64)| {
+                    for (v, &a) in nk.iter().enumerate() {
+                        if f_free_has(v, &first) && a != 0.0 {
+                            g(v, a);
+                        }
+                    }
+                },
+                &mut d,
+            );
+            f.add(&mut d);
+        }
+        check(&f, &h, n, &normals);
+        for v in 40..n {
+            let ok = f.free_variable(v, |u| h[v * n + u], h[v * n + v], |k| normals[k][v]);
+            assert!(ok, "freeing {v}");
+            if [64, 65, 128, 129, n - 1].contains(&v) {
+                assert!(f.cap >= f.nf() && f.cap <= n);
+                check(&f, &h, n, &normals);
+            }
+        }
+        assert_eq!(f.cap, n);
+        // A reset to more free variables than the leading dimension holds (no columns kept).
+        let mut g = Factor::new(n, 4);
+        let all: Vec<usize> = (0..n).collect();
+        g.reset(&all, false, |i, j| h[j * n + i]).unwrap();
+        assert_eq!(g.cap, n);
+        check(&g, &h, n, &[]);
+    }
+
+    fn f_free_has(v: usize, free: &[usize]) -> bool {
+        free.contains(&v)
     }
 }
