@@ -136,14 +136,16 @@ impl Factor {
         }
     }
 
-    /// Makes room for `needed` free variables: a larger leading dimension (at least twice the
-    /// last, at most n), the factors' columns moved to it when `keep`, else left zero.
+    /// Makes room for `needed` free variables: a larger leading dimension (a quarter more
+    /// than needed, and at least half again the last, at most n: a cold solve of the thesis
+    /// form frees a few tens of its 256 slacks after factorising 98 variables), the
+    /// factors' columns moved to it when `keep`, else left zero.
     fn reserve(&mut self, needed: usize, keep: bool) {
         if needed <= self.cap {
             return;
         }
         let old = self.cap;
-        let cap = needed.max(2 * old).min(self.n);
+        let cap = (needed + needed / 4).max(old + old / 2).min(self.n);
         for m in [&mut self.l, &mut self.j, &mut self.r] {
             let mut grown = vec![0.0; cap * cap];
             if keep {
@@ -1100,7 +1102,7 @@ mod tests {
     #[test]
     fn the_leading_dimension_grows_with_the_free_variables() {
         // 150 variables: the factors start at a leading dimension of 64 and grow, with their
-        // columns kept, as variables are freed one by one (64 → 128 → 150).
+        // columns kept, as variables are freed one by one (64 → 96 → 144 → 150).
         let n = 150;
         let h = spd(n);
         let mut f = Factor::new(n, 4);
@@ -1132,7 +1134,7 @@ mod tests {
         for v in 40..n {
             let ok = f.free_variable(v, |u| h[v * n + u], h[v * n + v], |k| normals[k][v]);
             assert!(ok, "freeing {v}");
-            if [64, 65, 128, 129, n - 1].contains(&v) {
+            if [64, 65, 96, 97, 144, 145, n - 1].contains(&v) {
                 assert!(f.cap >= f.nf() && f.cap <= n);
                 check(&f, &h, n, &normals);
             }
