@@ -348,7 +348,8 @@ impl Solver for DualActiveSetSolver {
 
 const NONE: usize = usize::MAX;
 
-/// Largest problem the dense factorisation takes (three n × n matrices: 216 MB at this size).
+/// Largest problem the dense factorisation takes (three matrices that grow with the free
+/// variables up to n × n: 216 MB at this size).
 pub const MAX_DENSE_VARIABLES: usize = 3000;
 
 impl State {
@@ -356,7 +357,7 @@ impl State {
         let n = qp.n();
         if n > MAX_DENSE_VARIABLES {
             return Err(SolverError::SetupFailed(format!(
-                "{n} variables: the dense factorisation of this method holds three n × n \
+                "{n} variables: the dense factorisation of this method holds up to three n × n \
                  matrices, and it is limited to {MAX_DENSE_VARIABLES} variables"
             )));
         }
