@@ -43,7 +43,9 @@ def main():
         "--solver hqp-ns` (the null-space HQP method at its default tolerance) with the variant's options, the thesis's",
         "duration (ch. 3: 8 s, ch. 4: 16 s), a fall ends the run. Each cell: outcome, max COM error, failed solves (longest",
         "run of consecutive failures) when any. ch3-3 is chapter 3's scenario run with chapter 4's hierarchical controller",
-        "(the variants are options of that controller).",
+        "(the variants are options of that controller). The last column, **all (dr-ipm)**, is every variant together",
+        "with the cascade over dr-ipm (its default profile) instead of hqp-ns: unilateral runs from this folder, the",
+        "glued ones from `reports/sim/glued` (the same command there); ch4-1 is not run (the thesis's controller holds it).",
         "",
         "Variants:",
         "",
@@ -52,10 +54,15 @@ def main():
         md.append(f"- **{name}**: {text}")
     for cm in ["bilateral", "unilateral"]:
         md += ["", f"## {cm} contacts" + (" (the thesis's glued feet, (4.22))" if cm == "bilateral" else " (Coulomb cones, projected Gauss–Seidel)"), ""]
-        md.append("| scenario | " + " | ".join(v for v, _ in VARIANTS) + " |")
-        md.append("|:--|" + "|".join(":--" for _ in VARIANTS) + "|")
+        md.append("| scenario | " + " | ".join(v for v, _ in VARIANTS) + " | all (dr-ipm) |")
+        md.append("|:--|" + "|".join(":--" for _ in VARIANTS) + "|:--|")
         for sc in SCENARIOS:
             cells = [cell(os.path.join(HERE, "summaries", f"{sc}-{cm}-{v}.json")) for v, _ in VARIANTS]
+            if cm == "unilateral":
+                dr = os.path.join(HERE, "summaries", f"{sc}-unilateral-all-dr-ipm.json")
+            else:
+                dr = os.path.join(HERE, "..", "glued", "summaries", f"{sc}-dr-ipm-all.json")
+            cells.append(cell(dr))
             md.append(f"| {sc} | " + " | ".join(cells) + " |")
     write_report(HERE, md)
     print("wrote reports/sim/variants/REPORT.md")
