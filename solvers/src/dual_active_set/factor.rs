@@ -1119,9 +1119,10 @@ mod tests {
         let mut d = vec![0.0; n + 1];
         for nk in &normals {
             f.jt_times(
+                // (Entries on the fixed variables are skipped by jt_times.)
                 |g: &mut dyn FnMut(usize, f64)| {
                     for (v, &a) in nk.iter().enumerate() {
-                        if f_free_has(v, &first) && a != 0.0 {
+                        if a != 0.0 {
                             g(v, a);
                         }
                     }
@@ -1146,9 +1147,5 @@ mod tests {
         g.reset(&all, false, |i, j| h[j * n + i]).unwrap();
         assert_eq!(g.cap, n);
         check(&g, &h, n, &[]);
-    }
-
-    fn f_free_has(v: usize, free: &[usize]) -> bool {
-        free.contains(&v)
     }
 }
