@@ -987,6 +987,23 @@ mod tests {
         h
     }
 
+    /// Adds the constraint with the dense normal `nk` (by variable; jt_times skips the entries
+    /// on fixed variables) to the working set of `f`.
+    fn add_dense(f: &mut Factor, nk: &[f64]) {
+        let mut d = vec![0.0; nk.len() + 1];
+        f.jt_times(
+            |g: &mut dyn FnMut(usize, f64)| {
+                for (v, &a) in nk.iter().enumerate() {
+                    if a != 0.0 {
+                        g(v, a);
+                    }
+                }
+            },
+            &mut d,
+        );
+        f.add(&mut d);
+    }
+
     /// Checks H_FF⁻¹ = J Jᵀ (as Jᵀ H_FF J = I, J square) and J₁ᵀ N_F = R for the normals
     /// `normals` (dense, by variable).
     fn check(f: &Factor, h: &[f64], n: usize, normals: &[Vec<f64>]) {
@@ -1030,19 +1047,8 @@ mod tests {
             vec![0.0, 1.0, 1.0, 1.0, 0.0, -2.0],
             vec![3.0, 0.0, -1.0, 0.0, 1.0, 1.0],
         ];
-        let mut d = vec![0.0; n + 1];
         for nk in &normals {
-            f.jt_times(
-                |g: &mut dyn FnMut(usize, f64)| {
-                    for (v, &a) in nk.iter().enumerate() {
-                        if a != 0.0 {
-                            g(v, a);
-                        }
-                    }
-                },
-                &mut d,
-            );
-            f.add(&mut d);
+            add_dense(&mut f, nk);
         }
         check(&f, &h, n, &normals);
         let hcopy = h.clone();
@@ -1116,20 +1122,8 @@ mod tests {
                     .collect()
             })
             .collect();
-        let mut d = vec![0.0; n + 1];
         for nk in &normals {
-            f.jt_times(
-                // (Entries on the fixed variables are skipped by jt_times.)
-                |g: &mut dyn FnMut(usize, f64)| {
-                    for (v, &a) in nk.iter().enumerate() {
-                        if a != 0.0 {
-                            g(v, a);
-                        }
-                    }
-                },
-                &mut d,
-            );
-            f.add(&mut d);
+            add_dense(&mut f, nk);
         }
         check(&f, &h, n, &normals);
         for v in 40..n {
