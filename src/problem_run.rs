@@ -56,7 +56,7 @@ pub struct Outcome {
     /// Status (for an HQP: `solved` when every level was, else the first failure's).
     pub status: Status,
     /// qpbenchmark success (HQP: every level solved and the result lexicographically optimal
-    /// against the reference cascade within 10× the profile's tolerance).
+    /// at its own levels within 10× the profile's tolerance, `solvers::hqp::judge_hqp`).
     pub success: bool,
     /// Iterations (summed over levels).
     pub iterations: u32,

@@ -176,13 +176,15 @@ pub fn write_report(dir: &Path, rows: &[ResultRow], ctx: &ReportContext) -> Resu
                 md,
                 "**HQPs are judged differently for the two kinds of solver.** A built-in solver runs \
                  the cascade (4.21) itself and succeeds when every level is solved and its result is \
-                 lexicographically optimal against the reference cascade. A peer solves each level's \
+                 lexicographically optimal at its own levels: no level's violation exceeds that \
+                 level's optimum with the levels above held at the result's point (solved by the \
+                 reference cascade; README \"The corpus\"). A peer solves each level's \
                  QP with the earlier levels *held at the reference cascade's point* (the exported \
                  levels), so its row for an HQP is a success when it succeeds on every level by the \
                  QP rule above; its status is `solved` only when every level is, its times and \
                  iterations are summed over the levels. Where the reference cascade fails on a level, \
                  the later levels are not exported and the peer's row is not a success (optimality \
-                 cannot be judged), as for the built-in solvers.\n"
+                 cannot be judged).\n"
             );
         }
     }

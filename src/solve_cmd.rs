@@ -31,7 +31,7 @@ pub struct SolveArgs {
     #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..))]
     repeat: u32,
     /// Problem file: a Maros–Meszaros `.mat` file or a corpus instance `.json` (HQPs run
-    /// through the cascade over the solver and are checked against the reference cascade).
+    /// through the cascade over the solver and are judged by the reference cascade).
     file: PathBuf,
 }
 
@@ -83,12 +83,22 @@ pub fn outcome_json(
             .collect::<Vec<_>>());
     }
     if let Some(lex) = &o.lexicographic {
-        record["lexicographically_optimal"] = json!(lex.is_optimal());
+        // The verdict: optimal at its own levels; beside it, the comparison with the reference
+        // point (see solvers::hqp::check_conditional).
+        record["lexicographically_optimal"] =
+            json!(lex.conditional.as_ref().is_some_and(|c| c.is_optimal()));
+        record["agrees_with_reference_point"] = json!(lex.is_optimal());
         record["lexicographic"] = json!({
             "candidate": lex.candidate.iter().map(|v| finite(*v)).collect::<Vec<_>>(),
             "reference": lex.reference.iter().map(|v| finite(*v)).collect::<Vec<_>>(),
             "worse_at": lex.worse_at,
             "better_at": lex.better_at,
+            "conditional": lex.conditional.as_ref().map(|c| json!({
+                "optimum": c.optimum.iter().map(|v| finite(*v)).collect::<Vec<_>>(),
+                "worse_at": c.worse_at,
+                "unsolved": c.unsolved.as_ref().map(|(k, why)| json!({"level": k, "why": why})),
+                "optimal": c.is_optimal(),
+            })),
         });
     }
     record
@@ -172,8 +182,15 @@ pub fn run(args: SolveArgs) -> Result<(), String> {
             }
         }
         if let Some(lex) = &outcome.lexicographic {
+            match &lex.conditional {
+                Some(c) => println!(
+                    "lexicographically optimal at its own levels (the verdict): {}",
+                    c.is_optimal()
+                ),
+                None => println!("lexicographically optimal at its own levels: not judged"),
+            }
             println!(
-                "lexicographically optimal against the reference cascade: {}",
+                "agrees with the reference cascade's point level by level: {}",
                 lex.is_optimal()
             );
         }

@@ -472,8 +472,9 @@ fn the_slurm_scripts_run_a_shard_per_array_task_and_merge() {
 #[test]
 fn a_cell_past_its_cell_timeout_is_stopped_and_recorded_as_a_time_limit_failure() {
     let dir = tmp("timeout");
-    // CONT-100 takes longer than 0.2 s to set up and solve with dr-ipm (0.6 s in a release
-    // build, 18 s in a debug one); HS21 a millisecond.
+    // CONT-300 (90 000 variables) takes far longer than 0.2 s to set up and solve with dr-ipm
+    // (more than 10 s in a release build; CONT-100 took 0.6 s once, under 0.2 s on a faster
+    // machine); HS21 a millisecond.
     let run = |extra: &[&str], out: &Path| {
         bin()
             .args([
@@ -481,7 +482,7 @@ fn a_cell_past_its_cell_timeout_is_stopped_and_recorded_as_a_time_limit_failure(
                 "--set",
                 "maros-meszaros",
                 "--problems",
-                "HS21,CONT-100",
+                "HS21,CONT-300",
                 "--solvers",
                 "dr-ipm",
                 "--tol",
@@ -503,7 +504,7 @@ fn a_cell_past_its_cell_timeout_is_stopped_and_recorded_as_a_time_limit_failure(
         assert_eq!(rows.len(), 2);
         let cont = rows
             .iter()
-            .find(|r| &r[col("problem")] == "CONT-100")
+            .find(|r| &r[col("problem")] == "CONT-300")
             .unwrap();
         assert_eq!(&cont[col("status")], "time_limit");
         assert_eq!(&cont[col("success")], "false");
@@ -537,7 +538,7 @@ fn a_cell_past_its_cell_timeout_is_stopped_and_recorded_as_a_time_limit_failure(
                 "--set",
                 "maros-meszaros",
                 "--problems",
-                "HS21,CONT-100",
+                "HS21,CONT-300",
                 "--solvers",
                 "dr-ipm",
                 "--tol",

@@ -1,7 +1,10 @@
 //! The HQP cascade on small hand-made stacks with known lexicographic solutions, run by every
 //! solver and checked against the tight Clarabel reference.
 
-use solvers::hqp::{check_lexicographic, weighted_qp, Hqp, HqpCascade, HqpLevel};
+use solvers::hqp::{
+    check_conditional, check_lexicographic, conditional_cross_checks, judge_hqp, weighted_qp, Hqp,
+    HqpCascade, HqpLevel, HqpSolution,
+};
 use solvers::{
     solve_once, solver_by_name, CscMatrix, Settings, Status, ToleranceProfile, SOLVER_NAMES,
 };
@@ -167,6 +170,83 @@ fn the_check_detects_a_point_that_is_not_lexicographically_optimal() {
     let r = check_lexicographic(&hqp, &[0.0, 2.0], &reference.x, 1e-6);
     assert_eq!(r.worse_at, Some(1));
     assert!(!r.is_optimal());
+}
+
+/// An ill-conditioned upper level: level 0 fits (x0, x1) exactly through rows [1 0] and
+/// [1 ε] (x = (1, 5), violation 0; ε = 4e-3), level 1 asks x1 = 0 and x2 = 3.
+fn ill_conditioned_stack() -> Hqp {
+    let eps = 4e-3;
+    Hqp::new(
+        3,
+        vec![
+            HqpLevel::equalities(
+                "fit",
+                m(2, 3, &[1.0, 0.0, 0.0, 1.0, eps, 0.0]),
+                vec![1.0, 1.0 + 5.0 * eps],
+            ),
+            HqpLevel::equalities(
+                "rest",
+                m(2, 3, &[0.0, 1.0, 0.0, 0.0, 0.0, 1.0]),
+                vec![0.0, 3.0],
+            ),
+        ],
+    )
+    .unwrap()
+}
+
+#[test]
+fn the_conditional_check_judges_a_point_at_its_own_upper_levels() {
+    let hqp = ill_conditioned_stack();
+    let reference = HqpCascade::reference().solve(&hqp);
+    assert_eq!(reference.status, Status::Solved);
+    let tol = 1e-5;
+    let cross = conditional_cross_checks();
+    let check = |x: &[f64]| check_conditional(&hqp, x, &HqpCascade::reference(), &cross, tol);
+    // The reference point is optimal at its own levels.
+    let r = check(&reference.x);
+    assert!(r.is_optimal(), "{r:?}");
+    // (The cascade's Tikhonov term ε = 1e-8 against σ_min² ≈ 8e-6 biases x1 by about 1e-3.)
+    assert!((reference.x[1] - 5.0).abs() < 1e-2, "{:?}", reference.x);
+    // x1 = 4 breaks level 0 by ½(ε·1)² = 8e-6, inside the tolerance, and then level 1 is the
+    // exact optimum with level 0 held there (it pins x0, x1): optimal at its own levels, though
+    // "better" than the reference point at level 1 (by 12.5 − 8), which the comparison with the
+    // reference point counts as a failure.
+    let b = [1.0, 4.0, 3.0];
+    let r = check(&b);
+    assert!(r.is_optimal(), "{r:?}");
+    assert_eq!(
+        check_lexicographic(&hqp, &b, &reference.x, tol).better_at,
+        Some(1)
+    );
+    // x2 = 2 is not level 1's optimum with level 0 held at the point (x2 = 3 is): worse at 1.
+    let r = check(&[1.0, 4.0, 2.0]);
+    assert_eq!(r.worse_at, Some(1), "{r:?}");
+    assert!((r.optimum[1] - 8.0).abs() < 1e-6, "{r:?}");
+    // x1 = 0 breaks level 0 beyond the tolerance (½(5ε)² = 2e-4): worse at 0.
+    let r = check(&[1.0, 0.0, 3.0]);
+    assert_eq!(r.worse_at, Some(0), "{r:?}");
+    // The verdict: a solved result is judged at its own levels.
+    let mut sol = HqpSolution::empty();
+    sol.status = Status::Solved;
+    sol.x = b.to_vec();
+    let verdict = judge_hqp(&hqp, &sol, &reference, ToleranceProfile::Mid);
+    assert!(verdict.success, "{verdict:?}");
+    sol.x = vec![1.0, 4.0, 2.0];
+    let verdict = judge_hqp(&hqp, &sol, &reference, ToleranceProfile::Mid);
+    assert!(!verdict.success);
+    assert!(
+        verdict
+            .message
+            .as_deref()
+            .unwrap_or("")
+            .contains("level rest"),
+        "{verdict:?}"
+    );
+    // A result that is not solved is not judged at its own levels.
+    sol.x = reference.x.clone();
+    sol.status = Status::MaxIterations;
+    let verdict = judge_hqp(&hqp, &sol, &reference, ToleranceProfile::Mid);
+    assert!(!verdict.success && verdict.lexicographic.conditional.is_none());
 }
 
 #[test]

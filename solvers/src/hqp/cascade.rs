@@ -292,6 +292,53 @@ impl HqpCascade {
         self.levels.get(k).map(|l| l.runner.setups())
     }
 
+    /// Level k of `hqp` alone, with every earlier level held at `previous` (any point, not
+    /// only this cascade's own: [`level_problem_with`] with this cascade's holds and Tikhonov
+    /// term), solved as [`HqpCascade::solve_into`] solves a level cold — this cascade's solver,
+    /// then its fallbacks in turn. The solution of the level QP (x, then the slacks), or why
+    /// no attempt solved it. The judge's conditional optima ([`super::judge_hqp`]) are these
+    /// of the reference cascade at the candidate's point.
+    pub fn solve_level_at(
+        &self,
+        hqp: &Hqp,
+        k: usize,
+        previous: &[f64],
+    ) -> Result<Solution, String> {
+        if self.native.is_some() {
+            return Err(format!(
+                "{} solves a hierarchy in one method, not one level QP at a time",
+                self.name
+            ));
+        }
+        let qp = level_problem_with(hqp, k, previous, self.regularization, self.compress)
+            .map_err(|e| e.to_string())?;
+        let first = Runner::new((self.factory)(), self.settings.clone())
+            .solve(&qp, None)
+            .unwrap_or_else(|e| Solution::setup_error(&e));
+        if first.status == Status::Solved && first.x.len() == qp.n() {
+            return Ok(first);
+        }
+        let mut spent = (first.setup_time, first.solve_time, first.iterations);
+        match retry_level(
+            &self.fallbacks,
+            &*self.factory,
+            self.regularization,
+            (hqp, k, previous),
+            &mut spent,
+        ) {
+            Some((retry, _)) => Ok(retry),
+            None => Err(format!(
+                "{}{}",
+                first.status,
+                first
+                    .message
+                    .as_deref()
+                    .map(|m| format!(": {m}"))
+                    .unwrap_or_default()
+            )),
+        }
+    }
+
     /// Solves `hqp` level by level into `out`, reusing its buffers and the kept level QPs
     /// (see [`HqpCascade`]).
     pub fn solve_into(&mut self, hqp: &Hqp, out: &mut HqpSolution) {
@@ -367,33 +414,17 @@ impl HqpCascade {
             let solved = |s: &Solution, qp: &Qp| s.status == Status::Solved && s.x.len() == qp.n();
             let mut retried: Option<(Solution, Qp)> = None;
             if !solved(&kept.sol, qp) {
-                let first = &kept.sol;
-                let (mut setup, mut solve, mut iterations) =
-                    (first.setup_time, first.solve_time, first.iterations);
-                for f in &self.fallbacks {
-                    let Ok(retry_qp) =
-                        level_problem_with(hqp, k, &out.x, self.regularization, f.compress)
-                    else {
-                        continue;
-                    };
-                    let mut retry = Runner::new((self.factory)(), f.settings.clone())
-                        .solve(&retry_qp, None)
-                        .unwrap_or_else(|e| Solution::setup_error(&e));
-                    retry.setup_time += setup;
-                    retry.solve_time += solve;
-                    retry.iterations += iterations;
-                    if solved(&retry, &retry_qp) {
-                        retry.message = Some(f.label.clone());
-                        retried = Some((retry, retry_qp));
-                        break;
-                    }
-                    (setup, solve, iterations) =
-                        (retry.setup_time, retry.solve_time, retry.iterations);
-                }
+                let first = &mut kept.sol;
+                let mut spent = (first.setup_time, first.solve_time, first.iterations);
+                retried = retry_level(
+                    &self.fallbacks,
+                    &*self.factory,
+                    self.regularization,
+                    (hqp, k, &out.x),
+                    &mut spent,
+                );
                 if retried.is_none() {
-                    let first = &mut kept.sol;
-                    (first.setup_time, first.solve_time, first.iterations) =
-                        (setup, solve, iterations);
+                    (first.setup_time, first.solve_time, first.iterations) = spent;
                 }
             }
             let (sol, qp): (&Solution, &Qp) = match &retried {
@@ -468,6 +499,35 @@ impl HqpSolution {
             wall_time: Duration::ZERO,
         }
     }
+}
+
+/// The fallbacks tried in turn on level k of `hqp` held at `previous`, after attempts that took
+/// `spent` (setup, solve, iterations; every retry's are added to it): the first retry that
+/// solves, with the level QP it solved and the times and iterations of every attempt summed.
+fn retry_level(
+    fallbacks: &[Fallback],
+    factory: &dyn Fn() -> Box<dyn Solver>,
+    epsilon: f64,
+    (hqp, k, previous): (&Hqp, usize, &[f64]),
+    spent: &mut (Duration, Duration, u32),
+) -> Option<(Solution, Qp)> {
+    for f in fallbacks {
+        let Ok(retry_qp) = level_problem_with(hqp, k, previous, epsilon, f.compress) else {
+            continue;
+        };
+        let mut retry = Runner::new(factory(), f.settings.clone())
+            .solve(&retry_qp, None)
+            .unwrap_or_else(|e| Solution::setup_error(&e));
+        retry.setup_time += spent.0;
+        retry.solve_time += spent.1;
+        retry.iterations += spent.2;
+        *spent = (retry.setup_time, retry.solve_time, retry.iterations);
+        if retry.status == Status::Solved && retry.x.len() == retry_qp.n() {
+            retry.message = Some(f.label.clone());
+            return Some((retry, retry_qp));
+        }
+    }
+    None
 }
 
 /// Fills `warm` for level `k` (plain holds) from level k − 1's solution `prev` and the point

@@ -17,7 +17,8 @@ pub use cascade::{
     DEFAULT_REGULARIZATION,
 };
 pub use lexicographic::{
-    check_lexicographic, judge_hqp, lexicographic_tolerance, HqpVerdict, LexicographicReport,
+    check_conditional, check_lexicographic, conditional_cross_checks, judge_hqp,
+    lexicographic_tolerance, ConditionalReport, HqpVerdict, LexicographicReport,
 };
 pub use nullspace::{NullspaceHqp, NULLSPACE_HQP};
 pub use problem::{Hqp, HqpError, HqpLevel};

@@ -52,8 +52,9 @@
 //! 6 + 3.5 and 6 + 6 µs; the three null-space updates (Z ← Z N, n × r × rank work, about 80
 //! thousand flops) most of the remaining 25 µs.
 //!
-//! It is judged as the cascade is: per level, the violation against the reference cascade,
-//! and lexicographic optimality within the profile's tolerance.
+//! It is judged as the cascade is ([`super::judge_hqp`]): lexicographic optimality at its own
+//! levels within the profile's tolerance, and per level the violation beside the reference
+//! cascade's.
 
 use std::time::{Duration, Instant};
 
