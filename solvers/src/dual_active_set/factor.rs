@@ -137,15 +137,18 @@ impl Factor {
     }
 
     /// Makes room for `needed` free variables: a larger leading dimension (a quarter more
-    /// than needed, and at least half again the last, at most n: a cold solve of the thesis
-    /// form frees a few tens of its 256 slacks after factorising 98 variables), the
-    /// factors' columns moved to it when `keep`, else left zero.
+    /// than needed, and at least a quarter more than the last, at most n), the factors'
+    /// columns moved to it when `keep`, else left zero. [`Factor::reset`] asks for half again
+    /// its free variables (so that a reset to 98 gives 183): a cold solve of the thesis form frees a few tens of its 256 slacks
+    /// after factorising 98 variables, and each growth allocates, zeroes and copies all three
+    /// matrices (measured on the 30 wbc-qp instances cold, side by side: reserving 1.5× at the
+    /// reset is 0.92× the mean time of reserving what it needs and growing by half).
     fn reserve(&mut self, needed: usize, keep: bool) {
         if needed <= self.cap {
             return;
         }
         let old = self.cap;
-        let cap = (needed + needed / 4).max(old + old / 2).min(self.n);
+        let cap = (needed + needed / 4).max(old + old / 4).min(self.n);
         for m in [&mut self.l, &mut self.j, &mut self.r] {
             let mut grown = vec![0.0; cap * cap];
             if keep {
@@ -196,7 +199,7 @@ impl Factor {
         diagonal: bool,
         h: impl Fn(usize, usize) -> f64,
     ) -> Result<(), FactorError> {
-        self.reserve(free.len(), false);
+        self.reserve(free.len() + free.len() / 2, false);
         let cap = self.cap;
         for &v in &self.free {
             self.pos[v] = NONE;
@@ -1107,8 +1110,9 @@ mod tests {
 
     #[test]
     fn the_leading_dimension_grows_with_the_free_variables() {
-        // 150 variables: the factors start at a leading dimension of 64 and grow, with their
-        // columns kept, as variables are freed one by one (64 → 96 → 144 → 150).
+        // 150 variables: the factors start at a leading dimension of 64 and grow by a quarter,
+        // with their columns kept, as variables are freed one by one (64 → 81 → 102 → 128 →
+        // 150; the reset to 40 free variables keeps 64, which holds half again as many).
         let n = 150;
         let h = spd(n);
         let mut f = Factor::new(n, 4);
@@ -1126,14 +1130,21 @@ mod tests {
             add_dense(&mut f, nk);
         }
         check(&f, &h, n, &normals);
+        let mut caps = Vec::new();
         for v in 40..n {
+            let before = f.cap;
             let ok = f.free_variable(v, |u| h[v * n + u], h[v * n + v], |k| normals[k][v]);
             assert!(ok, "freeing {v}");
-            if [64, 65, 96, 97, 144, 145, n - 1].contains(&v) {
+            if f.cap != before {
+                caps.push(f.cap);
+            }
+            // Just before and just after each growth, and at the end.
+            if [63, 64, 80, 81, 101, 102, 127, 128, n - 1].contains(&v) {
                 assert!(f.cap >= f.nf() && f.cap <= n);
                 check(&f, &h, n, &normals);
             }
         }
+        assert_eq!(caps, [81, 102, 128, 150]);
         assert_eq!(f.cap, n);
         // A reset to more free variables than the leading dimension holds (no columns kept).
         let mut g = Factor::new(n, 4);
