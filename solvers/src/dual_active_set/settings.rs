@@ -82,6 +82,13 @@ pub struct DualActiveSetSettings {
     /// 5–6. A jump of the data costs steps, not accuracy (the refinement converges from any
     /// start and the point is judged the same way).
     pub reuse_extrapolation: usize,
+    /// Pin the variable of each equality row that has exactly one free variable once the
+    /// bounds of the start are fixed (a variable without bounds, in no other such row): the
+    /// row fixes it, so it leaves the factorisation like a variable at a bound, and the row's
+    /// multiplier is read from that variable's stationarity (see the module doc). The thesis
+    /// form's posture rows, q̈ⱼ + u − v = b with the slacks at their bound, are 18 of its 96
+    /// equality rows.
+    pub pin_singleton_equalities: bool,
 }
 
 impl Default for DualActiveSetSettings {
@@ -103,6 +110,7 @@ impl Default for DualActiveSetSettings {
             max_continue_drops: 3,
             extended_refinement: true,
             reuse_extrapolation: 3,
+            pin_singleton_equalities: true,
         }
     }
 }
