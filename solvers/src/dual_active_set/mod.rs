@@ -1995,7 +1995,7 @@ fn continue_on_last_factors(
         return Err(0);
     }
     let mut iterations = 0;
-    let limit = max_iter.min(CONTINUE_MAX_ITERATIONS);
+    let limit = max_iter.min(opts.max_continue_iterations);
     let end = gi_loop(state, opts, common, test, limit, &mut iterations, start);
     if !matches!(end, End::Optimal) || !refine_on_held_factors(state, opts) {
         return Err(iterations);
@@ -2005,11 +2005,6 @@ fn continue_on_last_factors(
         _ => Err(iterations),
     }
 }
-
-/// Most iterations [`continue_on_last_factors`] takes before it leaves the rest to a fresh
-/// factorisation: a working set that changes this much is better served by exact factors
-/// (on ch3-1's push, 82 of the 91 changed ticks took at most 8 iterations on the old ones).
-const CONTINUE_MAX_ITERATIONS: u32 = 16;
 
 /// Iterative refinement of the working set's optimum with factors that may belong to older
 /// data. Such factors invert the old KKT matrix: each correction contracts by about the

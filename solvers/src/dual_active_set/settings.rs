@@ -65,6 +65,13 @@ pub struct DualActiveSetSettings {
     /// after at most one drop, 12 in 20 after two or three, and once in 32 after four or
     /// more, each failure spending about 0.7 ms on the old factors before the fresh start.
     pub max_continue_drops: usize,
+    /// Most iterations a continuation on the old factors (see `reuse_factors`) takes before it
+    /// leaves the rest to a fresh factorisation, which then redoes them. A continuation that
+    /// needs many is the slowest kind of tick: it pays for both. Replayed side by side on 8000
+    /// recorded ticks each (`hqp_replay --ab`), 4 against 16: ch3-4 mean 0.983×, p99 477 → 394
+    /// µs; ch3-2 mean 0.978×, ticks over 0.5 ms 25 → 12; ch3-1 mean 0.981×, p99 110 → 96 µs (0
+    /// and 2 do as well on ch3-4, 0 worse on ch3-1's p99: 246 µs; 6 is 1.03× 4 on ch3-4).
+    pub max_continue_iterations: u32,
     /// When a refined point misses the stopping test, refine it again with its residuals
     /// summed in double-double before giving up (mixed-precision iterative refinement; the
     /// factors stay f64). It costs nothing on the points f64 refinement settles. On the
@@ -108,6 +115,7 @@ impl Default for DualActiveSetSettings {
             max_reuse_steps: 12,
             refactor_after_steps: 10,
             max_continue_drops: 3,
+            max_continue_iterations: 4,
             extended_refinement: true,
             reuse_extrapolation: 3,
             pin_singleton_equalities: true,
