@@ -57,7 +57,8 @@
 //!   fewer than one tick in ten, and the factorisation (a QR of L⁻¹N, 109 × 96) was 85 % of a
 //!   hot solve. Factors that needed more than [`DualActiveSetSettings::refactor_after_steps`]
 //!   refinement steps are replaced at the next hot start, and a continuation that must drop
-//!   more than [`DualActiveSetSettings::max_continue_drops`] constraints goes fresh at once.
+//!   more than [`DualActiveSetSettings::max_continue_drops`] constraints goes fresh at once, as
+//!   does one that needs more than [`DualActiveSetSettings::max_continue_iterations`].
 //!   A reuse after reuses on the same set starts from the extrapolation of the last points
 //!   ([`DualActiveSetSettings::reuse_extrapolation`], up to cubic): the refinement then
 //!   corrects the path's fourth difference, not its first, and takes 3–4 steps instead of

@@ -289,7 +289,14 @@ pub fn judge_hqp(
             reference.status
         )
     });
+    let hard_message = (solution.status == Status::Solved && !solved).then(|| {
+        format!(
+            "the hard constraints are violated by {:.1e}, beyond {tol:.0e}",
+            lexicographic.bound_violation
+        )
+    });
     let message = conditional_message
+        .or(hard_message)
         .or_else(|| solution.levels.iter().find_map(|l| l.message.clone()))
         .or(reference_message);
     HqpVerdict {
