@@ -395,6 +395,11 @@ impl Solver for DualActiveSetSolver {
 
 const NONE: usize = usize::MAX;
 
+/// The residual of an unpinned row's normal outside the working set's span, relative to its
+/// norm, below which the row counts as dependent (see [`State::unpin_rows_of`]; the default
+/// [`DualActiveSetSettings::dependence_tol`]).
+const UNPIN_DEPENDENCE: f64 = 1e-11;
+
 /// Largest problem the dense factorisation takes (three matrices that grow with the free
 /// variables up to n × n: 216 MB at this size).
 pub const MAX_DENSE_VARIABLES: usize = 3000;
@@ -790,7 +795,16 @@ impl State {
             if !self.free_column(pin.v) {
                 return false;
             }
+            // Independent of the working set in exact arithmetic (its normal is a_{rv} e_v on
+            // the free variables, and the working normals are independent without v); refused
+            // when rounding says otherwise, as a broken factorisation.
             self.jt_normal(Con::Eq(r), 1.0);
+            let nf = self.factor.nf();
+            let dn = self.factor.inactive_norm(&self.d);
+            let full = self.d[..nf].iter().map(|v| v * v).sum::<f64>().sqrt();
+            if self.factor.q >= nf || dn.is_nan() || dn <= UNPIN_DEPENDENCE * full {
+                return false;
+            }
             self.push_active(Con::Eq(r), 1.0, pin.y);
         }
         true
