@@ -225,6 +225,9 @@ fn the_conditional_check_judges_a_point_at_its_own_upper_levels() {
     // x1 = 0 breaks level 0 beyond the tolerance (½(5ε)² = 2e-4): worse at 0.
     let r = check(&[1.0, 0.0, 3.0]);
     assert_eq!(r.worse_at, Some(0), "{r:?}");
+    // A point of the wrong size is not judged (no panic).
+    let r = check(&[1.0, 4.0]);
+    assert!(r.unsolved.is_some() && !r.is_optimal(), "{r:?}");
     // The verdict: a solved result is judged at its own levels.
     let mut sol = HqpSolution::empty();
     sol.status = Status::Solved;

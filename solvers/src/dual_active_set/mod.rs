@@ -213,6 +213,8 @@ struct State {
     /// The pinned equality rows ([`Pin`]) and each row's place among them (NONE if not).
     pins: Vec<Pin>,
     pin_of_row: Vec<usize>,
+    /// [`DualActiveSetSettings::dependence_tol`] (see [`State::d_dependence`]).
+    dependence_tol: f64,
     /// Rows pinned and unpinned since setup.
     pinned: u64,
     unpinned: u64,
@@ -395,11 +397,6 @@ impl Solver for DualActiveSetSolver {
 
 const NONE: usize = usize::MAX;
 
-/// The residual of an unpinned row's normal outside the working set's span, relative to its
-/// norm, below which the row counts as dependent (see [`State::unpin_rows_of`]; the default
-/// [`DualActiveSetSettings::dependence_tol`]).
-const UNPIN_DEPENDENCE: f64 = 1e-11;
-
 /// Largest problem the dense factorisation takes (three matrices that grow with the free
 /// variables up to n × n: 216 MB at this size).
 pub const MAX_DENSE_VARIABLES: usize = 3000;
@@ -495,6 +492,7 @@ impl State {
             eq_dep_known: false,
             pins: Vec::with_capacity(me),
             pin_of_row: vec![NONE; me],
+            dependence_tol: opts.dependence_tol,
             pinned: 0,
             unpinned: 0,
             free_list: Vec::with_capacity(n),
@@ -774,6 +772,20 @@ impl State {
         }
     }
 
+    /// Whether the normal whose Jᵀn is in `d` depends on the working set (its part outside the
+    /// working set's span, ‖J₂ᵀn‖, within [`DualActiveSetSettings::dependence_tol`] of ‖Jᵀn‖, or
+    /// no free direction left), with that part's norm; None when they are not finite.
+    fn d_dependence(&self) -> Option<(bool, f64)> {
+        let nf = self.factor.nf();
+        let dn = self.factor.inactive_norm(&self.d);
+        let full = self.d[..nf].iter().map(|v| v * v).sum::<f64>().sqrt();
+        if !(dn.is_finite() && full.is_finite()) {
+            return None;
+        }
+        let dependent = self.factor.q >= nf || dn <= self.dependence_tol * full.max(1e-300);
+        Some((dependent, dn))
+    }
+
     /// Unpins the rows whose variables include u (before u is freed): each pinned variable
     /// joins the free ones, then its row the working set with its multiplier, which keeps the
     /// point optimal for the larger set. False when the factorisation refuses.
@@ -799,10 +811,7 @@ impl State {
             // the free variables, and the working normals are independent without v); refused
             // when rounding says otherwise, as a broken factorisation.
             self.jt_normal(Con::Eq(r), 1.0);
-            let nf = self.factor.nf();
-            let dn = self.factor.inactive_norm(&self.d);
-            let full = self.d[..nf].iter().map(|v| v * v).sum::<f64>().sqrt();
-            if self.factor.q >= nf || dn.is_nan() || dn <= UNPIN_DEPENDENCE * full {
+            if self.d_dependence().is_none_or(|(dependent, _)| dependent) {
                 return false;
             }
             self.push_active(Con::Eq(r), 1.0, pin.y);
@@ -1438,7 +1447,6 @@ fn proximal_loop(
     loop {
         let end = gi_loop(
             state,
-            opts,
             common,
             test,
             max_iter,
@@ -1525,7 +1533,6 @@ fn most_violated(state: &mut State, primal_tol: f64, degenerate: bool) -> Option
 /// The Goldfarb–Idnani iteration from a dual feasible point.
 fn gi_loop(
     state: &mut State,
-    opts: &DualActiveSetSettings,
     common: &Settings,
     test: &StopTest,
     max_iter: u32,
@@ -1575,12 +1582,9 @@ fn gi_loop(
             state.jt_normal(p, sigma);
             let nf = state.factor.nf();
             let q = state.factor.q;
-            let dn = state.factor.inactive_norm(&state.d);
-            let full = state.d[..nf].iter().map(|v| v * v).sum::<f64>().sqrt();
-            if !(dn.is_finite() && full.is_finite()) {
+            let Some((dependent, dn)) = state.d_dependence() else {
                 return End::Numerical("the factorisation is not finite");
-            }
-            let dependent = q >= nf || dn <= opts.dependence_tol * full.max(1e-300);
+            };
             if dependent && up == 0.0 {
                 if let Con::Eq(r) = p {
                     // A dependent equality that holds is redundant: skipped before any step
@@ -2011,7 +2015,7 @@ fn continue_on_last_factors(
     }
     let mut iterations = 0;
     let limit = max_iter.min(opts.max_continue_iterations);
-    let end = gi_loop(state, opts, common, test, limit, &mut iterations, start);
+    let end = gi_loop(state, common, test, limit, &mut iterations, start);
     if !matches!(end, End::Optimal) || !refine_on_held_factors(state, opts) {
         return Err(iterations);
     }

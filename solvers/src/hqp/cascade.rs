@@ -315,7 +315,7 @@ impl HqpCascade {
         let first = Runner::new((self.factory)(), self.settings.clone())
             .solve(&qp, None)
             .unwrap_or_else(|e| Solution::setup_error(&e));
-        if first.status == Status::Solved && first.x.len() == qp.n() {
+        if level_solved(&first, &qp) {
             return Ok(first);
         }
         let mut spent = (first.setup_time, first.solve_time, first.iterations);
@@ -411,9 +411,8 @@ impl HqpCascade {
             if let Err(e) = kept.runner.solve_into(qp, warm, &mut kept.sol) {
                 kept.sol = Solution::setup_error(&e);
             }
-            let solved = |s: &Solution, qp: &Qp| s.status == Status::Solved && s.x.len() == qp.n();
             let mut retried: Option<(Solution, Qp)> = None;
-            if !solved(&kept.sol, qp) {
+            if !level_solved(&kept.sol, qp) {
                 let first = &mut kept.sol;
                 let mut spent = (first.setup_time, first.solve_time, first.iterations);
                 retried = retry_level(
@@ -432,7 +431,7 @@ impl HqpCascade {
                 None => (&kept.sol, qp),
             };
             out.solver_time += sol.setup_time + sol.solve_time;
-            let ok = solved(sol, qp);
+            let ok = level_solved(sol, qp);
             let xk: &[f64] = if ok { &sol.x[..n] } else { &out.x };
             let (eq, ineq) = level.slack_norms_with(xk, &mut self.work);
             let result = LevelRecord {
@@ -501,6 +500,11 @@ impl HqpSolution {
     }
 }
 
+/// Whether a level QP's solution is an answer: solved, with a point of the QP's size.
+fn level_solved(s: &Solution, qp: &Qp) -> bool {
+    s.status == Status::Solved && s.x.len() == qp.n()
+}
+
 /// The fallbacks tried in turn on level k of `hqp` held at `previous`, after attempts that took
 /// `spent` (setup, solve, iterations; every retry's are added to it): the first retry that
 /// solves, with the level QP it solved and the times and iterations of every attempt summed.
@@ -522,7 +526,7 @@ fn retry_level(
         retry.solve_time += spent.1;
         retry.iterations += spent.2;
         *spent = (retry.setup_time, retry.solve_time, retry.iterations);
-        if retry.status == Status::Solved && retry.x.len() == retry_qp.n() {
+        if level_solved(&retry, &retry_qp) {
             retry.message = Some(f.label.clone());
             return Some((retry, retry_qp));
         }

@@ -134,6 +134,16 @@ pub fn check_conditional(
     tol: f64,
 ) -> ConditionalReport {
     let n = hqp.n();
+    if candidate.len() != n {
+        return ConditionalReport {
+            optimum: Vec::new(),
+            worse_at: None,
+            unsolved: Some((
+                0,
+                format!("a point of {} entries for {n} variables", candidate.len()),
+            )),
+        };
+    }
     let cand = hqp.violations(candidate);
     let mut report = ConditionalReport {
         optimum: Vec::with_capacity(cand.len()),
