@@ -38,6 +38,12 @@ fn make(name: &str) -> Box<dyn solvers::Solver> {
         if let Some(r) = std::env::var("IPM_DELTA").ok().and_then(|v| v.parse().ok()) {
             o.delta = r;
         }
+        if let Some(r) = std::env::var("IPM_DELTA_MIN")
+            .ok()
+            .and_then(|v| v.parse().ok())
+        {
+            o.delta_min = r;
+        }
         if std::env::var("IPM_FIXED_DELTA").is_ok() {
             o.delta_min = o.delta;
         }

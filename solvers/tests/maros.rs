@@ -219,3 +219,39 @@ fn the_interior_points_crossover_solves_stalled_problems() {
         s.message
     );
 }
+
+/// LISWET's rows are the second differences of x (convexity of a fitted sequence), and their
+/// optimal multipliers reach 3e5 (LISWET1) from the start's z = 1. On the way the duality gap
+/// grows with z (it holds zᵀ(Ĝx − ĥ) of a point not yet feasible) while the residuals fall:
+/// that is progress, not a stall, and it is not a divergence to restart from. The steps move z
+/// along GGᵀ's small eigenvalues (a discrete biharmonic) only at the rate δ allows, so δ must
+/// be allowed down to 1e-14. Checked to fail with the old rules (a stall on the score alone and a
+/// restart on the score alone: both stall at mid, LISWET1 at a gap of 1e-2, LISWET7 of 1e-3) and
+/// with δ no lower than 1e-11 (LISWET1 then stalls too).
+#[test]
+fn the_interior_point_solves_liswet_while_its_multipliers_grow() {
+    use solvers::{DrIpm, IpmSettings};
+    let settings = Settings::for_profile(ToleranceProfile::Mid);
+    for name in ["LISWET1", "LISWET7"] {
+        let p = maros::load(&data(name)).unwrap();
+        let s = solve_once(Box::new(DrIpm::default()), &p.qp, &settings).unwrap();
+        assert!(
+            ToleranceProfile::Mid.success(s.status, &s.metrics),
+            "{name}: {:?} {:?} {:?}",
+            s.status,
+            s.metrics,
+            s.message
+        );
+    }
+    let p = maros::load(&data("LISWET1")).unwrap();
+    let floor = DrIpm::new(IpmSettings {
+        delta_min: 1e-11,
+        ..IpmSettings::default()
+    });
+    let s = solve_once(Box::new(floor), &p.qp, &settings).unwrap();
+    assert!(
+        !ToleranceProfile::Mid.success(s.status, &s.metrics),
+        "LISWET1 with δ ≥ 1e-11: {:?}",
+        s.metrics
+    );
+}

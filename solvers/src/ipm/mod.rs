@@ -361,7 +361,8 @@ fn evaluate(
 /// Restarts from the best iterate after a divergence, per solve.
 const MAX_RESTARTS: u32 = 3;
 
-/// Iterations without a 1 % improvement of the best residual after which the solve stops.
+/// Iterations without progress (a 1 % better score or residuals, or growing multipliers: see
+/// the loop) after which the solve stops.
 const STALL_ITERATIONS: u32 = 10;
 
 /// The interior point loop (Fig. 3.2).
@@ -420,6 +421,8 @@ fn run(
     // The best iterate so far (largest of the three residuals), returned when the method stops
     // without meeting the tolerance.
     let mut best_score = f64::INFINITY;
+    let mut best_residual = f64::INFINITY;
+    let mut last_z_norm = f64::INFINITY;
     let mut since_best = 0;
     let mut stalled_steps = 0;
     let mut k = 0;
@@ -445,14 +448,15 @@ fn run(
         let m = evaluate(qp, data, it, metrics, out);
         if common.verbose {
             eprintln!(
-                "dr-ipm {k:4} primal {:9.3e} dual {:9.3e} gap {:9.3e} mu {:9.3e} delta {:8.1e} step {:8.2e} |y| {:.2e}",
+                "dr-ipm {k:4} primal {:9.3e} dual {:9.3e} gap {:9.3e} mu {:9.3e} delta {:8.1e} step {:8.2e} |y| {:.2e} |z| {:.2e}",
                 m.primal_residual,
                 m.dual_residual,
                 m.duality_gap,
                 it.mu(),
                 kkt.delta,
                 last_alpha,
-                out.y.iter().fold(0.0f64, |a, v| a.max(v.abs()))
+                out.y.iter().fold(0.0f64, |a, v| a.max(v.abs())),
+                out.z.iter().fold(0.0f64, |a, v| a.max(v.abs()))
             );
         }
         let score = m.primal_residual.max(m.dual_residual).max(m.duality_gap);
@@ -474,22 +478,35 @@ fn run(
                 best_primal = m.primal_residual;
             }
         }
+        // Progress is a 1 % better score, 1 % smaller primal and dual residuals, or multipliers
+        // still growing by 1 % an iteration: while they grow towards large optimal values the gap
+        // grows with them (it holds zᵀ(Ĝx − ĥ) of a point not yet feasible), and the iteration
+        // is not stalled. LISWET1: optimal z up to 2.9e5 from z = 1; the gap rose from 1e-2 to 4
+        // over 60 iterations while the primal residual fell from 1e-6 to 9e-9 and ‖z‖∞ grew
+        // (at times with steps of 1e-5 and residuals flat), then the gap met 1e-6. Judged on the
+        // score alone, LISWET1, 7, 10, 11 and 12 stalled at mid with gaps of 1e-3 to 1e-2.
+        let residual = m.primal_residual.max(m.dual_residual);
+        let z_norm = crate::qp::norm_inf(&it.z);
+        let growing = z_norm > 1.01 * last_z_norm;
         if score < 0.99 * best_score {
             best_score = score;
             since_best = 0;
             best.copy_point(out, it, k);
+        } else if residual < 0.99 * best_residual || growing {
+            since_best = 0;
         } else {
             since_best += 1;
         }
+        last_z_norm = z_norm;
         // Endgame divergence (seen on the flat levels of the wbc-hqp cascade: the residuals grow
         // fivefold per iteration once μ has collapsed, δ being of the order of the level's
         // curvature ε): back to the best iterate with δ ten times larger, at most
-        // `MAX_RESTARTS` times.
-        if score > 100.0 * best_score
-            && it.mu() < target
-            && restarts < MAX_RESTARTS
-            && kkt.delta < 1e-6
-        {
+        // `MAX_RESTARTS` times. Only when the residuals grow too (twice their best): a gap that
+        // grows with the multipliers (above) is not a divergence, and restarting from the best
+        // point there undid LISWET1's progress three times.
+        let diverging = score > 100.0 * best_score && residual > 2.0 * best_residual;
+        best_residual = best_residual.min(residual);
+        if diverging && it.mu() < target && restarts < MAX_RESTARTS && kkt.delta < 1e-6 {
             restarts += 1;
             kkt.delta *= 10.0;
             it.restore(&best.inner);

@@ -49,7 +49,10 @@ pub struct IpmSettings {
     /// block, −δ on the dual blocks, so that the matrix is quasi-definite.
     pub delta: f64,
     /// Smallest δ the iteration lowers δ to when the primal residual stalls at the floor δ
-    /// sets (see `ipm/mod.rs`).
+    /// sets (see `ipm/mod.rs`). 1e-14: on LISWET's convexity rows (GGᵀ a discrete biharmonic,
+    /// optimal z up to 3e5) the regularised steps move z towards its optimum only at the rate
+    /// δ allows along GGᵀ's small eigenvalues; with 1e-11 one of the eight LISWETs that fail at
+    /// mid was solved, with 1e-13 or 1e-14 six.
     pub delta_min: f64,
     /// Pivots below this magnitude (or of the wrong sign) are replaced during factorisation.
     pub dynamic_eps: f64,
@@ -124,7 +127,7 @@ impl Default for IpmSettings {
             default_eps_rel: 1e-8,
             default_max_iterations: 200,
             delta: 1e-8,
-            delta_min: 1e-11,
+            delta_min: 1e-14,
             dynamic_eps: 1e-13,
             dynamic_delta: 2e-7,
             refinement_max: 10,
