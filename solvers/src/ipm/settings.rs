@@ -51,8 +51,9 @@ pub struct IpmSettings {
     /// Smallest δ the iteration lowers δ to when the primal residual stalls at the floor δ
     /// sets (see `ipm/mod.rs`). 1e-14: on LISWET's convexity rows (GGᵀ a discrete biharmonic,
     /// optimal z up to 3e5) the regularised steps move z towards its optimum only at the rate
-    /// δ allows along GGᵀ's small eigenvalues; with 1e-11 one of the eight LISWETs that fail at
-    /// mid was solved, with 1e-13 or 1e-14 six.
+    /// δ allows along GGᵀ's small eigenvalues; with δ ≥ 1e-11 LISWET1 stalls at mid
+    /// (`tests/maros.rs`), and with an earlier form of the stall rules 1e-11 solved one of the
+    /// eight LISWETs that failed at mid, 1e-13 and 1e-14 three.
     pub delta_min: f64,
     /// Pivots below this magnitude (or of the wrong sign) are replaced during factorisation.
     pub dynamic_eps: f64,
