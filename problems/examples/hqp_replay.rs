@@ -1,7 +1,8 @@
 //! Replays a recorded sequence of HQP instances (`hqpbench corpus generate --from-sim SCENARIO
 //! --family wbc-hqp --every 1`) through one HQP method in order, hot-started from tick to tick
 //! as in the closed loop — or of QP instances (`--family wbc-qp`) through one solver, each
-//! tick warm-started from the last solved one as the wbc-qp controller does — and prints the per-tick solve time of the fastest of several passes
+//! tick warm-started from the last solved one as the wbc-qp controller does (`Settings::warm_start` on, as
+//! `hqpbench sim` sets it) — and prints the per-tick solve time of the fastest of several passes
 //! (median, mean, p99 over the ticks, in µs) — for comparing two builds of a method on the same
 //! ticks without the simulator's share of a closed-loop run, which a shared machine makes noisy.
 //!
@@ -78,7 +79,10 @@ fn main() {
         })
         .collect();
     assert!(!problems.is_empty(), "no instances given");
-    let settings = Settings::for_profile(ToleranceProfile::Mid);
+    let mut settings = Settings::for_profile(ToleranceProfile::Mid);
+    // As the closed loop sets it (`hqpbench sim` without --cold): the Runner hands the last solved
+    // tick's point to the solver only then (active-set-dual also keeps its own last factors).
+    settings.warm_start = !cold;
     if let Problem::Qp(_) = &problems[0] {
         let qps: Vec<Qp> = problems
             .into_iter()
