@@ -225,9 +225,10 @@ fn the_interior_points_crossover_solves_stalled_problems() {
 /// grows with z (it holds zᵀ(Ĝx − ĥ) of a point not yet feasible) while the residuals fall:
 /// that is progress, not a stall, and it is not a divergence to restart from. The steps move z
 /// along GGᵀ's small eigenvalues (a discrete biharmonic) only at the rate δ allows, so δ must
-/// be allowed down to 1e-14. Checked to fail with the old rules (a stall on the score alone and a
-/// restart on the score alone: both stall at mid, LISWET1 at a gap of 1e-2, LISWET7 of 1e-3) and
-/// with δ no lower than 1e-11 (LISWET1 then stalls too).
+/// be allowed down to 1e-14. Checked to fail with either old rule in place: with the stall judged
+/// on the score alone both stall at mid (LISWET1 at a gap of 1e-2, LISWET7 of 1e-3); with the
+/// restart on the score alone LISWET1 ends at the iteration limit; and with δ no lower than 1e-11
+/// LISWET1 stalls.
 #[test]
 fn the_interior_point_solves_liswet_while_its_multipliers_grow() {
     use solvers::{DrIpm, IpmSettings};
