@@ -56,7 +56,7 @@ pub use qp::{Qp, QpBuilder, QpError};
 pub use scaling::Scaling;
 pub use settings::Settings;
 pub use solution::{Solution, SolverOutput, Status};
-pub use solver::{solve_once, Runner, Solver, SolverError, WarmStart};
+pub use solver::{solve_once, Runner, Solver, SolverError, WarmStart, MAX_DENSE_VARIABLES};
 
 /// Names of the solvers [`solver_by_name`] knows, in report order.
 pub const SOLVER_NAMES: &[&str] = &[

@@ -29,6 +29,23 @@ pub enum SolverError {
     UnknownSolver(String),
 }
 
+/// Largest problem the dense active-set methods take. Each holds up to three matrices that grow
+/// to n × n (216 MB at this size; the primal method's inverse Cholesky factor J₀ = L⁻ᵀ, the
+/// dual method's L, J and R), and their cold factorisation is O(n³) work that cannot be stopped
+/// at a time limit: at n = 10002 (LISWET1) the primal method's setup alone took 10 s.
+pub const MAX_DENSE_VARIABLES: usize = 3000;
+
+/// The setup error of a dense method given more than [`MAX_DENSE_VARIABLES`] variables.
+pub(crate) fn check_dense_size(n: usize) -> Result<(), SolverError> {
+    if n > MAX_DENSE_VARIABLES {
+        return Err(SolverError::SetupFailed(format!(
+            "{n} variables: the dense factorisation of this method holds up to three n × n \
+             matrices, and it is limited to {MAX_DENSE_VARIABLES} variables"
+        )));
+    }
+    Ok(())
+}
+
 /// A starting point handed to a solver; any part may be missing.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct WarmStart {

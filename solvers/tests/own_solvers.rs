@@ -541,6 +541,36 @@ fn bad_settings_and_non_convex_costs_are_setup_errors() {
     assert!(e.to_string().contains("semidefinite"));
 }
 
+/// Both dense active-set methods refuse a problem past their size limit at setup, before
+/// they allocate their n × n factors; the dual method takes one variable fewer (the primal
+/// one does too, but its 3000 bound steps take a minute).
+#[test]
+fn the_dense_methods_refuse_problems_past_their_size_limit() {
+    let diagonal = |n: usize| {
+        let idx: Vec<usize> = (0..n).collect();
+        let p = CscMatrix::from_triplets(n, n, &idx, &idx, &vec![1.0; n]).unwrap();
+        Qp::builder(p, vec![1.0; n])
+            .bounds(vec![0.0; n], vec![INF; n])
+            .build()
+            .unwrap()
+    };
+    let (over, at) = (
+        diagonal(solvers::MAX_DENSE_VARIABLES + 1),
+        diagonal(solvers::MAX_DENSE_VARIABLES),
+    );
+    for name in ["active-set-primal", "active-set-dual"] {
+        let e = solve_once(solver_by_name(name).unwrap(), &over, &high()).unwrap_err();
+        assert!(matches!(e, SolverError::SetupFailed(_)), "{name}: {e}");
+        assert!(
+            e.to_string().contains("limited to 3000 variables"),
+            "{name}: {e}"
+        );
+    }
+    let s = solve_once(solver_by_name("active-set-dual").unwrap(), &at, &high()).unwrap();
+    assert_eq!(s.status, Status::Solved);
+    assert!(s.x.iter().all(|&v| v == 0.0), "the optimum is x = 0");
+}
+
 /// A working set and point handed over explicitly: the next problem of a small change is
 /// solved from them in fewer iterations, to the same optimum.
 #[test]

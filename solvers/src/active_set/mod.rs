@@ -19,6 +19,11 @@
 //! - **Warm start**: a point and a working set (given, or read from the multipliers of a
 //!   previous solution); the point is projected on the working set and the phases continue.
 //! - **Stopping**: on the suite's metrics ([`MetricsWork::evaluate`]) of the unscaled point.
+//! - **Size**: dense, as the dual method; problems of more than
+//!   [`MAX_DENSE_VARIABLES`](crate::MAX_DENSE_VARIABLES) variables are refused at setup. Before
+//!   the limit the setup of the whole Maros–Meszaros set's largest problems ran past the 10 s
+//!   time limit (LISWET1: 10 s in setup; AUG2D: more than 120 s and 6.5 GB) or died allocating
+//!   (BOYD1: 70 GB), and `./run full` stopped and restarted its shard for each such cell.
 
 // Index loops over several parallel arrays read as the formulas they implement.
 #![allow(clippy::needless_range_loop)]
@@ -37,6 +42,7 @@ use std::time::Instant;
 
 use crate::metrics::StopTest;
 use crate::qp::norm_inf;
+use crate::solver::check_dense_size;
 use crate::{MetricsWork, Qp, Settings, Solver, SolverError, SolverOutput, Status, WarmStart};
 
 use data::{AsData, DataError, Kind};
@@ -144,6 +150,7 @@ fn lookups(data: &AsData) -> (Vec<usize>, Vec<usize>, Vec<usize>) {
 
 impl State {
     fn new(qp: &Qp, opts: &ActiveSetSettings) -> Result<Self, SolverError> {
+        check_dense_size(qp.n())?;
         let data = AsData::new(qp, opts.scaling_iterations, opts.proximal_weight, None)
             .map_err(not_convex)?;
         Ok(Self::from_data(qp, data, opts))

@@ -94,6 +94,7 @@ use crate::kernels;
 use crate::layout::RowLayout;
 use crate::metrics::StopTest;
 use crate::scaling::{Equilibrate, ScaledQp};
+use crate::solver::check_dense_size;
 use crate::{
     ActiveConstraint, CscMatrix, MetricsWork, Qp, Settings, Solver, SolverError, SolverOutput,
     Status, WarmStart,
@@ -397,19 +398,10 @@ impl Solver for DualActiveSetSolver {
 
 const NONE: usize = usize::MAX;
 
-/// Largest problem the dense factorisation takes (three matrices that grow with the free
-/// variables up to n × n: 216 MB at this size).
-pub const MAX_DENSE_VARIABLES: usize = 3000;
-
 impl State {
     fn new(qp: &Qp, opts: &DualActiveSetSettings) -> Result<Self, SolverError> {
         let n = qp.n();
-        if n > MAX_DENSE_VARIABLES {
-            return Err(SolverError::SetupFailed(format!(
-                "{n} variables: the dense factorisation of this method holds up to three n × n \
-                 matrices, and it is limited to {MAX_DENSE_VARIABLES} variables"
-            )));
-        }
+        check_dense_size(n)?;
         let layout = RowLayout::new(qp);
         let scaled = ScaledQp::new(
             qp,
