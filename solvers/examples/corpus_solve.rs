@@ -44,6 +44,12 @@ fn make(name: &str) -> Box<dyn solvers::Solver> {
         {
             o.delta_min = r;
         }
+        if let Some(r) = std::env::var("IPM_INFEASIBILITY_TOL")
+            .ok()
+            .and_then(|v| v.parse().ok())
+        {
+            o.infeasibility_tol = r;
+        }
         if std::env::var("IPM_FIXED_DELTA").is_ok() {
             o.delta_min = o.delta;
         }

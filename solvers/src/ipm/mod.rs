@@ -455,8 +455,8 @@ fn run(
                 it.mu(),
                 kkt.delta,
                 last_alpha,
-                out.y.iter().fold(0.0f64, |a, v| a.max(v.abs())),
-                out.z.iter().fold(0.0f64, |a, v| a.max(v.abs()))
+                crate::qp::norm_inf(&out.y),
+                crate::qp::norm_inf(&out.z)
             );
         }
         let score = m.primal_residual.max(m.dual_residual).max(m.duality_gap);
@@ -560,6 +560,9 @@ fn run(
             break (Status::NumericalError, "no progress: step lengths vanish");
         }
     };
+    if common.verbose {
+        eprintln!("dr-ipm stops after {k} iterations: {status:?} {message}");
+    }
     // Hand back the best point met (the last one when the method succeeded).
     best.restore_into(out);
     let its = k;
