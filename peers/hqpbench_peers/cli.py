@@ -169,6 +169,34 @@ def load_done(path: str) -> Set[Key]:
     return done
 
 
+# --- in flight ---------------------------------------------------------------
+# A solver that crashes the process (a native abort: HiGHS 1.16's "double free or corruption"
+# on STADAT1 killed a whole-set run) leaves no row. Before each solve its key is written to
+# OUT.inflight; a run that finds the file, with no row for its key, records that solve as a
+# failure and goes on, instead of crashing on it again at every resume.
+def inflight_path(out_path: str) -> str:
+    return out_path + ".inflight"
+
+
+def mark_inflight(path: str, key: Key) -> None:
+    with open(path, "w") as fh:
+        json.dump({"problem": key[0], "solver": key[1], "profile": key[2]}, fh)
+        fh.flush()
+        os.fsync(fh.fileno())
+
+
+def crashed_solve(path: str) -> Optional[Key]:
+    """The key of the solve that was running when the last run died, if any."""
+    if not os.path.exists(path):
+        return None
+    try:
+        with open(path) as fh:
+            obj = json.load(fh)
+        return (obj["problem"], obj["solver"], obj["profile"])
+    except (ValueError, KeyError, TypeError, OSError):
+        return None
+
+
 # --- solving -----------------------------------------------------------------
 @contextmanager
 def quiet_stdout():
@@ -233,10 +261,27 @@ def run(export_dir: str, solvers: List[str], profiles: List[str], out_path: str,
             unavailable += 1
         else:
             usable.append(adapter)
-    if fresh and os.path.exists(out_path):
-        os.remove(out_path)
+    if fresh:
+        for stale in (out_path, inflight_path(out_path)):
+            if os.path.exists(stale):
+                os.remove(stale)
     os.makedirs(os.path.dirname(os.path.abspath(out_path)), exist_ok=True)
     done = load_done(out_path)
+    marker = inflight_path(out_path)
+    crashed = crashed_solve(marker)
+    if crashed is not None and crashed not in done and crashed[1] in ADAPTERS:
+        died = Outcome(status="numerical_error", clock="wall",
+                       message="the solver process died during this solve (a crash of the "
+                               "solver's native code); recorded as a failure when the run "
+                               "was resumed")
+        with open(out_path, "a") as fh:
+            fh.write(dumps(record(crashed[0], crashed[1], crashed[2], died, None,
+                                  ADAPTERS[crashed[1]], repeat)) + "\n")
+        done.add(crashed)
+        print(f"run_peers: {crashed[1]} crashed the last run on {crashed[0]} at "
+              f"{crashed[2]}: recorded as a failure", file=log)
+    if os.path.exists(marker):
+        os.remove(marker)
     total = len(entries) * len(usable) * len(profiles)
     count = skipped = solved_now = 0
     t_start = time.perf_counter()
@@ -260,6 +305,7 @@ def run(export_dir: str, solvers: List[str], profiles: List[str], out_path: str,
                 if prep is None:
                     out = Outcome(status="numerical_error", message=load_error, clock="wall")
                 else:
+                    mark_inflight(marker, (name, adapter.name, profile))
                     out = solve_one(adapter, prep, profile, time_limit, repeat)
                 try:
                     line = dumps(record(name, adapter.name, profile, out, prep, adapter, repeat))
@@ -273,6 +319,8 @@ def run(export_dir: str, solvers: List[str], profiles: List[str], out_path: str,
                 t = (out.setup_time or 0.0) + (out.solve_time or 0.0)
                 print(f"[{count}/{total}] {name} {adapter.name} {profile}: {out.status} "
                       f"({t:.3g} s)", file=log, flush=True)
+    if os.path.exists(marker):
+        os.remove(marker)
     print(f"run_peers: {solved_now} solved now, {skipped} already in {out_path}, "
           f"{time.perf_counter() - t_start:.1f} s", file=log)
     return {"solved_now": solved_now, "skipped": skipped, "unavailable": unavailable}

@@ -610,3 +610,47 @@ def test_inputs_not_modified(solver):
         assert np.array_equal(sparse[k], getattr(prep, k).toarray()), k
     for k, v in vecs.items():
         assert np.array_equal(v, getattr(prep, k)), k
+
+
+_CRASHING_RUN = """
+import os, sys
+import numpy as np
+sys.path.insert(0, {peers!r})
+from hqpbench_peers import cli
+from hqpbench_peers.solvers import Outcome
+
+class Crash:
+    name = "py-crash"
+    qpsolvers_name = "none"
+    backend = "dense"
+    def unavailable(self):
+        return None
+    def version(self):
+        return "crash 0"
+    def run(self, prep, opts, time_limit):
+        if prep.name == "infeas":
+            os.abort()
+        return Outcome(status="solved", x=np.zeros(prep.n), setup_time=0.0, solve_time=0.0,
+                       clock="wall")
+
+cli.ADAPTERS["py-crash"] = Crash()
+cli.run({export!r}, ["py-crash"], ["high", "mid"], {out!r})
+"""
+
+
+def test_a_solver_that_kills_the_process_is_recorded_on_resume(export_dir, tmp_path):
+    out = str(tmp_path / "crash.jsonl")
+    script = _CRASHING_RUN.format(peers=PEERS, export=str(export_dir), out=out)
+    # The first run dies (SIGABRT) on the second problem's first solve; each rerun records the
+    # solve it died on as a failure and goes on, so two reruns reach the end.
+    codes = [subprocess.run([sys.executable, "-c", script], capture_output=True).returncode
+             for _ in range(3)]
+    assert codes[0] != 0 and codes[1] != 0 and codes[2] == 0, codes
+    with open(out) as fh:
+        rows = [strict_loads(line) for line in fh.read().splitlines()]
+    keys = [(r["problem"], r["profile"]) for r in rows]
+    assert len(keys) == len(set(keys)) == 3 * 2
+    died = {k: r for k, r in zip(keys, rows) if "died" in r["message"]}
+    assert set(died) == {("infeas", "high"), ("infeas", "mid")}
+    assert all(r["status"] == "numerical_error" and r["x"] is None for r in died.values())
+    assert not os.path.exists(out + ".inflight")

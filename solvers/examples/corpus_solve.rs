@@ -50,6 +50,15 @@ fn make(name: &str) -> Box<dyn solvers::Solver> {
         {
             o.infeasibility_tol = r;
         }
+        if let Ok(v) = std::env::var("IPM_RESCUE") {
+            o.rescue_centring = v.parse().ok();
+        }
+        if let Some(v) = std::env::var("IPM_CENTRING_FLOOR")
+            .ok()
+            .and_then(|v| v.parse().ok())
+        {
+            o.centring_floor = v;
+        }
         if std::env::var("IPM_FIXED_DELTA").is_ok() {
             o.delta_min = o.delta;
         }
@@ -60,6 +69,19 @@ fn make(name: &str) -> Box<dyn solvers::Solver> {
             o.eliminate_singletons = false;
         }
         return Box::new(solvers::DrIpm::new(o));
+    }
+    if name == "active-set-dual" {
+        if let Some(k) = std::env::var("ASD_SCALING")
+            .ok()
+            .and_then(|v| v.parse().ok())
+        {
+            return Box::new(solvers::DualActiveSetSolver::new(
+                solvers::DualActiveSetSettings {
+                    scaling_iterations: k,
+                    ..Default::default()
+                },
+            ));
+        }
     }
     solver_by_name(name).expect("a solver")
 }

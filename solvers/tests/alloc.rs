@@ -41,6 +41,7 @@ fn allocations_of_a_solve(
     backend: LdlBackend,
     iterations: u32,
     fallback: Option<IpmEquilibration>,
+    rescue: Option<f64>,
 ) -> (usize, u32) {
     let (qp, _) = RandomQpSpec::semidefinite(40).generate(&mut Rng::new(11));
     // The crossover, tried only after a solve that failed (here: stopped at the iteration
@@ -49,6 +50,7 @@ fn allocations_of_a_solve(
     let mut solver = DrIpm::new(IpmSettings {
         backend,
         fallback_equilibration: fallback,
+        rescue_centring: rescue,
         polish: false,
         ..IpmSettings::default()
     });
@@ -72,19 +74,25 @@ fn allocations_of_a_solve(
 #[test]
 fn the_interior_point_allocates_nothing_after_setup() {
     for backend in [LdlBackend::Sparse, LdlBackend::Dense] {
-        for (fallback, attempts) in [(None, 1), (Some(IpmEquilibration::Ruiz), 2)] {
-            for iterations in [2, 6] {
-                let (count, it) = allocations_of_a_solve(backend, iterations, fallback);
-                // At the iteration limit, the fallback equilibration runs a second attempt.
-                assert_eq!(
-                    it,
-                    attempts * iterations,
-                    "{backend:?}, {fallback:?}: the run stops at its iteration limit"
-                );
-                assert_eq!(
-                    count, 0,
-                    "{backend:?}: {count} allocations in an update and a solve of {it} iterations"
-                );
+        for fallback in [None, Some(IpmEquilibration::Ruiz)] {
+            for rescue in [None, Some(0.3)] {
+                for iterations in [2, 6] {
+                    let (count, it) = allocations_of_a_solve(backend, iterations, fallback, rescue);
+                    // At the iteration limit, the fallback equilibration runs a second attempt,
+                    // and the rescue one attempt in each equilibration.
+                    let equilibrations = 1 + u32::from(fallback.is_some());
+                    let attempts = equilibrations * (1 + u32::from(rescue.is_some()));
+                    assert_eq!(
+                        it,
+                        attempts * iterations,
+                        "{backend:?}, {fallback:?}, {rescue:?}: the run stops at its iteration limit"
+                    );
+                    assert_eq!(
+                        count, 0,
+                        "{backend:?}, {fallback:?}, {rescue:?}: {count} allocations in an update \
+                         and a solve of {it} iterations"
+                    );
+                }
             }
         }
     }

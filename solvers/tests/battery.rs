@@ -451,8 +451,10 @@ fn dr_ipm_lowers_delta_when_the_primal_residual_stalls_at_its_floor() {
     let settings = Settings::for_profile(ToleranceProfile::Mid);
     let s = solve_once(Box::new(solvers::DrIpm::default()), &qp, &settings).unwrap();
     assert_eq!(s.status, Status::Solved, "{:?} {:?}", s.message, s.metrics);
+    // Without the rescue attempt too: its held-up centring answers the instance even at δ's floor.
     let fixed = solvers::IpmSettings {
         delta_min: solvers::IpmSettings::default().delta,
+        rescue_centring: None,
         ..solvers::IpmSettings::default()
     };
     let s = solve_once(Box::new(solvers::DrIpm::new(fixed)), &qp, &settings).unwrap();

@@ -11,6 +11,17 @@ use std::path::PathBuf;
 use solvers::maros::{self, Subset};
 use solvers::{solve_once, solver_by_name, Settings, ToleranceProfile};
 
+/// `s` (of the problem `name`) succeeds at the mid profile.
+fn assert_mid_success(name: &str, s: &solvers::Solution) {
+    assert!(
+        ToleranceProfile::Mid.success(s.status, &s.metrics),
+        "{name}: {:?} {:?} {:?}",
+        s.status,
+        s.metrics,
+        s.message
+    );
+}
+
 fn data(name: &str) -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
         .join("../data/maros_meszaros")
@@ -139,6 +150,9 @@ fn the_interior_point_falls_back_to_the_other_equilibration() {
         Box::new(DrIpm::new(IpmSettings {
             equilibration: e,
             fallback_equilibration: None,
+            // Without the rescue attempt (the centring held up) too: with it, a single
+            // equilibration answers at least one of the two.
+            rescue_centring: None,
             ..IpmSettings::default()
         }))
     };
@@ -236,13 +250,7 @@ fn the_interior_point_solves_liswet_while_its_multipliers_grow() {
     for name in ["LISWET1", "LISWET7"] {
         let p = maros::load(&data(name)).unwrap();
         let s = solve_once(Box::new(DrIpm::default()), &p.qp, &settings).unwrap();
-        assert!(
-            ToleranceProfile::Mid.success(s.status, &s.metrics),
-            "{name}: {:?} {:?} {:?}",
-            s.status,
-            s.metrics,
-            s.message
-        );
+        assert_mid_success(name, &s);
     }
     let p = maros::load(&data("LISWET1")).unwrap();
     let floor = DrIpm::new(IpmSettings {
@@ -255,4 +263,31 @@ fn the_interior_point_solves_liswet_while_its_multipliers_grow() {
         "LISWET1 with δ ≥ 1e-11: {:?}",
         s.metrics
     );
+}
+
+/// The rescue attempt (the centring parameter held at σ ≥ 0.3, after both equilibrations
+/// failed) answers problems on which Mehrotra's centring lets μ fall while the iterate is far
+/// from optimal, each checked to fail without it: STADAT1 (both attempts stall with the gap at
+/// 2e-3 and 460; the rescue in the fallback equilibration stalls near the face, and its
+/// crossover solves) and QSHELL (stalled at gaps of 5e-4 on an objective of 1.6e12; the rescue
+/// in the fallback equilibration solves, 73 iterations).
+#[test]
+fn the_rescue_attempt_answers_where_mehrotras_centring_fails() {
+    use solvers::{DrIpm, IpmSettings};
+    let settings = Settings::for_profile(ToleranceProfile::Mid);
+    for name in ["STADAT1", "QSHELL"] {
+        let p = maros::load(&data(name)).unwrap();
+        let s = solve_once(Box::new(DrIpm::default()), &p.qp, &settings).unwrap();
+        assert_mid_success(name, &s);
+        let without = DrIpm::new(IpmSettings {
+            rescue_centring: None,
+            ..IpmSettings::default()
+        });
+        let s = solve_once(Box::new(without), &p.qp, &settings).unwrap();
+        assert!(
+            !ToleranceProfile::Mid.success(s.status, &s.metrics),
+            "{name} without the rescue: {:?}",
+            s.metrics
+        );
+    }
 }

@@ -253,6 +253,7 @@ impl Solver for DrIpm {
             state.data.refresh(&state.qp, Some(opts.equilibration));
             state.kkt.reload(&state.data);
         }
+        state.it.sigma_min = opts.centring_floor;
         run(state, opts, &self.common, warm, start);
         let unanswered = |s: &State| {
             matches!(
@@ -260,35 +261,57 @@ impl Solver for DrIpm {
                 Some(Status::NumericalError | Status::MaxIterations)
             )
         };
-        if let Some(fallback) = opts.fallback_equilibration {
-            if unanswered(state) && fallback != opts.equilibration {
-                second_attempt(state, opts, &self.common, fallback, start);
+        let fallback = opts
+            .fallback_equilibration
+            .filter(|&f| f != opts.equilibration);
+        if let Some(f) = fallback {
+            if unanswered(state) {
+                another_attempt(state, opts, &self.common, f, start);
             }
         }
-        // Last, the crossover from the last attempt's best iterate: after the fallback, which
+        // The crossover from the last attempt's best iterate: after the fallback, which
         // allocates nothing (the crossover builds a new pattern), so that a tick the fallback
         // answers stays allocation-free.
         if opts.polish && unanswered(state) {
             crossover(state, opts, &self.common);
         }
+        // The rescue: the centring held up, in the fallback equilibration first (then the
+        // primary one), each attempt followed by its own crossover (the crossover starts from
+        // the last attempt's best iterate, and on STADAT1 it is the fallback's that it solves).
+        if let Some(sigma) = opts.rescue_centring {
+            for e in fallback.into_iter().chain([opts.equilibration]) {
+                if !unanswered(state) {
+                    break;
+                }
+                state.it.sigma_min = sigma;
+                another_attempt(state, opts, &self.common, e, start);
+                state.it.sigma_min = opts.centring_floor;
+                if opts.polish && unanswered(state) {
+                    crossover(state, opts, &self.common);
+                }
+            }
+        }
         out.copy_from(&state.out);
     }
 }
 
-/// The fallback equilibration's attempt after a failed solve (see
-/// [`IpmSettings::fallback_equilibration`]): from the thesis's cold start, within what is left
-/// of the time limit; the better point of the two is kept (the second when it is solved, else
-/// the one with the smaller largest residual), with the iterations and factorisations of both.
-fn second_attempt(
+/// One more attempt after a failed solve, in `equilibration` (see
+/// [`IpmSettings::fallback_equilibration`] and [`IpmSettings::rescue_centring`]): from the
+/// thesis's cold start, within what is left of the time limit; the better point of the last
+/// answer and this one is kept (this one when it is solved, else the one with the smaller
+/// largest residual), with the iterations and factorisations of all attempts.
+fn another_attempt(
     state: &mut State,
     opts: &IpmSettings,
     common: &Settings,
-    fallback: IpmEquilibration,
+    equilibration: IpmEquilibration,
     start: Instant,
 ) {
     copy_output(&mut state.first, &state.out, &mut state.messages);
-    state.data.refresh(&state.qp, Some(fallback));
-    state.kkt.reload(&state.data);
+    if state.data.equilibration() != equilibration {
+        state.data.refresh(&state.qp, Some(equilibration));
+        state.kkt.reload(&state.data);
+    }
     run(state, opts, common, None, start);
     let iterations = state.first.iterations + state.out.iterations;
     let factorizations = state.first.factorizations + state.out.factorizations;

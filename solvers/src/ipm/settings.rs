@@ -92,6 +92,25 @@ pub struct IpmSettings {
     /// is solved 98/120 at mid (85 with Ruiz alone, 92 with the cost factor alone) and
     /// Maros–Meszaros dense 53/62 at high, 62/62 at mid (52 and 62 with Ruiz alone).
     pub fallback_equilibration: Option<IpmEquilibration>,
+    /// When the attempts before it end without an answer (as for
+    /// [`IpmSettings::fallback_equilibration`]), the rescue: one attempt more from the cold
+    /// start in each equilibration (the fallback's first), with Mehrotra's centring parameter
+    /// held at least at this value, each followed by the crossover. With σ = (μ_aff/μ)³ alone,
+    /// μ can fall by 1e5 in five long steps while the multipliers are still far from their
+    /// optimal size; the iterate is then badly centred, and every later step is cut short by
+    /// the slacks (LISWET8: steps of 1e-2 from iteration 6, ‖z‖∞ at 5.5e5 after 200 iterations
+    /// of the 1.7e6 it needs). σ ≥ 0.3 lets μ rise again while z grows (to 4e-4 on LISWET8),
+    /// the steps lengthen to 1, and the primal residual goes to 3e-16. Measured on the whole
+    /// Maros–Meszaros set (side by side with the code before it, on a loaded machine): at mid
+    /// LISWET8, LISWET9, QSHELL and STADAT1 gained, at high LISWET9, Q25FV47 and QGROW15,
+    /// nothing that solved before changes. Held up in every attempt instead
+    /// ([`IpmSettings::centring_floor`] = 0.3) it gains the same four at mid but loses QETAMACR
+    /// and QPILOTNO and takes 1.68× the iterations (geometric mean) where both solve. `None`:
+    /// no rescue.
+    pub rescue_centring: Option<f64>,
+    /// Least centring parameter σ of every attempt but the rescue (0: Mehrotra's own, the
+    /// default; see [`IpmSettings::rescue_centring`]).
+    pub centring_floor: f64,
     /// Factorisation backend (dense below a size, sparse above).
     pub backend: LdlBackend,
     /// Starting point.
@@ -140,6 +159,8 @@ impl Default for IpmSettings {
             scaling_iterations: 10,
             equilibration: IpmEquilibration::CostOnly,
             fallback_equilibration: Some(IpmEquilibration::Ruiz),
+            rescue_centring: Some(0.3),
+            centring_floor: 0.0,
             backend: LdlBackend::Auto(crate::ipm::DENSE_LIMIT),
             start: IpmStart::Warm,
             warm_margin: 1e-2,
@@ -177,6 +198,11 @@ impl IpmSettings {
         }
         if self.infeasibility_tol.is_nan() || self.infeasibility_tol <= 0.0 {
             return bad("infeasibility_tol must be positive");
+        }
+        if !(0.0..1.0).contains(&self.centring_floor)
+            || self.rescue_centring.is_some_and(|s| !(s > 0.0 && s < 1.0))
+        {
+            return bad("centring_floor must lie in [0, 1) and rescue_centring in (0, 1)");
         }
         if !(self.polish_delta > 0.0 && self.polish_delta_dual > 0.0) {
             return bad("polish_delta and polish_delta_dual must be positive");

@@ -39,6 +39,9 @@ pub(crate) struct Iterate {
     tmp_n: Vec<f64>,
     tmp_m: Vec<f64>,
     tmp_e: Vec<f64>,
+    /// Least centring parameter σ of a Mehrotra step (0: Mehrotra's own choice; see
+    /// [`IpmSettings::rescue_centring`](super::IpmSettings::rescue_centring)).
+    pub sigma_min: f64,
 }
 
 /// A copy of (x, y, s, z).
@@ -99,6 +102,7 @@ impl Iterate {
             tmp_n: vec![0.0; n],
             tmp_m: vec![0.0; m],
             tmp_e: vec![0.0; me],
+            sigma_min: 0.0,
         }
     }
 
@@ -317,7 +321,7 @@ impl Iterate {
         }
         mu_aff /= m as f64;
         // (3.10): Mehrotra's centring.
-        let sigma = (mu_aff / mu).clamp(0.0, 1.0).powi(3);
+        let sigma = (mu_aff / mu).clamp(0.0, 1.0).powi(3).max(self.sigma_min);
         // Corrector (3.9).
         self.newton(data, kkt, opts, true, sigma * mu);
         // Andrei's fraction to the boundary and (3.7): τ = max(0.995, 1 − μ), i.e. a margin
