@@ -14,6 +14,7 @@ import argparse
 import json
 import math
 import os
+import signal
 import sys
 import time
 import traceback
@@ -173,7 +174,11 @@ def load_done(path: str) -> Set[Key]:
 # A solver that crashes the process (a native abort: HiGHS 1.16's "double free or corruption"
 # on STADAT1 killed a whole-set run) leaves no row. Before each solve its key is written to
 # OUT.inflight; a run that finds the file, with no row for its key, records that solve as a
-# failure and goes on, instead of crashing on it again at every resume.
+# failure and goes on, instead of crashing on it again at every resume. The cell timeout is
+# the same mechanism: a solver that does not stop at its time limit inside native code (PIQP
+# took 932 s on CVXQP1_L at high with a 10 s limit: one factorisation) is killed by SIGALRM,
+# whose default action ends the process wherever it is, and the rerun (told the signal)
+# records a time_limit.
 def inflight_path(out_path: str) -> str:
     return out_path + ".inflight"
 
@@ -246,7 +251,8 @@ def solve_one(adapter: Adapter, prep: Prepared, profile: str, time_limit: Option
 
 def run(export_dir: str, solvers: List[str], profiles: List[str], out_path: str,
         time_limit: Optional[float] = 1000.0, repeat: int = 1, fresh: bool = False,
-        log=None) -> Dict[str, int]:
+        log=None, cell_timeout: Optional[float] = None,
+        previous_signal: Optional[int] = None) -> Dict[str, int]:
     """Solve and append; returns counts {'solved_now', 'skipped', 'unavailable'}."""
     if log is None:
         log = sys.stderr
@@ -270,16 +276,22 @@ def run(export_dir: str, solvers: List[str], profiles: List[str], out_path: str,
     marker = inflight_path(out_path)
     crashed = crashed_solve(marker)
     if crashed is not None and crashed not in done and crashed[1] in ADAPTERS:
-        died = Outcome(status="numerical_error", clock="wall",
-                       message="the solver process died during this solve (a crash of the "
-                               "solver's native code); recorded as a failure when the run "
-                               "was resumed")
+        if previous_signal == signal.SIGALRM:
+            died = Outcome(status="time_limit", clock="wall",
+                           message="stopped by the harness's cell timeout (the solver ran on "
+                                   "past its time limit); recorded when the run was resumed")
+        else:
+            how = "" if previous_signal is None else f" (signal {previous_signal})"
+            died = Outcome(status="numerical_error", clock="wall",
+                           message=f"the solver process died during this solve{how}: a crash "
+                                   "of the solver's native code; recorded as a failure when "
+                                   "the run was resumed")
         with open(out_path, "a") as fh:
             fh.write(dumps(record(crashed[0], crashed[1], crashed[2], died, None,
                                   ADAPTERS[crashed[1]], repeat)) + "\n")
         done.add(crashed)
-        print(f"run_peers: {crashed[1]} crashed the last run on {crashed[0]} at "
-              f"{crashed[2]}: recorded as a failure", file=log)
+        print(f"run_peers: the last run died in {crashed[1]} on {crashed[0]} at "
+              f"{crashed[2]}: recorded as {died.status}", file=log)
     if os.path.exists(marker):
         os.remove(marker)
     total = len(entries) * len(usable) * len(profiles)
@@ -306,7 +318,12 @@ def run(export_dir: str, solvers: List[str], profiles: List[str], out_path: str,
                     out = Outcome(status="numerical_error", message=load_error, clock="wall")
                 else:
                     mark_inflight(marker, (name, adapter.name, profile))
+                    if cell_timeout is not None:
+                        signal.signal(signal.SIGALRM, signal.SIG_DFL)
+                        signal.setitimer(signal.ITIMER_REAL, cell_timeout)
                     out = solve_one(adapter, prep, profile, time_limit, repeat)
+                    if cell_timeout is not None:
+                        signal.setitimer(signal.ITIMER_REAL, 0.0)
                 try:
                     line = dumps(record(name, adapter.name, profile, out, prep, adapter, repeat))
                 except Exception as exn:  # e.g. an adapter bug; keep going
@@ -351,6 +368,13 @@ def main(argv: Optional[Iterable[str]] = None) -> int:
     parser.add_argument("--repeat", type=int, default=1,
                         help="solve K times, keep the fastest (default 1)")
     parser.add_argument("--fresh", action="store_true", help="start --out over")
+    parser.add_argument("--cell-timeout", type=float, default=None,
+                        help="kill the process (SIGALRM) when one solve, its repeats included, "
+                             "runs this many seconds: a solver that does not stop at its time "
+                             "limit; rerun with --previous-signal 14 to record it as time_limit")
+    parser.add_argument("--previous-signal", type=int, default=None,
+                        help="the signal that ended the last run (how to record the solve it "
+                             "died in)")
     parser.add_argument("--list", action="store_true", help="list solvers and exit")
     args = parser.parse_args(None if argv is None else list(argv))
     if args.list:
@@ -363,7 +387,8 @@ def main(argv: Optional[Iterable[str]] = None) -> int:
     solvers = resolve_solvers(args.solvers)
     profiles = resolve_profiles(args.profiles)
     try:
-        run(args.export_dir, solvers, profiles, args.out, args.time_limit, args.repeat, args.fresh)
+        run(args.export_dir, solvers, profiles, args.out, args.time_limit, args.repeat, args.fresh,
+            cell_timeout=args.cell_timeout, previous_signal=args.previous_signal)
     except (OSError, ValueError) as exn:
         print(f"run_peers: {exn}", file=sys.stderr)
         traceback.print_exc(file=sys.stderr)

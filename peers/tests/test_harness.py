@@ -654,3 +654,30 @@ def test_a_solver_that_kills_the_process_is_recorded_on_resume(export_dir, tmp_p
     assert set(died) == {("infeas", "high"), ("infeas", "mid")}
     assert all(r["status"] == "numerical_error" and r["x"] is None for r in died.values())
     assert not os.path.exists(out + ".inflight")
+
+
+_HANGING_RUN = _CRASHING_RUN.replace("os.abort()", "time.sleep(30)").replace(
+    "import os, sys", "import os, sys, time").replace(
+    'cli.run({export!r}, ["py-crash"], ["high", "mid"], {out!r})',
+    'cli.run({export!r}, ["py-crash"], ["high"], {out!r}, cell_timeout=1.0, '
+    'previous_signal={signal})')
+
+
+def test_a_solve_past_the_cell_timeout_is_killed_and_recorded_as_a_time_limit(export_dir,
+                                                                               tmp_path):
+    import signal
+    out = str(tmp_path / "hang.jsonl")
+    first = subprocess.run([sys.executable, "-c", _HANGING_RUN.format(
+        peers=PEERS, export=str(export_dir), out=out, signal=None)], capture_output=True)
+    assert first.returncode == -signal.SIGALRM, first.returncode
+    second = subprocess.run([sys.executable, "-c", _HANGING_RUN.format(
+        peers=PEERS, export=str(export_dir), out=out, signal=int(signal.SIGALRM))],
+        capture_output=True)
+    # The rerun records the hung solve, then hangs on nothing else (one profile): it ends.
+    assert second.returncode == 0, second.stderr
+    with open(out) as fh:
+        rows = {r["problem"]: r for r in map(strict_loads, fh.read().splitlines())}
+    assert len(rows) == 3
+    assert rows["infeas"]["status"] == "time_limit"
+    assert "cell timeout" in rows["infeas"]["message"]
+    assert rows["kkt"]["status"] == "solved"
