@@ -275,15 +275,18 @@ def run(export_dir: str, solvers: List[str], profiles: List[str], out_path: str,
     done = load_done(out_path)
     marker = inflight_path(out_path)
     crashed = crashed_solve(marker)
-    if crashed is not None and crashed not in done and crashed[1] in ADAPTERS:
+    # Recorded only when the caller says the last run died by a signal (./run full's restart
+    # loop does): a run stopped some other way (killed by hand, interrupted) retries the solve.
+    if (crashed is not None and previous_signal is not None and crashed not in done
+            and crashed[1] in ADAPTERS):
         if previous_signal == signal.SIGALRM:
             died = Outcome(status="time_limit", clock="wall",
                            message="stopped by the harness's cell timeout (the solver ran on "
                                    "past its time limit); recorded when the run was resumed")
         else:
-            how = "" if previous_signal is None else f" (signal {previous_signal})"
             died = Outcome(status="numerical_error", clock="wall",
-                           message=f"the solver process died during this solve{how}: a crash "
+                           message=f"the solver process died during this solve (signal "
+                                   f"{previous_signal}): a crash "
                                    "of the solver's native code; recorded as a failure when "
                                    "the run was resumed")
         with open(out_path, "a") as fh:
@@ -294,9 +297,25 @@ def run(export_dir: str, solvers: List[str], profiles: List[str], out_path: str,
               f"{crashed[2]}: recorded as {died.status}", file=log)
     if os.path.exists(marker):
         os.remove(marker)
+    t_start = time.perf_counter()
+    try:
+        counts = _solve_all(export_dir, entries, usable, profiles, done, out_path, marker,
+                            time_limit, repeat, log, cell_timeout)
+    finally:
+        # A Python-level exit (an interrupt, a bug) is not the solver's crash: no marker left.
+        if os.path.exists(marker):
+            os.remove(marker)
+    solved_now, skipped = counts
+    print(f"run_peers: {solved_now} solved now, {skipped} already in {out_path}, "
+          f"{time.perf_counter() - t_start:.1f} s", file=log)
+    return {"solved_now": solved_now, "skipped": skipped, "unavailable": unavailable}
+
+
+def _solve_all(export_dir, entries, usable, profiles, done, out_path, marker, time_limit,
+               repeat, log, cell_timeout) -> Tuple[int, int]:
+    """The solves of ``run`` not yet in ``done``; returns (solved now, skipped)."""
     total = len(entries) * len(usable) * len(profiles)
     count = skipped = solved_now = 0
-    t_start = time.perf_counter()
     with open(out_path, "a") as fh, quiet_stdout():
         for entry in entries:
             name = entry.get("name", "?")
@@ -336,11 +355,7 @@ def run(export_dir: str, solvers: List[str], profiles: List[str], out_path: str,
                 t = (out.setup_time or 0.0) + (out.solve_time or 0.0)
                 print(f"[{count}/{total}] {name} {adapter.name} {profile}: {out.status} "
                       f"({t:.3g} s)", file=log, flush=True)
-    if os.path.exists(marker):
-        os.remove(marker)
-    print(f"run_peers: {solved_now} solved now, {skipped} already in {out_path}, "
-          f"{time.perf_counter() - t_start:.1f} s", file=log)
-    return {"solved_now": solved_now, "skipped": skipped, "unavailable": unavailable}
+    return solved_now, skipped
 
 
 def list_solvers(stream=sys.stdout) -> None:

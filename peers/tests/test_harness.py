@@ -634,18 +634,23 @@ class Crash:
                        clock="wall")
 
 cli.ADAPTERS["py-crash"] = Crash()
-cli.run({export!r}, ["py-crash"], ["high", "mid"], {out!r})
+cli.run({export!r}, ["py-crash"], ["high", "mid"], {out!r},
+        previous_signal=None if len(sys.argv) < 2 else int(sys.argv[1]))
 """
 
 
 def test_a_solver_that_kills_the_process_is_recorded_on_resume(export_dir, tmp_path):
     out = str(tmp_path / "crash.jsonl")
     script = _CRASHING_RUN.format(peers=PEERS, export=str(export_dir), out=out)
-    # The first run dies (SIGABRT) on the second problem's first solve; each rerun records the
-    # solve it died on as a failure and goes on, so two reruns reach the end.
-    codes = [subprocess.run([sys.executable, "-c", script], capture_output=True).returncode
-             for _ in range(3)]
-    assert codes[0] != 0 and codes[1] != 0 and codes[2] == 0, codes
+    # The first run dies (SIGABRT) on the second problem's first solve; each rerun told the signal
+    # records the solve it died on as a failure and goes on, so two such reruns reach the end.
+    def once(*args):
+        return subprocess.run([sys.executable, "-c", script, *args],
+                              capture_output=True).returncode
+    # Rerun without the signal (stopped some other way): the solve is tried again, and dies again.
+    assert once() == -6 and once() == -6
+    codes = [once("6") for _ in range(2)]
+    assert codes == [-6, 0], codes
     with open(out) as fh:
         rows = [strict_loads(line) for line in fh.read().splitlines()]
     keys = [(r["problem"], r["profile"]) for r in rows]
@@ -658,7 +663,8 @@ def test_a_solver_that_kills_the_process_is_recorded_on_resume(export_dir, tmp_p
 
 _HANGING_RUN = _CRASHING_RUN.replace("os.abort()", "time.sleep(30)").replace(
     "import os, sys", "import os, sys, time").replace(
-    'cli.run({export!r}, ["py-crash"], ["high", "mid"], {out!r})',
+    'cli.run({export!r}, ["py-crash"], ["high", "mid"], {out!r},\n'
+    '        previous_signal=None if len(sys.argv) < 2 else int(sys.argv[1]))',
     'cli.run({export!r}, ["py-crash"], ["high"], {out!r}, cell_timeout=1.0, '
     'previous_signal={signal})')
 
