@@ -399,6 +399,8 @@ def main(argv: Optional[Iterable[str]] = None) -> int:
         parser.error("EXPORT_DIR and --out are required")
     if args.repeat < 1:
         parser.error("--repeat must be at least 1")
+    if args.cell_timeout is not None and not args.cell_timeout > 0:
+        parser.error("--cell-timeout must be a positive number of seconds")
     solvers = resolve_solvers(args.solvers)
     profiles = resolve_profiles(args.profiles)
     try:

@@ -329,6 +329,9 @@ def test_cli_subprocess(export_dir, tmp_path):
     bad = subprocess.run(cmd[:3] + ["--solvers", "nosuch", "--out", out],
                          capture_output=True, text=True, timeout=60)
     assert bad.returncode != 0 and "unknown solver" in bad.stderr
+    bad = subprocess.run(cmd + ["--cell-timeout", "0"], capture_output=True, text=True,
+                         timeout=60)
+    assert bad.returncode != 0 and "--cell-timeout must be a positive" in bad.stderr
     listing = subprocess.run([sys.executable, os.path.join(PEERS, "run_peers.py"), "--list"],
                              capture_output=True, text=True, timeout=60)
     assert listing.returncode == 0 and "py-clarabel" in listing.stdout

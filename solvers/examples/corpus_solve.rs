@@ -12,8 +12,11 @@ use std::time::Duration;
 use solvers::hqp::{Hqp, HqpCascade};
 use solvers::{solver_by_name, Qp, Runner, Settings, ToleranceProfile};
 
-/// The solver `name`; dr-ipm's refinement limit and singleton elimination can be set by the
-/// environment (IPM_REFINE, IPM_ELIMINATE=0) for experiments.
+/// The solver `name`, with settings the environment may change for experiments: dr-ipm's
+/// IPM_REFINE, IPM_PRED_REFINE, IPM_REFINE_FRACTION, IPM_DELTA, IPM_DELTA_MIN,
+/// IPM_INFEASIBILITY_TOL, IPM_RESCUE (a σ floor, or anything else for none),
+/// IPM_CENTRING_FLOOR, IPM_FIXED_DELTA, IPM_KEEP_SCALING, IPM_ELIMINATE=0; active-set-dual's
+/// ASD_SCALING (Ruiz passes).
 fn make(name: &str) -> Box<dyn solvers::Solver> {
     if name == "dr-ipm" {
         let mut o = solvers::IpmSettings::default();

@@ -253,8 +253,7 @@ impl Solver for DrIpm {
             state.data.refresh(&state.qp, Some(opts.equilibration));
             state.kkt.reload(&state.data);
         }
-        state.it.sigma_min = opts.centring_floor;
-        run(state, opts, &self.common, warm, start);
+        run(state, opts, &self.common, warm, start, opts.centring_floor);
         let unanswered = |s: &State| {
             matches!(
                 s.out.status,
@@ -266,7 +265,7 @@ impl Solver for DrIpm {
             .filter(|&f| f != opts.equilibration);
         if let Some(f) = fallback {
             if unanswered(state) {
-                another_attempt(state, opts, &self.common, f, start);
+                another_attempt(state, opts, &self.common, f, opts.centring_floor, start);
             }
         }
         // The crossover from the last attempt's best iterate: after the fallback, which
@@ -283,9 +282,7 @@ impl Solver for DrIpm {
                 if !unanswered(state) {
                     break;
                 }
-                state.it.sigma_min = sigma;
-                another_attempt(state, opts, &self.common, e, start);
-                state.it.sigma_min = opts.centring_floor;
+                another_attempt(state, opts, &self.common, e, sigma, start);
                 if opts.polish && unanswered(state) {
                     crossover(state, opts, &self.common);
                 }
@@ -305,6 +302,7 @@ fn another_attempt(
     opts: &IpmSettings,
     common: &Settings,
     equilibration: IpmEquilibration,
+    sigma_min: f64,
     start: Instant,
 ) {
     copy_output(&mut state.first, &state.out, &mut state.messages);
@@ -312,7 +310,7 @@ fn another_attempt(
         state.data.refresh(&state.qp, Some(equilibration));
         state.kkt.reload(&state.data);
     }
-    run(state, opts, common, None, start);
+    run(state, opts, common, None, start, sigma_min);
     let iterations = state.first.iterations + state.out.iterations;
     let factorizations = state.first.factorizations + state.out.factorizations;
     if state.out.status != Some(Status::Solved) {
@@ -388,13 +386,14 @@ const MAX_RESTARTS: u32 = 3;
 /// the loop) after which the solve stops.
 const STALL_ITERATIONS: u32 = 10;
 
-/// The interior point loop (Fig. 3.2).
+/// The interior point loop (Fig. 3.2), with Mehrotra's centring held at `sigma_min` or above.
 fn run(
     state: &mut State,
     opts: &IpmSettings,
     common: &Settings,
     warm: Option<&WarmStart>,
     start: Instant,
+    sigma_min: f64,
 ) {
     let tol = crate::metrics::StopTest::new(
         common.eps_abs.unwrap_or(opts.default_eps_abs),
@@ -572,7 +571,7 @@ fn run(
         if !factorize(data, kkt, it, out) {
             break (Status::NumericalError, "the KKT factorisation failed");
         }
-        let alpha = it.mehrotra_step(data, kkt, opts);
+        let alpha = it.mehrotra_step(data, kkt, opts, sigma_min);
         last_alpha = alpha;
         if !alpha.is_finite() {
             break (Status::NumericalError, "the Newton direction is not finite");

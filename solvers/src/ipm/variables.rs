@@ -39,9 +39,6 @@ pub(crate) struct Iterate {
     tmp_n: Vec<f64>,
     tmp_m: Vec<f64>,
     tmp_e: Vec<f64>,
-    /// Least centring parameter σ of a Mehrotra step (0: Mehrotra's own choice; see
-    /// [`IpmSettings::rescue_centring`](super::IpmSettings::rescue_centring)).
-    pub sigma_min: f64,
 }
 
 /// A copy of (x, y, s, z).
@@ -102,7 +99,6 @@ impl Iterate {
             tmp_n: vec![0.0; n],
             tmp_m: vec![0.0; m],
             tmp_e: vec![0.0; me],
-            sigma_min: 0.0,
         }
     }
 
@@ -302,7 +298,15 @@ impl Iterate {
     }
 
     /// One predictor–corrector iteration of Fig. 3.2; returns the step length α̂.
-    pub fn mehrotra_step(&mut self, data: &IpmData, kkt: &mut Kkt, opts: &IpmSettings) -> f64 {
+    /// `sigma_min`: the least centring parameter σ (0: Mehrotra's own choice; see
+    /// [`IpmSettings::rescue_centring`]).
+    pub fn mehrotra_step(
+        &mut self,
+        data: &IpmData,
+        kkt: &mut Kkt,
+        opts: &IpmSettings,
+        sigma_min: f64,
+    ) -> f64 {
         let m = data.m;
         // Predictor (3.8).
         self.newton(data, kkt, opts, false, 0.0);
@@ -321,7 +325,7 @@ impl Iterate {
         }
         mu_aff /= m as f64;
         // (3.10): Mehrotra's centring.
-        let sigma = (mu_aff / mu).clamp(0.0, 1.0).powi(3).max(self.sigma_min);
+        let sigma = (mu_aff / mu).clamp(0.0, 1.0).powi(3).max(sigma_min);
         // Corrector (3.9).
         self.newton(data, kkt, opts, true, sigma * mu);
         // Andrei's fraction to the boundary and (3.7): τ = max(0.995, 1 − μ), i.e. a margin
