@@ -123,6 +123,15 @@ fn jt_then_j_body<const FMA: bool>(
     }
 }
 
+#[inline(always)]
+fn rotate_body<const FMA: bool>(c: f64, s: f64, x: &mut [f64], y: &mut [f64]) {
+    for (a, b) in x.iter_mut().zip(y.iter_mut()) {
+        let (xv, yv) = (*a, *b);
+        *a = madd::<FMA>(c, xv, s * yv);
+        *b = madd::<FMA>(c, yv, -(s * xv));
+    }
+}
+
 /// A kernel's public entry point, and its body compiled for AVX2 + FMA, which the entry point
 /// runs when the processor has both (`$body::<true>`) instead of the baseline build
 /// (`$body::<false>`).
@@ -156,6 +165,11 @@ dispatched! {
 dispatched! {
     /// y ← y + αx over the common length.
     fn axpy / axpy_wide = axpy_body(alpha: f64, x: &[f64], y: &mut [f64])
+}
+
+dispatched! {
+    /// The plane rotation (x, y) ← (c x + s y, c y − s x) over the common length.
+    fn rotate / rotate_wide = rotate_body(c: f64, s: f64, x: &mut [f64], y: &mut [f64])
 }
 
 dispatched! {
@@ -214,6 +228,20 @@ mod tests {
             }
             for (p, q) in y.iter().zip(&y_plain) {
                 assert!((p - q).abs() <= 1e-15);
+            }
+        }
+    }
+
+    #[test]
+    fn rotate_matches_the_plain_rotation_at_every_length() {
+        for len in 0..40 {
+            let (c, s) = (0.6, 0.8);
+            let (mut x, mut y) = (data(len, 7), data(len, 8));
+            let (x0, y0) = (x.clone(), y.clone());
+            rotate(c, s, &mut x, &mut y);
+            for i in 0..len {
+                assert!((x[i] - (c * x0[i] + s * y0[i])).abs() <= 1e-15, "x[{i}]");
+                assert!((y[i] - (c * y0[i] - s * x0[i])).abs() <= 1e-15, "y[{i}]");
             }
         }
     }

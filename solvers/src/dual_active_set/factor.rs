@@ -41,7 +41,7 @@ use faer::linalg::triangular_solve::{
 };
 use faer::{Accum, Conj, MatMut, MatRef, Par, Spec};
 
-use crate::kernels::{axpy, dot};
+use crate::kernels::{axpy, dot, rotate};
 
 /// Dense Goldfarb–Idnani factors over the free variables.
 pub(crate) struct Factor {
@@ -53,8 +53,13 @@ pub(crate) struct Factor {
     pub free: Vec<usize>,
     /// Position of each variable in `free` (`usize::MAX` when fixed).
     pub pos: Vec<usize>,
-    /// Cholesky factor L of H_FF (lower, column-major, ld = cap).
+    /// Cholesky factor L of H_FF (lower, column-major, ld = cap) while it is not diagonal;
+    /// empty until a Hessian that is not diagonal needs it (a diagonal L lives in `ldiag`: a
+    /// cold start of the thesis form would otherwise allocate, zero and fault in a third
+    /// more memory than it uses).
     l: Vec<f64>,
+    /// L's diagonal while L is diagonal (`l_diag`), by position.
+    ldiag: Vec<f64>,
     /// J = L⁻ᵀ Q (|F| × |F|, column-major, ld = cap).
     j: Vec<f64>,
     /// R (q × q upper triangular, column-major, ld = cap).
@@ -109,7 +114,8 @@ impl Factor {
             n,
             free: Vec::with_capacity(n),
             pos: vec![NONE; n],
-            l: vec![0.0; cap * cap],
+            l: Vec::new(),
+            ldiag: vec![0.0; n],
             j: vec![0.0; cap * cap],
             r: vec![0.0; cap * cap],
             q: 0,
@@ -148,8 +154,17 @@ impl Factor {
             return;
         }
         let old = self.cap;
-        let cap = (needed + needed / 4).max(old + old / 4).min(self.n);
+        let cap = if keep {
+            (needed + needed / 4).max(old + old / 4)
+        } else {
+            needed
+        }
+        .min(self.n);
         for m in [&mut self.l, &mut self.j, &mut self.r] {
+            if m.is_empty() {
+                // L not kept (diagonal).
+                continue;
+            }
             let mut grown = vec![0.0; cap * cap];
             if keep {
                 for c in 0..old {
@@ -159,6 +174,13 @@ impl Factor {
             *m = grown;
         }
         self.cap = cap;
+    }
+
+    /// Allocates L (cap × cap) if it is not kept yet.
+    fn dense_l(&mut self) {
+        if self.l.len() < self.cap * self.cap {
+            self.l = vec![0.0; self.cap * self.cap];
+        }
     }
 
     /// Most constraints [`Factor::add_block`] takes at once.
@@ -199,7 +221,7 @@ impl Factor {
         diagonal: bool,
         h: impl Fn(usize, usize) -> f64,
     ) -> Result<(), FactorError> {
-        self.reserve(free.len() + free.len() / 2, false);
+        self.reserve(free.len() + free.len() / 4, false);
         let cap = self.cap;
         for &v in &self.free {
             self.pos[v] = NONE;
@@ -212,9 +234,6 @@ impl Factor {
         let nf = free.len();
         self.q = 0;
         for c in 0..nf {
-            self.l[c * cap..c * cap + nf]
-                .iter_mut()
-                .for_each(|v| *v = 0.0);
             self.j[c * cap..c * cap + nf]
                 .iter_mut()
                 .for_each(|v| *v = 0.0);
@@ -231,12 +250,16 @@ impl Factor {
                     return Err(FactorError::NotPositiveDefinite);
                 }
                 let s = d.sqrt();
-                self.l[c * cap + c] = s;
+                self.ldiag[c] = s;
                 self.j[c * cap + c] = 1.0 / s;
             }
             return Ok(());
         }
+        self.dense_l();
         for c in 0..nf {
+            self.l[c * cap..c * cap + c]
+                .iter_mut()
+                .for_each(|v| *v = 0.0);
             for rr in c..nf {
                 self.l[c * cap + rr] = h(free[rr], free[c]);
             }
@@ -287,10 +310,9 @@ impl Factor {
             return;
         }
         if self.l_diag {
-            let cap = self.cap;
             for col in m[..nf * k].chunks_exact_mut(nf) {
-                for (p, v) in col.iter_mut().enumerate() {
-                    *v /= self.l[p * cap + p];
+                for (v, d) in col.iter_mut().zip(&self.ldiag) {
+                    *v /= d;
                 }
             }
             return;
@@ -739,7 +761,15 @@ impl Factor {
             coupled |= hv != 0.0;
             self.tmp2[k] = hv;
         }
-        if coupled {
+        if coupled && self.l_diag {
+            self.dense_l();
+            let cap = self.cap;
+            for c in 0..nf {
+                self.l[c * cap..c * cap + nf]
+                    .iter_mut()
+                    .for_each(|v| *v = 0.0);
+                self.l[c * cap + c] = self.ldiag[c];
+            }
             self.l_diag = false;
         }
         self.tmp[..nf].copy_from_slice(&self.tmp2[..nf]);
@@ -761,11 +791,15 @@ impl Factor {
             return false;
         }
         let lam = d.sqrt();
-        // New row of L: (wᵀ, λ).
-        for k in 0..nf {
-            self.l[k * cap + nf] = self.tmp[k];
+        // New row of L: (wᵀ, λ) (w = 0 while L is diagonal).
+        if self.l_diag {
+            self.ldiag[nf] = lam;
+        } else {
+            for k in 0..nf {
+                self.l[k * cap + nf] = self.tmp[k];
+            }
+            self.l[nf * cap + nf] = lam;
         }
-        self.l[nf * cap + nf] = lam;
         // ρ = (c − (J₁ᵀ H_F,v)ᵀ R) / λ, with c the normals' coefficients of v.
         // t = J₁ᵀ H_F,v.
         // t = J₁ᵀ H_F,v into tmp (w is kept in L's new row); zero when v is uncoupled.
@@ -778,10 +812,13 @@ impl Factor {
             };
         }
         // ρ_k = (row(k) − Σ_i t_i R[i,k]) / λ, stored in tmp2[0..q].
+        // (t is zero when v is uncoupled: ρ is the coefficients alone.)
         for k in 0..q {
             let mut s = row(k);
-            for i in 0..=k {
-                s -= self.tmp[i] * self.r_at(i, k);
+            if coupled {
+                for (t, r) in self.tmp[..=k].iter().zip(&self.r[k * cap..=k * cap + k]) {
+                    s -= t * r;
+                }
             }
             self.tmp2[k] = s / lam;
         }
@@ -790,7 +827,11 @@ impl Factor {
         {
             let col = nf * cap;
             for i in 0..nf {
-                self.j[col + i] = self.l[i * cap + nf];
+                self.j[col + i] = if self.l_diag {
+                    0.0
+                } else {
+                    self.l[i * cap + nf]
+                };
             }
             if coupled {
                 for i in (0..nf).rev() {
@@ -961,11 +1002,7 @@ fn rotate_columns(m: &mut [f64], ld: usize, rows: usize, i: usize, k: usize, c: 
     } else {
         (&mut b[..rows], &mut a[lo * ld..lo * ld + rows])
     };
-    for (x, y) in ci.iter_mut().zip(ck.iter_mut()) {
-        let (xv, yv) = (*x, *y);
-        *x = c * xv + s * yv;
-        *y = -s * xv + c * yv;
-    }
+    rotate(c, s, ci, ck);
 }
 
 #[cfg(test)]

@@ -198,6 +198,9 @@ struct State {
     g_val: Vec<f64>,
     /// A x of the scaled equalities (the refinement's residuals, all rows at once).
     e_val: Vec<f64>,
+    /// A variable's column of A and of G's kept rows, scattered by row (zero between uses).
+    col_eq: Vec<f64>,
+    col_in: Vec<f64>,
     /// The stationarity residual in double-double (see [`refine_extended`]).
     dd: Vec<DoubleDouble>,
     center: Vec<f64>,
@@ -474,6 +477,8 @@ impl State {
             gf: vec![0.0; n],
             g_val: vec![0.0; mg],
             e_val: vec![0.0; me],
+            col_eq: vec![0.0; me],
+            col_in: vec![0.0; mg],
             dd: vec![DoubleDouble::default(); n],
             center: vec![0.0; n],
             q_eff: vec![0.0; n],
@@ -981,14 +986,21 @@ impl State {
         let sign = std::mem::take(&mut self.sign);
         let mut coef = std::mem::take(&mut self.coef);
         coef.clear();
-        coef.resize(work.len(), 0.0);
-        for (k, &c) in work.iter().enumerate() {
-            self.for_normal(c, sign[k], |w, a| {
-                if w == v {
-                    coef[k] = a;
-                }
-            });
-        }
+        // v's coefficients in the working normals, from its columns of A and G (scattered by
+        // row, and cleared after) rather than from every entry of the working rows.
+        let (a, g) = (&self.scaled.a.matrix, &self.scaled.g.matrix);
+        let (col_eq, col_in) = (&mut self.col_eq, &mut self.col_in);
+        col_entries(a, v, |r, x| col_eq[r] = x);
+        col_entries(g, v, |i, x| col_in[i] = x);
+        coef.extend(work.iter().zip(&sign).map(|(&c, &sg)| match c {
+            Con::Eq(r) => sg * col_eq[r],
+            Con::Ineq(i) => -col_in[i],
+            Con::Lower(u) if u == v => 1.0,
+            Con::Upper(u) if u == v => -1.0,
+            Con::Lower(_) | Con::Upper(_) => 0.0,
+        }));
+        col_entries(a, v, |r, _| col_eq[r] = 0.0);
+        col_entries(g, v, |i, _| col_in[i] = 0.0);
         let (diag, hdiag, hd) = (self.diagonal, &self.hdiag, &self.hd);
         let ok = self.factor.free_variable(
             v,
