@@ -12,6 +12,13 @@
 //!
 //! - **Factorisation** ([`factor`]): H = L Lᵀ (dense Cholesky) and L⁻¹N = Q [R; 0] with
 //!   J = L⁻ᵀQ, kept by Givens rotations on every change of the working set (O(n²) each).
+//!   While H_FF is diagonal (the thesis form's) L is kept as its diagonal only, and a reset
+//!   reserves half again its free variables: a cold solve's fresh allocation, zeroing and
+//!   page faults of J, R (and L) were the largest single cost after the iteration itself.
+//!   With these, the rotations through an AVX2 kernel and the products that are zero for an
+//!   uncoupled freed variable skipped, the 30 wbc-qp instances cold at mid take 0.83–0.85×
+//!   the time of 8fb1910 (geometric mean of the per-instance ratios, interleaved per
+//!   instance), with the same iterations.
 //! - **Bounds natively**: a variable at an active bound is *fixed* — eliminated from the
 //!   factorisation, which then lives on the free variables only — instead of carrying a row
 //!   eᵢ. The multiplier of a fixed bound is read from the gradient; when a partial step drives
@@ -1643,8 +1650,7 @@ fn gi_loop(
             let mut block: Option<(bool, usize)> = None;
             let rscale = state.r[..q]
                 .iter()
-                .fold(0.0f64, |m, v| m.max(v.abs()))
-                .max(1e-300);
+                .fold(1e-300f64, |m, v| if v.abs() > m { v.abs() } else { m });
             for k in 0..q {
                 if matches!(state.work[k], Con::Eq(_)) {
                     continue;
@@ -1658,10 +1664,11 @@ fn gi_loop(
                     }
                 }
             }
+            // (Plain comparisons: `f64::max`'s NaN rule costs a blend per entry here.)
             let mut bscale = 0.0f64;
-            for v in 0..n {
-                if matches!(state.var[v], Var::AtLower | Var::AtUpper) {
-                    bscale = bscale.max(rate[v].abs());
+            for (var, r) in state.var.iter().zip(&rate) {
+                if matches!(var, Var::AtLower | Var::AtUpper) && r.abs() > bscale {
+                    bscale = r.abs();
                 }
             }
             for v in 0..n {
