@@ -116,8 +116,8 @@ impl Factor {
             pos: vec![NONE; n],
             l: Vec::new(),
             ldiag: vec![0.0; n],
-            j: vec![0.0; cap * cap],
-            r: vec![0.0; cap * cap],
+            j: Vec::with_capacity(cap * cap),
+            r: Vec::with_capacity(cap * cap),
             q: 0,
             l_diag: false,
             tmp: vec![0.0; kmax],
@@ -160,18 +160,26 @@ impl Factor {
             needed
         }
         .min(self.n);
-        for m in [&mut self.l, &mut self.j, &mut self.r] {
-            if m.is_empty() {
-                // L not kept (diagonal).
-                continue;
-            }
-            let mut grown = vec![0.0; cap * cap];
-            if keep {
-                for c in 0..old {
-                    grown[c * cap..c * cap + old].copy_from_slice(&m[c * old..(c + 1) * old]);
+        // J and R: only the columns in use (moved to the new leading dimension when `keep`).
+        for m in [&mut self.j, &mut self.r] {
+            let mut grown = Vec::with_capacity(cap * cap);
+            if keep && old > 0 {
+                for col in m.chunks_exact(old) {
+                    grown.extend_from_slice(col);
+                    grown.resize(grown.len() + cap - old, 0.0);
                 }
             }
             *m = grown;
+        }
+        // L, when kept, whole.
+        if !self.l.is_empty() {
+            let mut grown = vec![0.0; cap * cap];
+            if keep {
+                for c in 0..old {
+                    grown[c * cap..c * cap + old].copy_from_slice(&self.l[c * old..(c + 1) * old]);
+                }
+            }
+            self.l = grown;
         }
         self.cap = cap;
     }
@@ -233,11 +241,9 @@ impl Factor {
         }
         let nf = free.len();
         self.q = 0;
-        for c in 0..nf {
-            self.j[c * cap..c * cap + nf]
-                .iter_mut()
-                .for_each(|v| *v = 0.0);
-        }
+        self.j.clear();
+        use_columns(&mut self.j, nf, cap);
+        self.r.clear();
         // A pivot below this fraction of the largest diagonal entry counts as zero: P is then
         // singular to working precision, and the caller regularises it.
         let hmax = free.iter().fold(0.0f64, |m, &v| m.max(h(v, v).abs()));
@@ -533,6 +539,7 @@ impl Factor {
         }
         // R: the leading rank × rank block, with a positive diagonal (J's columns flipped
         // where a row of R is).
+        use_columns(&mut self.r, rank, cap);
         for c in 0..rank {
             for i in 0..=c {
                 self.r[c * cap + i] = m[c * nf + i];
@@ -686,6 +693,7 @@ impl Factor {
             d[k] = 0.0;
             rotate_columns(&mut self.j, cap, nf, k - 1, k, c, s);
         }
+        use_columns(&mut self.r, q + 1, cap);
         if q < nf && d[q] < 0.0 {
             d[q] = -d[q];
             for v in &mut self.j[q * cap..q * cap + nf] {
@@ -753,6 +761,7 @@ impl Factor {
         let nf = self.nf();
         self.reserve(nf + 1, true);
         let cap = self.cap;
+        use_columns(&mut self.j, nf + 1, cap);
         let q = self.q;
         // hv = H_F,v into tmp2; w = L⁻¹ hv (forward substitution, column-oriented) into tmp.
         let mut coupled = false;
@@ -873,6 +882,16 @@ impl Factor {
         }
         // Keep J's column order [J₁ | J₂]: the new column (index nf) is inactive already.
         true
+    }
+}
+
+/// Makes columns 0..`cols` of the column-major `m` (leading dimension `cap`) addressable,
+/// zero-filling the new ones: J's and R's memory (reserved at the leading dimension squared)
+/// is written, and faulted in, only as their columns come into use.
+#[inline]
+fn use_columns(m: &mut Vec<f64>, cols: usize, cap: usize) {
+    if m.len() < cols * cap {
+        m.resize(cols * cap, 0.0);
     }
 }
 
