@@ -142,13 +142,16 @@ impl Factor {
         }
     }
 
-    /// Makes room for `needed` free variables: a larger leading dimension (a quarter more
-    /// than needed, and at least a quarter more than the last, at most n), the factors'
-    /// columns moved to it when `keep`, else left zero. [`Factor::reset`] asks for half again
-    /// its free variables (so that a reset to 98 gives 183): a cold solve of the thesis form frees a few tens of its 256 slacks
-    /// after factorising 98 variables, and each growth allocates, zeroes and copies all three
-    /// matrices (measured on the 30 wbc-qp instances cold, side by side: reserving 1.5× at the
-    /// reset is 0.92× the mean time of reserving what it needs and growing by half).
+    /// Makes room for `needed` free variables: a larger leading dimension, the factors'
+    /// columns moved to it when `keep` (a freed variable: a quarter more than needed, and at
+    /// least a quarter more than the last), else exactly `needed` and empty (a reset). At most
+    /// n. [`Factor::reset`] asks for a quarter more than its free variables, so a reset to 98
+    /// gives 122: a cold solve of the thesis form frees a few tens of its 256 slacks after
+    /// factorising 80–98 variables. Measured on the 30 wbc-qp instances cold, interleaved per
+    /// instance: a quarter more and half again take the same time (geometric mean of the
+    /// per-instance ratios 0.99), and both about 0.96× the time of the 1.875× this asked for
+    /// before. J and R are only written, and faulted in, as their columns come into use
+    /// ([`use_columns`]); the larger allocation costs what it touches.
     fn reserve(&mut self, needed: usize, keep: bool) {
         if needed <= self.cap {
             return;

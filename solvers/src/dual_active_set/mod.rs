@@ -12,13 +12,14 @@
 //!
 //! - **Factorisation** ([`factor`]): H = L Lᵀ (dense Cholesky) and L⁻¹N = Q [R; 0] with
 //!   J = L⁻ᵀQ, kept by Givens rotations on every change of the working set (O(n²) each).
-//!   While H_FF is diagonal (the thesis form's) L is kept as its diagonal only, and a reset
-//!   reserves half again its free variables: a cold solve's fresh allocation, zeroing and
-//!   page faults of J, R (and L) were the largest single cost after the iteration itself.
-//!   With these, the rotations through an AVX2 kernel and the products that are zero for an
-//!   uncoupled freed variable skipped, the 30 wbc-qp instances cold at mid take 0.83–0.85×
-//!   the time of 8fb1910 (geometric mean of the per-instance ratios, interleaved per
-//!   instance), with the same iterations.
+//!   While H_FF is diagonal (the thesis form's) L is kept as its diagonal only. A reset
+//!   reserves a quarter more than its free variables, and J and R are faulted in column by
+//!   column. A cold solve's fresh allocation, zeroing and page faults of J, R and L were the
+//!   largest cost after the iteration itself. With these changes, the rotations through an
+//!   AVX2 kernel, and the products that are zero for an uncoupled freed variable skipped,
+//!   the 30 wbc-qp instances cold at mid take 0.80–0.84× the time of 8fb1910, with the same
+//!   iterations. That is the geometric mean of the per-instance ratios, interleaved per
+//!   instance (`peers/side_by_side.py`).
 //! - **Bounds natively**: a variable at an active bound is *fixed* — eliminated from the
 //!   factorisation, which then lives on the free variables only — instead of carrying a row
 //!   eᵢ. The multiplier of a fixed bound is read from the gradient; when a partial step drives
