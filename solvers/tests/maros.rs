@@ -22,6 +22,22 @@ fn assert_mid_success(name: &str, s: &solvers::Solution) {
     );
 }
 
+/// dr-ipm with `opts` on the Maros–Meszaros problem `name` at the profile `tol`.
+fn dr_ipm(name: &str, opts: solvers::IpmSettings, tol: ToleranceProfile) -> solvers::Solution {
+    let p = maros::load(&data(name)).unwrap();
+    let s = Settings::for_profile(tol);
+    solve_once(Box::new(solvers::DrIpm::new(opts)), &p.qp, &s).unwrap()
+}
+
+/// `s` (of `what`) does not succeed at the profile `tol`: what the tested mechanism is needed for.
+fn assert_fails(tol: ToleranceProfile, what: &str, s: &solvers::Solution) {
+    assert!(
+        !tol.success(s.status, &s.metrics),
+        "{what} succeeds: {:?}",
+        s.metrics
+    );
+}
+
 fn data(name: &str) -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
         .join("../data/maros_meszaros")
@@ -145,16 +161,14 @@ fn the_dual_active_set_solves_qscsd1_at_the_high_profile() {
 /// QBEACONF at high the cost factor alone.
 #[test]
 fn the_interior_point_falls_back_to_the_other_equilibration() {
-    use solvers::{DrIpm, IpmEquilibration, IpmSettings};
-    let only = |e: IpmEquilibration| {
-        Box::new(DrIpm::new(IpmSettings {
-            equilibration: e,
-            fallback_equilibration: None,
-            // Without the rescue attempt (the centring held up) too: with it, a single
-            // equilibration answers at least one of the two.
-            rescue_centring: None,
-            ..IpmSettings::default()
-        }))
+    use solvers::{IpmEquilibration, IpmSettings};
+    let only = |e: IpmEquilibration| IpmSettings {
+        equilibration: e,
+        fallback_equilibration: None,
+        // Without the rescue attempt (the centring held up) too: with it, a single
+        // equilibration answers at least one of the two.
+        rescue_centring: None,
+        ..IpmSettings::default()
     };
     for (name, profile, alone) in [
         (
@@ -164,15 +178,13 @@ fn the_interior_point_falls_back_to_the_other_equilibration() {
         ),
         ("QBEACONF", ToleranceProfile::High, IpmEquilibration::Ruiz),
     ] {
-        let p = maros::load(&data(name)).unwrap();
-        let settings = Settings::for_profile(profile);
-        let single = solve_once(only(alone), &p.qp, &settings).unwrap();
+        let single = dr_ipm(name, only(alone), profile);
         assert_ne!(
             single.status,
             solvers::Status::Solved,
             "{name} with {alone:?} alone"
         );
-        let s = solve_once(Box::new(DrIpm::default()), &p.qp, &settings).unwrap();
+        let s = dr_ipm(name, IpmSettings::default(), profile);
         assert_eq!(s.status, solvers::Status::Solved, "{name}: {:?}", s.message);
         assert!(
             profile.success(s.status, &s.metrics),
@@ -211,20 +223,15 @@ fn the_interior_point_claims_no_infeasibility_after_a_feasible_iterate() {
 /// objectives are 7e6–2e8, the crossover's gaps are 0 by rounding: not a margin to test on).
 #[test]
 fn the_interior_points_crossover_solves_stalled_problems() {
-    use solvers::{DrIpm, IpmSettings};
-    let settings = Settings::for_profile(ToleranceProfile::High);
-    let p = maros::load(&data("QADLITTL")).unwrap();
-    let without = DrIpm::new(IpmSettings {
+    use solvers::IpmSettings;
+    let high = ToleranceProfile::High;
+    let without = IpmSettings {
         polish: false,
         ..IpmSettings::default()
-    });
-    let s = solve_once(Box::new(without), &p.qp, &settings).unwrap();
-    assert!(
-        !ToleranceProfile::High.success(s.status, &s.metrics),
-        "QADLITTL without the crossover: {:?}",
-        s.metrics
-    );
-    let s = solve_once(Box::new(DrIpm::default()), &p.qp, &settings).unwrap();
+    };
+    let s = dr_ipm("QADLITTL", without, high);
+    assert_fails(high, "QADLITTL without the crossover", &s);
+    let s = dr_ipm("QADLITTL", IpmSettings::default(), high);
     assert!(
         ToleranceProfile::High.success(s.status, &s.metrics),
         "QADLITTL: {:?} {:?} {:?}",
@@ -245,23 +252,19 @@ fn the_interior_points_crossover_solves_stalled_problems() {
 /// LISWET1 stalls.
 #[test]
 fn the_interior_point_solves_liswet_while_its_multipliers_grow() {
-    use solvers::{DrIpm, IpmSettings};
-    let settings = Settings::for_profile(ToleranceProfile::Mid);
+    use solvers::IpmSettings;
+    let mid = ToleranceProfile::Mid;
     for name in ["LISWET1", "LISWET7"] {
-        let p = maros::load(&data(name)).unwrap();
-        let s = solve_once(Box::new(DrIpm::default()), &p.qp, &settings).unwrap();
-        assert_mid_success(name, &s);
+        assert_mid_success(name, &dr_ipm(name, IpmSettings::default(), mid));
     }
-    let p = maros::load(&data("LISWET1")).unwrap();
-    let floor = DrIpm::new(IpmSettings {
+    let floor = IpmSettings {
         delta_min: 1e-11,
         ..IpmSettings::default()
-    });
-    let s = solve_once(Box::new(floor), &p.qp, &settings).unwrap();
-    assert!(
-        !ToleranceProfile::Mid.success(s.status, &s.metrics),
-        "LISWET1 with δ ≥ 1e-11: {:?}",
-        s.metrics
+    };
+    assert_fails(
+        mid,
+        "LISWET1 with δ ≥ 1e-11",
+        &dr_ipm("LISWET1", floor, mid),
     );
 }
 
@@ -273,21 +276,15 @@ fn the_interior_point_solves_liswet_while_its_multipliers_grow() {
 /// in the fallback equilibration solves, 73 iterations).
 #[test]
 fn the_rescue_attempt_answers_where_mehrotras_centring_fails() {
-    use solvers::{DrIpm, IpmSettings};
-    let settings = Settings::for_profile(ToleranceProfile::Mid);
+    use solvers::IpmSettings;
+    let mid = ToleranceProfile::Mid;
     for name in ["STADAT1", "QSHELL"] {
-        let p = maros::load(&data(name)).unwrap();
-        let s = solve_once(Box::new(DrIpm::default()), &p.qp, &settings).unwrap();
-        assert_mid_success(name, &s);
-        let without = DrIpm::new(IpmSettings {
+        assert_mid_success(name, &dr_ipm(name, IpmSettings::default(), mid));
+        let without = IpmSettings {
             rescue_centring: None,
             ..IpmSettings::default()
-        });
-        let s = solve_once(Box::new(without), &p.qp, &settings).unwrap();
-        assert!(
-            !ToleranceProfile::Mid.success(s.status, &s.metrics),
-            "{name} without the rescue: {:?}",
-            s.metrics
-        );
+        };
+        let s = dr_ipm(name, without, mid);
+        assert_fails(mid, &format!("{name} without the rescue"), &s);
     }
 }
