@@ -11,8 +11,17 @@ and only then moves to the next problem. Per problem, the problems' order is rep
   best of REPEAT setup + solve by the suite's clock (`Runner`).
 
 Each entry is the fastest of its rounds. The script prints the median over the problems, and the
-median and geometric mean of the per-problem ratios to the peer. A solve that does not meet the
-profile stops the script.
+median and geometric mean of the per-problem ratios to the peer. A problem that the peer or a build
+does not solve is left out of the comparison and named.
+
+HQPs (an export whose manifest groups level QPs under an HQP id, as `hqpbench peers export` writes
+for wbc-hqp and plan-hqp): the peer solves each exported level QP (the earlier levels held at the
+reference cascade's point) and its time is the sum over the levels of each level's best of REPEAT;
+it has solved the HQP when its status is `solved` on every level. A build runs its whole cascade
+(`corpus_solve` on the HQP's JSON file; the solver may be a cascade's level solver or an HQP method
+such as `hqp-ns`), best of REPEAT, and has solved it when its status is `solved`. Unlike the QP
+rows, neither status is judged here: lexicographic optimality is judged by `hqpbench bench` and
+`hqpbench peers judge` (the corpus report).
 
     cargo build --release -p hqp-solvers --example corpus_solve
     peers/.venv/bin/python peers/side_by_side.py --export target/peers/corpus-wbc-qp \\
@@ -30,6 +39,7 @@ import os
 import statistics
 import subprocess
 import sys
+from typing import Any, Dict, List, Optional
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
@@ -39,26 +49,50 @@ from hqpbench_peers.problem import Prepared  # noqa: E402
 from hqpbench_peers.solvers import ADAPTERS  # noqa: E402
 
 
-def built_in(binary: str, solver: str, profile: str, repeat: int, path: str) -> float:
-    """Best setup + solve (µs) of `corpus_solve` on one instance; raises unless it succeeded."""
+def built_in(binary: str, solver: str, profile: str, repeat: int, path: str) -> Optional[float]:
+    """Best setup + solve (µs) of `corpus_solve` on one instance; None unless it succeeded (a QP:
+    the profile met; an HQP: status `solved`)."""
     out = subprocess.run([binary, "--solvers", solver, "--tol", profile, "--repeat", str(repeat), path],
                          capture_output=True, text=True, check=False)
     words = out.stdout.split()
     try:
-        ok = words[words.index("ok") + 1] == "true"
         micros = float(words[words.index("µs") - 1])
+        ok = words[words.index("ok") + 1] == "true" if "ok" in words else words[2] == "solved"
     except (ValueError, IndexError):
         raise SystemExit(f"{binary} on {path}: unreadable output\n{out.stdout}{out.stderr}")
-    if not ok:
-        raise SystemExit(f"{binary} on {path} did not meet the profile:\n{out.stdout}")
-    return micros
+    return micros if ok else None
+
+
+def problems(entries: List[Dict[str, Any]]) -> Dict[str, List[Dict[str, Any]]]:
+    """The export's problems by name: a QP's one entry, or an HQP's level entries in order."""
+    out: Dict[str, List[Dict[str, Any]]] = {}
+    for e in entries:
+        h = e.get("hqp")
+        out.setdefault(h["id"] if h else e["name"], []).append(e)
+    for levels in out.values():
+        levels.sort(key=lambda e: e["hqp"]["level"] if e.get("hqp") else 0)
+    return out
+
+
+def peer_time(adapter, export: str, levels: List[Dict[str, Any]], profile: str,
+              repeat: int) -> Optional[float]:
+    """The peer's setup + solve (µs) summed over a problem's level QPs (one for a QP), each the
+    best of `repeat`; None unless every level is solved."""
+    total = 0.0
+    for e in levels:
+        out = solve_one(adapter, Prepared(load_entry(export, e)), profile, 10.0, repeat)
+        if out.status != "solved":
+            return None
+        total += 1e6 * ((out.setup_time or 0.0) + (out.solve_time or 0.0))
+    return total
 
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--export", required=True)
     ap.add_argument("--instances", required=True)
-    ap.add_argument("--solver", default="active-set-dual")
+    ap.add_argument("--solver", default="active-set-dual",
+                    help="the built-in solver, or several separated by commas (each build runs each)")
     ap.add_argument("--peer", default="py-piqp")
     ap.add_argument("--profile", default="mid")
     ap.add_argument("--rounds", type=int, default=3)
@@ -70,23 +104,38 @@ def main(argv=None) -> int:
     if reason:
         raise SystemExit(f"{a.peer} is not available: {reason}")
     times = collections.defaultdict(lambda: collections.defaultdict(list))
-    entries = read_manifest(a.export)
-    labels = [f"{i}:{b}" for i, b in enumerate(a.builds)]
+    failed = collections.defaultdict(set)
+    by_name = problems(read_manifest(a.export))
+    runs = [(f"{i}:{solver}:{b}", b, solver) for i, b in enumerate(a.builds)
+            for solver in a.solver.split(",")]
+    labels = [label for label, _, _ in runs]
     for _ in range(a.rounds):
-        for e in entries:
-            name = e["name"]
-            out = solve_one(adapter, Prepared(load_entry(a.export, e)), a.profile, 10.0, a.repeat)
-            if out.status != "solved":
-                raise SystemExit(f"{a.peer} on {name}: {out.status} {out.message}")
-            times[a.peer][name].append(1e6 * ((out.setup_time or 0.0) + (out.solve_time or 0.0)))
-            for label, b in zip(labels, a.builds):
-                path = os.path.join(a.instances, name + ".json")
-                times[label][name].append(built_in(b, a.solver, a.profile, a.repeat, path))
-    peer = {n: min(v) for n, v in times[a.peer].items()}
-    print(f"{len(peer)} problems, {a.profile} profile, best of {a.rounds} rounds x {a.repeat} solves")
+        for name, levels in by_name.items():
+            t = peer_time(adapter, a.export, levels, a.profile, a.repeat)
+            if t is None:
+                failed[a.peer].add(name)
+            else:
+                times[a.peer][name].append(t)
+            for label, b, solver in runs:
+                t = built_in(b, solver, a.profile, a.repeat, os.path.join(a.instances, name + ".json"))
+                if t is None:
+                    failed[label].add(name)
+                else:
+                    times[label][name].append(t)
+    left_out = set().union(*failed.values()) if failed else set()
+    kept = [n for n in by_name if n not in left_out]
+    kind = "HQPs (peer: summed over the levels)" if any(len(v) > 1 for v in by_name.values()) \
+        else "problems"
+    print(f"{len(kept)} {kind}, {a.profile} profile, best of {a.rounds} rounds x {a.repeat} solves")
     for label in [a.peer] + labels:
-        best = {n: min(v) for n, v in times[label].items()}
-        ratios = [best[n] / peer[n] for n in best]
+        if failed[label]:
+            print(f"  {label} did not solve (left out): {' '.join(sorted(failed[label]))}")
+    if not kept:
+        return 1
+    peer = {n: min(times[a.peer][n]) for n in kept}
+    for label in [a.peer] + labels:
+        best = {n: min(times[label][n]) for n in kept}
+        ratios = [best[n] / peer[n] for n in kept]
         print(f"{label:40s} median {statistics.median(best.values()):8.1f} µs;"
               f" per-problem ratio to {a.peer}: median {statistics.median(ratios):.3f},"
               f" geometric mean {statistics.geometric_mean(ratios):.3f};"

@@ -34,7 +34,8 @@
 //! rows in 36 or 24 directions — is tried first without the r × r Hessian: its unconstrained
 //! minimiser from the thin QR of (A_k Z)ᵀ and an mk × mk Cholesky factorisation
 //! ([`NullspaceHqp::low_rank_level`]), the answer when it violates none of the level's rows;
-//! the null-space update then reuses that QR ([`NullspaceHqp::shrink_low_rank`]). Measured on
+//! the null-space update then reuses that QR ([`NullspaceHqp::shrink_low_rank`]), and does
+//! so too when the minimiser violated a row and the dense method answered. Measured on
 //! 1500 ticks of ch4-1 replayed by problems/examples/hqp_replay.rs, in one session: median
 //! solve 131–134 µs → 102–105 µs with the low-rank minimiser, → 98–99 µs with the QR reused;
 //! the same points ([`NullspaceHqp::with_low_rank_levels`] turns both off).
@@ -45,7 +46,8 @@
 //! and kept when it is the dual method's answer (every multiplier ≥ 0, every other row held,
 //! stationarity within the tolerance); otherwise the dual method adds the hot rows one by one
 //! as before ([`NullspaceHqp::with_hot_set_solves`] turns it off). With an empty hot set the
-//! same path is the unconstrained minimiser without J = L⁻ᵀ. On the 1500 replayed ticks of
+//! same path is the unconstrained minimiser without J = L⁻ᵀ; it is skipped when the low-rank
+//! attempt has just found that minimiser violating a row. On the 1500 replayed ticks of
 //! ch4-1, whose contact level holds 8 friction rows active every tick: median 101–106 µs →
 //! 84–86 µs, the contact level's solve 34.5 → 16 µs, the same points. Where a tick's 85 µs go
 //! then (`hqp_replay --levels` and `perf`): the four levels' setup and solve 4 + 4, 9 + 16,
@@ -78,6 +80,7 @@ use super::Hqp;
 use crate::dual_active_set::{
     qr_with_guessed_rank, qr_with_guessed_rank_scratch, small_cholesky, Factor,
 };
+use crate::kernels;
 use crate::qp::dot;
 use crate::{Metrics, Settings, Status};
 
@@ -280,15 +283,22 @@ impl NullspaceHqp {
             // by its low-rank unconstrained minimiser (see `low_rank_level`); it is the answer
             // when it violates no row, and otherwise the dense method below runs.
             let t1 = Instant::now();
-            let fast = (self.low_rank_levels
+            let low_rank = self.low_rank_levels
                 && nv == 0
                 && mk < r
                 && nothing_hot
-                && self.regularization > 0.0)
-                .then(|| self.low_rank_level(r, mk, nrows, tol))
-                .flatten();
-            let low_rank = fast.is_some();
-            let (res, setup, solve) = if let Some(res) = fast {
+                && self.regularization > 0.0;
+            let attempt = if low_rank {
+                self.low_rank_level(r, mk, nrows, tol)
+            } else {
+                LowRankOutcome::NotFactorised
+            };
+            // The attempt's QR of Mᵀ serves the null-space update below whether or not its
+            // minimiser was the answer; a minimiser that violates a row is the unconstrained
+            // minimiser that the dense method's hot-set attempt would find again with nothing
+            // hot, so that attempt is skipped.
+            let violated = matches!(attempt, LowRankOutcome::Violated);
+            let (res, setup, solve) = if let LowRankOutcome::Solved(res) = attempt {
                 self.low_rank_solves += 1;
                 (res, t1.duration_since(t0), t1.elapsed())
             } else {
@@ -339,7 +349,7 @@ impl NullspaceHqp {
                 };
                 // Every level after the first is feasible at w = 0 (see `DenseGi::solve`).
                 let (h, c, rows, d) = (&self.h, &self.c, &self.rows, &self.d);
-                let solve = |gi: &mut DenseGi, hot: &[usize]| {
+                let solve = |gi: &mut DenseGi, hot: &[usize], try_hot: bool| {
                     gi.solve(
                         LevelQp {
                             dim,
@@ -352,14 +362,15 @@ impl NullspaceHqp {
                         hot,
                         tol,
                         k > 0,
+                        try_hot,
                     )
                 };
-                let mut res = solve(&mut self.gi, hot_set);
+                let mut res = solve(&mut self.gi, hot_set, !(violated && hot_set.is_empty()));
                 if res.status == Status::PrimalInfeasible && k > 0 && !hot_set.is_empty() {
                     // A level after the first cannot be infeasible (w = 0 holds every row): the
                     // hot path met a numerically dependent row; once more from the unconstrained
                     // minimiser.
-                    res = solve(&mut self.gi, &[]);
+                    res = solve(&mut self.gi, &[], true);
                     res.message = res.message.or(Some(
                         "solved again cold after the hot start met a dependent row",
                     ));
@@ -450,7 +461,7 @@ impl NullspaceHqp {
     /// none and stop at the same point), and `None` otherwise, or when the small system does
     /// not factorise: the dense method runs instead. The metrics are the dense method's: the
     /// largest violation, ‖Hw + c‖ (Hw + c = Mᵀ(Mw − t) + ε(w + v)), gap 0.
-    fn low_rank_level(&mut self, r: usize, mk: usize, nrows: usize, tol: f64) -> Option<GiResult> {
+    fn low_rank_level(&mut self, r: usize, mk: usize, nrows: usize, tol: f64) -> LowRankOutcome {
         let n = self.xbar.len();
         let eps = self.regularization;
         let lr = &mut self.low_rank;
@@ -479,7 +490,7 @@ impl NullspaceHqp {
         for j in 0..mk {
             let col = &mut a[j * r + j..(j + 1) * r];
             let alpha = col[0];
-            let tail: f64 = col[1..].iter().map(|v| v * v).sum();
+            let tail = kernels::dot(&col[1..], &col[1..]);
             if tail == 0.0 {
                 continue;
             }
@@ -494,34 +505,18 @@ impl NullspaceHqp {
             let refl = &left[j * r + j + 1..(j + 1) * r];
             for c in j + 1..mk {
                 let other = &mut right[(c - j - 1) * r + j..(c - j) * r];
-                let dot = other[0]
-                    + refl
-                        .iter()
-                        .zip(&other[1..])
-                        .map(|(p, q)| p * q)
-                        .sum::<f64>();
-                let f = tau * dot;
+                let f = tau * (other[0] + kernels::dot(refl, &other[1..]));
                 other[0] -= f;
-                for (o, p) in other[1..].iter_mut().zip(refl) {
-                    *o -= f * p;
-                }
+                kernels::axpy(-f, refl, &mut other[1..]);
             }
         }
         // Applies the reflectors to a vector of length r: Qᵀx (`transpose`) or Qx.
         let reflect = |a: &[f64], tau: &[f64], x: &mut [f64], transpose: bool| {
             let mut apply = |j: usize| {
                 let refl = &a[j * r + j + 1..(j + 1) * r];
-                let dot = x[j]
-                    + refl
-                        .iter()
-                        .zip(&x[j + 1..])
-                        .map(|(p, q)| p * q)
-                        .sum::<f64>();
-                let f = tau[j] * dot;
+                let f = tau[j] * (x[j] + kernels::dot(refl, &x[j + 1..]));
                 x[j] -= f;
-                for (o, p) in x[j + 1..].iter_mut().zip(refl) {
-                    *o -= f * p;
-                }
+                kernels::axpy(-f, refl, &mut x[j + 1..]);
             };
             if transpose {
                 (0..mk).for_each(&mut apply);
@@ -533,22 +528,28 @@ impl NullspaceHqp {
         lr.u.clear();
         lr.u.extend_from_slice(&lr.v);
         reflect(&lr.qr, &lr.tau, &mut lr.u, true);
-        let rr = |i: usize, j: usize| if i <= j { lr.qr[j * r + i] } else { 0.0 };
+        // Row i of R (R_il, l ≥ i) contiguous: column i of Rᵀ in `rt` (mk × mk).
+        lr.rt.clear();
+        lr.rt.resize(mk * mk, 0.0);
+        for j in 0..mk {
+            for i in 0..=j {
+                lr.rt[i * mk + j] = lr.qr[j * r + i];
+            }
+        }
+        let row = |i: usize, from: usize| &lr.rt[i * mk + from..(i + 1) * mk];
         lr.a.clear();
-        lr.a.extend(
-            (0..mk).map(|i| (i..mk).map(|j| rr(i, j) * self.t[j]).sum::<f64>() - eps * lr.u[i]),
-        );
+        lr.a.extend((0..mk).map(|i| kernels::dot(row(i, i), &self.t[i..mk]) - eps * lr.u[i]));
         lr.c.clear();
         lr.c.resize(mk * mk, 0.0);
         for j in 0..mk {
             for i in j..mk {
                 // (RRᵀ)_ij = Σ_{l ≥ i} R_il R_jl (i ≥ j).
-                lr.c[j * mk + i] = (i..mk).map(|l| rr(i, l) * rr(j, l)).sum::<f64>()
-                    + if i == j { eps } else { 0.0 };
+                lr.c[j * mk + i] =
+                    kernels::dot(row(i, i), row(j, i)) + if i == j { eps } else { 0.0 };
             }
         }
         if !small_cholesky(&mut lr.c, mk, mk) {
-            return None;
+            return LowRankOutcome::NotFactorised;
         }
         // a ← (εI + RRᵀ)⁻¹ a: L then Lᵀ.
         let l = MatRef::from_column_major_slice(&lr.c, mk, mk);
@@ -563,7 +564,7 @@ impl NullspaceHqp {
             Par::Seq,
         );
         if !lr.a.iter().all(|v| v.is_finite()) {
-            return None;
+            return LowRankOutcome::NotFactorised;
         }
         // w = Q [a; −u₂], into the dense method's solution vector.
         let gi = &mut self.gi;
@@ -585,8 +586,11 @@ impl NullspaceHqp {
                 Par::Seq,
             );
         }
-        if gi.s.iter().any(|&s| s < -tol || s.is_nan()) {
-            return None;
+        if gi.s.iter().any(|&s| s.is_nan()) {
+            return LowRankOutcome::NotFactorised;
+        }
+        if gi.s.iter().any(|&s| s < -tol) {
+            return LowRankOutcome::Violated;
         }
         // Hw + c = Mᵀ(Mw − t) + ε(w + v); objective wᵀ(½Hw + c) = ½‖Mw − t‖² + ε/2‖w + v‖²
         // − ½‖t‖² − ε/2‖v‖² (the level's cost without its constants).
@@ -621,7 +625,7 @@ impl NullspaceHqp {
         let primal = gi.s.iter().fold(0.0f64, |a, s| a.max(-s));
         gi.active.clear();
         gi.u.clear();
-        Some(GiResult {
+        LowRankOutcome::Solved(GiResult {
             status: Status::Solved,
             iterations: 0,
             metrics: Metrics {
@@ -868,8 +872,8 @@ impl NullspaceHqp {
         self.rank_tol * largest.max(1e-300)
     }
 
-    /// The null-space update of a level the low-rank minimiser answered, from its own QR of
-    /// Mᵀ = Q₁R when that shows full row rank (every |R_ii| above the rank test of
+    /// The null-space update of a level the low-rank minimiser was tried on (whether or not
+    /// it was the answer), from that attempt's QR of Mᵀ = Q₁R when it shows full row rank (every |R_ii| above the rank test of
     /// [`NullspaceHqp::shrink`]'s unpivoted path): Z ← Z H₀⋯H_{mk−1}, its last r − mk
     /// columns — the QR is not done twice. `None` (and [`NullspaceHqp::shrink`] runs) when a
     /// row may be dependent.
@@ -898,19 +902,11 @@ impl NullspaceHqp {
             let w = &mut lr.e;
             w.copy_from_slice(&z[j * n..(j + 1) * n]);
             for (c, &vc) in refl.iter().enumerate() {
-                let col = &z[(j + 1 + c) * n..(j + 2 + c) * n];
-                for (o, &zv) in w.iter_mut().zip(col) {
-                    *o += vc * zv;
-                }
+                kernels::axpy(vc, &z[(j + 1 + c) * n..(j + 2 + c) * n], w);
             }
-            for (o, &wv) in z[j * n..(j + 1) * n].iter_mut().zip(w.iter()) {
-                *o -= tau * wv;
-            }
+            kernels::axpy(-tau, w, &mut z[j * n..(j + 1) * n]);
             for (c, &vc) in refl.iter().enumerate() {
-                let f = tau * vc;
-                for (o, &wv) in z[(j + 1 + c) * n..(j + 2 + c) * n].iter_mut().zip(w.iter()) {
-                    *o -= f * wv;
-                }
+                kernels::axpy(-tau * vc, w, &mut z[(j + 1 + c) * n..(j + 2 + c) * n]);
             }
         }
         Some(self.keep_last_columns(n, r, mk))
@@ -934,6 +930,7 @@ impl NullspaceHqp {
 #[derive(Default)]
 struct LowRank {
     qr: Vec<f64>,
+    rt: Vec<f64>,
     tau: Vec<f64>,
     u: Vec<f64>,
     c: Vec<f64>,
@@ -941,6 +938,17 @@ struct LowRank {
     v: Vec<f64>,
     e: Vec<f64>,
     g: Vec<f64>,
+}
+
+/// What [`NullspaceHqp::low_rank_level`] found. Its QR of Mᵀ is complete in every case.
+enum LowRankOutcome {
+    /// The minimiser violates no row: the level's answer.
+    Solved(GiResult),
+    /// The minimiser (the level's unconstrained one) violates a row.
+    Violated,
+    /// The small system did not factorise, or the minimiser is not finite (or the attempt
+    /// was not made).
+    NotFactorised,
 }
 
 /// What a dense GI solve gives.
@@ -1024,6 +1032,7 @@ impl DenseGi {
         hot: &[usize],
         tol: f64,
         feasible_by_construction: bool,
+        try_hot_set: bool,
     ) -> GiResult {
         let LevelQp {
             dim,
@@ -1038,7 +1047,7 @@ impl DenseGi {
             self.factor = Factor::new(self.cap, m.max(self.cap));
         }
         self.reset_work(dim, m);
-        if self.hot_set_enabled {
+        if self.hot_set_enabled && try_hot_set {
             if let Some(res) = self.solve_on_hot_set(qp, hot, tol) {
                 self.hot_set_solves += 1;
                 return res;
@@ -1597,7 +1606,7 @@ mod tests {
                     rows: &rows,
                     d: &d,
                 };
-                let res = gi.solve(qp, hot, 1e-9, true);
+                let res = gi.solve(qp, hot, 1e-9, true, true);
                 (res.status, gi.y.clone(), gi.active.clone())
             };
             let (status, y_cold, active) = solve(&mut gi, &[], false);
