@@ -16,7 +16,8 @@ use solvers::{solver_by_name, Qp, Runner, Settings, ToleranceProfile};
 /// IPM_REFINE, IPM_PRED_REFINE, IPM_REFINE_FRACTION, IPM_DELTA, IPM_DELTA_MIN,
 /// IPM_INFEASIBILITY_TOL, IPM_RESCUE (a σ floor, or anything else for none),
 /// IPM_CENTRING_FLOOR, IPM_FIXED_DELTA, IPM_KEEP_SCALING, IPM_ELIMINATE=0; active-set-dual's
-/// ASD_SCALING (Ruiz passes).
+/// ASD_SCALING (Ruiz passes). DUMP_SOLUTION=DIR writes each QP's last point (x, y, z, z_box)
+/// to DIR/NAME.SOLVER.json.
 fn make(name: &str) -> Box<dyn solvers::Solver> {
     if name == "dr-ipm" {
         let mut o = solvers::IpmSettings::default();
@@ -165,6 +166,13 @@ fn main() {
                     continue;
                 }
                 let sol = last.expect("one run");
+                if let Ok(dir) = std::env::var("DUMP_SOLUTION") {
+                    let path = std::path::Path::new(&dir).join(format!("{name}.{s}.json"));
+                    let point = serde_json::json!({
+                        "x": sol.x, "y": sol.y, "z": sol.z, "z_box": sol.z_box,
+                    });
+                    std::fs::write(&path, point.to_string()).expect("a writable DUMP_SOLUTION");
+                }
                 println!(
                     "{name:40} {s:16} {:16} ok {:5} it {:4} {:9.1} µs (setup {:.1}, solve {:.1})  p {:.1e} d {:.1e} g {:.1e} {}",
                     sol.status.name(),
