@@ -690,3 +690,43 @@ def test_a_solve_past_the_cell_timeout_is_killed_and_recorded_as_a_time_limit(ex
     assert rows["infeas"]["status"] == "time_limit"
     assert "cell timeout" in rows["infeas"]["message"]
     assert rows["kkt"]["status"] == "solved"
+
+
+# --- side_by_side.py ----------------------------------------------------------
+
+def test_side_by_side_groups_hqp_levels_and_sums_the_peer_over_them(export_dir, tmp_path):
+    """An HQP's level entries are one problem, in level order; the peer's time is the sum of its
+    levels' and None as soon as one level is not solved; a build's line is read as solved or not
+    for a QP (its `ok`) and for an HQP (its status)."""
+    import side_by_side as sbs
+    entries = [
+        {"name": "h.level1", "hqp": {"id": "h", "level": 1, "levels": 2}},
+        {"name": "q"},
+        {"name": "h.level0", "hqp": {"id": "h", "level": 0, "levels": 2}},
+    ]
+    grouped = sbs.problems(entries)
+    assert list(grouped) == ["h", "q"]
+    assert [e["name"] for e in grouped["h"]] == ["h.level0", "h.level1"]
+    by_name = {e["name"]: e for e in read_manifest(export_dir)}
+    adapter = ADAPTERS["py-clarabel"]
+    if adapter.unavailable():
+        pytest.skip("clarabel is not installed")
+    one = sbs.peer_time(adapter, export_dir, [by_name["kkt"]], "mid", 1)
+    two = sbs.peer_time(adapter, export_dir, [by_name["kkt"], by_name["infrow"]], "mid", 1)
+    assert one is not None and one > 0.0
+    assert two is not None and two > 0.0
+    assert sbs.peer_time(adapter, export_dir, [by_name["kkt"], by_name["infeas"]], "mid", 1) is None
+    fake = tmp_path / "corpus_solve"
+    lines = {
+        "qp-ok": "x active-set-dual solved ok true  it 3 12.5 µs (setup 1.0, solve 11.5)",
+        "qp-bad": "x active-set-dual solved ok false it 3 12.5 µs (setup 1.0, solve 11.5)",
+        "hqp-ok": "x hqp-ns solved 40.0 µs  a:solved/0it/4µs",
+        "hqp-bad": "x hqp-ns max_iterations 40.0 µs  a:max_iterations/9it/4µs",
+    }
+    fake.write_text("#!/bin/sh\nfor last; do :; done\ncase \"$last\" in\n" + "".join(
+        f"  {k}.json) echo '{v}' ;;\n" for k, v in lines.items()) + "esac\n")
+    fake.chmod(0o755)
+    assert sbs.built_in(str(fake), "s", "mid", 1, "qp-ok.json") == 12.5
+    assert sbs.built_in(str(fake), "s", "mid", 1, "qp-bad.json") is None
+    assert sbs.built_in(str(fake), "s", "mid", 1, "hqp-ok.json") == 40.0
+    assert sbs.built_in(str(fake), "s", "mid", 1, "hqp-bad.json") is None
