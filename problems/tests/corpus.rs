@@ -8,7 +8,8 @@ use problems::npz::{export_qp, read_npz};
 use problems::singular::{generate, GenerateOptions, StackClass};
 
 fn tmp(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("hqpbench-corpus-{name}-{}", std::process::id()));
+    let d = std::path::Path::new(env!("CARGO_TARGET_TMPDIR"))
+        .join(format!("hqpbench-corpus-{name}-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&d);
     std::fs::create_dir_all(&d).unwrap();
     d

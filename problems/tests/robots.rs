@@ -137,7 +137,8 @@ fn a_description_with_a_missing_frame_joint_or_file_is_a_clear_error() {
     let e = Robot::from_description(&d, &dir).unwrap_err().to_string();
     assert!(e.contains("missing.urdf"), "unclear: {e}");
     // A file that is not a description, and one that does not exist.
-    let tmp = std::env::temp_dir().join(format!("hqpbench-robot-{}.json", std::process::id()));
+    let tmp = std::path::Path::new(env!("CARGO_TARGET_TMPDIR"))
+        .join(format!("hqpbench-robot-{}.json", std::process::id()));
     std::fs::write(&tmp, "{\"name\": \"x\"}").unwrap();
     let e = Robot::load(&tmp).unwrap_err().to_string();
     assert!(e.contains("not a robot description"), "unclear: {e}");

@@ -99,7 +99,8 @@ fn optimal_objectives_match_the_published_values() {
 
 #[test]
 fn bad_files_are_errors() {
-    let dir = std::env::temp_dir().join(format!("hqpbench-maros-{}", std::process::id()));
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR"))
+        .join(format!("hqpbench-maros-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let bytes = std::fs::read(data("HS21")).unwrap();
     for (i, cut) in [0usize, 50, 128, 140, bytes.len() - 3]
