@@ -193,6 +193,9 @@ fn main() {
                 for _ in 0..repeat {
                     let sol = if sequence {
                         let c = kept.get_or_insert_with(|| {
+                            if solvers::HQP_SOLVER_NAMES.contains(&s.as_str()) {
+                                return HqpCascade::new(s, settings.clone()).expect("a method");
+                            }
                             let name = s.clone();
                             HqpCascade::with_factory(
                                 s,
