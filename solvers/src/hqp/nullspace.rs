@@ -35,7 +35,10 @@
 //! minimiser from the thin QR of (A_k Z)ᵀ and an mk × mk Cholesky factorisation
 //! ([`NullspaceHqp::low_rank_level`]), the answer when it violates none of the level's rows;
 //! the null-space update then reuses that QR ([`NullspaceHqp::shrink_low_rank`]), and does
-//! so too when the minimiser violated a row and the dense method answered. Measured on
+//! so too when the minimiser violated a row and the dense method answered (with the QR's and
+//! the update's dot products and axpys through the crate's AVX2 kernels: the 30 wbc-hqp
+//! instances cold at mid 0.89× of 6daa72c, interleaved per instance; 1500 replayed ch4-1
+//! ticks, median 42.3 → 40.0 µs). Measured on
 //! 1500 ticks of ch4-1 replayed by problems/examples/hqp_replay.rs, in one session: median
 //! solve 131–134 µs → 102–105 µs with the low-rank minimiser, → 98–99 µs with the QR reused;
 //! the same points ([`NullspaceHqp::with_low_rank_levels`] turns both off).
