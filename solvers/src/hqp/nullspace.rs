@@ -461,9 +461,11 @@ impl NullspaceHqp {
     /// never enters the small system (R t is its projection on the range of M), so a
     /// rank-deficient M loses nothing to the ε of the regularisation. It is the level's answer
     /// when it violates none of the level's rows (the dual active-set method would then add
-    /// none and stop at the same point), and `None` otherwise, or when the small system does
-    /// not factorise: the dense method runs instead. The metrics are the dense method's: the
-    /// largest violation, ‖Hw + c‖ (Hw + c = Mᵀ(Mw − t) + ε(w + v)), gap 0.
+    /// none and stop at the same point, `Solved`); `Violated` when it violates a row and
+    /// `NotFactorised` when the small system does not factorise — the dense method runs
+    /// instead, and in every case the QR of Mᵀ is left for the null-space update. The metrics
+    /// are the dense method's: the largest violation, ‖Hw + c‖ (Hw + c = Mᵀ(Mw − t) +
+    /// ε(w + v)), gap 0.
     fn low_rank_level(&mut self, r: usize, mk: usize, nrows: usize, tol: f64) -> LowRankOutcome {
         let n = self.xbar.len();
         let eps = self.regularization;
@@ -876,9 +878,9 @@ impl NullspaceHqp {
     }
 
     /// The null-space update of a level the low-rank minimiser was tried on (whether or not
-    /// it was the answer), from that attempt's QR of Mᵀ = Q₁R when it shows full row rank (every |R_ii| above the rank test of
-    /// [`NullspaceHqp::shrink`]'s unpivoted path): Z ← Z H₀⋯H_{mk−1}, its last r − mk
-    /// columns — the QR is not done twice. `None` (and [`NullspaceHqp::shrink`] runs) when a
+    /// it was the answer), from that attempt's QR of Mᵀ = Q₁R when it shows full row rank
+    /// (every |R_ii| above the rank test of [`NullspaceHqp::shrink`]'s unpivoted path):
+    /// Z ← Z H₀⋯H_{mk−1}, its last r − mk columns — the QR is not done twice. `None` (and [`NullspaceHqp::shrink`] runs) when a
     /// row may be dependent.
     fn shrink_low_rank(&mut self, n: usize, r: usize, mk: usize) -> Option<usize> {
         if mk >= r {
