@@ -1,4 +1,4 @@
-"""A built-in solver against a peer, interleaved problem by problem.
+"""Built-in solvers against a peer, interleaved problem by problem.
 
 On a shared machine, two benchmark runs made minutes apart can differ by 1.5x or more, with nothing
 changed on either side. So this script solves one problem with the peer and then with each build,
@@ -19,9 +19,12 @@ for wbc-hqp and plan-hqp): the peer solves each exported level QP (the earlier l
 reference cascade's point) and its time is the sum over the levels of each level's best of REPEAT;
 it has solved the HQP when its status is `solved` on every level. A build runs its whole cascade
 (`corpus_solve` on the HQP's JSON file; the solver may be a cascade's level solver or an HQP method
-such as `hqp-ns`), best of REPEAT, and has solved it when its status is `solved`. Unlike the QP
-rows, neither status is judged here: lexicographic optimality is judged by `hqpbench bench` and
-`hqpbench peers judge` (the corpus report).
+such as `hqp-ns`), best of REPEAT, and has solved it when its status is `solved`.
+
+Verdicts: on a QP a build has solved the problem when `corpus_solve` says `ok true` (the suite's
+metrics within the profile), the peer when its own status is `solved`; on an HQP both are statuses.
+The suite's judgement of the peers' points, and of lexicographic optimality, is `hqpbench bench`'s
+and `hqpbench peers judge`'s (the corpus report); this script only times.
 
     cargo build --release -p hqp-solvers --example corpus_solve
     peers/.venv/bin/python peers/side_by_side.py --export target/peers/corpus-wbc-qp \\
