@@ -10,10 +10,16 @@ this is zero; otherwise the elastic slacks must absorb it, at the cost γ per un
 duality gap sees yᵀ(Ax − b) with |y| up to γ on those rows.
 
     peers/.venv/bin/python peers/inconsistency.py CORPUS_DIR [--block contact-acceleration]
-        [--results BENCH_DIR/results.csv --solver dr-ipm --profile mid]
+        [--results BENCH_DIR/results.csv --solver dr-ipm --profile mid] [--write-consistent DIR]
 
 With `--results` (a `hqpbench bench` run over the corpus), each line also says whether the solver
-succeeded there. Needs numpy and scipy (the peers venv has both).
+succeeded there. With `--write-consistent DIR`, each instance is also written as
+DIR/instances/NAME.consistent.json with the block's right-hand side replaced by its projection
+Q Qᵀb on the rows' range (the defect removed, nothing else changed): a diagnostic copy for
+`corpus_solve`. It keeps the original's checksum, so hqpbench's corpus loader refuses it as
+modified. On ch3-1's t002700 and t002800 (defects 2.3e-9 and 3.6e-9) dr-ipm fails the originals at
+mid and solves the copies in 19 and 21 iterations.
+Needs numpy and scipy (the peers venv has both).
 """
 from __future__ import annotations
 
@@ -36,15 +42,21 @@ def blocks(instance: dict):
         row += p["rows"]
 
 
-def inconsistency(a: np.ndarray, b: np.ndarray) -> tuple[int, float]:
-    """(rank, ‖b − proj_range(a) b‖₂) of the rows `a` with right-hand side `b`."""
+def projection(a: np.ndarray, b: np.ndarray) -> tuple[int, np.ndarray]:
+    """(rank, Q Qᵀb): the rank of the rows `a` and the projection of `b` on their range."""
     if a.size == 0:
-        return 0, 0.0
+        return 0, np.zeros_like(b)
     u, s, _ = np.linalg.svd(a, full_matrices=False)
     tol = max(a.shape) * np.finfo(float).eps * (s[0] if s.size else 0.0)
     rank = int((s > tol).sum())
     q = u[:, :rank]
-    return rank, float(np.linalg.norm(b - q @ (q.T @ b)))
+    return rank, q @ (q.T @ b)
+
+
+def inconsistency(a: np.ndarray, b: np.ndarray) -> tuple[int, float]:
+    """(rank, ‖b − proj_range(a) b‖₂) of the rows `a` with right-hand side `b`."""
+    rank, p = projection(a, b)
+    return rank, float(np.linalg.norm(b - p))
 
 
 def main(argv=None) -> int:
@@ -55,7 +67,12 @@ def main(argv=None) -> int:
     ap.add_argument("--results", help="results.csv of a hqpbench bench run over the corpus")
     ap.add_argument("--solver", default="dr-ipm")
     ap.add_argument("--profile", default="mid")
+    ap.add_argument("--write-consistent", metavar="DIR",
+                    help="also write each instance with the block's right-hand side projected on its range")
     a = ap.parse_args(argv)
+    out_dir = os.path.join(a.write_consistent, "instances") if a.write_consistent else None
+    if out_dir:
+        os.makedirs(out_dir, exist_ok=True)
     success = {}
     if a.results:
         with open(a.results, newline="") as f:
@@ -69,7 +86,8 @@ def main(argv=None) -> int:
           + (f"  {a.solver} at {a.profile}" if a.results else ""))
     for path in files:
         with open(path) as f:
-            inst = json.load(f)["instance"]
+            doc = json.load(f)
+        inst = doc["instance"]
         qp = inst["problem"].get("qp")
         if qp is None:
             continue
@@ -82,7 +100,14 @@ def main(argv=None) -> int:
                 continue
             if first + rows > a_full.shape[0] or cols > a_full.shape[1]:
                 raise SystemExit(f"{path}: block {name} does not fit the equality rows")
-            rank, dist = inconsistency(a_full[first:first + rows, :cols], b_full[first:first + rows])
+            block, rhs = a_full[first:first + rows, :cols], b_full[first:first + rows]
+            rank, dist = inconsistency(block, rhs)
+            if out_dir:
+                b_full[first:first + rows] = projection(block, rhs)[1]
+                qp["b"] = b_full.tolist()
+                name = os.path.basename(path)[:-len(".json")] + ".consistent.json"
+                with open(os.path.join(out_dir, name), "w") as f:
+                    json.dump(doc, f)
             verdict = ""
             if a.results:
                 s = success.get(inst["id"])

@@ -730,3 +730,31 @@ def test_side_by_side_groups_hqp_levels_and_sums_the_peer_over_them(export_dir, 
     assert sbs.built_in(str(fake), "s", "mid", 1, "qp-bad.json") is None
     assert sbs.built_in(str(fake), "s", "mid", 1, "hqp-ok.json") == 40.0
     assert sbs.built_in(str(fake), "s", "mid", 1, "hqp-bad.json") is None
+
+
+# --- inconsistency.py -----------------------------------------------------------
+
+def test_inconsistency_measures_a_defect_and_writes_the_consistent_copy(tmp_path, capsys):
+    """Two equal rows whose right-hand sides differ by 1e-3 are 1e-3/√2 from consistent; the
+    copy holds the projection (both sides 1.0005) and measures zero; other blocks are untouched."""
+    import scipy.sparse as sp
+    import inconsistency as inc
+    a = sp.csc_matrix(np.array([[2.0, 0.0, 0.0], [1.0, 0.0, 0.0], [1.0, 0.0, 0.0]]))
+    qp = {"a": {"nrows": 3, "ncols": 3, "col_ptr": a.indptr.tolist(), "row_idx": a.indices.tolist(),
+                "values": a.data.tolist()},
+          "b": [4.0, 1.0, 1.001]}
+    inst = {"id": "toy-0000", "problem": {"qp": qp},
+            "properties": [{"name": "dynamics", "rows": 1, "cols": 2},
+                           {"name": "contact-acceleration", "rows": 2, "cols": 2}]}
+    (tmp_path / "c" / "instances").mkdir(parents=True)
+    with open(tmp_path / "c" / "instances" / "toy-0000.json", "w") as f:
+        json.dump({"checksum": "x", "instance": inst}, f)
+    assert inc.main([str(tmp_path / "c"), "--write-consistent", str(tmp_path / "d")]) == 0
+    line = capsys.readouterr().out.splitlines()[1].split()
+    assert line[0] == "toy-0000" and line[1:3] == ["2", "1"]
+    assert abs(float(line[3]) - 1e-3 / np.sqrt(2)) < 1e-3 * 1e-2  # printed to 3 digits
+    with open(tmp_path / "d" / "instances" / "toy-0000.consistent.json") as f:
+        b = json.load(f)["instance"]["problem"]["qp"]["b"]
+    assert b[0] == 4.0 and abs(b[1] - 1.0005) < 1e-12 and abs(b[2] - 1.0005) < 1e-12
+    assert inc.main([str(tmp_path / "d")]) == 0
+    assert float(capsys.readouterr().out.splitlines()[1].split()[3]) < 1e-14
