@@ -85,16 +85,19 @@ def main(argv=None) -> int:
     print(f"{'instance':44s} {'rows':>4s} {'rank':>4s} {'inconsistency':>13s}"
           + (f"  {a.solver} at {a.profile}" if a.results else ""))
     for path in files:
-        with open(path) as f:
-            doc = json.load(f)
-        inst = doc["instance"]
-        qp = inst["problem"].get("qp")
-        if qp is None:
-            continue
-        m = qp["a"]
-        a_full = sp.csc_matrix((m["values"], m["row_idx"], m["col_ptr"]),
-                               shape=(m["nrows"], m["ncols"])).toarray()
-        b_full = np.asarray(qp["b"], dtype=float)
+        try:
+            with open(path) as f:
+                doc = json.load(f)
+            inst = doc["instance"]
+            qp = inst["problem"].get("qp")
+            if qp is None:
+                continue
+            m = qp["a"]
+            a_full = sp.csc_matrix((m["values"], m["row_idx"], m["col_ptr"]),
+                                   shape=(m["nrows"], m["ncols"])).toarray()
+            b_full = np.asarray(qp["b"], dtype=float)
+        except (OSError, ValueError, KeyError, TypeError) as exn:
+            raise SystemExit(f"{path}: not a readable corpus instance ({type(exn).__name__}: {exn})")
         for name, first, rows, cols in blocks(inst):
             if name != a.block:
                 continue
