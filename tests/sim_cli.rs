@@ -378,3 +378,71 @@ fn sim_runs_a_urdf_robot_from_its_description_and_rejects_bad_ones() {
     let _ = std::fs::remove_dir_all(&dir);
     let _ = std::fs::remove_dir_all(&corpus);
 }
+
+/// ch3-0's resting state at t = 0.5 s (regenerated from the simulation, as `corpus generate
+/// --from-sim` stores it): both legs nearly straight, so the contact-acceleration rows have a
+/// singular value of 4e-7, and the optimum needs multipliers of 1e5 along it. With plain
+/// iterative refinement the regularised Newton steps (δ = 1e-8, far above that singular value
+/// squared) leave the primal residual at 6.8e-9 and the gap at 1e-3 (γ = 1e6 times it), and
+/// dr-ipm stalls; its default refinement hands the stalled directions to GMRES and solves it.
+#[test]
+fn dr_ipm_solves_a_resting_trajectory_state_that_plain_refinement_cannot() {
+    use solvers::{solve_once, DrIpm, IpmRefinement, IpmSettings, Settings, ToleranceProfile};
+    let dir = tmp("resting");
+    run_ok(
+        bin()
+            .args([
+                "corpus",
+                "generate",
+                "--from-sim",
+                "ch3-0",
+                "--family",
+                "wbc-qp",
+                "--solver",
+                "active-set-dual",
+                "--every",
+                "500",
+                "--steps",
+                "501",
+                "--contact-model",
+                "unilateral",
+                "--out",
+            ])
+            .arg(&dir),
+    );
+    let manifest: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("manifest.json")).unwrap()).unwrap();
+    let entry = &manifest["instances"][1];
+    assert!(
+        entry["id"].as_str().unwrap().ends_with("t000500"),
+        "{entry}"
+    );
+    let inst =
+        problems::corpus::Instance::load(&dir.join(entry["file"].as_str().unwrap())).unwrap();
+    let problems::corpus::Problem::Qp(qp) = &inst.problem else {
+        panic!("a wbc-qp instance holds a QP");
+    };
+    let mid = ToleranceProfile::Mid;
+    let settings = Settings::for_profile(mid);
+    let solve = |refinement| {
+        let opts = IpmSettings {
+            refinement,
+            ..IpmSettings::default()
+        };
+        solve_once(Box::new(DrIpm::new(opts)), qp, &settings).unwrap()
+    };
+    let default = solve(IpmSettings::default().refinement);
+    assert!(
+        mid.success(default.status, &default.metrics),
+        "{:?} {:?} {:?}",
+        default.status,
+        default.metrics,
+        default.message
+    );
+    let plain = solve(IpmRefinement::Richardson);
+    assert!(
+        !mid.success(plain.status, &plain.metrics),
+        "plain refinement succeeds: {:?}",
+        plain.metrics
+    );
+}

@@ -15,7 +15,8 @@ use solvers::{solver_by_name, Qp, Runner, Settings, ToleranceProfile};
 /// The solver `name`, with settings the environment may change for experiments: dr-ipm's
 /// IPM_REFINE, IPM_PRED_REFINE, IPM_REFINE_FRACTION, IPM_DELTA, IPM_DELTA_MIN,
 /// IPM_INFEASIBILITY_TOL, IPM_RESCUE (a σ floor, or anything else for none),
-/// IPM_CENTRING_FLOOR, IPM_FIXED_DELTA, IPM_KEEP_SCALING, IPM_ELIMINATE=0; active-set-dual's
+/// IPM_CENTRING_FLOOR, IPM_FIXED_DELTA, IPM_KEEP_SCALING, IPM_ELIMINATE=0, IPM_REFINEMENT
+/// (richardson, gmres or on-stall); active-set-dual's
 /// ASD_SCALING (Ruiz passes). DUMP_SOLUTION=DIR writes each QP's last point (x, y, z, z_box)
 /// to DIR/NAME.SOLVER.json.
 fn make(name: &str) -> Box<dyn solvers::Solver> {
@@ -26,6 +27,12 @@ fn make(name: &str) -> Box<dyn solvers::Solver> {
             .and_then(|v| v.parse().ok())
         {
             o.refinement_max = r;
+        }
+        match std::env::var("IPM_REFINEMENT").as_deref() {
+            Ok("richardson") => o.refinement = solvers::IpmRefinement::Richardson,
+            Ok("gmres") => o.refinement = solvers::IpmRefinement::Gmres,
+            Ok("on-stall") => o.refinement = solvers::IpmRefinement::GmresOnStall,
+            _ => {}
         }
         if let Some(r) = std::env::var("IPM_PRED_REFINE")
             .ok()

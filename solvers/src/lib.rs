@@ -48,7 +48,7 @@ pub use admm::{AdmmSettings, AdmmSolver};
 pub use clarabel_adapter::ClarabelSolver;
 pub use csc::CscMatrix;
 pub use dual_active_set::{DualActiveSetSettings, DualActiveSetSolver};
-pub use ipm::{DrIpm, IpmEquilibration, IpmSettings, IpmStart};
+pub use ipm::{DrIpm, IpmEquilibration, IpmRefinement, IpmSettings, IpmStart};
 pub use matfile::{MatArray, MatError, MatFile};
 pub use metrics::{compute_metrics, duality_gap_extended, Metrics, MetricsWork, ToleranceProfile};
 pub use osqp_adapter::OsqpSolver;

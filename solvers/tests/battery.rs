@@ -437,7 +437,9 @@ fn dr_ipm_eliminates_the_elastic_slacks_and_solves_the_same_problem() {
 
 /// A closed-loop instance (tests/data/README.md) on which a fixed δ leaves the primal residual
 /// at δ's floor: dr-ipm lowers δ when the primal residual stalls and solves it at the mid
-/// profile; held at δ = 1e-8 (delta_min = delta) it stalls. (At the default profile both now
+/// profile; held at δ = 1e-8 (delta_min = delta) with plain iterative refinement it stalls.
+/// The GMRES refinement that the same stall switches on answers it at the fixed δ too: each
+/// is enough alone. (At the default profile both now
 /// answer: the stopping test lets the gap carry what the accepted residual implies, and the
 /// residual at δ's floor, 9e-9 on rows whose multipliers are 1e6, implies the gap 3e-3.)
 #[test]
@@ -457,6 +459,12 @@ fn dr_ipm_lowers_delta_when_the_primal_residual_stalls_at_its_floor() {
         rescue_centring: None,
         ..solvers::IpmSettings::default()
     };
-    let s = solve_once(Box::new(solvers::DrIpm::new(fixed)), &qp, &settings).unwrap();
+    let s = solve_once(Box::new(solvers::DrIpm::new(fixed.clone())), &qp, &settings).unwrap();
+    assert_eq!(s.status, Status::Solved, "{:?} {:?}", s.message, s.metrics);
+    let plain = solvers::IpmSettings {
+        refinement: solvers::IpmRefinement::Richardson,
+        ..fixed
+    };
+    let s = solve_once(Box::new(solvers::DrIpm::new(plain)), &qp, &settings).unwrap();
     assert_ne!(s.status, Status::Solved, "{:?}", s.metrics);
 }

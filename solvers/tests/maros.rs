@@ -247,10 +247,10 @@ fn the_interior_points_crossover_solves_stalled_problems() {
 /// grows with z (it holds zᵀ(Ĝx − ĥ) of a point not yet feasible) while the residuals fall:
 /// that is progress, not a stall, and it is not a divergence to restart from. The steps move z
 /// along GGᵀ's small eigenvalues (a discrete biharmonic) only at the rate δ allows, so δ must
-/// be allowed down to 1e-14. Checked to fail with either old rule in place: with the stall judged
+/// be allowed down to 1e-14, or the directions refined by GMRES. Checked to fail with either old rule in place: with the stall judged
 /// on the score alone both stall at mid (LISWET1 at a gap of 1e-2, LISWET7 of 1e-3); with the
 /// restart on the score alone LISWET1 ends at the iteration limit; and with δ no lower than 1e-11
-/// LISWET1 stalls.
+/// and plain iterative refinement LISWET1 stalls.
 #[test]
 fn the_interior_point_solves_liswet_while_its_multipliers_grow() {
     use solvers::IpmSettings;
@@ -262,10 +262,16 @@ fn the_interior_point_solves_liswet_while_its_multipliers_grow() {
         delta_min: 1e-11,
         ..IpmSettings::default()
     };
+    // The GMRES refinement that the primal stall switches on answers it at that floor too.
+    assert_mid_success("LISWET1", &dr_ipm("LISWET1", floor.clone(), mid));
+    let plain = IpmSettings {
+        refinement: solvers::IpmRefinement::Richardson,
+        ..floor
+    };
     assert_fails(
         mid,
-        "LISWET1 with δ ≥ 1e-11",
-        &dr_ipm("LISWET1", floor, mid),
+        "LISWET1 with δ ≥ 1e-11 and plain refinement",
+        &dr_ipm("LISWET1", plain, mid),
     );
 }
 

@@ -4,10 +4,11 @@
 //! Mehrotra predictor–corrector with σ = (μ_aff/μ)³, one step length α̂ for all variables with
 //! Andrei's fraction to the boundary τ = max(0.995, 1 − μ), and annex D.1's starting point.
 //! The Newton systems are solved in reduced quasi-definite form ([`kkt`]) by LDLᵀ with the
-//! regularisation δ, and refined against the unregularised matrix. The iteration stops on
-//! the suite's own optimality metrics (DESIGN.md) of the unscaled iterate, and recognises
-//! primal and dual infeasibility from certificates built from the iterates. A solve that
-//! ends without an answer crosses over onto the face its best iterate identified ([`polish`]).
+//! regularisation δ, and refined against the unregularised matrix by GMRES preconditioned by
+//! those factors ([`IpmRefinement`]). The iteration stops on the suite's own optimality
+//! metrics (DESIGN.md) of the unscaled iterate, and recognises primal and dual infeasibility
+//! from certificates built from the iterates. A solve that ends without an answer crosses over
+//! onto the face its best iterate identified ([`polish`]).
 
 mod data;
 mod kkt;
@@ -15,7 +16,7 @@ mod polish;
 mod settings;
 mod variables;
 
-pub use settings::{IpmEquilibration, IpmSettings, IpmStart};
+pub use settings::{IpmEquilibration, IpmRefinement, IpmSettings, IpmStart};
 
 use std::time::Instant;
 
@@ -187,6 +188,7 @@ impl Solver for DrIpm {
                 delta: self.settings.dynamic_delta,
             },
             self.settings.eliminate_singletons,
+            self.settings.refinement_max as usize,
         )
         .map_err(SolverError::SetupFailed)?;
         let it = Iterate::new(&data, kkt.dim);
@@ -416,6 +418,10 @@ fn run(
     messages.clear(&mut out.message);
     out.factorizations = 0;
     kkt.delta = opts.delta;
+    kkt.refinement = match opts.refinement {
+        IpmRefinement::GmresOnStall => IpmRefinement::Richardson,
+        r => r,
+    };
 
     let started = match (opts.start, warm) {
         (IpmStart::Warm, Some(w)) => it.warm_start(data, w, opts.warm_margin),
@@ -453,7 +459,11 @@ fn run(
     // stops falling while μ has gone below it (and it is not the dual residual that lags), δ is
     // lowered tenfold (down to `IpmSettings::delta_min`). Seen on trajectory instances of the elastic wbc-qp whose
     // redundant contact rows are consistent only to rounding: δ = 1e-8 left the primal residual
-    // at 6e-9 and the gap at 3e-3 (γ = 1e6 times it), and the solve stalled.
+    // at 6e-9 and the gap at 3e-3 (γ = 1e6 times it), and the solve stalled. The same stall
+    // switches the refinement to GMRES ([`IpmRefinement::GmresOnStall`]): the floor is the
+    // plain refinement's, which cannot converge along rows nearly dependent to below δ (ch3-0's
+    // resting states: a singular value of 4e-7 in the contact rows, with both legs nearly
+    // straight).
     let mut best_primal = f64::INFINITY;
     let mut primal_stall = 0;
     let mut restarts = 0;
@@ -494,6 +504,9 @@ fn run(
             primal_stall = 0;
         } else if it.mu() < m.primal_residual && m.primal_residual >= 0.1 * m.dual_residual {
             primal_stall += 1;
+            if opts.refinement == IpmRefinement::GmresOnStall {
+                kkt.refinement = IpmRefinement::Gmres;
+            }
             if primal_stall >= 2 && kkt.delta > opts.delta_min {
                 kkt.delta = (kkt.delta / 10.0).max(opts.delta_min);
                 primal_stall = 0;

@@ -34,6 +34,37 @@ pub enum IpmEquilibration {
     CostOnly,
 }
 
+/// How the Newton directions are refined against the unregularised matrix (see `ipm/kkt.rs`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum IpmRefinement {
+    /// Iterative refinement: x ← x + M⁻¹(r − K₀x) with M the regularised factorisation. Each
+    /// step shrinks the error by δ/(δ + λ) along an eigenvalue λ of K₀'s Schur complement, so
+    /// where λ ≪ δ (a row block that is nearly dependent) it does not converge.
+    Richardson,
+    /// Plain steps while each shrinks the residual by a tenth or more, then GMRES on K₀
+    /// preconditioned by the regularised factorisation with the steps left: over the Krylov
+    /// space of the plain steps, the residual minimised. The few eigenvalues that δ bends
+    /// (M⁻¹K₀'s eigenvalues are λ/(λ + δ), near 1 except along nearly dependent rows) cost a
+    /// step each instead of stalling the direction. From the first iteration it also changes
+    /// the endgame of problems the plain steps solve: measured against
+    /// [`IpmRefinement::Richardson`] (cold, `corpus_solve` and `hqpbench bench`), the wbc-qp
+    /// trajectory states (80 per scenario, `corpus generate --from-sim … --every 100`) at mid
+    /// solved ch3-0 80 (70), ch3-1 79 (78), ch3-2 80 (75), ch3-4 69 (40), but the whole
+    /// Maros–Meszaros set 106 (107) at high and 130 (132) at mid (QBEACONF and QPCBOEI1 end
+    /// with a dual residual of 2⁻²⁹ instead of 2⁻³⁰ against 1e-9; LISWET9, LISWET11, QSHELL).
+    Gmres,
+    /// [`IpmRefinement::Richardson`] until the primal residual stalls above μ (the stall that
+    /// also lowers δ, `ipm/mod.rs`), [`IpmRefinement::Gmres`] from there to the end of the
+    /// attempt: the default. Measured against plain refinement in the same way: trajectory
+    /// states at mid ch3-0 80 (70), ch3-1 77 (78), ch3-2 80 (75), ch3-4 65 (40); whole
+    /// Maros–Meszaros 111 (107) at high (CONT-300, LISWET7, LISWET8, LISWET12 gained, none
+    /// lost) and 133 (132) at mid (CONT-300); the dense subset and the seeded corpora as they
+    /// were but for one more wbc-hqp level solved at mid. In closed loop (`hqpbench sim
+    /// --solver dr-ipm --tol mid`) the failed solves fell from 507 to 28 on ch3-0, 248 to 68 on
+    /// ch3-2, 4595 to 1367 on ch3-4, 264 to 227 on ch3-1 and 108 to 86 on ch4-1.
+    GmresOnStall,
+}
+
 /// Options of [`crate::DrIpm`] beyond the common [`crate::Settings`].
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct IpmSettings {
@@ -61,6 +92,8 @@ pub struct IpmSettings {
     pub dynamic_delta: f64,
     /// Iterative-refinement steps against the unregularised Newton matrix (at most).
     pub refinement_max: u32,
+    /// How the refinement steps are taken.
+    pub refinement: IpmRefinement,
     /// Refinement stops when the residual falls below this relative tolerance…
     pub refinement_tol: f64,
     /// … or below this fraction of the iterate's own residuals (the largest of the scaled
@@ -151,6 +184,7 @@ impl Default for IpmSettings {
             dynamic_eps: 1e-13,
             dynamic_delta: 2e-7,
             refinement_max: 10,
+            refinement: IpmRefinement::GmresOnStall,
             refinement_tol: 1e-14,
             refinement_fraction: 1e-8,
             predictor_refinement_max: 0,
