@@ -59,9 +59,13 @@ pub enum IpmRefinement {
     /// states at mid ch3-0 80 (70), ch3-1 77 (78), ch3-2 80 (75), ch3-4 65 (40); whole
     /// Maros–Meszaros 111 (107) at high (CONT-300, LISWET7, LISWET8, LISWET12 gained, none
     /// lost) and 133 (132) at mid (CONT-300); the dense subset and the seeded corpora as they
-    /// were but for one more wbc-hqp level solved at mid. In closed loop (`hqpbench sim
-    /// --solver dr-ipm --tol mid`) the failed solves fell from 507 to 28 on ch3-0, 248 to 68 on
-    /// ch3-2, 4595 to 1367 on ch3-4, 264 to 227 on ch3-1 and 108 to 86 on ch4-1.
+    /// were but for one more wbc-hqp solved at mid. In closed loop (`hqpbench sim --solver
+    /// dr-ipm --tol mid`) the failed solves fell from 507 to 28 on ch3-0, 248 to 68 on ch3-2,
+    /// 4595 to 1367 on ch3-4, 264 to 227 on ch3-1 and 108 to 86 on ch4-1. Tried and not kept:
+    /// GMRES from the first iteration of the later attempts too. In the rescue attempts alone
+    /// it took the closed loop to 5, 25 and 1208 failed solves on ch3-0, ch3-2 and ch3-4, but
+    /// lost QSHELL and LISWET11 at mid, which the rescue solves with plain steps; in the
+    /// fallback attempt as well it lost QFORPLAN at mid and QPCBOEI1 at high.
     GmresOnStall,
 }
 
