@@ -605,8 +605,8 @@ mod tests {
     /// min ½‖x‖² s.t. two equality rows that are nearly dependent (the smallest singular value
     /// of A is about 7e-6, so its Schur complement's small eigenvalue, 5e-11, is far below δ),
     /// the Newton system solved for a right-hand side that is a primal residual along that
-    /// direction: what the elastic wbc-qp's contact rows ask of the direction when a leg is
-    /// nearly straight. Returns the ∞-norm of K₀Δ − rhs, computed here from the dense K₀.
+    /// direction: what the elastic wbc-qp's contact rows ask of the direction in ch3-0's resting
+    /// states. Returns the ∞-norm of K₀Δ − rhs, computed here from the dense K₀.
     fn residual_after(method: IpmRefinement, eps: f64) -> f64 {
         let p =
             CscMatrix::from_dense(3, 3, &[1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0]).unwrap();
