@@ -380,9 +380,10 @@ fn sim_runs_a_urdf_robot_from_its_description_and_rejects_bad_ones() {
 }
 
 /// ch3-0's resting state at t = 0.5 s (regenerated from the simulation, as `corpus generate
-/// --from-sim` stores it): the 24 contact-acceleration rows, of rank 12, have a 12th singular
-/// value of 4e-7 (the knees bent at 1.31 rad: not a straight-leg singularity), and the optimum
-/// needs multipliers of 1e5 along it. With plain
+/// --from-sim` stores it): each foot's 12 contact-acceleration rows have rank 6 and are well
+/// conditioned, but together the 24 are nearly dependent along a motion of both hips' z joints
+/// with the base's rotation (their 12th singular value is 4e-7, with the knees bent at 1.31
+/// rad), and the optimum needs multipliers of 1e5 along it. With plain
 /// iterative refinement the regularised Newton steps (δ = 1e-8, far above that singular value
 /// squared) leave the primal residual at 6.8e-9 and the gap at 1e-3 (γ = 1e6 times it), and
 /// dr-ipm stalls; its default refinement hands the stalled directions to GMRES and solves it.

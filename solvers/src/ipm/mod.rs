@@ -462,7 +462,8 @@ fn run(
     // at 6e-9 and the gap at 3e-3 (γ = 1e6 times it), and the solve stalled. The same stall
     // switches the refinement to GMRES ([`IpmRefinement::GmresOnStall`]): the floor is the
     // plain refinement's, which cannot converge along rows nearly dependent to below δ (ch3-0's
-    // resting states: the 24 contact rows, of rank 12, have a 12th singular value of 4e-7).
+    // resting states: the two feet's contact rows, each of rank 6, have together a 12th
+    // singular value of 4e-7, along both hips' z joints and the base's rotation).
     let mut best_primal = f64::INFINITY;
     let mut primal_stall = 0;
     let mut restarts = 0;
