@@ -390,37 +390,7 @@ fn sim_runs_a_urdf_robot_from_its_description_and_rejects_bad_ones() {
 #[test]
 fn dr_ipm_solves_a_resting_trajectory_state_that_plain_refinement_cannot() {
     use solvers::{solve_once, DrIpm, IpmRefinement, IpmSettings, Settings, ToleranceProfile};
-    let dir = tmp("resting");
-    run_ok(
-        bin()
-            .args([
-                "corpus",
-                "generate",
-                "--from-sim",
-                "ch3-0",
-                "--family",
-                "wbc-qp",
-                "--solver",
-                "active-set-dual",
-                "--every",
-                "500",
-                "--steps",
-                "501",
-                "--contact-model",
-                "unilateral",
-                "--out",
-            ])
-            .arg(&dir),
-    );
-    let manifest: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(dir.join("manifest.json")).unwrap()).unwrap();
-    let entry = &manifest["instances"][1];
-    assert!(
-        entry["id"].as_str().unwrap().ends_with("t000500"),
-        "{entry}"
-    );
-    let inst =
-        problems::corpus::Instance::load(&dir.join(entry["file"].as_str().unwrap())).unwrap();
+    let inst = trajectory_state("ch3-0", "wbc-qp", "active-set-dual", 500);
     let problems::corpus::Problem::Qp(qp) = &inst.problem else {
         panic!("a wbc-qp instance holds a QP");
     };
@@ -447,4 +417,80 @@ fn dr_ipm_solves_a_resting_trajectory_state_that_plain_refinement_cannot() {
         "plain refinement succeeds: {:?}",
         plain.metrics
     );
+}
+
+/// ch4-1 at t = 5.13 s, just after the push (regenerated from the simulation with the cascade
+/// over dr-ipm, as `corpus generate --from-sim` stores it): a foot is lifting, its unloaded
+/// contact points' friction pyramids sit at their apex, and the posture level holds the earlier
+/// levels' rows, which are rank-deficient (42 equality rows of rank 36). dr-ipm's first attempt
+/// with plain refinement lets μ collapse (1e-19) before the primal residual stalls at 1e-9 and
+/// the gap at 1.1e-6, and GMRES switched on from there does not recover; the GMRES attempt
+/// (`IpmSettings::gmres_attempt`), from the first iteration, solves the level.
+#[test]
+fn dr_ipm_cascade_solves_the_posture_level_after_ch4_1s_push() {
+    use solvers::hqp::HqpCascade;
+    use solvers::{DrIpm, IpmSettings, Settings, Solver, Status, ToleranceProfile};
+    let inst = trajectory_state("ch4-1", "wbc-hqp", "dr-ipm", 5130);
+    let problems::corpus::Problem::Hqp(hqp) = &inst.problem else {
+        panic!("a wbc-hqp instance holds an HQP");
+    };
+    let settings = Settings::for_profile(ToleranceProfile::Mid);
+    let solve = |gmres_attempt: bool| {
+        let opts = IpmSettings {
+            gmres_attempt,
+            ..IpmSettings::default()
+        };
+        let factory = move || -> Box<dyn Solver> { Box::new(DrIpm::new(opts.clone())) };
+        HqpCascade::with_factory("dr-ipm", Box::new(factory), settings.clone()).solve(hqp)
+    };
+    let with = solve(true);
+    let summary = |s: &solvers::hqp::HqpSolution| {
+        s.levels
+            .iter()
+            .map(|l| format!("{} {:?} {}", l.name, l.status, l.iterations))
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(with.status, Status::Solved, "{:?}", summary(&with));
+    let without = solve(false);
+    assert_ne!(
+        without.status,
+        Status::Solved,
+        "solved without the GMRES attempt: {:?}",
+        summary(&without)
+    );
+    assert_eq!(
+        without.levels.last().map(|l| l.name.as_str()),
+        Some("posture"),
+        "{:?}",
+        summary(&without)
+    );
+}
+
+/// The state at tick `tick` of `scenario`'s closed loop with `solver` (unilateral contacts), as
+/// `corpus generate --from-sim … --every tick --steps tick + 1` stores it.
+fn trajectory_state(
+    scenario: &str,
+    family: &str,
+    solver: &str,
+    tick: usize,
+) -> problems::corpus::Instance {
+    let dir = tmp(&format!("state-{scenario}-{tick}"));
+    let (every, steps) = (tick.to_string(), (tick + 1).to_string());
+    run_ok(
+        bin()
+            .args(["corpus", "generate", "--from-sim", scenario])
+            .args(["--family", family, "--solver", solver])
+            .args(["--every", &every, "--steps", &steps])
+            .args(["--contact-model", "unilateral", "--out"])
+            .arg(&dir),
+    );
+    let manifest: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("manifest.json")).unwrap()).unwrap();
+    let entry = &manifest["instances"][1];
+    let id = entry["id"].as_str().unwrap();
+    assert!(id.ends_with(&format!("t{tick:06}")), "{entry}");
+    let inst =
+        problems::corpus::Instance::load(&dir.join(entry["file"].as_str().unwrap())).unwrap();
+    let _ = std::fs::remove_dir_all(&dir);
+    inst
 }

@@ -16,9 +16,11 @@ use solvers::{solver_by_name, Qp, Runner, Settings, ToleranceProfile};
 /// IPM_REFINE, IPM_PRED_REFINE, IPM_REFINE_FRACTION, IPM_DELTA, IPM_DELTA_MIN,
 /// IPM_INFEASIBILITY_TOL, IPM_RESCUE (a σ floor, or anything else for none),
 /// IPM_CENTRING_FLOOR, IPM_FIXED_DELTA, IPM_KEEP_SCALING, IPM_ELIMINATE=0, IPM_REFINEMENT
-/// (richardson, gmres or on-stall); active-set-dual's
+/// (richardson, gmres or on-stall), IPM_GMRES_ATTEMPT=0; active-set-dual's
 /// ASD_SCALING (Ruiz passes). DUMP_SOLUTION=DIR writes each QP's last point (x, y, z, z_box)
-/// to DIR/NAME.SOLVER.json.
+/// to DIR/NAME.SOLVER.json. DUMP_LEVELS=DIR writes each level QP a cascade over a solver built
+/// (the earlier levels held at the points that solver reached) to DIR/NAME.SOLVER.levelK.json, a
+/// corpus-instance file this program solves again.
 fn make(name: &str) -> Box<dyn solvers::Solver> {
     if name == "dr-ipm" {
         let mut o = solvers::IpmSettings::default();
@@ -33,6 +35,9 @@ fn make(name: &str) -> Box<dyn solvers::Solver> {
             Ok("gmres") => o.refinement = solvers::IpmRefinement::Gmres,
             Ok("on-stall") => o.refinement = solvers::IpmRefinement::GmresOnStall,
             _ => {}
+        }
+        if std::env::var("IPM_GMRES_ATTEMPT").is_ok_and(|v| v == "0") {
+            o.gmres_attempt = false;
         }
         if let Some(r) = std::env::var("IPM_PRED_REFINE")
             .ok()
@@ -212,20 +217,22 @@ fn main() {
                         });
                         c.solve(&hqp)
                     } else {
-                        let name = s.clone();
-                        if solvers::HQP_SOLVER_NAMES.contains(&s.as_str()) {
-                            HqpCascade::new(s, settings.clone())
-                                .expect("a method")
-                                .solve(&hqp)
+                        let solver = s.clone();
+                        let mut c = if solvers::HQP_SOLVER_NAMES.contains(&s.as_str()) {
+                            HqpCascade::new(s, settings.clone()).expect("a method")
                         } else {
                             HqpCascade::with_factory(
                                 s,
-                                Box::new(move || make(&name)),
+                                Box::new(move || make(&solver)),
                                 settings.clone(),
                             )
                             .with_level_warm_starts(std::env::var("LEVEL_WARM").is_ok())
-                            .solve(&hqp)
+                        };
+                        let sol = c.solve(&hqp);
+                        if let Ok(dir) = std::env::var("DUMP_LEVELS") {
+                            dump_levels(&c, &dir, &name, s);
                         }
+                        sol
                     };
                     best = best.min(sol.solver_time);
                     last = Some(sol);
@@ -252,5 +259,17 @@ fn main() {
                 );
             }
         }
+    }
+}
+
+/// The level QPs of a cascade's last solve as corpus-instance files (see DUMP_LEVELS).
+fn dump_levels(c: &HqpCascade, dir: &str, name: &str, solver: &str) {
+    let mut k = 0;
+    while let Some(qp) = c.level_qp(k) {
+        let id = format!("{name}.{solver}.level{k}");
+        let path = std::path::Path::new(dir).join(format!("{id}.json"));
+        let v = serde_json::json!({"instance": {"id": id, "problem": {"qp": qp}}});
+        std::fs::write(&path, v.to_string()).expect("a writable DUMP_LEVELS");
+        k += 1;
     }
 }

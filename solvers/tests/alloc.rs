@@ -42,6 +42,7 @@ fn allocations_of_a_solve(
     iterations: u32,
     fallback: Option<IpmEquilibration>,
     rescue: Option<f64>,
+    gmres_attempt: bool,
 ) -> (usize, u32) {
     let (qp, _) = RandomQpSpec::semidefinite(40).generate(&mut Rng::new(11));
     // The crossover, tried only after a solve that failed (here: stopped at the iteration
@@ -51,6 +52,7 @@ fn allocations_of_a_solve(
         backend,
         fallback_equilibration: fallback,
         rescue_centring: rescue,
+        gmres_attempt,
         polish: false,
         ..IpmSettings::default()
     });
@@ -76,22 +78,28 @@ fn the_interior_point_allocates_nothing_after_setup() {
     for backend in [LdlBackend::Sparse, LdlBackend::Dense] {
         for fallback in [None, Some(IpmEquilibration::Ruiz)] {
             for rescue in [None, Some(0.3)] {
-                for iterations in [2, 6] {
-                    let (count, it) = allocations_of_a_solve(backend, iterations, fallback, rescue);
-                    // At the iteration limit, the fallback equilibration runs a second attempt,
-                    // and the rescue one attempt in each equilibration.
-                    let equilibrations = 1 + u32::from(fallback.is_some());
-                    let attempts = equilibrations * (1 + u32::from(rescue.is_some()));
-                    assert_eq!(
-                        it,
-                        attempts * iterations,
-                        "{backend:?}, {fallback:?}, {rescue:?}: the run stops at its iteration limit"
-                    );
-                    assert_eq!(
-                        count, 0,
-                        "{backend:?}, {fallback:?}, {rescue:?}: {count} allocations in an update \
-                         and a solve of {it} iterations"
-                    );
+                for gmres in [false, true] {
+                    for iterations in [2, 6] {
+                        let (count, it) =
+                            allocations_of_a_solve(backend, iterations, fallback, rescue, gmres);
+                        // At the iteration limit, the GMRES attempt runs a second attempt, the
+                        // fallback equilibration one more, and the rescue one attempt in each
+                        // equilibration.
+                        let equilibrations = 1 + u32::from(fallback.is_some());
+                        let attempts =
+                            equilibrations * (1 + u32::from(rescue.is_some())) + u32::from(gmres);
+                        assert_eq!(
+                            it,
+                            attempts * iterations,
+                            "{backend:?}, {fallback:?}, {rescue:?}, GMRES attempt {gmres}: the \
+                             run stops at its iteration limit"
+                        );
+                        assert_eq!(
+                            count, 0,
+                            "{backend:?}, {fallback:?}, {rescue:?}, GMRES attempt {gmres}: \
+                             {count} allocations in an update and a solve of {it} iterations"
+                        );
+                    }
                 }
             }
         }

@@ -166,9 +166,11 @@ fn the_interior_point_falls_back_to_the_other_equilibration() {
     let only = |e: IpmEquilibration| IpmSettings {
         equilibration: e,
         fallback_equilibration: None,
-        // Without the rescue attempt (the centring held up) too: with it, a single
-        // equilibration answers at least one of the two.
+        // Without the rescue attempt (the centring held up) and the GMRES attempt too: with
+        // the rescue a single equilibration answers at least one of the two, and the GMRES
+        // attempt in the cost factor alone answers QFORPLAN at mid.
         rescue_centring: None,
+        gmres_attempt: false,
         ..IpmSettings::default()
     };
     for (name, profile, alone) in [

@@ -7,8 +7,11 @@
 //! regularisation δ, and refined against the unregularised matrix by GMRES preconditioned by
 //! those factors ([`IpmRefinement`]). The iteration stops on the suite's own optimality
 //! metrics (DESIGN.md) of the unscaled iterate, and recognises primal and dual infeasibility
-//! from certificates built from the iterates. A solve that ends without an answer crosses over
-//! onto the face its best iterate identified ([`polish`]).
+//! from certificates built from the iterates. A solve that ends without an answer is tried
+//! again from the cold start — with GMRES from the first iteration
+//! ([`IpmSettings::gmres_attempt`]), in the fallback equilibration, then with the centring held
+//! up ([`IpmSettings::rescue_centring`]) — and crosses over onto the face its best iterate
+//! identified ([`polish`]).
 
 mod data;
 mod kkt;
@@ -255,19 +258,49 @@ impl Solver for DrIpm {
             state.data.refresh(&state.qp, Some(opts.equilibration));
             state.kkt.reload(&state.data);
         }
-        run(state, opts, &self.common, warm, start, opts.centring_floor);
+        run(
+            state,
+            opts,
+            &self.common,
+            warm,
+            start,
+            opts.centring_floor,
+            opts.refinement,
+        );
         let unanswered = |s: &State| {
             matches!(
                 s.out.status,
                 Some(Status::NumericalError | Status::MaxIterations)
             )
         };
+        // The GMRES attempt (see `IpmSettings::gmres_attempt`): the first attempt again, its
+        // directions refined by GMRES from the first iteration.
+        if opts.gmres_attempt && opts.refinement == IpmRefinement::GmresOnStall && unanswered(state)
+        {
+            another_attempt(
+                state,
+                opts,
+                &self.common,
+                opts.equilibration,
+                opts.centring_floor,
+                start,
+                IpmRefinement::Gmres,
+            );
+        }
         let fallback = opts
             .fallback_equilibration
             .filter(|&f| f != opts.equilibration);
         if let Some(f) = fallback {
             if unanswered(state) {
-                another_attempt(state, opts, &self.common, f, opts.centring_floor, start);
+                another_attempt(
+                    state,
+                    opts,
+                    &self.common,
+                    f,
+                    opts.centring_floor,
+                    start,
+                    opts.refinement,
+                );
             }
         }
         // The crossover from the last attempt's best iterate: after the fallback, which
@@ -284,7 +317,7 @@ impl Solver for DrIpm {
                 if !unanswered(state) {
                     break;
                 }
-                another_attempt(state, opts, &self.common, e, sigma, start);
+                another_attempt(state, opts, &self.common, e, sigma, start, opts.refinement);
                 if opts.polish && unanswered(state) {
                     crossover(state, opts, &self.common);
                 }
@@ -306,13 +339,14 @@ fn another_attempt(
     equilibration: IpmEquilibration,
     sigma_min: f64,
     start: Instant,
+    refinement: IpmRefinement,
 ) {
     copy_output(&mut state.first, &state.out, &mut state.messages);
     if state.data.equilibration() != equilibration {
         state.data.refresh(&state.qp, Some(equilibration));
         state.kkt.reload(&state.data);
     }
-    run(state, opts, common, None, start, sigma_min);
+    run(state, opts, common, None, start, sigma_min, refinement);
     let iterations = state.first.iterations + state.out.iterations;
     let factorizations = state.first.factorizations + state.out.factorizations;
     if state.out.status != Some(Status::Solved) {
@@ -388,7 +422,8 @@ const MAX_RESTARTS: u32 = 3;
 /// the loop) after which the solve stops.
 const STALL_ITERATIONS: u32 = 10;
 
-/// The interior point loop (Fig. 3.2), with Mehrotra's centring held at `sigma_min` or above.
+/// The interior point loop (Fig. 3.2), with Mehrotra's centring held at `sigma_min` or above
+/// and the Newton directions refined as `refinement` says.
 fn run(
     state: &mut State,
     opts: &IpmSettings,
@@ -396,6 +431,7 @@ fn run(
     warm: Option<&WarmStart>,
     start: Instant,
     sigma_min: f64,
+    refinement: IpmRefinement,
 ) {
     let tol = crate::metrics::StopTest::new(
         common.eps_abs.unwrap_or(opts.default_eps_abs),
@@ -418,7 +454,7 @@ fn run(
     messages.clear(&mut out.message);
     out.factorizations = 0;
     kkt.delta = opts.delta;
-    kkt.refinement = match opts.refinement {
+    kkt.refinement = match refinement {
         IpmRefinement::GmresOnStall => IpmRefinement::Richardson,
         r => r,
     };
@@ -504,7 +540,7 @@ fn run(
             primal_stall = 0;
         } else if it.mu() < m.primal_residual && m.primal_residual >= 0.1 * m.dual_residual {
             primal_stall += 1;
-            if opts.refinement == IpmRefinement::GmresOnStall {
+            if refinement == IpmRefinement::GmresOnStall {
                 kkt.refinement = IpmRefinement::Gmres;
             }
             if primal_stall >= 2 && kkt.delta > opts.delta_min {

@@ -98,6 +98,17 @@ pub struct IpmSettings {
     pub refinement_max: u32,
     /// How the refinement steps are taken.
     pub refinement: IpmRefinement,
+    /// With [`IpmRefinement::GmresOnStall`]: when the first attempt ends unsolved, one more
+    /// attempt from the cold start with GMRES from its first iteration, before the fallback
+    /// equilibration and the rescue (which keep the plain steps until a stall). By the time
+    /// the primal residual has stalled, μ can have collapsed (to 1e-19 at the stall on the
+    /// posture level of ch4-1's push, where the unloaded contact's friction pyramids sit at
+    /// their apex and the held rows are rank-deficient), and GMRES from there does not
+    /// recover: that level stalls at a primal residual of 1e-9 and a gap of 1.1e-6 over 145
+    /// iterations, and GMRES from the start solves it in 7. Added, not substituted, so that
+    /// what the plain steps solve stays as it was (GMRES from the first iteration of every
+    /// attempt loses QBEACONF, QPCBOEI1 and others: [`IpmRefinement::Gmres`]).
+    pub gmres_attempt: bool,
     /// Refinement stops when the residual falls below this relative tolerance…
     pub refinement_tol: f64,
     /// … or below this fraction of the iterate's own residuals (the largest of the scaled
@@ -189,6 +200,7 @@ impl Default for IpmSettings {
             dynamic_delta: 2e-7,
             refinement_max: 10,
             refinement: IpmRefinement::GmresOnStall,
+            gmres_attempt: true,
             refinement_tol: 1e-14,
             refinement_fraction: 1e-8,
             predictor_refinement_max: 0,
