@@ -361,12 +361,11 @@ impl Kkt {
             self.solve_regularised(rhs);
             return f64::NAN;
         }
-        match self.refinement {
-            IpmRefinement::Richardson => self.solve_richardson(data, rhs, max_refine, tol, abs_tol),
-            IpmRefinement::Gmres | IpmRefinement::GmresOnStall => {
-                self.solve_gmres(data, rhs, max_refine, tol, abs_tol)
-            }
-        }
+        let gmres = match self.refinement {
+            IpmRefinement::Richardson => false,
+            IpmRefinement::Gmres | IpmRefinement::GmresOnStall => true,
+        };
+        self.solve_refined(data, rhs, (max_refine, tol, abs_tol), gmres)
     }
 
     /// `res ← rhs − K₀ sol`; returns ‖res‖∞.
@@ -407,69 +406,22 @@ impl Kkt {
         going_on
     }
 
-    fn solve_richardson(
-        &mut self,
-        data: &IpmData,
-        rhs: &mut [f64],
-        max_refine: u32,
-        tol: f64,
-        abs_tol: f64,
-    ) -> f64 {
-        let rhs_norm = rhs.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-        let target = (tol * (1.0 + rhs_norm)).max(abs_tol);
-        self.sol.copy_from_slice(rhs);
-        let mut sol = std::mem::take(&mut self.sol);
-        self.solve_regularised(&mut sol);
-        self.sol = sol;
-        // Whatever happens below, the answer is this solve or a refinement of it (never a
-        // stale buffer): a non-finite solve is handed back as it is, for the caller to see.
-        self.best.copy_from_slice(&self.sol);
-        let mut best_norm = f64::INFINITY;
-        for step in 0..=max_refine {
-            let mut res = std::mem::take(&mut self.res);
-            let norm = self.residual(data, rhs, &self.sol, &mut res);
-            if !norm.is_finite() {
-                self.res = res;
-                break;
-            }
-            if norm < best_norm {
-                best_norm = norm;
-                self.best.copy_from_slice(&self.sol);
-            } else {
-                // Refinement stopped helping.
-                self.res = res;
-                break;
-            }
-            if norm <= target || step == max_refine {
-                self.res = res;
-                break;
-            }
-            self.solve_regularised(&mut res);
-            for (s, c) in self.sol.iter_mut().zip(&res) {
-                *s += c;
-            }
-            self.res = res;
-        }
-        rhs.copy_from_slice(&self.best);
-        best_norm
-    }
-
     /// Plain refinement steps from the regularised solve x₀ = M⁻¹ rhs while each shrinks the
-    /// residual by [`PLAIN_CONTRACTION`] or more (the answer of [`IpmRefinement::Richardson`]
-    /// wherever that converges), then right-preconditioned GMRES with the steps left: corrections Σ yⱼ M⁻¹vⱼ
+    /// residual — by [`PLAIN_CONTRACTION`] or more when `gmres` follows, at all for
+    /// [`IpmRefinement::Richardson`] (`gmres` false: the answer is then the best of those
+    /// steps) — then, with `gmres`, right-preconditioned GMRES with the steps left: corrections Σ yⱼ M⁻¹vⱼ
     /// over the Arnoldi basis vⱼ of K₀M⁻¹ from the true residual r = rhs − K₀x (modified
     /// Gram–Schmidt with a second pass, Givens rotations on the Hessenberg matrix), stopped by
     /// the rotated residual's 2-norm. Where the directions are large (a solution with big
     /// multipliers along nearly dependent rows) the true residual lags that estimate: GMRES
     /// then restarts from the corrected point with the steps left, while a cycle at least
     /// halves the true residual. The answer is the point with the smallest true residual met.
-    fn solve_gmres(
+    fn solve_refined(
         &mut self,
         data: &IpmData,
         rhs: &mut [f64],
-        max_refine: u32,
-        tol: f64,
-        abs_tol: f64,
+        (max_refine, tol, abs_tol): (u32, f64, f64),
+        gmres: bool,
     ) -> f64 {
         let dim = self.dim;
         let rhs_norm = rhs.iter().fold(0.0f64, |m, v| m.max(v.abs()));
@@ -493,11 +445,12 @@ impl Kkt {
                 *b = s + c;
             }
             self.tmp = correction;
-            if !self.take_if_better(data, rhs, &mut sol, &mut res, &mut norm, PLAIN_CONTRACTION) {
+            let ratio = if gmres { PLAIN_CONTRACTION } else { 1.0 };
+            if !self.take_if_better(data, rhs, &mut sol, &mut res, &mut norm, ratio) {
                 break;
             }
         }
-        let mut left = left.min(self.krylov);
+        let mut left = if gmres { left.min(self.krylov) } else { 0 };
         let mut basis = std::mem::take(&mut self.basis);
         let mut dirs = std::mem::take(&mut self.directions);
         let mut h = std::mem::take(&mut self.hessenberg);
