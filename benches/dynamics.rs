@@ -12,7 +12,7 @@
 //! `-- thesis_humanoid`). The plotted scaling study of `reports/dynamics/` comes from
 //! `hqpbench model scaling`, which times the same calls with its own repetitions.
 
-use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
+use criterion::{criterion_group, BenchmarkId, Criterion};
 use dynamics::nalgebra::DVector;
 use dynamics::sample_models::{branching_tree, chain, simple_humanoid, thesis_humanoid};
 use dynamics::{
@@ -169,4 +169,9 @@ fn scaling(c: &mut Criterion) {
 }
 
 criterion_group!(benches, humanoids, scaling);
-criterion_main!(benches);
+/// `criterion_main!`'s main, with the suite's allocator policy set first (`solvers::memory`).
+fn main() {
+    solvers::memory::hold_freed_memory();
+    benches();
+    Criterion::default().configure_from_args().final_summary();
+}

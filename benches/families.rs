@@ -16,7 +16,7 @@ use std::fmt::Write as _;
 use std::path::PathBuf;
 use std::time::Duration;
 
-use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
+use criterion::{criterion_group, BenchmarkId, Criterion};
 use problems::corpus::{Family, Instance, Problem};
 use problems::singular::{generate, GenerateOptions};
 use solvers::hqp::{judge_hqp, HqpCascade};
@@ -127,4 +127,9 @@ fn families(c: &mut Criterion) {
 }
 
 criterion_group!(benches, families);
-criterion_main!(benches);
+/// `criterion_main!`'s main, with the suite's allocator policy set first (`solvers::memory`).
+fn main() {
+    solvers::memory::hold_freed_memory();
+    benches();
+    Criterion::default().configure_from_args().final_summary();
+}

@@ -8,7 +8,7 @@
 use std::path::PathBuf;
 use std::time::Duration;
 
-use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
+use criterion::{criterion_group, BenchmarkId, Criterion};
 use solvers::ldl::LdlBackend;
 use solvers::random::{RandomQpSpec, Rng};
 use solvers::{
@@ -71,4 +71,9 @@ fn kkt_backend(c: &mut Criterion) {
 }
 
 criterion_group!(benches, per_solver, kkt_backend);
-criterion_main!(benches);
+/// `criterion_main!`'s main, with the suite's allocator policy set first (`solvers::memory`).
+fn main() {
+    solvers::memory::hold_freed_memory();
+    benches();
+    Criterion::default().configure_from_args().final_summary();
+}

@@ -9,6 +9,8 @@ and only then moves to the next problem. Per problem, the problems' order is rep
   --repeat` does).
 - Each build is the `corpus_solve` example of the solvers crate. It runs in its own process,
   best of REPEAT setup + solve by the suite's clock (`Runner`).
+- Both under the suite's allocator policy (`hqpbench_peers/allocator.py`, solvers/src/memory.rs):
+  freed memory stays with the process; `HQPBENCH_ALLOCATOR=default` keeps glibc's in both.
 
 Each entry is the fastest of its rounds. The script prints the median over the problems, and the
 median and geometric mean of the per-problem ratios to the peer. A problem that the peer or a build
@@ -46,6 +48,7 @@ from typing import Any, Dict, List, Optional
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
+from hqpbench_peers.allocator import hold_freed_memory  # noqa: E402
 from hqpbench_peers.cli import solve_one  # noqa: E402
 from hqpbench_peers.export_format import load_entry, read_manifest  # noqa: E402
 from hqpbench_peers.problem import Prepared  # noqa: E402
@@ -102,6 +105,8 @@ def main(argv=None) -> int:
     ap.add_argument("--repeat", type=int, default=5)
     ap.add_argument("builds", nargs="+")
     a = ap.parse_args(argv)
+    # The peer in this process and the builds (which set it themselves) under one policy.
+    print(f"allocator: {hold_freed_memory()}", file=sys.stderr)
     adapter = ADAPTERS[a.peer]
     reason = adapter.unavailable()
     if reason:

@@ -15,6 +15,10 @@ pub struct Environment {
     /// `git rev-parse --short HEAD` of the source, "unknown" outside a git checkout; marked
     /// when tracked files outside `reports/` differ from it.
     pub commit: String,
+    /// The allocator's policy the solvers ran under ([`solvers::memory`]); empty in records
+    /// written before it was recorded.
+    #[serde(default)]
+    pub allocator: String,
 }
 
 impl Environment {
@@ -27,6 +31,9 @@ impl Environment {
             logical_cpus: std::thread::available_parallelism().map_or(0, |n| n.get()),
             physical_cores,
             commit: git_commit(),
+            allocator: solvers::memory::policy()
+                .map_or("", |p| p.describe())
+                .to_string(),
         }
     }
 
@@ -36,7 +43,12 @@ impl Environment {
             Some(p) => format!("{} logical CPUs ({p} physical cores)", self.logical_cpus),
             None => format!("{} logical CPUs", self.logical_cpus),
         };
-        format!("{}, {cores}; commit {}", self.cpu, self.commit)
+        let mut line = format!("{}, {cores}; commit {}", self.cpu, self.commit);
+        if !self.allocator.is_empty() {
+            line.push_str("; allocator: ");
+            line.push_str(&self.allocator);
+        }
+        line
     }
 }
 
@@ -181,5 +193,22 @@ mod tests {
             "osqp crate 1.0.1 (OSQP 1.0.0 C library, osqp-sys 1.0.1 with QDLDL 0.1.9 vendored)"
         );
         assert!(builtin_version("dr-ipm").starts_with("hqp-solvers "));
+    }
+
+    #[test]
+    fn the_allocator_policy_is_named_once_set_and_old_records_still_read() {
+        let policy = solvers::memory::hold_freed_memory();
+        let line = Environment::current().describe();
+        assert!(
+            line.ends_with(&format!("; allocator: {}", policy.describe())),
+            "{line}"
+        );
+        let old = r#"{"cpu": "AMD EPYC", "logical_cpus": 2, "physical_cores": 2, "commit": "abc"}"#;
+        let env: Environment = serde_json::from_str(old).unwrap();
+        assert_eq!(env.allocator, "");
+        assert_eq!(
+            env.describe(),
+            "AMD EPYC, 2 logical CPUs (2 physical cores); commit abc"
+        );
     }
 }

@@ -99,6 +99,9 @@ fn default_sigpipe() {
 fn main() -> ExitCode {
     #[cfg(unix)]
     default_sigpipe();
+    // Every timed solve under one allocator policy (solvers::memory): freed memory stays with
+    // the process instead of being faulted in again by the next solve.
+    solvers::memory::hold_freed_memory();
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Solve(args) => solve_cmd::run(args),

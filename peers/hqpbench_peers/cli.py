@@ -26,6 +26,7 @@ from typing import Any, Dict, Iterable, List, Optional, Set, Tuple
 import numpy as np
 
 from . import FORMAT
+from .allocator import hold_freed_memory
 from .export_format import load_entry, read_manifest
 from .problem import Prepared
 from .settings import PROFILES, QPBENCHMARK_VERSION, solver_settings
@@ -403,6 +404,7 @@ def main(argv: Optional[Iterable[str]] = None) -> int:
         parser.error("--cell-timeout must be a positive number of seconds")
     solvers = resolve_solvers(args.solvers)
     profiles = resolve_profiles(args.profiles)
+    print(f"run_peers: allocator: {hold_freed_memory()}", file=sys.stderr)
     try:
         run(args.export_dir, solvers, profiles, args.out, args.time_limit, args.repeat, args.fresh,
             cell_timeout=args.cell_timeout, previous_signal=args.previous_signal)

@@ -33,6 +33,7 @@ from typing import Dict, List, Optional, Tuple
 import numpy as np
 import scipy.sparse as spa
 
+from .allocator import hold_freed_memory
 from .cli import dumps, quiet_stdout, record, resolve_solvers, solve_one
 from .export_format import load_entry, read_manifest
 from .problem import Prepared
@@ -397,6 +398,7 @@ def main(argv=None) -> int:
         if m not in MODES:
             parser.error(f"unknown mode {m!r}; known: {', '.join(MODES)}")
     solvers = resolve_solvers(args.solvers)
+    print(f"run_sequence: allocator: {hold_freed_memory()}", file=sys.stderr)
     try:
         n = run(args.export_dir, solvers, args.profile, modes, args.out, args.time_limit,
                 args.fresh)

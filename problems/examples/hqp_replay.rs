@@ -42,6 +42,8 @@ use solvers::{
 };
 
 fn main() {
+    // The suite's allocator policy for timed runs (solvers::memory).
+    solvers::memory::hold_freed_memory();
     let mut method = None;
     let mut passes = 5usize;
     let mut per_level = false;

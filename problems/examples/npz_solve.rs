@@ -9,6 +9,8 @@
 use solvers::{solve_once, solver_by_name, Settings, ToleranceProfile};
 
 fn main() {
+    // The suite's allocator policy for timed runs (solvers::memory).
+    solvers::memory::hold_freed_memory();
     let mut solvers = vec!["dr-ipm".to_string()];
     let mut tol = ToleranceProfile::Mid;
     let mut files = Vec::new();

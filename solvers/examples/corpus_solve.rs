@@ -103,6 +103,8 @@ fn make(name: &str) -> Box<dyn solvers::Solver> {
 }
 
 fn main() {
+    // The suite's allocator policy for timed runs (solvers::memory).
+    solvers::memory::hold_freed_memory();
     let mut solvers = vec!["dr-ipm".to_string()];
     let mut tol = ToleranceProfile::Mid;
     let mut repeat = 1;

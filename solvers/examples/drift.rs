@@ -123,6 +123,8 @@ fn kkt_measurement(profile: ToleranceProfile) {
 }
 
 fn main() {
+    // The suite's allocator policy for timed runs (solvers::memory).
+    solvers::memory::hold_freed_memory();
     let args: Vec<String> = std::env::args().collect();
     let n: usize = arg(&args, "--n", 100);
     let steps: usize = arg(&args, "--steps", 200);

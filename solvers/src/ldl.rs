@@ -9,9 +9,10 @@
 
 use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
 use faer::linalg::cholesky::ldlt::factor::{LdltParams, LdltRegularization};
+use faer::sparse::linalg::amd;
 use faer::sparse::linalg::cholesky::{
     factorize_symbolic_cholesky, CholeskySymbolicParams, LdltRef, SymbolicCholesky,
-    SymmetricOrdering,
+    SymbolicCholeskyRaw, SymmetricOrdering,
 };
 use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
 use faer::{Conj, MatMut, MatRef, Par, Side, Spec};
@@ -127,21 +128,27 @@ impl Ldl {
 /// The AMD ordering of a symmetric pattern (upper triangle): `(perm, perm_inv)` with
 /// `perm[new] = old`.
 fn amd_permutation(upper: &CscMatrix) -> Result<(Vec<usize>, Vec<usize>), String> {
+    // faer's AMD itself, as its symbolic Cholesky with `SymmetricOrdering::Amd` calls it (the
+    // same control, so the same ordering), without the symbolic factorisation that call also
+    // makes and this one would throw away.
     let n = upper.ncols();
-    let first = factorize_symbolic_cholesky(
-        SymbolicSparseColMatRef::new_checked(n, n, upper.col_ptr(), None, upper.row_idx()),
-        Side::Upper,
-        SymmetricOrdering::Amd,
-        CholeskySymbolicParams::default(),
-    )
-    .map_err(|e| format!("symbolic analysis failed: {e:?}"))?;
-    Ok(match first.perm() {
-        Some(p) => {
-            let (fwd, inv) = p.arrays();
-            (fwd.to_vec(), inv.to_vec())
-        }
-        None => ((0..n).collect(), (0..n).collect()),
-    })
+    let mut perm = vec![0usize; n];
+    let mut perm_inv = vec![0usize; n];
+    if n > 0 {
+        let control = CholeskySymbolicParams::default().amd_params;
+        let mut mem =
+            MemBuffer::try_new(amd::order_maybe_unsorted_scratch::<usize>(n, upper.nnz()))
+                .map_err(|_| "out of memory for the AMD ordering".to_string())?;
+        amd::order_maybe_unsorted(
+            &mut perm,
+            &mut perm_inv,
+            SymbolicSparseColMatRef::new_checked(n, n, upper.col_ptr(), None, upper.row_idx()),
+            control,
+            MemStack::new(&mut mem),
+        )
+        .map_err(|e| format!("AMD ordering failed: {e:?}"))?;
+    }
+    Ok((perm, perm_inv))
 }
 
 struct SparseLdl {
@@ -156,9 +163,94 @@ struct SparseLdl {
     signs: Vec<i8>,
     symbolic: SymbolicCholesky<usize>,
     l_values: Vec<f64>,
+    /// The elimination reach of every row when the factorisation is simplicial (see
+    /// [`Reach`]); `None` for a supernodal one, which faer factors.
+    reach: Option<Reach>,
     mem: MemBuffer,
     work: Vec<f64>,
+    /// The numeric factorisation's dense row and its cursor into each column of L.
+    x: Vec<f64>,
+    next: Vec<usize>,
 }
+
+/// Most entries of L for which [`SparseLdl`] keeps the reach lists (4 bytes an entry); above
+/// it faer's numeric factorisation recomputes them at every factorisation.
+const REACH_MAX: usize = 1 << 24;
+
+/// For every row k of L, the columns j < k with L_kj ≠ 0 in the order faer's up-looking
+/// simplicial LDLᵀ visits them (its `ereach`: the paths up the elimination tree from the
+/// entries of the matrix's column k, each path pushed in front of the last). The pattern does
+/// not change between factorisations, so it is computed once: faer recomputes it at every
+/// factorisation, which was a third of the numeric factorisation's time on the thesis-form
+/// wbc-qp (`ereach` 9 % and the `copy_within` of its stack 4.7 % of a cold dr-ipm solve, against
+/// 14 % for the arithmetic; perf over the seeded corpus). Visiting the same columns in the same
+/// order, [`SparseLdl::factorize`] does the same floating-point operations as faer's and gives
+/// the same factors, bit for bit (checked in the tests).
+struct Reach {
+    ptr: Vec<usize>,
+    idx: Vec<u32>,
+}
+
+impl Reach {
+    /// The reach lists of the upper pattern `(col_ptr, row_idx)` whose simplicial factor has
+    /// the column pointers and row indices `(l_ptr, l_idx)` (each column's diagonal first, then
+    /// its rows in increasing order, as faer stores them); `None` if the lists would be too
+    /// long or do not match the factor's pattern.
+    fn new(col_ptr: &[usize], row_idx: &[usize], l_ptr: &[usize], l_idx: &[usize]) -> Option<Self> {
+        let n = col_ptr.len() - 1;
+        let l_nnz = l_ptr[n];
+        if l_nnz > REACH_MAX || n >= u32::MAX as usize {
+            return None;
+        }
+        // The elimination tree: a column's parent is its first row below the diagonal.
+        let parent: Vec<usize> = (0..n)
+            .map(|j| {
+                if l_ptr[j + 1] - l_ptr[j] > 1 {
+                    l_idx[l_ptr[j] + 1]
+                } else {
+                    NO_PARENT
+                }
+            })
+            .collect();
+        let mut visited = vec![NO_PARENT; n];
+        let mut stack = vec![0u32; n];
+        let mut ptr = Vec::with_capacity(n + 1);
+        let mut idx = Vec::with_capacity(l_nnz - n);
+        ptr.push(0);
+        for k in 0..n {
+            let mut top = n;
+            visited[k] = k;
+            for &start in &row_idx[col_ptr[k]..col_ptr[k + 1]] {
+                if start >= k {
+                    continue;
+                }
+                let mut i = start;
+                let mut len = 0;
+                while visited[i] != k {
+                    // Every path ends at k, which is visited; a root before it means the
+                    // factor's pattern is not this matrix's.
+                    if i == NO_PARENT || len >= top {
+                        return None;
+                    }
+                    stack[len] = i as u32;
+                    len += 1;
+                    visited[i] = k;
+                    i = parent[i];
+                    if i == NO_PARENT {
+                        return None;
+                    }
+                }
+                stack.copy_within(..len, top - len);
+                top -= len;
+            }
+            idx.extend_from_slice(&stack[top..]);
+            ptr.push(idx.len());
+        }
+        (idx.len() == l_nnz - n).then_some(Self { ptr, idx })
+    }
+}
+
+const NO_PARENT: usize = usize::MAX;
 
 impl SparseLdl {
     fn new(upper: &CscMatrix, signs: &[i8]) -> Result<Self, String> {
@@ -201,9 +293,18 @@ impl SparseLdl {
             symbolic.solve_in_place_scratch::<f64>(1, Par::Seq),
         ]);
         let signs = perm.iter().map(|&old| signs[old]).collect();
+        let reach = match symbolic.raw() {
+            SymbolicCholeskyRaw::Simplicial(l) => {
+                Reach::new(&col_ptr, &row_idx, l.col_ptr(), l.row_idx())
+            }
+            SymbolicCholeskyRaw::Supernodal(_) => None,
+        };
         Ok(Self {
             n,
             l_values: vec![0.0; symbolic.len_val()],
+            reach,
+            x: vec![0.0; n],
+            next: vec![0; n],
             perm,
             col_ptr,
             row_idx,
@@ -220,6 +321,15 @@ impl SparseLdl {
         for (k, &v) in values.iter().enumerate() {
             self.values[self.scatter[k]] = v;
         }
+        if self.reach.is_some() {
+            self.factorize_simplicial(reg)
+        } else {
+            self.factorize_faer(reg)
+        }
+    }
+
+    /// faer's numeric factorisation of the values scattered by [`SparseLdl::factorize`].
+    fn factorize_faer(&mut self, reg: PivotRegularization) -> Result<(), LdlError> {
         let a = SparseColMatRef::new(
             SymbolicSparseColMatRef::new_checked(
                 self.n,
@@ -250,6 +360,63 @@ impl SparseLdl {
                     LdlError { index }
                 }
             })
+    }
+
+    /// The up-looking simplicial LDLᵀ of faer (`factorize_simplicial_numeric_ldlt`, the same
+    /// operations in the same order and the same dynamic regularisation of the pivots) with
+    /// the reach lists computed at setup ([`Reach`]). The factors go where faer's would, so
+    /// faer's triangular solves use them.
+    fn factorize_simplicial(&mut self, reg: PivotRegularization) -> Result<(), LdlError> {
+        let (Some(reach), SymbolicCholeskyRaw::Simplicial(l)) = (&self.reach, self.symbolic.raw())
+        else {
+            unreachable!("reach lists are kept only for a simplicial factor");
+        };
+        let (l_ptr, l_idx) = (l.col_ptr(), l.row_idx());
+        let lv = &mut self.l_values;
+        let x = &mut self.x;
+        // A failed factorisation may leave entries behind.
+        x.iter_mut().for_each(|v| *v = 0.0);
+        self.next.copy_from_slice(&l_ptr[..self.n]);
+        let eps = reg.epsilon.abs();
+        let delta = reg.delta.abs();
+        for k in 0..self.n {
+            for p in self.col_ptr[k]..self.col_ptr[k + 1] {
+                x[self.row_idx[p]] += self.values[p];
+            }
+            let mut d = x[k];
+            x[k] = 0.0;
+            for &j in &reach.idx[reach.ptr[k]..reach.ptr[k + 1]] {
+                let j = j as usize;
+                let j_start = l_ptr[j];
+                self.next[j] += 1;
+                let row_pos = self.next[j];
+                let xj = x[j];
+                x[j] = 0.0;
+                let lkj = xj * lv[j_start].recip();
+                for (&i, &lij) in l_idx[j_start + 1..row_pos]
+                    .iter()
+                    .zip(&lv[j_start + 1..row_pos])
+                {
+                    x[i] -= lij * xj;
+                }
+                d -= lkj * xj;
+                lv[row_pos] = lkj;
+            }
+            if delta > 0.0 {
+                let sign = self.signs[k];
+                if sign > 0 && d <= eps {
+                    d = delta;
+                } else if sign < 0 && d >= -eps {
+                    d = -delta;
+                }
+            }
+            if d == 0.0 || !d.is_finite() {
+                // faer's index (one past the pivot), so that both paths report alike.
+                return Err(LdlError { index: k + 1 });
+            }
+            lv[l_ptr[k]] = d;
+        }
+        Ok(())
     }
 
     fn solve(&mut self, rhs: &mut [f64]) {
@@ -403,6 +570,116 @@ mod tests {
             ldl.solve_in_place(&mut x);
             for (a, e) in x.iter().zip(&x_true) {
                 assert!((2.0 * a - e).abs() < 1e-12);
+            }
+        }
+    }
+
+    /// A seeded sparse quasi-definite pattern: `np` positive pivots then `nd` negative ones,
+    /// off-diagonal entries with probability `density`, the diagonal dominant with its sign.
+    fn random_quasi_definite(
+        np: usize,
+        nd: usize,
+        density: f64,
+        seed: u64,
+    ) -> (CscMatrix, Vec<i8>) {
+        let n = np + nd;
+        let mut rng = crate::random::Rng::new(seed);
+        let mut dense = vec![0.0; n * n];
+        for j in 0..n {
+            for i in 0..j {
+                if rng.uniform() < density {
+                    let v = rng.range(-1.0, 1.0);
+                    dense[i * n + j] = v;
+                    dense[j * n + i] = v;
+                }
+            }
+        }
+        let mut signs = vec![1i8; n];
+        for i in 0..n {
+            let row: f64 = (0..n).map(|j| dense[i * n + j].abs()).sum();
+            let s = if i < np { 1.0 } else { -1.0 };
+            signs[i] = s as i8;
+            dense[i * n + i] = s * (row + rng.range(0.1, 1.0));
+        }
+        let full = CscMatrix::from_dense(n, n, &dense).unwrap();
+        (full.upper_triangle(), signs)
+    }
+
+    /// The reach lists' factorisation does faer's operations: the same factors bit for bit,
+    /// the same pivots regularised and the same failure, on patterns whose elimination trees
+    /// branch (a random one, and one with an empty row that has no parent).
+    #[test]
+    fn the_precomputed_reach_gives_faers_factors_bit_for_bit() {
+        let reg = PivotRegularization {
+            epsilon: 1e-13,
+            delta: 1e-7,
+        };
+        for (np, nd, density, seed) in [(40, 25, 0.08, 1), (30, 30, 0.2, 2), (12, 0, 0.0, 3)] {
+            let (upper, signs) = random_quasi_definite(np, nd, density, seed);
+            let mut own = SparseLdl::new(&upper, &signs).unwrap();
+            let mut theirs = SparseLdl::new(&upper, &signs).unwrap();
+            assert!(
+                own.reach.is_some(),
+                "a simplicial factor keeps its reach lists"
+            );
+            let mut values = upper.values().to_vec();
+            for round in 0..3 {
+                // Round 1: a primal pivot zeroed (regularised to δ); round 2: a dual one made
+                // positive (regularised to −δ). δ = 1 there keeps the factors bounded.
+                let reg = if round == 0 {
+                    reg
+                } else {
+                    PivotRegularization {
+                        epsilon: 1e-13,
+                        delta: 1.0,
+                    }
+                };
+                if round == 1 {
+                    let j = 3;
+                    let k = (upper.col_ptr()[j]..upper.col_ptr()[j + 1])
+                        .find(|&k| upper.row_idx()[k] == j)
+                        .unwrap();
+                    values[k] = 0.0;
+                }
+                if round == 2 && nd > 0 {
+                    let j = np + 1;
+                    let k = (upper.col_ptr()[j]..upper.col_ptr()[j + 1])
+                        .find(|&k| upper.row_idx()[k] == j)
+                        .unwrap();
+                    values[k] = 1e-20;
+                }
+                let a = own.factorize(&values, reg);
+                for (k, &v) in values.iter().enumerate() {
+                    theirs.values[theirs.scatter[k]] = v;
+                }
+                let b = theirs.factorize_faer(reg);
+                assert_eq!(a, b, "seed {seed} round {round}");
+                assert!(a.is_ok(), "seed {seed} round {round}: {a:?}");
+                assert_eq!(own.l_values.len(), theirs.l_values.len());
+                for (x, y) in own.l_values.iter().zip(&theirs.l_values) {
+                    assert_eq!(x.to_bits(), y.to_bits(), "seed {seed} round {round}");
+                }
+            }
+            // A NaN fails both alike, and the next factorisation starts clean.
+            let mut bad = values.clone();
+            bad[0] = f64::NAN;
+            let a = own.factorize(&bad, reg);
+            for (k, &v) in bad.iter().enumerate() {
+                theirs.values[theirs.scatter[k]] = v;
+            }
+            assert!(a.is_err());
+            assert_eq!(a, theirs.factorize_faer(reg));
+            let benign = PivotRegularization {
+                epsilon: 1e-13,
+                delta: 1.0,
+            };
+            own.factorize(&values, benign).unwrap();
+            for (k, &v) in values.iter().enumerate() {
+                theirs.values[theirs.scatter[k]] = v;
+            }
+            theirs.factorize_faer(benign).unwrap();
+            for (x, y) in own.l_values.iter().zip(&theirs.l_values) {
+                assert_eq!(x.to_bits(), y.to_bits(), "seed {seed} after a failure");
             }
         }
     }

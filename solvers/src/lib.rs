@@ -31,6 +31,7 @@ mod layout;
 pub mod ldl;
 pub mod maros;
 mod matfile;
+pub mod memory;
 mod metrics;
 mod osqp_adapter;
 mod polish;
