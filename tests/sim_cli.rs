@@ -464,6 +464,30 @@ fn dr_ipm_cascade_solves_the_posture_level_after_ch4_1s_push() {
         "{:?}",
         summary(&without)
     );
+    // The next tick (`IpmSettings::carry_gmres`): the same state solved again by the same
+    // cascade, whose level solvers are kept and hot-started as in the closed loop. The
+    // posture level was answered by the GMRES attempt, so its next solve refines by GMRES
+    // from its first iteration (7 iterations, against 44 when it starts with plain steps and
+    // loses that attempt again).
+    let next_tick = |carry_gmres: bool| {
+        let opts = IpmSettings {
+            carry_gmres,
+            ..IpmSettings::default()
+        };
+        let factory = move || -> Box<dyn Solver> { Box::new(DrIpm::new(opts.clone())) };
+        let mut cascade = HqpCascade::with_factory("dr-ipm", Box::new(factory), settings.clone());
+        cascade.solve(hqp);
+        let second = cascade.solve(hqp);
+        assert_eq!(second.status, Status::Solved, "{:?}", summary(&second));
+        let posture = second.levels.last().expect("levels");
+        assert_eq!(posture.name, "posture");
+        posture.iterations
+    };
+    let (carried, not_carried) = (next_tick(true), next_tick(false));
+    assert!(
+        carried < not_carried,
+        "posture level at the next tick: {carried} iterations carried, {not_carried} not"
+    );
 }
 
 /// The state at tick `tick` of `scenario`'s closed loop with `solver` (unilateral contacts), as

@@ -19,7 +19,9 @@
 //! method, so that each pass sees the same hot starts.
 //!
 //! `--ab JSON JSON` (QP sequences) compares two configurations of active-set-dual
-//! (`DualActiveSetSettings` as JSON, e.g. `'{}' '{"refactor_after_steps": 12}'`) tick by tick.
+//! (`DualActiveSetSettings` as JSON, e.g. `'{}' '{"refactor_after_steps": 12}'`) or, with
+//! `--method dr-ipm`, of dr-ipm (`IpmSettings`, e.g. `'{}' '{"carry_gmres": false}'`) tick by
+//! tick.
 //!
 //! `--cold` solves every tick from a new solver (or HQP method), without a warm start: setup
 //! and solve timed together, as the corpus benchmark times a cold solve.
@@ -37,8 +39,8 @@ use std::time::Instant;
 use problems::corpus::{Instance, Problem};
 use solvers::hqp::{HqpCascade, HqpSolution};
 use solvers::{
-    duality_gap_extended, solver_by_name, DualActiveSetSettings, DualActiveSetSolver, Qp, Runner,
-    Settings, Solution, Status, ToleranceProfile, WarmStart,
+    duality_gap_extended, solver_by_name, DrIpm, DualActiveSetSettings, DualActiveSetSolver,
+    IpmSettings, Qp, Runner, Settings, Solution, Status, ToleranceProfile, WarmStart,
 };
 
 fn main() {
@@ -94,7 +96,8 @@ fn main() {
             })
             .collect();
         if let Some((a, b)) = ab {
-            return replay_ab(&qps, &a, &b, passes, settings, cold);
+            let method = method.unwrap_or_else(|| "active-set-dual".to_string());
+            return replay_ab(&method, &qps, &a, &b, passes, settings, cold);
         }
         let method = method.unwrap_or_else(|| "active-set-dual".to_string());
         return replay_qps(&method, &qps, passes, settings, dump.as_deref(), cold);
@@ -156,23 +159,45 @@ fn main() {
     }
 }
 
-/// Two configurations of `active-set-dual` (`DualActiveSetSettings` as JSON, the fields not
-/// given at their defaults) over the same ticks, alternating tick by tick (and which goes
-/// first), each tick's fastest of the passes kept: on a shared machine whose speed drifts
-/// over minutes, a comparison within each tick. `cold`: every tick from a new solver.
-fn replay_ab(qps: &[Qp], a: &str, b: &str, passes: usize, settings: Settings, cold: bool) {
-    let configs = [a, b].map(|j| -> DualActiveSetSettings {
-        serde_json::from_str(j).expect("DualActiveSetSettings as JSON")
-    });
+/// Two configurations of `method`, active-set-dual or dr-ipm (`DualActiveSetSettings` or
+/// `IpmSettings` as JSON, the fields not given at their defaults) over the same ticks,
+/// alternating tick by tick (and which goes first), each tick's fastest of the passes kept: on
+/// a shared machine whose speed drifts over minutes, a comparison within each tick. `cold`:
+/// every tick from a new solver.
+fn replay_ab(
+    method: &str,
+    qps: &[Qp],
+    a: &str,
+    b: &str,
+    passes: usize,
+    settings: Settings,
+    cold: bool,
+) {
+    let make = |j: &str| -> Box<dyn solvers::Solver> {
+        match method {
+            "dr-ipm" => Box::new(DrIpm::new(
+                serde_json::from_str::<IpmSettings>(j).expect("IpmSettings as JSON"),
+            )),
+            "active-set-dual" | "active-set" => Box::new(DualActiveSetSolver::new(
+                serde_json::from_str::<DualActiveSetSettings>(j)
+                    .expect("DualActiveSetSettings as JSON"),
+            )),
+            other => {
+                panic!("--ab compares configurations of active-set-dual or dr-ipm, not {other}")
+            }
+        }
+    };
+    let mut iterations = [0u64; 2];
     let mut best = [
         vec![f64::INFINITY; qps.len()],
         vec![f64::INFINITY; qps.len()],
     ];
     let mut failed = [0usize; 2];
     for _ in 0..passes {
-        let mut runners = configs.clone().map(|c| {
+        iterations = [0; 2];
+        let mut runners = [a, b].map(|c| {
             (
-                Runner::new(Box::new(DualActiveSetSolver::new(c)), settings.clone()),
+                Runner::new(make(c), settings.clone()),
                 Solution::empty(),
                 WarmStart::default(),
                 false,
@@ -184,10 +209,7 @@ fn replay_ab(qps: &[Qp], a: &str, b: &str, passes: usize, settings: Settings, co
                 let (runner, sol, warm, has_warm) = &mut runners[i];
                 let start = Instant::now();
                 if cold {
-                    *runner = Runner::new(
-                        Box::new(DualActiveSetSolver::new(configs[i].clone())),
-                        settings.clone(),
-                    );
+                    *runner = Runner::new(make([a, b][i]), settings.clone());
                     *has_warm = false;
                 }
                 let ok = runner
@@ -195,6 +217,7 @@ fn replay_ab(qps: &[Qp], a: &str, b: &str, passes: usize, settings: Settings, co
                     .is_ok()
                     && sol.status == Status::Solved;
                 best[i][tick] = best[i][tick].min(start.elapsed().as_secs_f64() * 1e6);
+                iterations[i] += u64::from(sol.iterations);
                 if ok {
                     warm.copy_from_solution(sol);
                 } else {
@@ -211,9 +234,10 @@ fn replay_ab(qps: &[Qp], a: &str, b: &str, passes: usize, settings: Settings, co
         let at = |q: f64| sorted[((sorted.len() - 1) as f64 * q).round() as usize];
         means[i] = sorted.iter().sum::<f64>() / sorted.len() as f64;
         println!(
-            "{j}: {} ticks, {} not solved; each tick's fastest of {passes} passes: median {:.1} µs, mean {:.1} µs, p99 {:.1} µs, {} ticks > 500 µs",
+            "{j}: {} ticks, {} not solved, {} iterations; each tick's fastest of {passes} passes: median {:.1} µs, mean {:.1} µs, p99 {:.1} µs, {} ticks > 500 µs",
             t.len(),
             failed[i],
+            iterations[i],
             at(0.5),
             means[i],
             at(0.99),

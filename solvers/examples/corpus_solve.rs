@@ -16,7 +16,7 @@ use solvers::{solver_by_name, Qp, Runner, Settings, ToleranceProfile};
 /// IPM_REFINE, IPM_PRED_REFINE, IPM_REFINE_FRACTION, IPM_DELTA, IPM_DELTA_MIN,
 /// IPM_INFEASIBILITY_TOL, IPM_RESCUE (a σ floor, or anything else for none),
 /// IPM_CENTRING_FLOOR, IPM_FIXED_DELTA, IPM_KEEP_SCALING, IPM_ELIMINATE=0, IPM_REFINEMENT
-/// (richardson, gmres or on-stall), IPM_GMRES_ATTEMPT=0; active-set-dual's
+/// (richardson, gmres or on-stall), IPM_GMRES_ATTEMPT=0, IPM_CARRY_GMRES=0; active-set-dual's
 /// ASD_SCALING (Ruiz passes). DUMP_SOLUTION=DIR writes each QP's last point (x, y, z, z_box)
 /// to DIR/NAME.SOLVER.json. DUMP_LEVELS=DIR writes each level QP a cascade over a solver built
 /// (the earlier levels held at the points that solver reached) to DIR/NAME.SOLVER.levelK.json, a
@@ -38,6 +38,9 @@ fn make(name: &str) -> Box<dyn solvers::Solver> {
         }
         if std::env::var("IPM_GMRES_ATTEMPT").is_ok_and(|v| v == "0") {
             o.gmres_attempt = false;
+        }
+        if std::env::var("IPM_CARRY_GMRES").is_ok_and(|v| v == "0") {
+            o.carry_gmres = false;
         }
         if let Some(r) = std::env::var("IPM_PRED_REFINE")
             .ok()

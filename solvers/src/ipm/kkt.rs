@@ -57,6 +57,9 @@ pub(crate) struct Kkt {
     pub delta: f64,
     /// How [`Kkt::solve`] refines (the attempt sets it: see [`IpmRefinement::GmresOnStall`]).
     pub refinement: IpmRefinement,
+    /// GMRES steps taken since the attempt began (the attempt resets it): whether its
+    /// directions needed GMRES beyond the plain steps.
+    pub krylov_steps: usize,
     ldl: Ldl,
     reg: PivotRegularization,
     // Refinement buffers.
@@ -206,6 +209,7 @@ impl Kkt {
             wg: vec![1.0; mg],
             delta,
             refinement: IpmRefinement::Richardson,
+            krylov_steps: 0,
             ldl,
             reg,
             sol: vec![0.0; dim],
@@ -514,6 +518,7 @@ impl Kkt {
                 }
             }
             left -= k;
+            self.krylov_steps += k;
             // Back substitution R y = g (y in g), then the corrected point.
             for i in (0..k).rev() {
                 let mut v = self.g[i];

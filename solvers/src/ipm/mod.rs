@@ -48,6 +48,9 @@ pub struct DrIpm {
     /// The warm start handed over for the next solve (buffers reused), and whether there is one.
     warm: WarmStart,
     has_warm: bool,
+    /// Whether the next solve refines by GMRES from its first iteration
+    /// ([`IpmSettings::carry_gmres`]).
+    gmres_next: bool,
 }
 
 struct State {
@@ -147,6 +150,7 @@ impl DrIpm {
             state: None,
             warm: WarmStart::default(),
             has_warm: false,
+            gmres_next: false,
         }
     }
 
@@ -177,6 +181,7 @@ impl Solver for DrIpm {
         self.settings.validate()?;
         self.common = settings.clone();
         self.has_warm = false;
+        self.gmres_next = false;
         let data = IpmData::new(
             qp,
             self.settings.scaling_iterations,
@@ -258,6 +263,12 @@ impl Solver for DrIpm {
             state.data.refresh(&state.qp, Some(opts.equilibration));
             state.kkt.reload(&state.data);
         }
+        let on_stall = opts.refinement == IpmRefinement::GmresOnStall;
+        let first = if on_stall && opts.carry_gmres && self.gmres_next {
+            IpmRefinement::Gmres
+        } else {
+            opts.refinement
+        };
         run(
             state,
             opts,
@@ -265,7 +276,7 @@ impl Solver for DrIpm {
             warm,
             start,
             opts.centring_floor,
-            opts.refinement,
+            first,
         );
         let unanswered = |s: &State| {
             matches!(
@@ -273,6 +284,12 @@ impl Solver for DrIpm {
                 Some(Status::NumericalError | Status::MaxIterations)
             )
         };
+        let solved = |s: &State| s.out.status == Some(Status::Solved);
+        // Whether this solve's answer shows that its directions need GMRES from the start
+        // (`IpmSettings::carry_gmres`): a carried first attempt that solved with GMRES steps,
+        // or the GMRES attempt answering after the first attempt failed.
+        let mut needs_gmres =
+            first == IpmRefinement::Gmres && solved(state) && state.kkt.krylov_steps > 0;
         // The GMRES attempt (see `IpmSettings::gmres_attempt`): the first attempt again, its
         // directions refined by GMRES from the first iteration.
         if opts.gmres_attempt && opts.refinement == IpmRefinement::GmresOnStall && unanswered(state)
@@ -286,6 +303,7 @@ impl Solver for DrIpm {
                 start,
                 IpmRefinement::Gmres,
             );
+            needs_gmres = solved(state);
         }
         let fallback = opts
             .fallback_equilibration
@@ -323,6 +341,7 @@ impl Solver for DrIpm {
                 }
             }
         }
+        self.gmres_next = on_stall && opts.carry_gmres && needs_gmres;
         out.copy_from(&state.out);
     }
 }
@@ -454,6 +473,7 @@ fn run(
     messages.clear(&mut out.message);
     out.factorizations = 0;
     kkt.delta = opts.delta;
+    kkt.krylov_steps = 0;
     kkt.refinement = match refinement {
         IpmRefinement::GmresOnStall => IpmRefinement::Richardson,
         r => r,

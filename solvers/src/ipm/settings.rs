@@ -71,6 +71,7 @@ pub enum IpmRefinement {
 
 /// Options of [`crate::DrIpm`] beyond the common [`crate::Settings`].
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
 pub struct IpmSettings {
     /// Absolute tolerance when the common settings leave it to the solver.
     pub default_eps_abs: f64,
@@ -109,6 +110,19 @@ pub struct IpmSettings {
     /// what the plain steps solve stays as it was (GMRES from the first iteration of every
     /// attempt loses QBEACONF, QPCBOEI1 and others: [`IpmRefinement::Gmres`]).
     pub gmres_attempt: bool,
+    /// With [`IpmRefinement::GmresOnStall`]: when a solve was answered by the GMRES attempt
+    /// ([`IpmSettings::gmres_attempt`]) after its first attempt failed, the next solve of the
+    /// same set-up solver (a closed loop's next tick, warm-started) refines by GMRES from its
+    /// first attempt's first iteration, and goes on doing so while such a first attempt
+    /// solves with GMRES steps; a solve that needs none, or whose carried attempt fails, hands
+    /// the next one back to the plain steps. On ch4-1's push the posture level needs GMRES for
+    /// about 200 consecutive ticks, and without it each of them lost a first attempt of
+    /// 20–110 iterations before the GMRES attempt answered. Started by a first attempt that
+    /// switched to GMRES on its own stall and solved (not only by a lost attempt), the carried
+    /// mode lost more than it gained on ch3-4 (closed-loop failed solves 1182 → 1553): there
+    /// the plain steps' own stall rule already answers. Cold solves (the benchmarks) start
+    /// without it.
+    pub carry_gmres: bool,
     /// Refinement stops when the residual falls below this relative tolerance…
     pub refinement_tol: f64,
     /// … or below this fraction of the iterate's own residuals (the largest of the scaled
@@ -201,6 +215,7 @@ impl Default for IpmSettings {
             refinement_max: 10,
             refinement: IpmRefinement::GmresOnStall,
             gmres_attempt: true,
+            carry_gmres: true,
             refinement_tol: 1e-14,
             refinement_fraction: 1e-8,
             predictor_refinement_max: 0,
