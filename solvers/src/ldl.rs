@@ -269,8 +269,28 @@ impl SparseLdl {
         for c in 0..n {
             count[c + 1] += count[c];
         }
-        let mut order: Vec<usize> = (0..nnz).collect();
-        order.sort_by_key(|&k| (target[k].1, target[k].0));
+        // The entries ordered by (column, row), keys unique: two stable counting passes, by
+        // row and then by column (the comparison sort this replaces was 4 % of a cold dr-ipm
+        // solve on the thesis-form wbc-qp).
+        let mut row_start = vec![0usize; n + 1];
+        for &(r, _) in &target {
+            row_start[r + 1] += 1;
+        }
+        for r in 0..n {
+            row_start[r + 1] += row_start[r];
+        }
+        let mut by_row = vec![0usize; nnz];
+        for (k, &(r, _)) in target.iter().enumerate() {
+            by_row[row_start[r]] = k;
+            row_start[r] += 1;
+        }
+        let mut col_next = count[..n].to_vec();
+        let mut order = vec![0usize; nnz];
+        for &k in &by_row {
+            let c = target[k].1;
+            order[col_next[c]] = k;
+            col_next[c] += 1;
+        }
         let mut row_idx = vec![0usize; nnz];
         let mut scatter = vec![0usize; nnz];
         for (pos, &k) in order.iter().enumerate() {
