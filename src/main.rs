@@ -102,6 +102,9 @@ fn main() -> ExitCode {
     // Every timed solve under one allocator policy (solvers::memory): freed memory stays with
     // the process instead of being faulted in again by the next solve.
     solvers::memory::hold_freed_memory();
+    if let Some(w) = solvers::memory::environment_warning() {
+        eprintln!("warning: {w}");
+    }
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Solve(args) => solve_cmd::run(args),

@@ -239,6 +239,24 @@ fn a_closed_pipe_ends_the_program_without_a_panic() {
 }
 
 #[test]
+fn an_unknown_allocator_policy_is_named_and_the_memory_held() {
+    for (value, warns) in [("defualt", true), ("held", false), ("default", false)] {
+        let out = bin()
+            .args(["solvers", "--list"])
+            .env("HQPBENCH_ALLOCATOR", value)
+            .output()
+            .unwrap();
+        assert!(out.status.success(), "{value}");
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(
+            stderr.contains(&format!("HQPBENCH_ALLOCATOR=\"{value}\" is neither")),
+            warns,
+            "{value}: {stderr}"
+        );
+    }
+}
+
+#[test]
 fn corpus_rescale_writes_a_new_corpus_and_refuses_what_it_cannot_scale() {
     let d = tmp("rescale");
     let src = d.join("src");

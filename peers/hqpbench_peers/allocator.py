@@ -33,7 +33,11 @@ def hold_freed_memory() -> str:
     global _policy
     if _policy is not None:
         return _policy
-    if os.environ.get("HQPBENCH_ALLOCATOR") == "default":
+    requested = os.environ.get("HQPBENCH_ALLOCATOR")
+    if requested not in (None, "default", "held"):
+        print(f"warning: HQPBENCH_ALLOCATOR={requested!r} is neither `default` nor `held`: "
+              "freed memory is held", file=sys.stderr)
+    if requested == "default":
         _policy = GLIBC_DEFAULT if sys.platform.startswith("linux") else UNCHANGED
         return _policy
     _policy = UNCHANGED

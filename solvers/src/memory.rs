@@ -17,7 +17,7 @@
 //! programs call it first thing, and the peers harness sets the same two thresholds in its
 //! Python processes (`peers/hqpbench_peers/allocator.py`), so every solver, built-in or peer, is
 //! timed under one policy. `HQPBENCH_ALLOCATOR=default` in the environment keeps glibc's
-//! defaults, to measure the difference.
+//! defaults, to measure the difference (`held`, or nothing, holds the memory).
 
 use std::sync::OnceLock;
 
@@ -70,6 +70,18 @@ pub fn hold_freed_memory() -> AllocatorPolicy {
 /// The policy [`hold_freed_memory`] set, or `None` before it is called.
 pub fn policy() -> Option<AllocatorPolicy> {
     POLICY.get().copied()
+}
+
+/// A complaint about `HQPBENCH_ALLOCATOR` when it is set to something other than `default` or
+/// `held` (which [`hold_freed_memory`] treats as unset: the memory is held), for a program to
+/// print.
+pub fn environment_warning() -> Option<String> {
+    match std::env::var("HQPBENCH_ALLOCATOR") {
+        Ok(v) if v != "default" && v != "held" => Some(format!(
+            "HQPBENCH_ALLOCATOR={v:?} is neither `default` nor `held`: freed memory is held"
+        )),
+        _ => None,
+    }
 }
 
 #[cfg(all(target_os = "linux", target_env = "gnu"))]
