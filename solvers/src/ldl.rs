@@ -168,8 +168,7 @@ struct SparseLdl {
     reach: Option<Reach>,
     mem: MemBuffer,
     work: Vec<f64>,
-    /// The numeric factorisation's dense row and its cursor into each column of L.
-    x: Vec<f64>,
+    /// The numeric factorisation's cursor into each column of L (its dense row is `work`).
     next: Vec<usize>,
 }
 
@@ -323,7 +322,6 @@ impl SparseLdl {
             n,
             l_values: vec![0.0; symbolic.len_val()],
             reach,
-            x: vec![0.0; n],
             next: vec![0; n],
             perm,
             col_ptr,
@@ -341,11 +339,7 @@ impl SparseLdl {
         for (k, &v) in values.iter().enumerate() {
             self.values[self.scatter[k]] = v;
         }
-        if self.reach.is_some() {
-            self.factorize_simplicial(reg)
-        } else {
-            self.factorize_faer(reg)
-        }
+        self.factorize_simplicial(reg)
     }
 
     /// faer's numeric factorisation of the values scattered by [`SparseLdl::factorize`].
@@ -384,17 +378,20 @@ impl SparseLdl {
 
     /// The up-looking simplicial LDLᵀ of faer (`factorize_simplicial_numeric_ldlt`, the same
     /// operations in the same order and the same dynamic regularisation of the pivots) with
-    /// the reach lists computed at setup ([`Reach`]). The factors go where faer's would, so
-    /// faer's triangular solves use them.
+    /// the reach lists computed at setup ([`Reach`]); faer's own factorisation where there are
+    /// none (a supernodal factor, or lists too long to keep). The factors go where faer's
+    /// would, so faer's triangular solves use them.
     fn factorize_simplicial(&mut self, reg: PivotRegularization) -> Result<(), LdlError> {
         let (Some(reach), SymbolicCholeskyRaw::Simplicial(l)) = (&self.reach, self.symbolic.raw())
         else {
-            unreachable!("reach lists are kept only for a simplicial factor");
+            // Reach lists are kept only for a simplicial factor.
+            return self.factorize_faer(reg);
         };
         let (l_ptr, l_idx) = (l.col_ptr(), l.row_idx());
         let lv = &mut self.l_values;
-        let x = &mut self.x;
-        // A failed factorisation may leave entries behind.
+        // The solves' buffer serves as the dense row; a failed factorisation, or a solve, may
+        // leave entries behind.
+        let x = &mut self.work;
         x.iter_mut().for_each(|v| *v = 0.0);
         self.next.copy_from_slice(&l_ptr[..self.n]);
         let eps = reg.epsilon.abs();
