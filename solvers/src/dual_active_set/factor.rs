@@ -97,6 +97,20 @@ const BLOCK: usize = 16;
 /// Largest Hessian block factorised by [`small_cholesky`] instead of faer's.
 const SMALL_CHOLESKY: usize = 64;
 
+/// The parameters of faer's unpivoted QR here: no recursive blocking inside a block's panel
+/// (faer's default splits a panel of `block` columns in halves down to single columns when the
+/// matrix has more than 48 × 48 entries, and at these sizes the splits' bookkeeping costs more
+/// than they save). The panel is factorised column by column and the block reflector applied
+/// to the trailing columns by matrix products, as before. Measured on a 114 × 98 block (the
+/// thesis form's hot start), block 16, release, fastest of 300: 100 µs → 61 µs (block 8:
+/// 102 → 62; 32: 109 → 78). The same reflectors up to rounding (the trailing updates are
+/// grouped differently).
+fn qr_params() -> Spec<QrParams, f64> {
+    let mut params = Spec::<QrParams, f64>::default();
+    params.config.blocking_threshold = usize::MAX;
+    params
+}
+
 /// Why the factorisation could not be built.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(crate) enum FactorError {
@@ -403,7 +417,7 @@ impl Factor {
                 ),
                 Par::Seq,
                 MemStack::new(&mut self.mem),
-                Spec::<QrParams, f64>::default(),
+                qr_params(),
             );
             let independent = (0..size).all(|i| {
                 let rii = m[i * nf + i].abs();
@@ -904,7 +918,7 @@ fn use_columns(m: &mut Vec<f64>, cols: usize, cap: usize) {
 /// `block`).
 pub(crate) fn qr_with_guessed_rank_scratch(rows: usize, k: usize, block: usize) -> StackReq {
     StackReq::any_of(&[
-        qr_in_place_scratch::<f64>(rows, k, block, Par::Seq, Spec::<QrParams, f64>::default()),
+        qr_in_place_scratch::<f64>(rows, k, block, Par::Seq, qr_params()),
         apply_block_householder_sequence_transpose_on_the_left_in_place_scratch::<f64>(
             rows, block, k,
         ),
@@ -940,7 +954,7 @@ pub(crate) fn qr_with_guessed_rank(
         MatMut::from_column_major_slice_with_stride_mut(hh, hb, lead, block),
         Par::Seq,
         MemStack::new(mem),
-        Spec::<QrParams, f64>::default(),
+        qr_params(),
     );
     let independent = (0..lead).all(|i| {
         let rii = head[i * rows + i].abs();
