@@ -57,7 +57,11 @@ pub struct DualActiveSetSettings {
     /// after 700, when every tick takes the 12 steps allowed); one fresh factorisation then
     /// costs less than the steps it saves over the ticks that follow. At 10 against 12 (never),
     /// ch3-0 and ch3-2 replayed tick by tick (`hqp_replay --ab`): mean 0.92× and 0.94×, ticks
-    /// over 0.5 ms 10 → 19 and 930 → 855 of 8000.
+    /// over 0.5 ms 10 → 19 and 930 → 855 of 8000. At 7 against 10, once the fresh
+    /// factorisation's QR had become cheaper (`qr_params` in `factor.rs`), ch3-2 (8000 ticks)
+    /// and ch3-4 (4000, every 2nd tick) replayed the same way, 3 passes: mean 0.94–0.95× and
+    /// 0.97×, p99 457–471 → 439–451 µs and 640 → 622 µs (6: ch3-4's mean 1.04×; 5: 1.05× and
+    /// 1.30×).
     pub refactor_after_steps: u32,
     /// Most constraints a continuation on the old factors (see `reuse_factors`) drops, or
     /// bounds it frees, to restore dual feasibility before it leaves the change to a fresh
@@ -113,7 +117,7 @@ impl Default for DualActiveSetSettings {
             hot_start: true,
             reuse_factors: true,
             max_reuse_steps: 12,
-            refactor_after_steps: 10,
+            refactor_after_steps: 7,
             max_continue_drops: 3,
             max_continue_iterations: 4,
             extended_refinement: true,
