@@ -6,7 +6,7 @@ use problems::corpus::{instance_paths, read_manifest, write_corpus, Instance, Pr
 use problems::npz::export_qp;
 use problems::singular::{generate, GenerateOptions, StackClass};
 
-use crate::options::{list_of, solver_name, ClassArg, ContactModelArg, FamilyArg};
+use crate::options::{list_of, solver_name, ClassArg, ContactModelArg, FamilyArg, Tol};
 use crate::peers_export::{check_module_name, write_qpbenchmark_module};
 use solvers::hqp::reference_level_qps;
 
@@ -66,6 +66,10 @@ enum CorpusCmd {
         /// humanoid). The seeded singular classes are built on the thesis humanoid only.
         #[arg(long, value_name = "FILE", requires = "from_sim")]
         robot: Option<PathBuf>,
+        /// With --from-sim: the simulated controller's tolerance profile, as `hqpbench sim
+        /// --tol` takes it (default: the solver's own; reports/realtime runs at mid).
+        #[arg(long, default_value = "default", requires = "from_sim")]
+        tol: Tol,
     },
     /// Export a corpus for Python. `npz`: every QP as `<id>.npz` (qpsolvers.Problem.load reads
     /// it), every HQP as the QPs of its levels held at the reference cascade's points,
@@ -121,6 +125,7 @@ pub fn run(args: CorpusArgs) -> Result<(), String> {
             steps,
             contact_model,
             robot,
+            tol,
         } => {
             if let Some(sc) = from_sim {
                 return crate::sim_corpus::corpus_from_sim_cmd(
@@ -132,6 +137,7 @@ pub fn run(args: CorpusArgs) -> Result<(), String> {
                     steps,
                     None,
                     contact_model.0,
+                    tol.0,
                     &out,
                 );
             }

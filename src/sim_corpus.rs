@@ -4,6 +4,7 @@ use std::path::Path;
 
 use problems::control::{corpus_from_sim, ContactModelKind, ControllerKind, SCENARIO_NAMES};
 use problems::corpus::write_corpus;
+use solvers::ToleranceProfile;
 
 use crate::models::robot_of;
 use crate::sim_setup::{progress, setup, Choice};
@@ -20,6 +21,7 @@ pub fn corpus_from_sim_cmd(
     steps: Option<usize>,
     duration: Option<f64>,
     contact_model: ContactModelKind,
+    tol: ToleranceProfile,
     out: &Path,
 ) -> Result<(), String> {
     if !SCENARIO_NAMES.contains(&name) {
@@ -46,6 +48,7 @@ pub fn corpus_from_sim_cmd(
             duration,
             steps,
             contact_model,
+            tol,
             ..Choice::new(name)
         },
     )?;
@@ -62,8 +65,12 @@ pub fn corpus_from_sim_cmd(
         corpus_from_sim(&model, &s.scenario, controller.as_mut(), every, &s.options)
             .map_err(|e| e.to_string())?;
     bar.finish_and_clear();
+    let tol_arg = match tol {
+        ToleranceProfile::Default => String::new(),
+        t => format!(" --tol {}", t.name()),
+    };
     let cmd = format!(
-        "hqpbench corpus generate --from-sim {name}{robot_arg} --family {} --solver {solver} --every {every} --steps {} --contact-model {}",
+        "hqpbench corpus generate --from-sim {name}{robot_arg} --family {} --solver {solver} --every {every} --steps {} --contact-model {}{tol_arg}",
         s.controller.name(),
         s.options.steps,
         contact_model.name()

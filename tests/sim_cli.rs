@@ -290,6 +290,60 @@ fn corpus_generate_from_sim_stores_the_instances_of_a_run() {
     assert_eq!(v["status"], "solved");
 }
 
+/// `--tol` simulates the controller at a tolerance profile (as `hqpbench sim --tol` and
+/// reports/realtime run it) and is written into the generator command; it needs --from-sim.
+#[test]
+fn corpus_generate_from_sim_takes_the_controllers_tolerance_profile() {
+    let dir = tmp("corpus-tol");
+    let generate = |tol: &str, dir: &std::path::Path| {
+        bin()
+            .args(["corpus", "generate", "--from-sim", "ch3-0", "--solver"])
+            .args([
+                "active-set-dual",
+                "--every",
+                "1",
+                "--steps",
+                "2",
+                "--tol",
+                tol,
+            ])
+            .arg("--out")
+            .arg(dir)
+            .output()
+            .unwrap()
+    };
+    let out = generate("mid", &dir);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let manifest: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("manifest.json")).unwrap()).unwrap();
+    assert_eq!(manifest["instances"].as_array().unwrap().len(), 2);
+    let generator = manifest["generator"].as_str().unwrap();
+    assert!(generator.ends_with("--tol mid"), "{generator}");
+    // The solver's own profile is the default and is not written.
+    let default_dir = tmp("corpus-tol-default");
+    let out = generate("default", &default_dir);
+    assert!(out.status.success());
+    let manifest: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(default_dir.join("manifest.json")).unwrap())
+            .unwrap();
+    assert!(!manifest["generator"].as_str().unwrap().contains("--tol"));
+    let bad = generate("tight", &tmp("corpus-tol-bad"));
+    assert!(!bad.status.success());
+    let without = bin()
+        .args([
+            "corpus", "generate", "--family", "wbc-qp", "--tol", "mid", "--out",
+        ])
+        .arg(tmp("corpus-tol-without"))
+        .output()
+        .unwrap();
+    assert!(!without.status.success());
+    assert!(String::from_utf8_lossy(&without.stderr).contains("--from-sim"));
+}
+
 #[test]
 fn sim_runs_a_urdf_robot_from_its_description_and_rejects_bad_ones() {
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
