@@ -25,6 +25,11 @@ fn run_ok(cmd: &mut Command) -> String {
     String::from_utf8(out.stdout).unwrap()
 }
 
+/// The manifest of the corpus folder `dir`.
+fn read_manifest(dir: &std::path::Path) -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(dir.join("manifest.json")).unwrap()).unwrap()
+}
+
 #[test]
 fn sim_json_prints_the_summary_and_writes_the_series_and_plots() {
     let dir = tmp("json");
@@ -260,8 +265,7 @@ fn corpus_generate_from_sim_stores_the_instances_of_a_run() {
         "{}",
         String::from_utf8_lossy(&out.stderr)
     );
-    let manifest: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(dir.join("manifest.json")).unwrap()).unwrap();
+    let manifest = read_manifest(&dir);
     let entries = manifest["instances"].as_array().unwrap();
     assert_eq!(entries.len(), 3);
     assert!(manifest["generator"]
@@ -318,8 +322,7 @@ fn corpus_generate_from_sim_takes_the_controllers_tolerance_profile() {
         "{}",
         String::from_utf8_lossy(&out.stderr)
     );
-    let manifest: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(dir.join("manifest.json")).unwrap()).unwrap();
+    let manifest = read_manifest(&dir);
     assert_eq!(manifest["instances"].as_array().unwrap().len(), 2);
     let generator = manifest["generator"].as_str().unwrap();
     assert!(generator.ends_with("--tol mid"), "{generator}");
@@ -327,9 +330,7 @@ fn corpus_generate_from_sim_takes_the_controllers_tolerance_profile() {
     let default_dir = tmp("corpus-tol-default");
     let out = generate("default", &default_dir);
     assert!(out.status.success());
-    let manifest: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(default_dir.join("manifest.json")).unwrap())
-            .unwrap();
+    let manifest = read_manifest(&default_dir);
     assert!(!manifest["generator"].as_str().unwrap().contains("--tol"));
     let bad = generate("tight", &tmp("corpus-tol-bad"));
     assert!(!bad.status.success());
@@ -562,8 +563,7 @@ fn trajectory_state(
             .args(["--contact-model", "unilateral", "--out"])
             .arg(&dir),
     );
-    let manifest: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(dir.join("manifest.json")).unwrap()).unwrap();
+    let manifest = read_manifest(&dir);
     let entry = &manifest["instances"][1];
     let id = entry["id"].as_str().unwrap();
     assert!(id.ends_with(&format!("t{tick:06}")), "{entry}");
