@@ -37,6 +37,19 @@ impl TryFrom<CscRaw> for CscMatrix {
     }
 }
 
+/// max(m, |v|) for the equilibration's norms, as one comparison (`f64::max` also orders NaN,
+/// which costs a second one; the entries here are finite and the running maxima start at 0, so
+/// the result is the same).
+#[inline(always)]
+fn abs_max(m: f64, v: f64) -> f64 {
+    let a = v.abs();
+    if a > m {
+        a
+    } else {
+        m
+    }
+}
+
 impl CscMatrix {
     /// Builds a matrix from its raw CSC arrays, checking every invariant.
     pub fn new(
@@ -490,10 +503,10 @@ impl CscMatrix {
                 for j in 0..self.ncols {
                     let mut m = col_out[j];
                     for p in self.col_ptr[j]..self.col_ptr[j + 1] {
-                        let v = self.values[p].abs();
-                        m = m.max(v);
+                        let v = self.values[p];
+                        m = abs_max(m, v);
                         let i = self.row_idx[p];
-                        row_out[i] = row_out[i].max(v);
+                        row_out[i] = abs_max(row_out[i], v);
                     }
                     col_out[j] = m;
                 }
@@ -517,7 +530,7 @@ impl CscMatrix {
                     for p in self.col_ptr[j]..self.col_ptr[j + 1] {
                         let v = self.values[p] * (row[self.row_idx[p]] * col[j]);
                         self.values[p] = v;
-                        m = m.max(v.abs());
+                        m = abs_max(m, v);
                     }
                     col_out[j] = m;
                 }
@@ -529,8 +542,8 @@ impl CscMatrix {
                         let i = self.row_idx[p];
                         let v = self.values[p] * (row[i] * col[j]);
                         self.values[p] = v;
-                        m = m.max(v.abs());
-                        row_out[i] = row_out[i].max(v.abs());
+                        m = abs_max(m, v);
+                        row_out[i] = abs_max(row_out[i], v);
                     }
                     col_out[j] = m;
                 }
@@ -542,7 +555,7 @@ impl CscMatrix {
     pub fn col_abs_max_into(&self, out: &mut [f64]) {
         for j in 0..self.ncols {
             for p in self.col_ptr[j]..self.col_ptr[j + 1] {
-                out[j] = out[j].max(self.values[p].abs());
+                out[j] = abs_max(out[j], self.values[p]);
             }
         }
     }
@@ -550,7 +563,7 @@ impl CscMatrix {
     /// `out[i] ← max(out[i], max_j |A_ij|)` for every row.
     pub fn row_abs_max_into(&self, out: &mut [f64]) {
         for (p, &i) in self.row_idx.iter().enumerate() {
-            out[i] = out[i].max(self.values[p].abs());
+            out[i] = abs_max(out[i], self.values[p]);
         }
     }
 

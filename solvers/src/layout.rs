@@ -251,7 +251,19 @@ impl Stacked {
         let mut g_pos = vec![usize::MAX; qp.n_ineq()];
         let mut a_sign = vec![1.0; qp.n_eq()];
         let mut g_sign = vec![1.0; qp.n_ineq()];
-        let mut bounds: Vec<Vec<(usize, f64)>> = vec![Vec::new(); n];
+        // The bound rows of each variable, flat: variable j's are bounds[bound_ptr[j]..bound_ptr[j + 1]]
+        // (one allocation, not one per variable).
+        let mut bound_ptr = vec![0usize; n + 1];
+        for row in rows {
+            if let Source::Bound(i) = row.source {
+                bound_ptr[i + 1] += 1;
+            }
+        }
+        for j in 0..n {
+            bound_ptr[j + 1] += bound_ptr[j];
+        }
+        let mut bounds = vec![(0usize, 0.0f64); bound_ptr[n]];
+        let mut filled = bound_ptr[..n].to_vec();
         for (k, row) in rows.iter().enumerate() {
             match row.source {
                 Source::Eq(i) => {
@@ -262,13 +274,18 @@ impl Stacked {
                     g_pos[i] = k;
                     g_sign[i] = row.sign;
                 }
-                Source::Bound(i) => bounds[i].push((k, row.sign)),
+                Source::Bound(i) => {
+                    bounds[filled[i]] = (k, row.sign);
+                    filled[i] += 1;
+                }
             }
         }
+        // At most every stored entry of A and G and one per bound row.
+        let cap = qp.a().nnz() + qp.g().nnz() + bounds.len();
         let mut col_ptr = Vec::with_capacity(n + 1);
-        let mut row_idx = Vec::new();
-        let mut values = Vec::new();
-        let mut origin = Vec::new();
+        let mut row_idx = Vec::with_capacity(cap);
+        let mut values = Vec::with_capacity(cap);
+        let mut origin = Vec::with_capacity(cap);
         let mut column: Vec<(usize, Origin)> = Vec::new();
         col_ptr.push(0);
         for j in 0..n {
@@ -286,10 +303,12 @@ impl Stacked {
                     column.push((g_pos[i], Origin::G(p, g_sign[i])));
                 }
             }
-            for &(k, sign) in &bounds[j] {
+            for &(k, sign) in &bounds[bound_ptr[j]..bound_ptr[j + 1]] {
                 column.push((k, Origin::Const(sign)));
             }
-            column.sort_by_key(|e| e.0);
+            if !column.is_sorted_by_key(|e| e.0) {
+                column.sort_by_key(|e| e.0);
+            }
             for &(k, o) in &column {
                 row_idx.push(k);
                 origin.push(o);
