@@ -29,6 +29,7 @@ use faer::linalg::householder::{
     apply_block_householder_sequence_on_the_right_in_place_with_conj,
     apply_block_householder_sequence_transpose_on_the_left_in_place_scratch,
     apply_block_householder_sequence_transpose_on_the_left_in_place_with_conj,
+    apply_block_householder_transpose_on_the_left_in_place_with_conj,
 };
 use faer::linalg::matmul::matmul;
 use faer::linalg::qr::col_pivoting::factor::{
@@ -360,8 +361,9 @@ impl Factor {
     /// when every leading diagonal of R is above `dep_tol` times its column's norm and every
     /// trailing residual at or below it, the first `lead` columns are the answer — the
     /// pivoted QR's answer up to which of a dependent group is kept. Otherwise (and with
-    /// `lead = k`, all expected independent) the unpivoted QR of all k columns is tried, and
-    /// the pivoted one when that finds a dependency.
+    /// `lead = k`, all expected independent) the unpivoted QR of all k columns is tried (a
+    /// panel at a time, to the first panel with a dependent column), and the pivoted one when
+    /// that finds a dependency.
     pub fn add_block(
         &mut self,
         m: &mut [f64],
@@ -407,23 +409,7 @@ impl Factor {
         }
         let mut pivoted = k > nf;
         if !pivoted {
-            qr_in_place(
-                MatMut::from_column_major_slice_mut(&mut m[..nf * k], nf, k),
-                MatMut::from_column_major_slice_with_stride_mut(
-                    &mut self.hh,
-                    bs.min(size),
-                    size,
-                    bs,
-                ),
-                Par::Seq,
-                MemStack::new(&mut self.mem),
-                qr_params(),
-            );
-            let independent = (0..size).all(|i| {
-                let rii = m[i * nf + i].abs();
-                !rii.is_nan() && rii > dep_tol * self.tmp[i].max(1e-300)
-            });
-            if independent {
+            if self.unpivoted_panels(m, k, dep_tol) {
                 for (c, p) in self.perm[..k].iter_mut().enumerate() {
                     *p = c;
                 }
@@ -462,6 +448,64 @@ impl Factor {
             rank += 1;
         }
         self.finish_block(m, k, rank, bs.min(size), kept)
+    }
+
+    /// The unpivoted QR of [`Factor::add_block`] (k ≤ nf columns), one panel of
+    /// `block.min(k)` columns at a time — faer's QR of the panel, then its block reflector
+    /// applied to the columns after it, as one blocked QR does — and true when every column
+    /// is independent of those before it (|R_ii| above `dep_tol` times its norm). It stops
+    /// at the first panel with a dependent column: the pivoted QR that follows starts again
+    /// from the block's copy, so the panels after that one would be work thrown away (on a
+    /// wbc-hqp posture level, 54 columns with the first dependency in the second panel of 16,
+    /// half of the unpivoted QR's flops).
+    fn unpivoted_panels(&mut self, m: &mut [f64], k: usize, dep_tol: f64) -> bool {
+        let nf = self.nf();
+        let bs = self.block;
+        let hb = bs.min(k);
+        let mut done = 0;
+        while done < k {
+            let w = hb.min(k - done);
+            let rows = nf - done;
+            let at = done * nf + done;
+            qr_in_place(
+                MatMut::from_column_major_slice_with_stride_mut(&mut m[at..], rows, w, nf),
+                MatMut::from_column_major_slice_with_stride_mut(
+                    &mut self.hh[done * bs..],
+                    w,
+                    w,
+                    bs,
+                ),
+                Par::Seq,
+                MemStack::new(&mut self.mem),
+                qr_params(),
+            );
+            let norms = &self.tmp;
+            let independent = (done..done + w).all(|i| {
+                let rii = m[i * nf + i].abs();
+                !rii.is_nan() && rii > dep_tol * norms[i].max(1e-300)
+            });
+            if !independent {
+                return false;
+            }
+            if done + w < k {
+                let (head, tail) = m.split_at_mut((done + w) * nf);
+                apply_block_householder_transpose_on_the_left_in_place_with_conj(
+                    MatRef::from_column_major_slice_with_stride(&head[at..], rows, w, nf),
+                    MatRef::from_column_major_slice_with_stride(&self.hh[done * bs..], w, w, bs),
+                    Conj::No,
+                    MatMut::from_column_major_slice_with_stride_mut(
+                        &mut tail[done..],
+                        rows,
+                        k - done - w,
+                        nf,
+                    ),
+                    Par::Seq,
+                    MemStack::new(&mut self.mem),
+                );
+            }
+            done += w;
+        }
+        true
     }
 
     /// The guessed split of [`Factor::add_block`] (see [`qr_with_guessed_rank`]), each
@@ -1179,6 +1223,71 @@ mod tests {
         let ok = f.free_variable(5, |u| hcopy[5 * n + u], hcopy[5 * n + 5], |k| rest[k][5]);
         assert!(ok);
         check(&f, &h, n, &rest);
+    }
+
+    #[test]
+    fn a_block_of_many_panels_keeps_its_independent_columns() {
+        // 40 free variables and blocks of 30 normals (unpivoted panels of 16 and 14
+        // columns): every column independent (both panels kept); dependent ones in the
+        // second panel, a combination and a zero column (the unpivoted QR stops there, the
+        // pivoted one starts again from the copy of the block); a dependent one in the first
+        // panel. Each time the rank is the number of independent normals and J, R are exact
+        // for the kept ones.
+        let n = 40;
+        let h = spd(n);
+        let base: Vec<Vec<f64>> = (0..30)
+            .map(|k| {
+                (0..n)
+                    .map(|v| {
+                        ((v * 7 + k * 13 + v * k) % 17) as f64 / 4.0 - 2.0
+                            + (v == k) as u8 as f64 * 3.0
+                    })
+                    .collect()
+            })
+            .collect();
+        let combo = |a: usize, b: usize| -> Vec<f64> {
+            base[a]
+                .iter()
+                .zip(&base[b])
+                .map(|(x, y)| 2.0 * x - 0.5 * y)
+                .collect()
+        };
+        let cases: Vec<(Vec<Vec<f64>>, usize)> = vec![
+            (base.clone(), 30),
+            (
+                {
+                    let mut b = base.clone();
+                    b[20] = combo(3, 17);
+                    b[25] = vec![0.0; n];
+                    b
+                },
+                28,
+            ),
+            (
+                {
+                    let mut b = base.clone();
+                    b[5] = combo(1, 2);
+                    b[29] = combo(1, 20);
+                    b
+                },
+                28,
+            ),
+        ];
+        for (case, (normals, want)) in cases.into_iter().enumerate() {
+            let mut f = Factor::new(n, 30);
+            let all: Vec<usize> = (0..n).collect();
+            f.reset(&all, false, |i, j| h[j * n + i]).unwrap();
+            let mut m = vec![0.0; n * 30];
+            for (c, nk) in normals.iter().enumerate() {
+                m[c * n..(c + 1) * n].copy_from_slice(nk);
+            }
+            f.solve_l_block(&mut m, 30);
+            let mut kept = vec![0; 30];
+            let rank = f.add_block(&mut m, 30, 1e-10, &mut kept, 30);
+            assert_eq!(rank, want, "case {case}: kept {:?}", &kept[..rank]);
+            let sets: Vec<Vec<f64>> = kept[..rank].iter().map(|&c| normals[c].clone()).collect();
+            check(&f, &h, n, &sets);
+        }
     }
 
     #[test]
