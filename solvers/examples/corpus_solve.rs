@@ -206,6 +206,7 @@ fn main() {
             } else if let Some(h) = problem.get("hqp") {
                 let hqp: Hqp = serde_json::from_value(h.clone()).expect("an HQP");
                 let mut best = Duration::MAX;
+                let mut best_wall = Duration::MAX;
                 let mut last = None;
                 for _ in 0..repeat {
                     let sol = if sequence {
@@ -240,6 +241,7 @@ fn main() {
                         sol
                     };
                     best = best.min(sol.solver_time);
+                    best_wall = best_wall.min(sol.wall_time);
                     last = Some(sol);
                 }
                 let sol = last.expect("one run");
@@ -256,11 +258,14 @@ fn main() {
                         )
                     })
                     .collect();
+                // The levels' setup + solve first (what the suite's reports time), then the
+                // cascade's wall time with the level QPs' building (fastest of the repeats).
                 println!(
-                    "{name:40} {s:16} {:16} {:9.1} µs  {}",
+                    "{name:40} {s:16} {:16} {:9.1} µs  {}  wall {:.1}µs",
                     sol.status.name(),
                     best.as_secs_f64() * 1e6,
-                    levels.join(" ")
+                    levels.join(" "),
+                    best_wall.as_secs_f64() * 1e6
                 );
             }
         }

@@ -467,6 +467,42 @@ impl CscMatrix {
         })
     }
 
+    /// The matrix widened to `ncols` columns: after its own, empty columns but for
+    /// `count` from column `first` on, which hold `value` at rows 0, 1, …, count − 1 — the
+    /// block [M 0 value·I 0] with I of order `count`. An error when the new columns do not fit
+    /// (`first` before the matrix's own end, `first + count` beyond `ncols`, or `count` beyond
+    /// its rows).
+    pub fn with_unit_columns(
+        mut self,
+        ncols: usize,
+        first: usize,
+        count: usize,
+        value: f64,
+    ) -> Result<CscMatrix, QpError> {
+        if first < self.ncols || first + count > ncols || count > self.nrows {
+            return Err(QpError::DimensionMismatch(format!(
+                "columns {first}..{} of a {} × {ncols} matrix with its first {} columns taken",
+                first + count,
+                self.nrows,
+                self.ncols
+            )));
+        }
+        let nnz = self.nnz();
+        self.col_ptr.reserve(ncols - self.ncols);
+        self.row_idx.reserve(count);
+        self.values.reserve(count);
+        for c in self.ncols..ncols {
+            if (first..first + count).contains(&c) {
+                self.row_idx.push(c - first);
+                self.values.push(value);
+            }
+            self.col_ptr.push(self.row_idx.len());
+        }
+        debug_assert_eq!(self.row_idx.len(), nnz + count);
+        self.ncols = ncols;
+        Ok(self)
+    }
+
     /// Dense row-major copy.
     pub fn to_dense(&self) -> Vec<f64> {
         let mut d = vec![0.0; self.nrows * self.ncols];
@@ -608,6 +644,38 @@ mod tests {
         assert!(CscMatrix::new(2, 1, vec![0, 1], vec![2], vec![1.0]).is_err());
         assert!(CscMatrix::new(2, 1, vec![0, 2], vec![0], vec![1.0]).is_err());
         assert!(CscMatrix::from_triplets(2, 2, &[2], &[0], &[1.0]).is_err());
+    }
+
+    #[test]
+    fn unit_columns_beside_a_matrix() {
+        // [M 0 −I 0] with M 3 × 2, two empty columns, then −I of order 2 and one empty column.
+        let m = CscMatrix::from_dense(3, 2, &[1.0, 0.0, 0.0, 2.0, 3.0, 4.0]).unwrap();
+        let w = m.clone().with_unit_columns(7, 4, 2, -1.0).unwrap();
+        assert_eq!((w.nrows(), w.ncols()), (3, 7));
+        #[rustfmt::skip]
+        let want = [
+            1.0, 0.0, 0.0, 0.0, -1.0, 0.0, 0.0,
+            0.0, 2.0, 0.0, 0.0, 0.0, -1.0, 0.0,
+            3.0, 4.0, 0.0, 0.0, 0.0, 0.0, 0.0,
+        ];
+        assert_eq!(w.to_dense(), want);
+        // The same matrix as the triplets give (rows in order, the same arrays).
+        let (r, c, v): (Vec<_>, Vec<_>, Vec<_>) =
+            m.iter().chain([(0, 4, -1.0), (1, 5, -1.0)]).fold(
+                (vec![], vec![], vec![]),
+                |(mut r, mut c, mut v), (i, j, x)| {
+                    r.push(i);
+                    c.push(j);
+                    v.push(x);
+                    (r, c, v)
+                },
+            );
+        assert_eq!(w, CscMatrix::from_triplets(3, 7, &r, &c, &v).unwrap());
+        // Columns that do not fit: before M's end, past the width, more than the rows.
+        assert!(m.clone().with_unit_columns(7, 1, 2, -1.0).is_err());
+        assert!(m.clone().with_unit_columns(5, 4, 2, -1.0).is_err());
+        assert!(m.clone().with_unit_columns(9, 2, 4, -1.0).is_err());
+        assert_eq!(m.clone().with_unit_columns(2, 2, 0, 1.0).unwrap(), m);
     }
 
     #[test]

@@ -807,50 +807,34 @@ pub fn level_problem_with(
         .collect();
     let p = CscMatrix::from_triplets(nv, nv, &diag, &diag, &vals).expect("in range");
     let q = vec![0.0; nv];
-    // Equalities: [A_k −I 0] = b_k, then A_j x = b_j + u_j (j < k).
-    let mut tri = Triplets::default();
-    let mut b = Vec::new();
-    let mut row = 0;
-    tri.block(&level.a, row, 0);
-    for i in 0..me {
-        tri.push(row + i, n + i, -1.0);
-    }
-    b.extend_from_slice(&level.b);
-    row += me;
+    // Equalities: [A_k −I 0] = b_k, then A_j x = b_j + u_j (j < k). Each matrix is its
+    // blocks stacked (rows of a column in order, so no sort) with the slacks' columns beside.
+    let mut b = level.b.clone();
+    let basis;
+    let mut a_blocks = vec![&level.a];
     if compress {
         let held: Vec<&CscMatrix> = hqp.levels()[..k].iter().map(|l| &l.a).collect();
-        let basis = row_space_basis(&held, n)?;
-        for (r, v) in basis.iter().enumerate() {
-            for (j, &val) in v.iter().enumerate() {
-                if val != 0.0 {
-                    tri.push(row + r, j, val);
-                }
-            }
-            b.push(v.iter().zip(previous).map(|(a, x)| a * x).sum());
-        }
-        row += basis.len();
+        let rows = row_space_basis(&held, n)?;
+        b.extend(
+            rows.iter()
+                .map(|v| v.iter().zip(previous).map(|(a, x)| a * x).sum::<f64>()),
+        );
+        basis = CscMatrix::from_rows(n, &rows)?;
+        a_blocks.push(&basis);
     } else {
         for l in &hqp.levels()[..k] {
-            tri.block(&l.a, row, 0);
+            a_blocks.push(&l.a);
             let mut ax = vec![0.0; l.n_eq()];
             l.a.mul_add(1.0, previous, &mut ax);
             b.extend_from_slice(&ax);
-            row += l.n_eq();
         }
     }
-    let a = tri.matrix(row, nv);
-    // Inequalities: [G_k 0 −I] ≤ h_k, then G_j x ≤ h_j + v_j (j < k).
-    let mut tri = Triplets::default();
-    let mut h = Vec::new();
-    let mut row = 0;
-    tri.block(&level.g, row, 0);
-    for i in 0..mg {
-        tri.push(row + i, n + me + i, -1.0);
-    }
-    h.extend_from_slice(&level.h);
-    row += mg;
+    let a = CscMatrix::vstack(&a_blocks)?.with_unit_columns(nv, n, me, -1.0)?;
+    // Inequalities: [G_k 0 −I] ≤ h_k, then G_j x ≤ h_j + v_j (j < k), then the hard ones.
+    let mut h = level.h.clone();
+    let mut g_blocks = vec![&level.g];
     for l in &hqp.levels()[..k] {
-        tri.block(&l.g, row, 0);
+        g_blocks.push(&l.g);
         let mut gx = vec![0.0; l.n_ineq()];
         l.g.mul_add(1.0, previous, &mut gx);
         h.extend(
@@ -858,12 +842,10 @@ pub fn level_problem_with(
                 .zip(&gx)
                 .map(|(&hi, &gi)| if hi.is_finite() { hi.max(gi) } else { hi }),
         );
-        row += l.n_ineq();
     }
-    tri.block(hqp.hard_g(), row, 0);
+    g_blocks.push(hqp.hard_g());
     h.extend_from_slice(hqp.hard_h());
-    row += hqp.hard_h().len();
-    let g = tri.matrix(row, nv);
+    let g = CscMatrix::vstack(&g_blocks)?.with_unit_columns(nv, n + me, mg, -1.0)?;
     let mut lb = hqp.lb().to_vec();
     let mut ub = hqp.ub().to_vec();
     lb.resize(nv, f64::NEG_INFINITY);
@@ -873,32 +855,6 @@ pub fn level_problem_with(
         .inequalities(g, h)
         .bounds(lb, ub)
         .build()
-}
-
-#[derive(Default)]
-struct Triplets {
-    rows: Vec<usize>,
-    cols: Vec<usize>,
-    vals: Vec<f64>,
-}
-
-impl Triplets {
-    fn push(&mut self, r: usize, c: usize, v: f64) {
-        self.rows.push(r);
-        self.cols.push(c);
-        self.vals.push(v);
-    }
-
-    fn block(&mut self, m: &CscMatrix, row: usize, col: usize) {
-        for (i, j, v) in m.iter() {
-            self.push(row + i, col + j, v);
-        }
-    }
-
-    fn matrix(&self, nrows: usize, ncols: usize) -> CscMatrix {
-        CscMatrix::from_triplets(nrows, ncols, &self.rows, &self.cols, &self.vals)
-            .expect("in range")
-    }
 }
 
 /// An orthonormal basis (as rows) of the row space of the stacked matrices: the right singular
