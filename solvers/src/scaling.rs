@@ -55,7 +55,7 @@ impl Equilibrate {
 /// A norm kept within [MIN_NORM, MAX_NORM] for a scaling factor: 1 below MIN_NORM (an empty or
 /// zero row or column is left unscaled), MAX_NORM above it. Written as a select, without a
 /// branch, so that the loops over a pass's factors (1/√limit(v) for every row and column)
-/// vectorise: scalar, they were about a tenth of a small level QP's setup.
+/// vectorise: scalar, they were 7 % of a wbc-hqp level 0's setup and solve (perf).
 #[inline(always)]
 fn limit(norm: f64) -> f64 {
     let capped = norm.min(MAX_NORM);

@@ -29,6 +29,7 @@ use faer::linalg::householder::{
     apply_block_householder_sequence_on_the_right_in_place_with_conj,
     apply_block_householder_sequence_transpose_on_the_left_in_place_scratch,
     apply_block_householder_sequence_transpose_on_the_left_in_place_with_conj,
+    apply_block_householder_transpose_on_the_left_in_place_scratch,
     apply_block_householder_transpose_on_the_left_in_place_with_conj,
 };
 use faer::linalg::matmul::matmul;
@@ -149,6 +150,8 @@ impl Factor {
                 ),
                 apply_block_householder_sequence_on_the_right_in_place_scratch::<f64>(n, BLOCK, n),
                 apply_block_householder_on_the_left_in_place_scratch::<f64>(n, BLOCK, n),
+                // The unpivoted panels' trailing updates (at most n columns).
+                apply_block_householder_transpose_on_the_left_in_place_scratch::<f64>(n, BLOCK, n),
             ])),
             hh: vec![0.0; BLOCK * n.max(1)],
             block: BLOCK,
